@@ -15,6 +15,10 @@
 #include <CGAL/Delaunay_mesh_vertex_base_2.h>
 #include <CGAL/Delaunay_mesher_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Exact_rational.h>
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Snap_rounding_traits_2.h>
+#include <CGAL/Snap_rounding_2.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
@@ -23,6 +27,8 @@
 #include <cstdio>
 #include <limits>
 #include <list>
+#include <map>
+#include <set>
 #include <stdexcept>
 
 #include "radiosity/error.h"
@@ -64,9 +70,73 @@ using MeshCdt = CGAL::Constrained_Delaunay_triangulation_2<
     K, CGAL::Triangulation_data_structure_2<MeshVb, MeshFb>, Itag>;
 using MeshCriteria = CGAL::Delaunay_mesh_size_criteria_2<MeshCdt>;
 
-// Refinable CDT whose constraints may cross (the cuts of MeshPolygonCDTWithCuts).
+// Exact rational kernel for the snap rounding of the cuts (it needs exact
+// intersection points) and for ill-conditioned circumcentres.
+using SrKernel = CGAL::Simple_cartesian<CGAL::Exact_rational>;
+using SrTraits = CGAL::Snap_rounding_traits_2<SrKernel>;
+using SrPoint = SrKernel::Point_2;
+using SrSegment = SrKernel::Segment_2;
+
+// Keeps the refinement of one cut mesh (this thread's) inside a box around
+// the polygon: a refinement point outside it, or not finite, throws Failure and
+// MeshPolygonCDTWithCuts falls back to the unrefined triangulation.
+struct CutMeshGuard {
+  struct Failure {};
+  double min_x = 0, min_y = 0, max_x = 0, max_y = 0;
+  static CutMeshGuard*& Current() {
+    thread_local CutMeshGuard* current = nullptr;
+    return current;
+  }
+  struct Scope {
+    explicit Scope(CutMeshGuard* g) { Current() = g; }
+    ~Scope() { Current() = nullptr; }
+  };
+  static void Check(const Point2& p) {
+    const CutMeshGuard* g = Current();
+    if (!(std::isfinite(p.x()) && std::isfinite(p.y()))) throw Failure{};
+    if (g && (p.x() < g->min_x || p.x() > g->max_x || p.y() < g->min_y || p.y() > g->max_y))
+      throw Failure{};
+  }
+};
+
+// Epick whose circumcentre is computed exactly (then rounded) for a nearly
+// flat triangle. Snapping leaves outline edges with a kink of 180° − ε where a
+// cut ends on them; the flat triangle under such a kink is "bad" for Delaunay
+// refinement, and the double formula divides by a determinant that cancels to
+// 0: a NaN point, on which the exact predicates abort (SIGFPE in GMP).
+struct CutKernel : public K {
+  struct Construct_circumcenter_2 {
+    using result_type = Point2;
+    Point2 operator()(const Point2& p, const Point2& q, const Point2& r) const {
+      const double qx = q.x() - p.x(), qy = q.y() - p.y(), rx = r.x() - p.x(), ry = r.y() - p.y();
+      const double det = qx * ry - qy * rx;
+      const double scale = (qx * qx + qy * qy) + (rx * rx + ry * ry);
+      Point2 c;
+      if (std::fabs(det) > 1e-6 * scale) {
+        c = K().construct_circumcenter_2_object()(p, q, r);
+      } else {
+        const SrPoint e = CGAL::circumcenter(SrPoint(p.x(), p.y()), SrPoint(q.x(), q.y()),
+                                             SrPoint(r.x(), r.y()));
+        c = Point2(CGAL::to_double(e.x()), CGAL::to_double(e.y()));
+      }
+      CutMeshGuard::Check(c);
+      return c;
+    }
+    Point2 operator()(const Point2& p, const Point2& q) const { return CGAL::midpoint(p, q); }
+  };
+  Construct_circumcenter_2 construct_circumcenter_2_object() const { return {}; }
+};
+
+// Refinable CDT for the cuts of MeshPolygonCDTWithCuts; after snap rounding
+// its constraints meet only at end points, Exact_predicates_tag is a safety net.
+using CutVb = CGAL::Triangulation_vertex_base_with_info_2<
+    VertexInfo, CutKernel, CGAL::Delaunay_mesh_vertex_base_2<CutKernel>>;
+using CutFb = CGAL::Delaunay_mesh_face_base_2<
+    CutKernel, CGAL::Constrained_Delaunay_triangulation_face_base_2<
+                   CutKernel, CGAL::Constrained_triangulation_face_base_2<
+                                  CutKernel, CGAL::Triangulation_face_base_with_info_2<FaceInfo, CutKernel>>>>;
 using CutCdt = CGAL::Constrained_Delaunay_triangulation_2<
-    K, CGAL::Triangulation_data_structure_2<MeshVb, MeshFb>, CGAL::Exact_predicates_tag>;
+    CutKernel, CGAL::Triangulation_data_structure_2<CutVb, CutFb>, CGAL::Exact_predicates_tag>;
 using CutCriteria = CGAL::Delaunay_mesh_size_criteria_2<CutCdt>;
 
 // Nesting levels by flood fill from the infinite face across unconstrained
@@ -400,13 +470,103 @@ void MeshPolygonCDT(const std::vector<Vec3>& polygon, const Vec3& normal, double
 
 namespace {
 
-bool InsidePolygon2(const std::vector<Point2>& poly, double x, double y) {
-  bool inside = false;
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const double xi = poly[i].x(), yi = poly[i].y(), xj = poly[j].x(), yj = poly[j].y();
-    if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) inside = !inside;
+struct AABB2 {
+  double min_x, min_y, max_x, max_y;
+  double Diagonal() const { return std::hypot(max_x - min_x, max_y - min_y); }
+};
+
+AABB2 BoundingBox2(const std::vector<Point2>& pts) {
+  AABB2 b{pts[0].x(), pts[0].y(), pts[0].x(), pts[0].y()};
+  for (const Point2& p : pts) {
+    b.min_x = std::min(b.min_x, p.x());
+    b.min_y = std::min(b.min_y, p.y());
+    b.max_x = std::max(b.max_x, p.x());
+    b.max_y = std::max(b.max_y, p.y());
   }
-  return inside;
+  return b;
+}
+
+// Constrains the snapped outline and cuts (grid coordinates, pixel `pixel`),
+// each split into pieces ≤ max_edge when `split`, and marks the faces inside
+// the outline. The marking is topological, like MarkDomains, but only outline
+// edges flip inside/outside (cuts lie inside the domain): a centroid test in
+// doubles misjudged the flat triangles next to a snapped outline kink, and
+// refinement of such an outside sliver ran away.
+template <class GridSegments>
+void BuildCutCdt(const GridSegments& outline, const GridSegments& cuts, double pixel, bool split,
+                 double max_edge, CutCdt* cdt) {
+  using GridPoint = typename GridSegments::value_type::first_type;
+  std::map<GridPoint, CutCdt::Vertex_handle> handle;
+  auto vertex = [&](const GridPoint& g) {
+    auto it = handle.find(g);
+    if (it != handle.end()) return it->second;
+    const Point2 p((double(g.first) + 0.5) * pixel, (double(g.second) + 0.5) * pixel);
+    return handle.emplace(g, cdt->insert(p)).first->second;
+  };
+  // Pieces of the outline, as vertex pairs (the split points are new vertices).
+  std::set<std::pair<CutCdt::Vertex_handle, CutCdt::Vertex_handle>> outline_pieces;
+  auto constrain = [&](const GridPoint& ga, const GridPoint& gb, bool is_outline) {
+    CutCdt::Vertex_handle a = vertex(ga);
+    const CutCdt::Vertex_handle b = vertex(gb);
+    const Point2 pa = a->point(), pb = b->point();
+    const double length = std::hypot(pb.x() - pa.x(), pb.y() - pa.y());
+    const int pieces = split ? std::max(1, int(std::ceil(length / max_edge))) : 1;
+    for (int k = 1; k <= pieces; ++k) {
+      const double t = double(k) / pieces;
+      const CutCdt::Vertex_handle next =
+          k == pieces ? b
+                      : cdt->insert(Point2(pa.x() + t * (pb.x() - pa.x()), pa.y() + t * (pb.y() - pa.y())));
+      if (next != a) {
+        cdt->insert_constraint(a, next);
+        if (is_outline) outline_pieces.insert(std::minmax(a, next));
+      }
+      a = next;
+    }
+  };
+  for (const auto& [a, b] : outline) constrain(a, b, true);
+  for (const auto& [a, b] : cuts) constrain(a, b, false);
+
+  // Flood fill from the infinite face; crossing an outline piece flips the
+  // level. (Were a piece split by a vertex lying exactly on it, the fill
+  // would leak; MeshPolygonCDTWithCuts checks the meshed area for that.)
+  auto is_outline_edge = [&](CutCdt::Face_handle f, int i) {
+    if (!cdt->is_constrained(CutCdt::Edge(f, i))) return false;
+    const auto va = f->vertex(CutCdt::cw(i)), vb = f->vertex(CutCdt::ccw(i));
+    return outline_pieces.count(std::minmax(va, vb)) > 0;
+  };
+  for (auto f = cdt->all_faces_begin(); f != cdt->all_faces_end(); ++f) f->info().nesting_level = -1;
+  std::list<CutCdt::Face_handle> queue{cdt->infinite_face()};
+  cdt->infinite_face()->info().nesting_level = 0;
+  std::list<CutCdt::Face_handle> next_level;
+  while (!queue.empty()) {
+    while (!queue.empty()) {
+      const CutCdt::Face_handle f = queue.front();
+      queue.pop_front();
+      for (int i = 0; i < 3; ++i) {
+        const CutCdt::Face_handle nb = f->neighbor(i);
+        if (nb->info().nesting_level != -1) continue;
+        if (is_outline_edge(f, i)) {
+          next_level.push_back(nb);
+          continue;
+        }
+        nb->info().nesting_level = f->info().nesting_level;
+        queue.push_back(nb);
+      }
+    }
+    // Faces across the outline from this level start the next one.
+    for (const CutCdt::Face_handle f : next_level) {
+      if (f->info().nesting_level != -1) continue;
+      int level = 0;
+      for (int i = 0; i < 3; ++i)
+        if (is_outline_edge(f, i) && f->neighbor(i)->info().nesting_level != -1)
+          level = f->neighbor(i)->info().nesting_level + 1;
+      f->info().nesting_level = level;
+      queue.push_back(f);
+    }
+    next_level.clear();
+  }
+  for (auto f = cdt->all_faces_begin(); f != cdt->all_faces_end(); ++f)
+    f->set_in_domain(!cdt->is_infinite(f) && f->info().InDomain());
 }
 
 }  // namespace
@@ -425,101 +585,107 @@ void MeshPolygonCDTWithCuts(const std::vector<Vec3>& polygon, const Vec3& normal
   Vec3 u, v;
   PlaneFrame(normal, &u, &v);
   const Vec3 origin = polygon[0];
-  auto to2 = [&](const Vec3& p) { return Point2(Dot(p - origin, u), Dot(p - origin, v)); };
-  std::vector<Point2> pts(polygon.size());
-  for (size_t i = 0; i < polygon.size(); ++i) pts[i] = to2(polygon[i]);
+  auto to2 = [&](const Vec3& p) { return SrPoint(Dot(p - origin, u), Dot(p - origin, v)); };
 
-  // Cut end points computed from different faces of one object differ by
-  // rounding; a vertex a rounding error away from another vertex or from a
-  // constrained edge makes Delaunay refinement cascade down to that scale
-  // (hundreds of needle triangles, some of zero area). So end points are welded
-  // to vertices within `weld` and spliced into the outline edge they lie on.
-  const double weld = 1e-6 * Diameter(polygon);
-  std::vector<Point2> cut_points;
-  std::vector<std::pair<uint32_t, uint32_t>> cut_index;
-  auto weld_point = [&](const Point2& q) {
-    for (size_t i = 0; i < pts.size(); ++i)
-      if (std::hypot(pts[i].x() - q.x(), pts[i].y() - q.y()) <= weld) return uint32_t(i);
-    for (size_t i = 0; i < cut_points.size(); ++i)
-      if (std::hypot(cut_points[i].x() - q.x(), cut_points[i].y() - q.y()) <= weld)
-        return uint32_t(pts.size() + i);
-    cut_points.push_back(q);
-    return uint32_t(pts.size() + cut_points.size() - 1);
-  };
+  // Snap rounding (Hobby; iterated, Halperin & Packer): the outline and the
+  // cuts are rounded together to a grid of pixel `pixel`, every segment routed
+  // through the centres of the pixels that hold an end point or an
+  // intersection. Afterwards no vertex lies closer than pixel/2 to an edge it
+  // does not belong to. Without it, cut ends computed from different faces of
+  // one object (rounding apart), cuts 1e-15 m apart from touching boxes, or a
+  // cut end within rounding of a slanted outline edge make Delaunay refinement
+  // cascade down to that scale (a hang) or construct a NaN circumcentre (a
+  // crash in the exact predicates). The mesh moves by at most pixel/√2.
+  const double pixel = 1e-6 * Diameter(polygon);
+  std::list<SrSegment> segments;
+  const size_t outline_segments = polygon.size();
+  for (size_t i = 0; i < polygon.size(); ++i)
+    segments.push_back(SrSegment(to2(polygon[i]), to2(polygon[(i + 1) % polygon.size()])));
   for (const auto& [a, b] : cuts) {
-    const uint32_t ia = weld_point(to2(a)), ib = weld_point(to2(b));
-    if (ia != ib) cut_index.push_back({ia, ib});
+    const SrPoint pa = to2(a), pb = to2(b);
+    if (pa != pb) segments.push_back(SrSegment(pa, pb));
   }
-  // The outline with the cut end points that lie on its edges spliced in.
-  std::vector<Point2> outline;
-  std::vector<uint32_t> outline_index;  // into pts (corners) or pts.size() + cut point
-  for (size_t i = 0; i < pts.size(); ++i) {
-    outline.push_back(pts[i]);
-    outline_index.push_back(uint32_t(i));
-    const Point2& p0 = pts[i];
-    const Point2& p1 = pts[(i + 1) % pts.size()];
-    const double ex = p1.x() - p0.x(), ey = p1.y() - p0.y();
-    const double len2 = ex * ex + ey * ey;
-    if (!(len2 > 0)) continue;
-    std::vector<std::pair<double, uint32_t>> on_edge;
-    for (size_t c = 0; c < cut_points.size(); ++c) {
-      const double t = ((cut_points[c].x() - p0.x()) * ex + (cut_points[c].y() - p0.y()) * ey) / len2;
-      if (t <= 0 || t >= 1) continue;
-      const double dx = p0.x() + t * ex - cut_points[c].x(), dy = p0.y() + t * ey - cut_points[c].y();
-      if (std::hypot(dx, dy) <= weld) on_edge.push_back({t, uint32_t(c)});
-    }
-    std::sort(on_edge.begin(), on_edge.end());
-    for (const auto& [t, c] : on_edge) {
-      // The point moves onto the edge, so the outline stays straight.
-      cut_points[c] = Point2(p0.x() + t * ex, p0.y() + t * ey);
-      outline.push_back(cut_points[c]);
-      outline_index.push_back(uint32_t(pts.size() + c));
-    }
-  }
+  std::list<std::list<SrPoint>> polylines;  // one per input segment, in order; integer grid
+  CGAL::snap_rounding_2<SrTraits, std::list<SrSegment>::const_iterator,
+                        std::list<std::list<SrPoint>>>(segments.begin(), segments.end(), polylines,
+                                                       SrKernel::FT(pixel), true, true, 1);
 
-  CutCdt cdt;
-  std::vector<CutCdt::Vertex_handle> handle(pts.size() + cut_points.size());
-  for (size_t i = 0; i < pts.size(); ++i) {
-    handle[i] = cdt.insert(pts[i]);
-    if (handle[i]->info().index == kNoIndex) handle[i]->info().index = uint32_t(i);
+  // Grid points → triangulation vertices; grid segments deduplicated, so
+  // overlapping cuts (a wall flush with the floor's edge) become one constraint.
+  using GridPoint = std::pair<int64_t, int64_t>;
+  using GridSegment = std::pair<GridPoint, GridPoint>;
+  auto grid_point = [](const SrPoint& p) {
+    return GridPoint(int64_t(std::llround(CGAL::to_double(p.x()))),
+                     int64_t(std::llround(CGAL::to_double(p.y()))));
+  };
+  std::set<GridSegment> outline_segments_snapped, cut_segments_snapped;
+  size_t segment_index = 0;
+  for (const auto& polyline : polylines) {
+    std::vector<GridPoint> chain;
+    for (const SrPoint& p : polyline) {
+      const GridPoint g = grid_point(p);
+      if (chain.empty() || chain.back() != g) chain.push_back(g);
+    }
+    auto& into = segment_index < outline_segments ? outline_segments_snapped : cut_segments_snapped;
+    for (size_t k = 0; k + 1 < chain.size(); ++k) into.insert(std::minmax(chain[k], chain[k + 1]));
+    ++segment_index;
   }
-  for (size_t c = 0; c < cut_points.size(); ++c) handle[pts.size() + c] = cdt.insert(cut_points[c]);
+  for (const GridSegment& e : outline_segments_snapped) cut_segments_snapped.erase(e);
+
   const bool sliver = IsSliver(polygon, max_edge);
-  for (size_t i = 0; i < outline.size(); ++i)
-    InsertSplitConstraint(&cdt, handle[outline_index[i]],
-                          handle[outline_index[(i + 1) % outline.size()]], sliver, max_edge);
-  for (const auto& [ia, ib] : cut_index)
-    InsertSplitConstraint(&cdt, handle[ia], handle[ib], sliver, max_edge);
-  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) {
-    bool in = false;
-    if (!cdt.is_infinite(f)) {
-      const Point2 c = CGAL::centroid(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
-      in = InsidePolygon2(pts, c.x(), c.y());
-    }
-    f->set_in_domain(in);
+  CutMeshGuard guard;
+  std::vector<Point2> corners;
+  for (const Vec3& p : polygon) corners.push_back(Point2(Dot(p - origin, u), Dot(p - origin, v)));
+  const AABB2 box = BoundingBox2(corners);
+  guard.min_x = box.min_x - box.Diagonal();
+  guard.min_y = box.min_y - box.Diagonal();
+  guard.max_x = box.max_x + box.Diagonal();
+  guard.max_y = box.max_y + box.Diagonal();
+  CutCdt cdt;
+  try {
+    CutMeshGuard::Scope scope(&guard);
+    BuildCutCdt(outline_segments_snapped, cut_segments_snapped, pixel, sliver, max_edge, &cdt);
+    if (!sliver)
+      RefineWithBudget(&cdt, CutCriteria(0.125, max_edge),
+                       RefinementBudget(polygon, max_edge, cuts.size()));
+  } catch (const CutMeshGuard::Failure&) {
+    // Refinement wanted a point far outside the polygon (a flat triangle that
+    // the quality criterion cannot fix): keep the constrained triangulation,
+    // its edges split to ≤ max_edge, unrefined: valid, only less shapely.
+    cdt.clear();
+    BuildCutCdt(outline_segments_snapped, cut_segments_snapped, pixel, true, max_edge, &cdt);
   }
-  if (!sliver)
-    RefineWithBudget(&cdt, CutCriteria(0.125, max_edge),
-                     RefinementBudget(polygon, max_edge, cuts.size()));
 
-  points->assign(polygon.begin(), polygon.end());
+  // Every vertex is a snapped one, polygon corners included (they moved by
+  // at most pixel/√2), numbered in the triangulation's deterministic order.
+  points->clear();
   triangles->clear();
+  double meshed_area = 0;
   for (auto vit = cdt.finite_vertices_begin(); vit != cdt.finite_vertices_end(); ++vit) {
-    if (vit->info().index != kNoIndex) continue;
     vit->info().index = uint32_t(points->size());
     const Point2& p = vit->point();
     points->push_back(origin + p.x() * u + p.y() * v);
   }
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
     if (!f->is_in_domain()) continue;
-    // Intersections of crossing cuts are constructed inexactly; a triangle of
-    // (numerically) zero area carries no light and would give a NaN weight.
+    // A triangle of (numerically) zero area carries no light and would give a
+    // NaN weight; snap rounding leaves none, this is a guard.
     const double doubled_area = std::fabs(CGAL::to_double(CGAL::area(
         f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()))) * 2;
-    if (!(doubled_area > weld * weld)) continue;
+    if (!(doubled_area > pixel * pixel)) continue;
     triangles->push_back(
         {f->vertex(0)->info().index, f->vertex(1)->info().index, f->vertex(2)->info().index});
+    meshed_area += 0.5 * doubled_area;
   }
+  // The snapped outline encloses the polygon's area to pixel × perimeter; a
+  // different meshed area means the inside/outside marking went wrong.
+  double perimeter = 0;
+  for (size_t i = 0; i < polygon.size(); ++i)
+    perimeter += Length(polygon[(i + 1) % polygon.size()] - polygon[i]);
+  const double area = PolygonArea(polygon);
+  if (!(std::fabs(meshed_area - area) <= 2 * pixel * perimeter + 1e-9 * area))
+    throw InputError("meshing with cuts covered " + std::to_string(meshed_area) + " m² of a " +
+                     std::to_string(area) + " m² face");
 }
 
 }  // namespace beamrad

@@ -88,10 +88,17 @@ void MeshPolygonCDT(const std::vector<Vec3>& polygon, const Vec3& normal, double
 
 /// MeshPolygonCDT with extra constraint segments inside the polygon (the cuts
 /// of surface_cuts.h: lines where walls stand on a floor), so that no triangle
-/// crosses them. Cuts may cross each other (intersection points are
-/// constructed); the in-domain faces are found by a point-in-polygon test of
-/// each face's centroid, since constraints inside the domain would break the
-/// nesting-level flood fill. Same output conventions as MeshPolygonCDT.
+/// crosses them. Outline and cuts are first snap-rounded together (CGAL's
+/// iterated snap rounding, exact arithmetic) to a grid of pixel 1e-6 × the
+/// polygon's diameter: cuts may cross, overlap, touch the outline or lie
+/// 1e-15 m apart, and afterwards no vertex is nearer than half a pixel to an
+/// edge it is not on, so refinement neither cascades nor builds NaN points.
+/// Differences from MeshPolygonCDT: every output point, the polygon's corners
+/// included, is a snapped one (moved by at most 0.71 pixel, on the plane), so
+/// points[i] == polygon[i] does not hold; if refinement asks for a point far
+/// outside the polygon, the unrefined triangulation (edges split to ≤
+/// max_edge) is returned instead. Throws InputError if the meshed area
+/// differs from the polygon's by more than the snapping can explain.
 void MeshPolygonCDTWithCuts(const std::vector<Vec3>& polygon, const Vec3& normal, double max_edge,
                             const std::vector<std::pair<Vec3, Vec3>>& cuts,
                             std::vector<Vec3>* points,

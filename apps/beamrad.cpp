@@ -1,8 +1,9 @@
 // apps/beamrad.cpp — the beamrad command-line tool.
 //
 // Thin: it parses options with CLI11 and calls the libraries. Exit codes:
-// 0 success, 1 bad input (file named with its line), 2 bad usage, 130 / 143
-// `solve` stopped by SIGINT / SIGTERM (after writing its --checkpoint).
+// 0 success, 1 bad input (file named with its line) or more than --max-memory,
+// 2 bad usage, 130 / 143 `solve` stopped by SIGINT / SIGTERM (after writing its
+// --checkpoint).
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include "radiosity/bench_job.h"
 #include "radiosity/culling.h"
 #include "radiosity/error.h"
+#include "radiosity/memory_budget.h"
 #include "radiosity/scene_generators.h"
 #include "radiosity/solve_job.h"
 #include "radiosity/version.h"
@@ -42,6 +44,13 @@ output and exits with 130 (SIGINT) or 143 (SIGTERM); a second Ctrl-C kills at
 once. The same command plus --resume FILE continues to exactly the result of an
 uninterrupted run; a checkpoint from another scene, mesh or solver setting is
 refused (exit 1).
+
+Memory: before meshing and again before the solver allocates, the memory the
+solve needs (mesh, solver state, culling grid, Embree, outputs) is estimated;
+more than --max-memory (default: 80 % of the physical memory or of the
+cgroup's limit, whichever is smaller) fails at once with exit 1 and says how
+much it would need, instead of an out-of-memory kill later. SIZE is bytes or a
+number with K, M, G or T (powers of 1024): 512M, 8G, 1.5T.
 
 Examples:
   beamrad solve                                    # the bundled office
@@ -164,6 +173,12 @@ int main(int argc, char** argv) {
   solve->add_option("--occluders", job.cull_options.occluders,
                     "Occluder beams (umbrae) built per shot by --cull beams")
       ->capture_default_str();
+  solve->add_option("--pyramid-max-candidates", job.cull_options.pyramid_max_candidates,
+                    "PYSHA N_max: receivers whose shadow pyramid lists more candidates use full-scene rays")
+      ->capture_default_str();
+  solve->add_option("--pyramid-min-rays", job.cull_options.pyramid_min_rays,
+                    "PYSHA R_min: receivers needing fewer rays use full-scene rays")
+      ->capture_default_str();
   solve->add_option("--threads", job.threads, "Worker threads (0: all cores); results do not depend on it")
       ->capture_default_str();
   solve->add_option("--seed", job.solver.seed, "Seed of the source-sample jitter")->capture_default_str();
@@ -196,6 +211,10 @@ int main(int argc, char** argv) {
           ->capture_default_str();
   solve->add_option("--resume", job.resume_path,
                     "Continue from this checkpoint (same scene and settings)");
+  std::string solve_max_memory;
+  solve->add_option("--max-memory", solve_max_memory,
+                    "SIZE (e.g. 8G, 512M, bytes): refuse a solve estimated to need more; "
+                    "default 80% of the physical memory (or cgroup limit)");
   // Tests: behave as if SIGINT arrived once this many shots are done.
   solve->add_option("--stop-after-shots", job.stop_after_shots)->group("");
 
@@ -229,10 +248,17 @@ int main(int argc, char** argv) {
   bench->add_option("--converge", bench_options.solver.converge, "Convergence target")->capture_default_str();
   bench->add_option("--max-shots", bench_options.solver.max_shots, "Shot limit (0: none)")->capture_default_str();
   bench->add_option("--occluders", bench_options.cull.occluders, "Umbrae per shot for beams")->capture_default_str();
+  bench->add_option("--pyramid-max-candidates", bench_options.cull.pyramid_max_candidates,
+                    "PYSHA N_max for pyramids and all")->capture_default_str();
+  bench->add_option("--pyramid-min-rays", bench_options.cull.pyramid_min_rays,
+                    "PYSHA R_min for pyramids and all")->capture_default_str();
   bench->add_option("--threads", bench_options.threads, "Worker threads (0: all cores)")->capture_default_str();
   bench->add_option("--seed", bench_options.solver.seed, "Source-sample seed")->capture_default_str();
   bench->add_option("--scale", bench_options.load.scale, "Input units to metres")->capture_default_str();
   bench->add_option("--up", bench_options.load.up, "Input up axis")->capture_default_str();
+  std::string bench_max_memory;
+  bench->add_option("--max-memory", bench_max_memory,
+                    "SIZE (e.g. 8G, 512M): refuse a scene estimated to need more (default 80% of RAM)");
   bench->add_flag("--no-raw-embree", bench_no_raw, "Skip the raw rtcOccluded1 throughput measurement");
   bench->add_flag("-q,--quiet", bench_quiet, "No progress line");
 
@@ -278,6 +304,7 @@ int main(int argc, char** argv) {
           throw beamrad::UsageError("--grid: '" + g + "' is not a resolution in [0, 512]");
         bench_options.grids.push_back(n);
       }
+      if (!bench_max_memory.empty()) bench_options.max_memory = beamrad::ParseMemorySize(bench_max_memory);
       bench_options.raw_embree = !bench_no_raw;
       bench_options.progress = !bench_quiet;
       const beamrad::BenchResult result = beamrad::RunBench(bench_options);
@@ -300,6 +327,7 @@ int main(int argc, char** argv) {
     }
     if (solve->parsed()) {
       job.cull = beamrad::ParseCullMode(cull);
+      if (!solve_max_memory.empty()) job.max_memory = beamrad::ParseMemorySize(solve_max_memory);
       job.workplane = !workplane_spec.empty();
       if (job.workplane)
         beamrad::ParseWorkplaneSpec(workplane_spec, &job.workplane_height, &job.workplane_spacing);
@@ -334,6 +362,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "beamrad: usage error: %s\n", e.what());
     return 2;
   } catch (const beamrad::InputError& e) {
+    std::fprintf(stderr, "beamrad: error: %s\n", e.what());
+    return 1;
+  } catch (const beamrad::ResourceError& e) {  // more than --max-memory
     std::fprintf(stderr, "beamrad: error: %s\n", e.what());
     return 1;
   } catch (const std::exception& e) {

@@ -109,6 +109,16 @@ class VoxelGrid {
   template <typename F>
   size_t ForEachVoxelInPolytope(const ConvexPolytope& poly, double eps, F&& f) const;
 
+  /// For a bounded polytope inside `bounds` (a shaft, §2 and §4): calls f(voxel, fully_inside)
+  /// for every voxel of the index range of `bounds` that ClassifyAABB does not find OUTSIDE,
+  /// found by halving the range (the longest index axis first) and dropping every sub-range
+  /// whose box is outside; a sub-range whose box is INSIDE reports all its voxels at once. No
+  /// clipping and no allocation: the cost follows the voxels near the boundary. Each voxel is
+  /// reported once. Returns the number of voxels reported.
+  template <typename F>
+  size_t ForEachVoxelInBoundedPolytope(const ConvexPolytope& poly, const AABB& bounds, double eps,
+                                       F&& f) const;
+
   /// Same traversal, collected: voxel indices and their INSIDE flags (parallel arrays, cleared).
   size_t VoxelsInPolytope(const ConvexPolytope& poly, double eps, std::vector<uint32_t>* voxels,
                           std::vector<uint8_t>* inside = nullptr) const;
@@ -209,6 +219,65 @@ size_t VoxelGrid::ForEachVoxelInPolytope(const ConvexPolytope& poly, double eps,
   for (int slab = lo[axis]; slab <= hi[axis]; ++slab) {
     Index3 slo, shi;
     if (SlabRange(poly, eps, axis, slab, lo, hi, &slo, &shi)) walk_box(slo, shi);
+  }
+  return reported;
+}
+
+template <typename F>
+size_t VoxelGrid::ForEachVoxelInBoundedPolytope(const ConvexPolytope& poly, const AABB& bounds,
+                                                double eps, F&& f) const {
+  Index3 lo, hi;
+  if (!IndexRange(bounds, &lo, &hi)) return 0;
+  size_t reported = 0;
+  auto range_box = [&](const Index3& a, const Index3& b) {
+    AABB box;
+    box.lo = bounds_.lo + Vec3(a[0], a[1], a[2]) * voxel_size_;
+    box.hi = bounds_.lo + Vec3(b[0] + 1, b[1] + 1, b[2] + 1) * voxel_size_;
+    return box;
+  };
+  auto report_all = [&](const Index3& a, const Index3& b, bool inside) {
+    for (int k = a[2]; k <= b[2]; ++k)
+      for (int j = a[1]; j <= b[1]; ++j)
+        for (int i = a[0]; i <= b[0]; ++i) {
+          f(Linear(i, j, k), inside);
+          ++reported;
+        }
+  };
+  // Explicit stack of index ranges (depth ≤ 3 · log2(128) + 1).
+  struct Range {
+    Index3 a, b;
+  };
+  Range stack[64];
+  int top = 0;
+  stack[top++] = {lo, hi};
+  while (top > 0) {
+    const Range r = stack[--top];
+    const Containment c = ClassifyAABB(poly, range_box(r.a, r.b), eps);
+    if (c == Containment::kOutside) continue;
+    const int nx = r.b[0] - r.a[0] + 1, ny = r.b[1] - r.a[1] + 1, nz = r.b[2] - r.a[2] + 1;
+    if (c == Containment::kInside || nx * ny * nz == 1) {
+      report_all(r.a, r.b, c == Containment::kInside);
+      continue;
+    }
+    // Small ranges: test each voxel rather than splitting further.
+    if (nx * ny * nz <= 8) {
+      for (int k = r.a[2]; k <= r.b[2]; ++k)
+        for (int j = r.a[1]; j <= r.b[1]; ++j)
+          for (int i = r.a[0]; i <= r.b[0]; ++i) {
+            const Containment v = ClassifyAABB(poly, range_box({i, j, k}, {i, j, k}), eps);
+            if (v == Containment::kOutside) continue;
+            f(Linear(i, j, k), v == Containment::kInside);
+            ++reported;
+          }
+      continue;
+    }
+    const int axis = nx >= ny && nx >= nz ? 0 : (ny >= nz ? 1 : 2);
+    const int mid = (r.a[axis] + r.b[axis]) / 2;
+    Range low = r, high = r;
+    low.b[axis] = mid;
+    high.a[axis] = mid + 1;
+    stack[top++] = high;
+    stack[top++] = low;
   }
   return reported;
 }

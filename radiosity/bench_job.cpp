@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "radiosity/error.h"
+#include "radiosity/memory_budget.h"
 #include "radiosity/progress.h"
 #include "radiosity/solve_job.h"
 #include "radiosity/version.h"
@@ -83,6 +84,7 @@ BenchResult RunBench(const BenchOptions& options) {
   if (std::find(modes.begin(), modes.end(), CullMode::kNone) == modes.end())
     modes.insert(modes.begin(), CullMode::kNone);
   const bool show = ProgressBar::AutoEnabled(!options.progress);
+  const uint64_t max_memory = options.max_memory > 0 ? options.max_memory : DefaultMaxMemory();
 
   BenchResult result;
   nlohmann::json& report = result.report;
@@ -100,8 +102,18 @@ BenchResult RunBench(const BenchOptions& options) {
   for (const std::string& path : scenes) {
     const Scene scene = LoadScene(path, options.load);
     if (!scene.HasEmitters()) throw InputError(path, 0, "the scene has no emitters (no material with Ke > 0)");
+    MemoryOptions memory;
+    memory.cull = CullMode::kNone;
+    for (const CullMode m : modes)
+      if (m != CullMode::kNone) memory.cull = m;
+    for (const int g : options.grids) memory.grid = std::max(memory.grid, g);
+    memory.threads = threads;
+    memory.outputs = false;
+    memory.bench_modes = int(modes.size());
+    CheckMemory(EstimateBeforeMeshing(scene, options.mesh, memory), max_memory, options.mesh);
     const double ray_epsilon = RayEpsilon(scene);
     const Mesh mesh = BuildMesh(scene, options.mesh, ray_epsilon);
+    CheckMemory(EstimateAfterMeshing(scene, mesh, memory), max_memory, options.mesh);
     const std::unique_ptr<Visibility> visibility = MakeEmbreeVisibility(scene, ray_epsilon);
 
     nlohmann::json scene_report;
@@ -124,7 +136,7 @@ BenchResult RunBench(const BenchOptions& options) {
           cull.grid = grid;
           cull.ray_epsilon = ray_epsilon;
           const auto start = Clock::now();
-          std::unique_ptr<ShotCuller> culler = MakeShotCuller(modes[m], scene, mesh, cull);
+          std::unique_ptr<ShotCuller> culler = MakeShotCuller(modes[m], scene, mesh, cull, visibility.get());
           ProgressiveSolver solver(scene, mesh, *visibility, options.solver);
           solver.SetCuller(culler.get());
           solver.Run([](const ProgressiveSolver&) {});

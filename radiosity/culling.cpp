@@ -1,6 +1,7 @@
 #include "radiosity/culling.h"
 
 #include "radiosity/beam_culler.h"
+#include "radiosity/pyramid_culler.h"
 #include "radiosity/error.h"
 
 namespace beamrad {
@@ -24,7 +25,8 @@ const char* CullModeName(CullMode mode) {
 }
 
 std::unique_ptr<ShotCuller> MakeShotCuller(CullMode mode, const Scene& scene, const Mesh& mesh,
-                                           const CullOptions& options) {
+                                           const CullOptions& options,
+                                           const Visibility* exact) {
   if (options.grid < 0 || options.grid > 512) throw UsageError("--grid must be in [0, 512]");
   if (options.occluders < 0) throw UsageError("--occluders must be ≥ 0");
   switch (mode) {
@@ -32,8 +34,11 @@ std::unique_ptr<ShotCuller> MakeShotCuller(CullMode mode, const Scene& scene, co
     case CullMode::kBeams: return MakeBeamCuller(scene, mesh, options);
     case CullMode::kPyramids:
     case CullMode::kAll:
-      throw UsageError(std::string("--cull ") + CullModeName(mode) +
-                       " is not available in this build yet (use none or beams)");
+      if (options.pyramid_max_candidates < 0 || options.pyramid_min_rays < 0)
+        throw UsageError("--pyramid-max-candidates and --pyramid-min-rays must be ≥ 0");
+      if (!exact) throw std::invalid_argument("MakeShotCuller: the pyramid modes need the exact visibility");
+      return MakePyramidCuller(scene, mesh, *exact, options,
+                               mode == CullMode::kAll ? MakeBeamCuller(scene, mesh, options) : nullptr);
   }
   return nullptr;
 }

@@ -20,6 +20,7 @@
 #include "radiosity/checkpoint.h"
 #include "radiosity/error.h"
 #include "radiosity/export_mesh.h"
+#include "radiosity/memory_budget.h"
 #include "radiosity/ply_writer.h"
 #include "radiosity/progress.h"
 #include "radiosity/sensors.h"
@@ -209,6 +210,15 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
     if (falsecolor_floors.empty())
       throw InputError(scene_path, 0, "--falsecolor: no floor surface (see README, Work planes)");
   }
+  // Memory, check 1: an absurd --mesh-size fails here, before the mesher fills the memory.
+  const uint64_t max_memory = options.max_memory > 0 ? options.max_memory : DefaultMaxMemory();
+  MemoryOptions memory;
+  memory.cull = options.cull;
+  memory.grid = options.cull_options.grid;
+  memory.threads = threads;
+  memory.outputs = !options.outputs.empty();
+  memory.checkpoint = !options.checkpoint_path.empty() || !options.resume_path.empty();
+  CheckMemory(EstimateBeforeMeshing(scene, options.mesh, memory), max_memory, options.mesh);
   for (const std::string& line : load_warnings) std::fprintf(stderr, "%s\n", line.c_str());
   const double time_load = Seconds(t);
 
@@ -217,6 +227,9 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   const double ray_epsilon = RayEpsilon(scene);
   Mesh mesh = BuildMesh(scene, options.mesh, ray_epsilon);
   const double time_mesh = Seconds(t);
+  // Memory, check 2: exact counts, before Embree, the culler and the solver allocate.
+  const MemoryEstimate memory_estimate = EstimateAfterMeshing(scene, mesh, memory);
+  CheckMemory(memory_estimate, max_memory, options.mesh);
   Fingerprint fingerprint;
   if (!options.checkpoint_path.empty() || !options.resume_path.empty()) {
     fingerprint = MakeFingerprint(options, scene_path, scene, mesh);
@@ -233,7 +246,7 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   t = Clock::now();
   CullOptions cull_options = options.cull_options;
   cull_options.ray_epsilon = ray_epsilon;
-  std::unique_ptr<ShotCuller> culler = MakeShotCuller(options.cull, scene, mesh, cull_options);
+  std::unique_ptr<ShotCuller> culler = MakeShotCuller(options.cull, scene, mesh, cull_options, visibility.get());
   const double time_culler_setup = Seconds(t);
   t = Clock::now();
   ProgressiveSolver solver(scene, mesh, *visibility, options.solver);
@@ -382,6 +395,9 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
     stats["tonemap_exposure"] = std::stod(exported.field_data.at("tonemap_exposure"));
   }
   stats["time_write_s"] = Seconds(t);
+  stats["max_memory_bytes"] = max_memory;
+  stats["memory_estimate_bytes"] = uint64_t(memory_estimate.Total());
+  stats["memory_peak_rss_bytes"] = PeakResidentBytes();
   stats["time_total_s"] = Seconds(job_start);
   if (!options.stats_path.empty()) {
     const std::filesystem::path dir = std::filesystem::path(options.stats_path).parent_path();

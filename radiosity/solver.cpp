@@ -76,11 +76,11 @@ uint32_t ProgressiveSolver::SelectShooter() const {
 double ProgressiveSolver::FormFactorAt(const Vec3& position, const Vec3& ray_origin,
                                        const Vec3& normal, uint32_t patch_index,
                                        uint64_t sample_seed, std::vector<SourceSample>* samples,
-                                       uint64_t* rays) const {
+                                       uint64_t* rays, const Visibility* visibility) const {
   const Patch& patch = mesh_.patches[patch_index];
   return EstimateFormFactor(position, ray_origin, normal, patch.polygon, patch.centroid,
                             scene_.surfaces[patch.surface].normal, options_.sampling, sample_seed,
-                            visibility_, patch.surface, samples, rays);
+                            visibility ? *visibility : visibility_, patch.surface, samples, rays);
 }
 
 double ProgressiveSolver::VertexFormFactor(uint32_t vertex, uint32_t patch,
@@ -137,8 +137,9 @@ bool ProgressiveSolver::Shoot() {
           // would see the adjacent wall edge-on (F = 0); the nudge gives the
           // limit from inside the element, which is what the element represents.
           const uint64_t rays_before = local_rays;
+          const Visibility* rays_with = culler_ ? culler_->RayVisibility(uint32_t(v)) : nullptr;
           f = FormFactorAt(vertex.ray_origin, vertex.ray_origin, vertex_normal_[v], shooter,
-                           HashCombine(shot_seed, v), &samples, &local_rays);
+                           HashCombine(shot_seed, v), &samples, &local_rays, rays_with);
           if (f == 0 && local_rays > rays_before) ++local_blocked;
         }
       }

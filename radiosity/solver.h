@@ -118,7 +118,7 @@ class ProgressiveSolver {
  private:
   double FormFactorAt(const Vec3& position, const Vec3& ray_origin, const Vec3& normal,
                       uint32_t patch, uint64_t sample_seed, std::vector<SourceSample>* samples,
-                      uint64_t* rays) const;
+                      uint64_t* rays, const Visibility* visibility = nullptr) const;
   uint32_t SelectShooter() const;
 
   const Scene& scene_;

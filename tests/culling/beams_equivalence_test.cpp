@@ -33,7 +33,7 @@ Result SolveWith(const Scene& scene, CullMode mode, double mesh_size, double con
   CullOptions co;
   co.ray_epsilon = eps;
   co.occluders = occluders;
-  auto culler = MakeShotCuller(mode, scene, mesh, co);
+  auto culler = MakeShotCuller(mode, scene, mesh, co, visibility.get());
   SolverOptions so;
   so.converge = converge;
   so.max_shots = max_shots;

@@ -1,0 +1,75 @@
+// beams/shaft.h — shafts between a source and a receiver, and the list ray test.
+//
+// What. A shaft is a convex polytope that contains every segment between a source and a
+// receiver (ALGORITHMS.md §2, Haines & Wallace 1991); a segment from the receiver to the source
+// can only hit objects that touch it. Two constructions:
+//   BuildPolygonShaft — the tight one, hull(A ∪ B) of two convex point sets (a shooter patch and
+//     the ray origins of a receiver patch): the supporting planes through an edge of one and a
+//     vertex of the other with every point of both on the same side, plus each polygon's own
+//     plane when the other lies wholly on one side of it, plus the bevel planes of §4 through
+//     each lateral edge (an edge shared by two supporting planes) with normal normalize(n1 + n2).
+//     A bevel plane is implied by its two faces (a positive combination) but, tested alone, it
+//     rejects boxes and polygons near the shaft's corners that both face planes let through.
+//   BuildBoxShaft — the cheap one of §2 between two boxes: their joint extent box plus, for each
+//     of its 12 edges whose two faces come from different boxes, the plane joining the boxes
+//     along that edge.
+// Planes are returned moved outwards by `slack` (metres), so points within rounding of the hull
+// are strictly inside: the shaft is conservative, a superset of the exact hull.
+//
+// The list ray test. SegmentHitsPiece decides whether a segment crosses a convex planar polygon
+// (a ListPiece, with its edge planes precomputed) with a margin: kHit when the crossing point is
+// at least `margin` inside every edge and both end points at least `margin` off the plane on
+// opposite sides; kMiss when it is clearly outside; kAmbiguous otherwise. The caller hands the
+// ambiguous rays to the exact back end, so a list test answers exactly what Embree answers
+// except where Embree's own float rounding exceeds the margin (Choi & Kyung 1992 test rays
+// against the candidate list only; this is the part that makes it exact).
+//
+// This header is part of beams/ and knows nothing about radiosity.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "beams/math.h"
+#include "beams/polytope.h"
+
+namespace beamrad {
+
+struct Shaft {
+  ConvexPolytope polytope;  ///< planes, inside = Eval > 0 (already moved out by `slack`)
+  AABB bounds;              ///< box of the two point sets, grown by `slack`
+  Vec3 axis{0.0};           ///< unit direction from A's centroid to B's (Choi's P)
+  bool valid = false;       ///< false when a point set is empty or not finite
+};
+
+/// hull(A ∪ B) as a plane set (see the file comment). A and B are convex planar polygons or
+/// coplanar point sets in any order (only their convex hulls matter; at most 32 points each).
+/// `na`, `nb` are their unit normals (only used to orient the own planes). `eps` is the
+/// coplanarity tolerance of the construction, `slack` the outward move of every plane.
+Shaft BuildPolygonShaft(const std::vector<Vec3>& a, const Vec3& na, const std::vector<Vec3>& b,
+                        const Vec3& nb, double eps, double slack);
+
+/// Convex hull of points lying (nearly) on a plane with unit normal `normal`, counter-clockwise
+/// seen from the normal (Andrew's monotone chain in the plane's frame). Collinear points are
+/// dropped; fewer than 3 points come back as they are (deduplicated).
+std::vector<Vec3> ConvexHullOnPlane(const std::vector<Vec3>& points, const Vec3& normal);
+
+/// The box-box shaft of §2 (extent box planes + joining planes), grown by `slack`.
+Shaft BuildBoxShaft(const AABB& a, const AABB& b, double slack);
+
+/// A convex planar polygon prepared for the list ray test.
+struct ListPiece {
+  Plane plane;               ///< unit normal
+  std::vector<Plane> edges;  ///< in-plane edge planes, Eval > 0 inside (unit normals)
+  AABB bounds;
+};
+
+/// Prepares a convex polygon (≥ 3 vertices, either winding). False when it is degenerate.
+bool MakeListPiece(const std::vector<Vec3>& polygon, ListPiece* out);
+
+enum class SegmentHit : uint8_t { kMiss, kHit, kAmbiguous };
+
+/// Does the closed segment [a, b] cross the piece? See the file comment for the margins.
+SegmentHit SegmentHitsPiece(const Vec3& a, const Vec3& b, const ListPiece& piece, double margin);
+
+}  // namespace beamrad

@@ -24,6 +24,9 @@ namespace {
 // occluders before the rays; each umbra is built once per shot and shared.
 constexpr size_t kUmbraCandidates = 2;
 
+// A surface shaft listing more pieces than this is not used as a prefilter.
+constexpr size_t kSurfaceListLimit = 512;
+
 // listable_ value of a piece lying in the shooter's plane (see ClassifyGroup).
 constexpr uint8_t kCoplanar = 2;
 
@@ -138,9 +141,49 @@ class ListVisibility final : public Visibility {
 
 struct ThreadScratch {
   Mailbox mailbox;
-  std::vector<Vec3> origins;
+  std::vector<uint32_t> found;
   std::vector<std::pair<double, uint32_t>> ranked;
 };
+
+// The patch's polygon with each edge line pushed out just enough that every
+// ray origin is inside (origins are nudged off the patch, some into the next
+// patch), at the origins' height over the patch: a convex polygon of as few
+// vertices as the patch, where the hull of the origins would have a dozen
+// (and cost as many supporting planes). Falls back to the hull.
+std::vector<Vec3> EnclosingPolygon(const std::vector<Vec3>& polygon, const Vec3& n,
+                                   const std::vector<Vec3>& origins) {
+  if (origins.empty()) return {};
+  const size_t count = polygon.size();
+  if (count < 3) return ConvexHullOnPlane(origins, n);
+  double height = 0;
+  for (const Vec3& o : origins) height += Dot(n, o - polygon[0]);
+  height /= double(origins.size());
+  // Edge lines m·x ≥ c with inward unit normals m (in 3D, within the plane).
+  std::vector<Vec3> m(count);
+  std::vector<double> c(count);
+  for (size_t i = 0; i < count; ++i) {
+    const Vec3 edge = polygon[(i + 1) % count] - polygon[i];
+    const Vec3 inward = Cross(n, edge);
+    if (!(Length(inward) > 0)) return ConvexHullOnPlane(origins, n);
+    m[i] = Normalize(inward);
+    c[i] = Dot(m[i], polygon[i]);
+    for (const Vec3& o : origins) c[i] = std::min(c[i], Dot(m[i], o));
+  }
+  // Corner i: the lines of edges i − 1 and i, solved in the plane.
+  std::vector<Vec3> out(count);
+  const Vec3 base = polygon[0] + height * n;
+  for (size_t i = 0; i < count; ++i) {
+    const size_t j = (i + count - 1) % count;
+    // x = base + a·u + b·v with u = m[j], v = n × m[j]; m[i]·x = c[i], m[j]·x = c[j].
+    const Vec3 u = m[j], v = Cross(n, m[j]);
+    const double a = c[j] - Dot(m[j], base);
+    const double mv = Dot(m[i], v);
+    if (!(std::fabs(mv) > 1e-9)) return ConvexHullOnPlane(origins, n);
+    const double b = (c[i] - Dot(m[i], base) - a * Dot(m[i], u)) / mv;
+    out[i] = base + a * u + b * v;
+  }
+  return out;
+}
 
 class PyramidCuller final : public ShotCuller {
  public:
@@ -175,6 +218,10 @@ class PyramidCuller final : public ShotCuller {
           add({surface.polygon[t[0]], surface.polygon[t[1]], surface.polygon[t[2]]});
       }
     }
+    for (const Piece& p : pieces_) {
+      sphere_center_.push_back(p.test.bounds.Center());
+      sphere_radius_.push_back(0.5 * p.test.bounds.Diagonal());
+    }
     AABB box = bounds;
     for (const MeshVertex& v : mesh.vertices) box.Extend(v.ray_origin);
     const Vec3 pad(std::max(1e-6, 1e-6 * box.Diagonal()));
@@ -192,6 +239,22 @@ class PyramidCuller final : public ShotCuller {
         vertex_group_[v] = e.patch;
         group_vertices_[e.patch].push_back(v);
       }
+    // Hulls of the ray origins, per patch and per surface (fixed for the run).
+    group_hull_.resize(mesh.patches.size());
+    std::vector<std::vector<Vec3>> surface_points(scene.surfaces.size());
+    for (uint32_t g = 0; g < mesh.patches.size(); ++g) {
+      std::vector<Vec3> origins;
+      for (uint32_t v : group_vertices_[g]) origins.push_back(mesh.vertices[v].ray_origin);
+      const Vec3& n = scene.surfaces[mesh.patches[g].surface].normal;
+      group_hull_[g] = EnclosingPolygon(mesh.patches[g].polygon, n, origins);
+      auto& sp = surface_points[mesh.patches[g].surface];
+      sp.insert(sp.end(), group_hull_[g].begin(), group_hull_[g].end());
+    }
+    surface_hull_.resize(scene.surfaces.size());
+    for (uint32_t s = 0; s < scene.surfaces.size(); ++s)
+      surface_hull_[s] = ConvexHullOnPlane(surface_points[s], scene.surfaces[s].normal);
+    surface_list_.resize(scene.surfaces.size());
+    surface_list_ok_.assign(scene.surfaces.size(), 0);
     group_state_.assign(mesh.patches.size(), GroupState::kEmbree);
     group_list_.resize(mesh.patches.size());
     umbrae_.resize(pieces_.size());
@@ -225,6 +288,13 @@ class PyramidCuller final : public ShotCuller {
       else if (front <= plane_epsilon_) listable_[i] = kCoplanar;  // in it
     }
 
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, scene_.surfaces.size(), 8),
+                      [&](const tbb::blocked_range<size_t>& range) {
+      ThreadScratch& scratch = scratch_.local();
+      scratch.mailbox.Resize(pieces_.size());
+      for (size_t s = range.begin(); s != range.end(); ++s)
+        ClassifySurface(uint32_t(s), shooter, shooter_normal, shooter_plane, &scratch);
+    });
     std::atomic<uint64_t> lit{0}, hidden{0}, shafts{0}, candidates{0}, embree_groups{0};
     tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh_.patches.size(), 16),
                       [&](const tbb::blocked_range<size_t>& range) {
@@ -301,80 +371,155 @@ class PyramidCuller final : public ShotCuller {
   }
 
  private:
+  // Lower bound of cosθ at the shooter over the rays from the points of `hull`:
+  // min height over the shooter's plane / max distance to the shooter
+  // (height is linear and distance convex, so the hull's vertices suffice).
+  static double GrazingBound(const std::vector<Vec3>& hull, const Patch& shooter,
+                             const Plane& shooter_plane) {
+    double h = INFINITY, r = 0;
+    for (const Vec3& o : hull) {
+      h = std::min(h, shooter_plane.Eval(o));
+      for (const Vec3& y : shooter.polygon) r = std::max(r, LengthSquared(y - o));
+    }
+    return std::max(h, 0.0) / std::max(std::sqrt(r), 1e-300);
+  }
+
+  // Would the solver cast any ray from these points to the shooter? (Some
+  // point in front of the shooter's plane, and the shooter in front of theirs.)
+  static bool Faces(const std::vector<Vec3>& hull, const Vec3& normal, const Patch& shooter,
+                    const Plane& shooter_plane) {
+    bool in_front = false;
+    for (const Vec3& o : hull) in_front |= shooter_plane.Eval(o) > 0;
+    if (!in_front) return false;
+    bool shooter_in_front = false;
+    for (const Vec3& y : shooter.polygon) shooter_in_front |= Dot(normal, y - hull[0]) > 0;
+    return shooter_in_front;
+  }
+
+  // Piece `id` not proven outside `shaft`: box, bounding sphere (one dot product
+  // a plane, early exit), then the vertices.
+  bool MayTouch(uint32_t id, const Shaft& shaft) const {
+    const Piece& p = pieces_[id];
+    if (!p.test.bounds.Overlaps(shaft.bounds)) return false;
+    const Vec3& c = sphere_center_[id];
+    const double r = sphere_radius_[id];
+    for (const Plane& plane : shaft.polytope.planes)
+      if (Dot(plane.n, c) + plane.d < -r) return false;
+    return ClassifyPolygon(shaft.polytope, p.vertices, 0) != Containment::kOutside;
+  }
+
+  // Pieces of the grid not proven outside `shaft` (voxels first), appended to
+  // `out`; false when more than `limit` were found (the list is then useless).
+  bool GridCandidates(const Shaft& shaft, bool list_coplanar, size_t limit, ThreadScratch* scratch,
+                      std::vector<uint32_t>* out) const {
+    scratch->mailbox.NextBeam();
+    bool too_many = false;
+    grid_.ForEachVoxelInBoundedPolytope(shaft.polytope, shaft.bounds, 0, [&](uint32_t voxel, bool) {
+      if (too_many) return;
+      for (uint32_t id : grid_.Items(voxel)) {
+        if (!scratch->mailbox.FirstVisit(id) || !listable_[id]) continue;
+        if (listable_[id] == kCoplanar && !list_coplanar) continue;
+        if (!MayTouch(id, shaft)) continue;
+        out->push_back(id);
+        if (out->size() > limit) {
+          too_many = true;
+          return;
+        }
+      }
+    });
+    return !too_many;
+  }
+
+  // Phase 1 of a shot: one shaft per receiver surface, whose candidates the
+  // surface's patches then filter instead of walking the grid themselves.
+  void ClassifySurface(uint32_t s, const Patch& shooter, const Vec3& shooter_normal,
+                       const Plane& shooter_plane, ThreadScratch* scratch) {
+    surface_list_ok_[s] = 0;
+    surface_list_[s].clear();
+    const std::vector<Vec3>& hull = surface_hull_[s];
+    if (s == shooter.surface || hull.size() < 1 || hull.size() > 64) return;
+    const Vec3& normal = scene_.surfaces[s].normal;
+    if (!Faces(hull, normal, shooter, shooter_plane)) return;
+    const Shaft shaft =
+        BuildPolygonShaft(shooter.polygon, shooter_normal, hull, normal, plane_epsilon_, plane_epsilon_);
+    if (!shaft.valid) return;
+    const bool list_coplanar =
+        options_.ray_epsilon * GrazingBound(hull, shooter, shooter_plane) <= 16 * margin_;
+    if (GridCandidates(shaft, list_coplanar, kSurfaceListLimit, scratch, &surface_list_[s]))
+      surface_list_ok_[s] = 1;
+  }
+
+  // Phase 2: the patch's own shaft, its candidates, its verdict.
   GroupState ClassifyGroup(uint32_t g, const Patch& shooter, const Vec3& shooter_normal,
                            const Plane& shooter_plane, ThreadScratch* scratch, uint64_t* shafts,
                            uint64_t* candidate_count) {
     const std::vector<uint32_t>& vertices = group_vertices_[g];
-    if (vertices.empty()) return GroupState::kEmbree;
+    const std::vector<Vec3>& hull = group_hull_[g];
+    if (vertices.empty() || hull.empty() || hull.size() > 64) return GroupState::kEmbree;
     const Patch& receiver = mesh_.patches[g];
     if (receiver.surface == shooter.surface) return GroupState::kEmbree;  // all rejected anyway
     const Vec3& normal = scene_.surfaces[receiver.surface].normal;
-    // Ray origins the solver will use (skipping what the beams hid, for --cull all).
-    std::vector<Vec3>& origins = scratch->origins;
-    origins.clear();
-    bool any_in_front = false;
-    for (uint32_t v : vertices) {
-      if (first_ && first_->Classify(v) == Verdict::kHidden) continue;
-      const Vec3& o = mesh_.vertices[v].ray_origin;
-      origins.push_back(o);
-      any_in_front |= shooter_plane.Eval(o) > 0;
+    if (!Faces(hull, normal, shooter, shooter_plane)) return GroupState::kEmbree;
+    if (first_) {  // --cull all: nothing to do when the beams hid every vertex
+      bool any = false;
+      for (uint32_t v : vertices) any |= first_->Classify(v) != Verdict::kHidden;
+      if (!any) return GroupState::kEmbree;
     }
-    if (origins.empty() || !any_in_front) return GroupState::kEmbree;
-    // A shortened ray ends ray_epsilon·cosθ in front of the shooter's plane,
-    // cosθ ≥ h/r (h: the origin's height over the plane, r: its distance to
-    // the shooter). When that can fall within float rounding, Embree may
-    // report a hit on a piece lying in the shooter's plane (a coplanar wall
-    // panel next to it): such pieces are then listed, and their tests come
-    // out ambiguous and go to Embree too.
-    double grazing = INFINITY;
-    for (const Vec3& o : origins) {
-      double r = 0;
-      for (const Vec3& y : shooter.polygon) r = std::max(r, Length(y - o));
-      grazing = std::min(grazing, std::max(shooter_plane.Eval(o), 0.0) / std::max(r, 1e-300));
-    }
-    const bool list_coplanar = options_.ray_epsilon * grazing <= 16 * margin_;
-    bool shooter_in_front = false;
-    for (const Vec3& y : shooter.polygon) shooter_in_front |= Dot(normal, y - origins[0]) > 0;
-    if (!shooter_in_front) return GroupState::kEmbree;
-
-    const std::vector<Vec3> hull = ConvexHullOnPlane(origins, normal);
     const Shaft shaft =
         BuildPolygonShaft(shooter.polygon, shooter_normal, hull, normal, plane_epsilon_, plane_epsilon_);
     if (!shaft.valid) return GroupState::kEmbree;
     // Every ray origin must be inside (it is, by construction; this guards the rounding).
-    for (const Vec3& o : origins)
+    for (const Vec3& o : hull)
       if (!(MinEval(shaft.polytope, o) > 0)) return GroupState::kEmbree;
     ++*shafts;
+    // A shortened ray ends ray_epsilon·cosθ in front of the shooter's plane.
+    // When that can fall within float rounding, Embree may report a hit on a
+    // piece lying in the shooter's plane (a coplanar wall panel next to it):
+    // such pieces are then listed, and their tests come out ambiguous and go
+    // to Embree too.
+    const bool list_coplanar =
+        options_.ray_epsilon * GrazingBound(hull, shooter, shooter_plane) <= 16 * margin_;
 
-    // Candidates: voxels not outside, then piece boxes, then piece vertices.
-    scratch->mailbox.NextBeam();
+    // Candidates: the surface's, filtered, or the grid's. PYSHA: past N_max
+    // candidates the rays go to Embree, so collecting stops there.
+    const size_t max_candidates = size_t(options_.pyramid_max_candidates);
+    std::vector<uint32_t>& found = scratch->found;
+    found.clear();
+    const uint32_t s = receiver.surface;
+    bool ok = true;
+    if (surface_list_ok_[s]) {
+      for (uint32_t id : surface_list_[s]) {
+        if (listable_[id] == kCoplanar && !list_coplanar) continue;
+        if (!MayTouch(id, shaft)) continue;
+        found.push_back(id);
+        if (found.size() > max_candidates) {
+          ok = false;
+          break;
+        }
+      }
+    } else {
+      ok = GridCandidates(shaft, list_coplanar, max_candidates, scratch, &found);
+    }
+    *candidate_count += found.size();
+    if (!ok) return GroupState::kEmbree;
+    if (found.empty()) return GroupState::kVisible;
     std::vector<std::pair<double, uint32_t>>& ranked = scratch->ranked;
     ranked.clear();
-    grid_.ForEachVoxelInBoundedPolytope(shaft.polytope, shaft.bounds, 0, [&](uint32_t voxel, bool fully_inside) {
-      for (uint32_t id : grid_.Items(voxel)) {
-        if (!scratch->mailbox.FirstVisit(id) || !listable_[id]) continue;
-        if (listable_[id] == kCoplanar && !list_coplanar) continue;
-        const Piece& p = pieces_[id];
-        if (!fully_inside) {
-          if (!p.test.bounds.Overlaps(shaft.bounds)) continue;
-          if (ClassifyAABB(shaft.polytope, p.test.bounds, 0) == Containment::kOutside) continue;
-          if (ClassifyPolygon(shaft.polytope, p.vertices, 0) == Containment::kOutside) continue;
-        }
-        // Choi's shadow form factor f = (A/d)|N·P|.
-        const double d = std::max(Length(p.centroid - shooter.centroid), 1e-12);
-        ranked.push_back({-(p.area / d) * std::fabs(Dot(p.normal, shaft.axis)), id});
-      }
-    });
-    *candidate_count += ranked.size();
-    if (ranked.empty()) return GroupState::kVisible;
+    for (uint32_t id : found) {
+      // Choi's shadow form factor f = (A/d)|N·P|.
+      const Piece& p = pieces_[id];
+      const double d = std::max(Length(p.centroid - shooter.centroid), 1e-12);
+      ranked.push_back({-(p.area / d) * std::fabs(Dot(p.normal, shaft.axis)), id});
+    }
     std::sort(ranked.begin(), ranked.end());  // f descending, then id: deterministic
 
-    // One candidate whose umbra holds every ray origin hides the patch.
+    // One candidate whose umbra holds every ray origin (the hull's vertices
+    // suffice: the umbra is convex) hides the patch.
     for (size_t k = 0; k < std::min(ranked.size(), kUmbraCandidates); ++k) {
       const ConvexPolytope* umbra = Umbra(ranked[k].second, shooter);
       if (!umbra) continue;
       bool all_inside = true;
-      for (const Vec3& o : origins)
+      for (const Vec3& o : hull)
         if (!ContainsPoint(*umbra, o, inside_epsilon_)) {
           all_inside = false;
           break;
@@ -382,11 +527,9 @@ class PyramidCuller final : public ShotCuller {
       if (all_inside) return GroupState::kHidden;
     }
 
-    // PYSHA: long lists and receivers with few rays go to Embree.
-    const size_t rays_at_least = origins.size() * 4;  // 4^min_depth samples per vertex
-    if (int(ranked.size()) > options_.pyramid_max_candidates ||
-        int(rays_at_least) < options_.pyramid_min_rays)
-      return GroupState::kEmbree;
+    // PYSHA: receivers with few rays go to Embree.
+    const size_t rays_at_least = vertices.size() * 4;  // 4^min_depth samples per vertex
+    if (int(rays_at_least) < options_.pyramid_min_rays) return GroupState::kEmbree;
     std::vector<uint32_t>& list = group_list_[g];
     list.clear();
     for (const auto& r : ranked) list.push_back(r.second);
@@ -416,11 +559,16 @@ class PyramidCuller final : public ShotCuller {
   std::unique_ptr<ShotCuller> first_;
   double plane_epsilon_ = 0, inside_epsilon_ = 0, margin_ = 0;
   std::vector<Piece> pieces_;
+  std::vector<Vec3> sphere_center_;     ///< bounding sphere of each piece (its box's)
+  std::vector<double> sphere_radius_;
   VoxelGrid grid_;
   std::vector<uint32_t> vertex_group_;
   std::vector<std::vector<uint32_t>> group_vertices_;
   std::vector<GroupState> group_state_;
   std::vector<std::vector<uint32_t>> group_list_;
+  std::vector<std::vector<Vec3>> group_hull_, surface_hull_;  ///< hulls of the ray origins
+  std::vector<std::vector<uint32_t>> surface_list_;           ///< phase 1 candidates per surface
+  std::vector<uint8_t> surface_list_ok_;
   std::vector<uint8_t> listable_;
   std::vector<std::optional<ConvexPolytope>> umbrae_;
   std::unique_ptr<std::once_flag[]> umbra_flags_;

@@ -115,6 +115,8 @@ BenchResult RunBench(const BenchOptions& options) {
     const Mesh mesh = BuildMesh(scene, options.mesh, ray_epsilon);
     CheckMemory(EstimateAfterMeshing(scene, mesh, memory), max_memory, options.mesh);
     const std::unique_ptr<Visibility> visibility = MakeEmbreeVisibility(scene, ray_epsilon);
+    SolverOptions solver_options = options.solver;
+    solver_options.sampling.edge_inset = 2 * ray_epsilon;  // as RunSolveJob does (form_factor.h)
 
     nlohmann::json scene_report;
     scene_report["scene"] = path;
@@ -137,7 +139,7 @@ BenchResult RunBench(const BenchOptions& options) {
           cull.ray_epsilon = ray_epsilon;
           const auto start = Clock::now();
           std::unique_ptr<ShotCuller> culler = MakeShotCuller(modes[m], scene, mesh, cull, visibility.get());
-          ProgressiveSolver solver(scene, mesh, *visibility, options.solver);
+          ProgressiveSolver solver(scene, mesh, *visibility, solver_options);
           solver.SetCuller(culler.get());
           solver.Run([](const ProgressiveSolver&) {});
           runs[m].wall_s.push_back(Seconds(start));
@@ -145,6 +147,7 @@ BenchResult RunBench(const BenchOptions& options) {
           if (r == 0) {
             runs[m].stats = solver.Statistics();
             runs[m].culler_stats = nlohmann::json::object();
+            runs[m].culler_stats["rays_cast"] = runs[m].stats.rays_cast;
             if (culler) culler->AddStatistics(&runs[m].culler_stats);
             runs[m].radiosity.resize(mesh.vertices.size());
             for (uint32_t v = 0; v < mesh.vertices.size(); ++v)
@@ -191,7 +194,7 @@ BenchResult RunBench(const BenchOptions& options) {
     if (options.raw_embree) {
       // The solver's own ray distribution, recorded on a none-mode solve.
       RecordingVisibility recorder(*visibility, RecordingVisibility::kMaxRecordedPerThread / size_t(threads));
-      SolverOptions so = options.solver;
+      SolverOptions so = solver_options;
       so.max_shots = options.record_shots;
       ProgressiveSolver solver(scene, mesh, recorder, so);
       solver.Run([](const ProgressiveSolver&) {});

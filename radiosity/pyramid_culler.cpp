@@ -24,6 +24,18 @@ namespace {
 // occluders before the rays; each umbra is built once per shot and shared.
 constexpr size_t kUmbraCandidates = 2;
 
+// Payoff model of the pyramids, in nanoseconds of one thread (calibrated with
+// `beamrad bench` on the office floor and the random cubes, docs/BENCHMARKS.md;
+// only the ratios matter): a vertex-shot decided without rays saves its form
+// factor and its rays; a list ray saves an Embree ray but costs a test per
+// candidate; a shaft costs its planes, a piece test its plane evaluations.
+// When the exponential average of the savings falls below that of the costs,
+// the pyramids rest for kRestShots shots (every ray to Embree), then measure
+// one shot again; each further loss doubles the rest, up to kMaxRestShots. Counts only: the same decisions for any thread count.
+constexpr double kSavedNsPerDecidedVertex = 600, kRaysPerVertex = 6, kEmbreeRayNs = 150,
+                 kListTestNs = 8, kNsPerShaft = 1500, kNsPerItemTest = 15;
+constexpr int kRestShots = 8, kMaxRestShots = 64;
+
 // A surface shaft listing more pieces than this is not used as a prefilter.
 constexpr size_t kSurfaceListLimit = 512;
 
@@ -143,6 +155,7 @@ struct ThreadScratch {
   Mailbox mailbox;
   std::vector<uint32_t> found;
   std::vector<std::pair<double, uint32_t>> ranked;
+  uint64_t items = 0;  ///< pieces tested against a shaft (for the payoff model)
 };
 
 // The patch's polygon with each edge line pushed out just enough that every
@@ -268,6 +281,17 @@ class PyramidCuller final : public ShotCuller {
     const Patch& shooter = mesh_.patches[shooter_patch];
     const Vec3 shooter_normal = scene_.surfaces[shooter.surface].normal;
     const Plane shooter_plane{shooter_normal, -Dot(shooter_normal, shooter.centroid)};
+    if (rest_shots_ > 0) {
+      // The payoff model says the shafts cost more than they save here:
+      // every ray goes to Embree for a few shots, then one shot measures again.
+      --rest_shots_;
+      ++shots_resting_;
+      std::fill(group_state_.begin(), group_state_.end(), GroupState::kEmbree);
+      for (ListVisibility& lv : lists_)
+        lv.Configure(&pieces_, &exact_, options_.ray_epsilon, margin_, shot);
+      time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return;
+    }
     // Umbrae of this shot are built on demand, once each (the mutexes are per shot).
     for (uint32_t id : umbra_ids_) {
       umbrae_[id].reset();
@@ -288,20 +312,25 @@ class PyramidCuller final : public ShotCuller {
       else if (front <= plane_epsilon_) listable_[i] = kCoplanar;  // in it
     }
 
+    std::atomic<uint64_t> surface_shafts{0};
     tbb::parallel_for(tbb::blocked_range<size_t>(0, scene_.surfaces.size(), 8),
                       [&](const tbb::blocked_range<size_t>& range) {
       ThreadScratch& scratch = scratch_.local();
       scratch.mailbox.Resize(pieces_.size());
+      uint64_t built = 0;
       for (size_t s = range.begin(); s != range.end(); ++s)
-        ClassifySurface(uint32_t(s), shooter, shooter_normal, shooter_plane, &scratch);
+        built += ClassifySurface(uint32_t(s), shooter, shooter_normal, shooter_plane, &scratch);
+      surface_shafts += built;
     });
+    surface_shafts_this_shot_ = surface_shafts;
+    std::atomic<uint64_t> items{0}, list_work{0}, list_vertices{0};
     std::atomic<uint64_t> lit{0}, hidden{0}, shafts{0}, candidates{0}, embree_groups{0};
     tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh_.patches.size(), 16),
                       [&](const tbb::blocked_range<size_t>& range) {
       ThreadScratch& scratch = scratch_.local();
       scratch.mailbox.Resize(pieces_.size());
       uint64_t local_lit = 0, local_hidden = 0, local_shafts = 0, local_candidates = 0,
-               local_embree = 0;
+               local_embree = 0, local_list_work = 0, local_list_vertices = 0;
       for (size_t g = range.begin(); g != range.end(); ++g) {
         const GroupState state = ClassifyGroup(uint32_t(g), shooter, shooter_normal, shooter_plane,
                                                &scratch, &local_shafts, &local_candidates);
@@ -310,13 +339,34 @@ class PyramidCuller final : public ShotCuller {
         if (state == GroupState::kVisible) local_lit += n;
         if (state == GroupState::kHidden) local_hidden += n;
         if (state == GroupState::kEmbree) local_embree += n;
+        if (state == GroupState::kList) local_list_work += n * group_list_[g].size();
+        if (state == GroupState::kList) local_list_vertices += n;
       }
+      items += scratch.items;
+      scratch.items = 0;
+      list_work += local_list_work;
+      list_vertices += local_list_vertices;
       lit += local_lit;
       hidden += local_hidden;
       shafts += local_shafts;
       candidates += local_candidates;
       embree_groups += local_embree;
     });
+    // Payoff (deterministic: counts only, like the beams' adaptive count).
+    const double saved = kSavedNsPerDecidedVertex * double(lit + hidden) +
+                         kRaysPerVertex * (kEmbreeRayNs * double(list_vertices.load()) -
+                                           kListTestNs * double(list_work.load()));
+    const double cost = kNsPerShaft * double(shafts.load() + surface_shafts_this_shot_) +
+                        kNsPerItemTest * double(items.load());
+    payoff_saved_ = shots_measured_ ? 0.8 * payoff_saved_ + 0.2 * saved : saved;
+    payoff_cost_ = shots_measured_ ? 0.8 * payoff_cost_ + 0.2 * cost : cost;
+    ++shots_measured_;
+    if (payoff_saved_ < payoff_cost_) {
+      rest_shots_ = rest_length_;
+      rest_length_ = std::min(rest_length_ * 2, kMaxRestShots);  // back off while it keeps losing
+    } else {
+      rest_length_ = kRestShots;
+    }
     receivers_lit_ += lit;
     receivers_hidden_ += hidden;
     shafts_ += shafts;
@@ -339,10 +389,15 @@ class PyramidCuller final : public ShotCuller {
   }
 
   const Visibility* RayVisibility(uint32_t vertex) const override {
+    const uint32_t group = vertex_group_[vertex];
+    if (!verify_ && (group == UINT32_MAX || group_state_[group] != GroupState::kList)) return nullptr;
     ListVisibility& lv = lists_.local();
     lv.Configure(&pieces_, &exact_, options_.ray_epsilon, margin_, shot_);
     const uint32_t g = vertex_group_[vertex];
-    lv.UseList(g != UINT32_MAX && group_state_[g] == GroupState::kList ? &group_list_[g] : nullptr);
+    const bool listed = g != UINT32_MAX && group_state_[g] == GroupState::kList;
+    // Without a list the solver calls the exact back end itself (no extra indirection).
+    if (!listed && !verify_) return nullptr;
+    lv.UseList(listed ? &group_list_[g] : nullptr);
     if (verify_) lv.verify_state_ = g == UINT32_MAX ? 0 : int(group_state_[g]);
     return &lv;
   }
@@ -358,11 +413,15 @@ class PyramidCuller final : public ShotCuller {
     (*stats)["receivers_fully_lit"] = receivers_lit_;
     (*stats)["receivers_fully_hidden"] = receivers_hidden_;
     (*stats)["rays_list_tested"] = list_rays;
-    (*stats)["rays_embree"] = embree_rays;
+    // Rays the exact back end cast: all of them but those the lists decided.
+    if (stats->contains("rays_cast"))
+      (*stats)["rays_embree"] = (*stats)["rays_cast"].get<uint64_t>() - list_rays;
+    (*stats)["rays_list_forwarded"] = embree_rays;
     (*stats)["rays_list_ambiguous"] = ambiguous;
     (*stats)["shafts_built"] = shafts_;
     (*stats)["candidates_mean"] = shafts_ ? double(candidates_) / double(shafts_) : 0.0;
     (*stats)["time_pyramids_s"] = time_s_;
+    (*stats)["pyramid_shots_resting"] = shots_resting_;
     (*stats)["pyramid_pieces"] = pieces_.size();
     (*stats)["pyramid_max_candidates"] = options_.pyramid_max_candidates;
     (*stats)["pyramid_min_rays"] = options_.pyramid_min_rays;
@@ -419,6 +478,7 @@ class PyramidCuller final : public ShotCuller {
       for (uint32_t id : grid_.Items(voxel)) {
         if (!scratch->mailbox.FirstVisit(id) || !listable_[id]) continue;
         if (listable_[id] == kCoplanar && !list_coplanar) continue;
+        ++scratch->items;
         if (!MayTouch(id, shaft)) continue;
         out->push_back(id);
         if (out->size() > limit) {
@@ -432,21 +492,24 @@ class PyramidCuller final : public ShotCuller {
 
   // Phase 1 of a shot: one shaft per receiver surface, whose candidates the
   // surface's patches then filter instead of walking the grid themselves.
-  void ClassifySurface(uint32_t s, const Patch& shooter, const Vec3& shooter_normal,
+  bool ClassifySurface(uint32_t s, const Patch& shooter, const Vec3& shooter_normal,
                        const Plane& shooter_plane, ThreadScratch* scratch) {
     surface_list_ok_[s] = 0;
     surface_list_[s].clear();
     const std::vector<Vec3>& hull = surface_hull_[s];
-    if (s == shooter.surface || hull.size() < 1 || hull.size() > 64) return;
+    if (s == shooter.surface || hull.size() < 1 || hull.size() > 64) return false;
+    // A surface of one or two patches gains nothing from a shaft of its own.
+    if (mesh_.surface_first_patch[s + 1] - mesh_.surface_first_patch[s] < 3) return false;
     const Vec3& normal = scene_.surfaces[s].normal;
-    if (!Faces(hull, normal, shooter, shooter_plane)) return;
+    if (!Faces(hull, normal, shooter, shooter_plane)) return false;
     const Shaft shaft =
         BuildPolygonShaft(shooter.polygon, shooter_normal, hull, normal, plane_epsilon_, plane_epsilon_);
-    if (!shaft.valid) return;
+    if (!shaft.valid) return false;
     const bool list_coplanar =
         options_.ray_epsilon * GrazingBound(hull, shooter, shooter_plane) <= 16 * margin_;
     if (GridCandidates(shaft, list_coplanar, kSurfaceListLimit, scratch, &surface_list_[s]))
       surface_list_ok_[s] = 1;
+    return true;
   }
 
   // Phase 2: the patch's own shaft, its candidates, its verdict.
@@ -490,6 +553,7 @@ class PyramidCuller final : public ShotCuller {
     if (surface_list_ok_[s]) {
       for (uint32_t id : surface_list_[s]) {
         if (listable_[id] == kCoplanar && !list_coplanar) continue;
+        ++scratch->items;
         if (!MayTouch(id, shaft)) continue;
         found.push_back(id);
         if (found.size() > max_candidates) {
@@ -580,6 +644,9 @@ class PyramidCuller final : public ShotCuller {
   uint32_t shooter_ = 0;
   bool verify_ = getenv("BEAMRAD_PYRAMID_VERIFY") != nullptr;
   uint64_t receivers_lit_ = 0, receivers_hidden_ = 0, shafts_ = 0, candidates_ = 0;
+  uint64_t surface_shafts_this_shot_ = 0, shots_measured_ = 0, shots_resting_ = 0;
+  double payoff_saved_ = 0, payoff_cost_ = 0;
+  int rest_shots_ = 0, rest_length_ = kRestShots;
   double time_s_ = 0;
 };
 

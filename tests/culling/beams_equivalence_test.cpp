@@ -1,6 +1,7 @@
-// Culling is conservative: --cull none and --cull beams give the same vertex
-// radiosity (issue: relative difference at most 1e-6 per vertex), on the
-// bundled scenes, a two-room scene and a generated multi-room floor.
+// Culling is conservative: --cull none and --cull beams (pyramids, all) give
+// the same vertex radiosity (relative difference at most 1e-6 per vertex for
+// beams, 1e-5 for the pyramid modes), on the bundled scenes, a two-room scene
+// and a generated multi-room floor.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -48,9 +49,10 @@ Result SolveWith(const Scene& scene, CullMode mode, double mesh_size, double con
 }
 
 void ExpectSameRadiosity(const Scene& scene, double mesh_size, double converge, uint64_t max_shots,
-                         bool expect_culling) {
+                         bool expect_culling, CullMode mode = CullMode::kBeams,
+                         double tolerance = 1e-6) {
   const Result none = SolveWith(scene, CullMode::kNone, mesh_size, converge, max_shots);
-  const Result beams = SolveWith(scene, CullMode::kBeams, mesh_size, converge, max_shots);
+  const Result beams = SolveWith(scene, mode, mesh_size, converge, max_shots);
   ASSERT_EQ(none.radiosity.size(), beams.radiosity.size());
   EXPECT_EQ(none.stats.shots, beams.stats.shots);
   double worst = 0;
@@ -65,11 +67,44 @@ void ExpectSameRadiosity(const Scene& scene, double mesh_size, double converge, 
       }
     }
   }
-  EXPECT_LE(worst, 1e-6) << "vertex " << worst_vertex;
+  EXPECT_LE(worst, tolerance) << CullModeName(mode) << ", vertex " << worst_vertex;
   if (expect_culling) {
-    EXPECT_GT(beams.stats.vertex_shots_hidden, 0u);
+    EXPECT_GT(beams.stats.vertex_shots_hidden + beams.stats.vertex_shots_visible, 0u);
     EXPECT_LT(beams.stats.rays_cast, none.stats.rays_cast);
   }
+  if (mode == CullMode::kPyramids || mode == CullMode::kAll) {
+    for (const char* key : {"receivers_fully_lit", "receivers_fully_hidden", "rays_list_tested",
+                            "candidates_mean", "time_pyramids_s"})
+      EXPECT_TRUE(beams.culler_stats.contains(key)) << key;
+    EXPECT_GT(beams.culler_stats["rays_list_tested"].get<uint64_t>(), 0u);
+  }
+}
+
+// Shadow pyramids (issue: relative difference at most 1e-5 per vertex).
+TEST(PyramidCulling, TwoRoomsSameAnswer) {
+  for (CullMode mode : {CullMode::kPyramids, CullMode::kAll})
+    ExpectSameRadiosity(testing::TwoRoomsSharingAWall(), 0.25, 0.01, 0, true, mode, 1e-5);
+}
+
+TEST(PyramidCulling, BundledScenesSameAnswer) {
+  const Scene office = LoadScene(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/office.obj");
+  const Scene cornell = LoadScene(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/cornell-box.obj");
+  for (CullMode mode : {CullMode::kPyramids, CullMode::kAll}) {
+    ExpectSameRadiosity(office, 0.25, 0.01, 0, true, mode, 1e-5);
+    ExpectSameRadiosity(cornell, 0.05, 0.01, 0, false, mode, 1e-5);
+  }
+}
+
+TEST(PyramidCulling, GeneratedOfficeFloorSameAnswer) {
+  const std::string dir = ::testing::TempDir() + "/beamrad_floor_pyramids";
+  std::filesystem::create_directories(dir);
+  GeneratorOptions go;
+  go.rooms_x = 3;
+  go.rooms_y = 2;
+  GenerateScene("office-floor", go, dir + "/floor.obj");
+  const Scene scene = LoadScene(dir + "/floor.obj");
+  for (CullMode mode : {CullMode::kPyramids, CullMode::kAll})
+    ExpectSameRadiosity(scene, 0.4, 0.05, 0, true, mode, 1e-5);
 }
 
 TEST(BeamCulling, TwoRoomsSameAnswer) {

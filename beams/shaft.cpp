@@ -20,17 +20,16 @@ void TrySupportingPlane(const Vec3& normal, const Vec3& through, const std::vect
                         const std::vector<Vec3>& b, double eps, std::vector<Candidate>* planes) {
   Plane plane;
   if (!Plane::FromPointNormal(through, normal, &plane)) return;
+  // Most planes tried are not supporting: stop at the first two points on
+  // opposite sides.
   double lo = INFINITY, hi = -INFINITY;
-  for (const Vec3& p : a) {
-    const double e = plane.Eval(p);
-    lo = std::min(lo, e);
-    hi = std::max(hi, e);
-  }
-  for (const Vec3& p : b) {
-    const double e = plane.Eval(p);
-    lo = std::min(lo, e);
-    hi = std::max(hi, e);
-  }
+  for (const std::vector<Vec3>* set : {&a, &b})
+    for (const Vec3& p : *set) {
+      const double e = plane.Eval(p);
+      lo = std::min(lo, e);
+      hi = std::max(hi, e);
+      if (lo < -eps && hi > eps) return;
+    }
   if (lo >= -eps) {
     // every point on the positive side: keep as is
   } else if (hi <= eps) {

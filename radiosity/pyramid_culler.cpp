@@ -39,6 +39,9 @@ constexpr int kRestShots = 8, kMaxRestShots = 64;
 // A surface shaft listing more pieces than this is not used as a prefilter.
 constexpr size_t kSurfaceListLimit = 512;
 
+// surface_list_ok_ values: 0 no list, 1 list, and the two whole-surface verdicts.
+constexpr uint8_t kSurfaceVisible = 2, kSurfaceHidden = 3;
+
 // listable_ value of a piece lying in the shooter's plane (see ClassifyGroup).
 constexpr uint8_t kCoplanar = 2;
 
@@ -507,8 +510,39 @@ class PyramidCuller final : public ShotCuller {
     if (!shaft.valid) return false;
     const bool list_coplanar =
         options_.ray_epsilon * GrazingBound(hull, shooter, shooter_plane) <= 16 * margin_;
-    if (GridCandidates(shaft, list_coplanar, kSurfaceListLimit, scratch, &surface_list_[s]))
-      surface_list_ok_[s] = 1;
+    if (!GridCandidates(shaft, list_coplanar, kSurfaceListLimit, scratch, &surface_list_[s]))
+      return true;
+    surface_list_ok_[s] = 1;
+    // The whole surface decided at once: nothing in its shaft (every patch of
+    // it sees the whole shooter), or inside the umbra of one of its largest-f
+    // candidates (the surface hull's vertices suffice: the umbra is convex).
+    if (surface_list_[s].empty()) {
+      surface_list_ok_[s] = kSurfaceVisible;
+      return true;
+    }
+    std::vector<std::pair<double, uint32_t>>& ranked = scratch->ranked;
+    ranked.clear();
+    for (uint32_t id : surface_list_[s]) {
+      const Piece& p = pieces_[id];
+      const double d = std::max(Length(p.centroid - shooter.centroid), 1e-12);
+      ranked.push_back({-(p.area / d) * std::fabs(Dot(p.normal, shaft.axis)), id});
+    }
+    const size_t top = std::min(ranked.size(), kUmbraCandidates);
+    std::partial_sort(ranked.begin(), ranked.begin() + top, ranked.end());
+    for (size_t k = 0; k < top; ++k) {
+      const ConvexPolytope* umbra = Umbra(ranked[k].second, shooter);
+      if (!umbra) continue;
+      bool all_inside = true;
+      for (const Vec3& o : hull)
+        if (!ContainsPoint(*umbra, o, inside_epsilon_)) {
+          all_inside = false;
+          break;
+        }
+      if (all_inside) {
+        surface_list_ok_[s] = kSurfaceHidden;
+        return true;
+      }
+    }
     return true;
   }
 
@@ -528,6 +562,8 @@ class PyramidCuller final : public ShotCuller {
       for (uint32_t v : vertices) any |= first_->Classify(v) != Verdict::kHidden;
       if (!any) return GroupState::kEmbree;
     }
+    if (surface_list_ok_[receiver.surface] == kSurfaceVisible) return GroupState::kVisible;
+    if (surface_list_ok_[receiver.surface] == kSurfaceHidden) return GroupState::kHidden;
     const Shaft shaft =
         BuildPolygonShaft(shooter.polygon, shooter_normal, hull, normal, plane_epsilon_, plane_epsilon_);
     if (!shaft.valid) return GroupState::kEmbree;

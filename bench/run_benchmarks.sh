@@ -23,11 +23,14 @@ run() {  # name, then bench arguments
   echo "== $name: beamrad bench $*" >&2
   $B bench "$@" --repeat "$REPEAT" --threads "$THREADS" --json "$W/$name.json" --quiet | tee "$W/$name.txt"
 }
-run office-floor "$W/office-floor.obj" --modes none,beams
-run one-room "$W/one-room.obj" --modes none,beams
-run bundled scenes/office.obj scenes/cornell-box.obj --modes none,beams
+M=none,beams,pyramids,all
+run office-floor "$W/office-floor.obj" --modes $M
+run one-room "$W/one-room.obj" --modes $M
+run bundled scenes/office.obj scenes/cornell-box.obj --modes $M
 run grid-sweep "$W/office-floor.obj" --modes none,beams --grid 0,10,30,60,90 --max-shots 600 --no-raw-embree
-run cubes "$W/cubes.obj" --modes none,beams --mesh-size 1 --patch-size 2 --max-shots 400
+run cubes "$W/cubes.obj" --modes $M --mesh-size 1 --patch-size 2 --max-shots 400
+build/bench/beamrad_microbench --benchmark_filter='Umbra|Voxel|Shaft|List|Embree' \
+  --benchmark_format=json --benchmark_out="$W/micro.json" >/dev/null 2>&1 || rm -f "$W/micro.json"
 
 python3 bench/write_benchmarks_md.py "$W" > docs/BENCHMARKS.md.tmp
 mv docs/BENCHMARKS.md.tmp docs/BENCHMARKS.md

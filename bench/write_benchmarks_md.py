@@ -46,16 +46,18 @@ def git_commit():
 
 def table(report):
     rows = ["| scene | grid | mode | median s | speedup | rays cast | vertex-shots culled | beams s | "
-            "ray loop s | max rel. diff vs none | agrees |",
-            "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---|"]
+            "pyramids s | list rays | ray loop s | max rel. diff vs none | agrees |",
+            "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
     for s in report["scenes"]:
         name = os.path.basename(s["scene"])
         for r in s["runs"]:
             beams = r["culler"].get("time_beams_s", 0.0)
+            pyramids = r["culler"].get("time_pyramids_s", 0.0)
+            listed = r["culler"].get("rays_list_tested", 0)
             rows.append(f"| {name} | {r['grid']} | {r['mode']} | {r['median_s']:.3f} | "
                         f"{r['speedup_vs_none']:.2f}× | {r['rays_cast']:,} | {r['culled_vertex_shots']:,} | "
-                        f"{beams:.3f} | {r['time_visibility_s']:.3f} | {r['max_rel_diff_vs_none']:.1e} | "
-                        f"{'yes' if r['agrees'] else 'NO'} |")
+                        f"{beams:.3f} | {pyramids:.3f} | {listed:,} | {r['time_visibility_s']:.3f} | "
+                        f"{r['max_rel_diff_vs_none']:.1e} | {'yes' if r['agrees'] else 'NO'} |")
     return "\n".join(rows)
 
 
@@ -98,7 +100,7 @@ def main():
     print(f"- every figure is the median of {any_report['repeat']} solves per mode, the modes interleaved "
           "in one process on the same mesh and samples; the speedup is median(none) / median(mode)")
     print("- 'beams s' (first repeat) is the time spent building and walking the umbrae, 'ray loop s' (median) the per-vertex "
-          "form-factor and shadow-ray loop; both are parts of the median wall time\n")
+          "form-factor and shadow-ray loop, 'pyramids s' (first repeat) the time spent on shafts and candidate lists, 'list rays' the rays decided by the candidate lists alone; all are parts of the median wall time\n")
     for key, title in SECTIONS:
         if key not in reports:
             continue
@@ -117,6 +119,21 @@ def main():
         print("| scene | recorded rays | raw rtcOccluded1 rays/s | solver rays/s | solver / raw |")
         print("|---|---:|---:|---:|---:|")
         print("\n".join(rows) + "\n")
+    micro = os.path.join(folder, "micro.json")
+    if os.path.exists(micro):
+        with open(micro) as f:
+            m = json.load(f)
+        print("## Kernel micro-benchmarks (Google Benchmark, bench/beams_bench.cpp and bench/shaft_bench.cpp)\n")
+        print("`build/bench/beamrad_microbench`; CPU time per call, one thread. BM_ListRayTest and "
+              "BM_EmbreeOccluded cast the same segments (a 1 m floor patch to a ceiling light through "
+              "2 000 random squares): the list test against the shaft's candidates, unsorted, versus "
+              "rtcOccluded1 on the whole scene.\n")
+        print("| kernel | ns per call | counters |")
+        print("|---|---:|---|")
+        for b in m["benchmarks"]:
+            extra = ", ".join(f"{k} {b[k]:.3g}" for k in ("candidates", "blocked", "voxels") if k in b)
+            print(f"| {b['name']} | {b['cpu_time']:.0f} | {extra} |")
+        print()
     with open(os.path.join(HERE, "discussion.md")) as f:
         print(f.read())
 

@@ -177,7 +177,9 @@ BenchResult RunBench(const BenchOptions& options) {
         j["rays_cast"] = run.stats.rays_cast;
         j["vertex_shots"] = run.stats.vertex_shots;
         j["vertex_shots_rejected"] = run.stats.vertex_shots_rejected;
-        j["culled_vertex_shots"] = run.stats.vertex_shots_hidden;
+        j["culled_vertex_shots"] = run.stats.vertex_shots_hidden + run.stats.vertex_shots_visible;
+        j["hidden_vertex_shots"] = run.stats.vertex_shots_hidden;
+        j["visible_vertex_shots"] = run.stats.vertex_shots_visible;
         j["blocked_vertex_shots"] = run.stats.vertex_shots_blocked;
         // Times: medians over the repeats, like the wall time (counts are the same in every repeat).
         const double visibility_median = Median(run.visibility_s);

@@ -45,6 +45,7 @@ struct BenchOptions {
   MeshOptions mesh;
   SolverOptions solver;
   CullOptions cull;
+  uint64_t max_memory = 0;  ///< --max-memory, bytes; 0: DefaultMaxMemory() (memory_budget.h)
 };
 
 struct BenchResult {

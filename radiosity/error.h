@@ -4,6 +4,8 @@
 // names the file and, where known, the line, e.g. "room.obj:12: face index 9 out
 // of range (8 vertices)". Tools exit with code 1.
 // UsageError: the command line is wrong. Tools exit with code 2.
+// ResourceError: the job cannot fit the machine (memory_budget.h: more than
+// --max-memory). Tools exit with code 1.
 #pragma once
 
 #include <stdexcept>
@@ -23,6 +25,11 @@ class InputError : public std::runtime_error {
 class UsageError : public std::runtime_error {
  public:
   explicit UsageError(const std::string& message) : std::runtime_error(message) {}
+};
+
+class ResourceError : public std::runtime_error {
+ public:
+  explicit ResourceError(const std::string& message) : std::runtime_error(message) {}
 };
 
 }  // namespace beamrad

@@ -1,5 +1,6 @@
 #include "radiosity/form_factor.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "radiosity/visibility.h"
@@ -90,7 +91,26 @@ struct SamplerContext {
   uint64_t seed;
   std::vector<SourceSample>* samples;
   uint64_t counter = 0;
+  Vec3 centre{0.0};   ///< the source's vertex centroid (edge inset)
+  double shrink = 0;  ///< k of the edge inset: y ← centre + (1 − k)(y − centre)
 };
+
+// k of SampleSource's edge inset for a convex polygon.
+double InsetShrink(const std::vector<Vec3>& polygon, double inset, Vec3* centre) {
+  *centre = Vec3(0.0);
+  for (const Vec3& p : polygon) *centre += p;
+  *centre /= double(polygon.size());
+  if (!(inset > 0)) return 0.0;
+  double nearest = INFINITY;
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    const Vec3 e = polygon[(i + 1) % polygon.size()] - polygon[i];
+    const double len = Length(e);
+    if (!(len > 0)) continue;
+    nearest = std::min(nearest, Length(Cross(e, *centre - polygon[i])) / len);
+  }
+  if (!(nearest > 0) || !std::isfinite(nearest)) return 0.0;
+  return std::min(0.5, inset / nearest);
+}
 
 void EmitSample(SamplerContext& ctx, const SourcePiece& piece) {
   const uint64_t h = HashCombine(ctx.seed, ctx.counter++);
@@ -100,7 +120,8 @@ void EmitSample(SamplerContext& ctx, const SourcePiece& piece) {
     s = 1.0 - s;
     t = 1.0 - t;
   }
-  const Vec3 y = piece.origin + s * piece.a + t * piece.b;
+  Vec3 y = piece.origin + s * piece.a + t * piece.b;
+  if (ctx.shrink > 0) y = ctx.centre + (1.0 - ctx.shrink) * (y - ctx.centre);
   const Vec3 d = y - ctx.x;
   const double r2 = LengthSquared(d);
   if (!(r2 > 0)) return;
@@ -152,6 +173,7 @@ void SampleSource(const std::vector<Vec3>& polygon, const Vec3& source_normal, c
                   std::vector<SourceSample>* samples) {
   samples->clear();
   SamplerContext ctx{source_normal, x, n, options, seed, samples};
+  ctx.shrink = InsetShrink(polygon, options.edge_inset, &ctx.centre);
   if (IsParallelogram(polygon)) {
     const Vec3 a = polygon[1] - polygon[0], b = polygon[3] - polygon[0];
     Subdivide(ctx, {polygon[0], a, b, false, Length(Cross(a, b))}, 0);

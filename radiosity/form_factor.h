@@ -38,6 +38,13 @@ struct SourceSamplingOptions {
   double kappa = 0.25;  ///< near-field rule: split while √ΔA > κ·r (§1.1)
   int min_depth = 1;    ///< at least 4^min_depth samples
   int max_depth = 4;    ///< at most 4^max_depth samples (F_unoccluded is exact: rays only estimate the visible fraction)
+  /// Metres: samples keep at least this far from the source's edges (the
+  /// source shrunk about its vertex centroid). Where another surface meets the
+  /// source along an edge (a wall on a floor, the walls of a closed box), a
+  /// sample closer to it than the shadow ray's shortening (ray_epsilon) lets
+  /// the shortened ray end on the far side of that surface: light through the
+  /// junction. RunSolveJob, RunBench and the sensors use 2 × RayEpsilon.
+  double edge_inset = 0;
 };
 
 /// Adaptive samples on a convex source (triangle or parallelogram, `polygon` of
@@ -45,7 +52,11 @@ struct SourceSamplingOptions {
 /// receiver at x with normal n. Sample positions are jittered inside each
 /// sub-piece by the counter-based generator seeded with `seed` (so the same
 /// (seed, shooter, receiver) always gives the same samples, whatever the
-/// thread). Samples behind the receiver or the source get no entry.
+/// thread). Samples behind the receiver or the source get no entry. With
+/// options.edge_inset > 0 every position is pulled towards the vertex
+/// centroid c, y ← c + (1 − k)(y − c), k = min(1/2, inset / min distance from
+/// c to an edge), which keeps it at least `inset` from every edge of a convex
+/// source (or half its inradius-like distance on slivers narrower than that).
 void SampleSource(const std::vector<Vec3>& polygon, const Vec3& source_normal, const Vec3& x,
                   const Vec3& n, const SourceSamplingOptions& options, uint64_t seed,
                   std::vector<SourceSample>* samples);

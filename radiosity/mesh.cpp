@@ -370,32 +370,40 @@ class MeshBuilder {
 
 }  // namespace
 
+MeshCounts MinimumMeshCounts(const Scene& scene, const MeshOptions& options) {
+  MeshCounts counts;
+  for (const Surface& s : scene.surfaces) {
+    AABB box;
+    for (const Vec3& p : s.polygon) box.Extend(p);
+    const double extent = box.Diagonal() / std::sqrt(3.0);
+    const auto at_least = [&](double size) {
+      return std::max({1.0, s.area / (size * size), extent / size});
+    };
+    counts.area += s.area;
+    counts.elements += at_least(options.mesh_size);
+    counts.patches += at_least(options.patch_size);
+  }
+  counts.elements = std::max(counts.elements, counts.patches);
+  return counts;
+}
+
 Mesh BuildMesh(const Scene& scene, const MeshOptions& options, double ray_epsilon,
                size_t max_elements) {
   if (!(options.patch_size > 0) || !std::isfinite(options.patch_size))
     throw UsageError("--patch-size must be a positive number of metres");
   if (!(options.mesh_size > 0) || !std::isfinite(options.mesh_size))
     throw UsageError("--mesh-size must be a positive number of metres");
-  // Before any meshing (--mesh-size 1e-9 would otherwise fill the memory first):
-  // a surface of area A and diameter D needs at least A/s² and D/s elements of
-  // size s, and at least as many patches of --patch-size.
-  double area = 0, longest = 0;
-  for (const Surface& s : scene.surfaces) {
-    area += s.area;
-    AABB box;
-    for (const Vec3& p : s.polygon) box.Extend(p);
-    longest = std::max(longest, box.Diagonal() / std::sqrt(3.0));
-  }
-  const auto at_least = [&](double size) { return std::max(area / (size * size), longest / size); };
-  for (const auto& [name, size] :
-       {std::pair<const char*, double>{"--mesh-size", options.mesh_size},
-        std::pair<const char*, double>{"--patch-size", options.patch_size}}) {
-    if (at_least(size) > double(max_elements)) {
+  // Before any meshing (--mesh-size 1e-9 would otherwise fill the memory first).
+  const MeshCounts least = MinimumMeshCounts(scene, options);
+  for (const auto& [name, size, count] :
+       {std::tuple<const char*, double, double>{"--patch-size", options.patch_size, least.patches},
+        std::tuple<const char*, double, double>{"--mesh-size", options.mesh_size, least.elements}}) {
+    if (count > double(max_elements)) {
       char buf[256];
       std::snprintf(buf, sizeof buf,
                     "%s %g m would create more than %zu elements (%.3g m² of surfaces); choose a "
                     "larger size",
-                    name, size, max_elements, area);
+                    name, size, max_elements, least.area);
       throw UsageError(buf);
     }
   }

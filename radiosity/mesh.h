@@ -71,6 +71,17 @@ struct Mesh {
   std::vector<uint32_t> surface_first_patch;
 };
 
+/// Lower bounds on what BuildMesh makes, from the surfaces alone (no meshing):
+/// a surface of area A and extent L (its bounding box's diagonal / √3) gets at
+/// least max(1, A/s², L/s) elements of --mesh-size s and as many patches of
+/// --patch-size; every patch has at least one element. memory_budget.h uses
+/// them to refuse an absurd size before the mesher fills the memory.
+struct MeshCounts {
+  double elements = 0, patches = 0;
+  double area = 0;  ///< m², all surfaces
+};
+MeshCounts MinimumMeshCounts(const Scene& scene, const MeshOptions& options);
+
 /// Meshes every surface. `ray_epsilon` (metres) is the scene-scale offset used
 /// for ray origins. Throws UsageError for absurd sizes (≤ 0, NaN, or a mesh
 /// that would exceed `max_elements`: estimated from the surface areas and

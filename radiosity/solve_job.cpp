@@ -249,7 +249,9 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   std::unique_ptr<ShotCuller> culler = MakeShotCuller(options.cull, scene, mesh, cull_options, visibility.get());
   const double time_culler_setup = Seconds(t);
   t = Clock::now();
-  ProgressiveSolver solver(scene, mesh, *visibility, options.solver);
+  SolverOptions solver_options = options.solver;
+  solver_options.sampling.edge_inset = 2 * ray_epsilon;  // no light through junctions (form_factor.h)
+  ProgressiveSolver solver(scene, mesh, *visibility, solver_options);
   solver.SetCuller(culler.get());
   uint64_t resumed_from_shot = 0;
   if (!options.resume_path.empty()) {

@@ -6,6 +6,10 @@
 // file; bad input throws InputError, bad options UsageError (culling.h,
 // error.h), before any output is written.
 //
+// Memory (memory_budget.h): the job's memory is estimated before meshing and
+// again right after, before the solver allocates; more than max_memory throws
+// ResourceError (exit 1) with nothing written.
+//
 // Checkpoints (checkpoint.h): with checkpoint_path the solver state is written
 // every checkpoint_every seconds, between shots. While the solve runs, SIGINT
 // and SIGTERM only set a flag; the loop stops before the next shot, writes the
@@ -52,6 +56,7 @@ struct SolveJobOptions {
   double checkpoint_every = 60;       ///< seconds between checkpoints; 0: after every shot
   std::string resume_path;            ///< continue from this checkpoint
   uint64_t stop_after_shots = 0;      ///< tests: act as if SIGINT came once this many shots are done
+  uint64_t max_memory = 0;            ///< --max-memory, bytes; 0: DefaultMaxMemory() (memory_budget.h)
 };
 
 /// Thrown by RunSolveJob when SIGINT or SIGTERM (or stop_after_shots) stopped

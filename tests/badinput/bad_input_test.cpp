@@ -126,8 +126,14 @@ std::vector<Case> Cases() {
     {"cli_no_subcommand", "", 2, {"usage error", "subcommand is required"}, false},
     {"cli_unknown_option", box + " --no-such-option", 2, {"usage error", "--no-such-option"}},
     {"cli_extra_scene", box + " @C/box.obj", 2, {"usage error", "box.obj"}},
-    {"cli_mesh_size_absurd", box + " --mesh-size 1e-9", 2, {"--mesh-size 1e-09 m would create more than"}},
-    {"cli_patch_size_absurd", box + " --patch-size 1e-9", 2, {"--patch-size 1e-09 m would create more than"}},
+    // An absurd size is refused before meshing: by --max-memory (exit 1), or, with a huge
+    // --max-memory, by the mesher's element cap (exit 2).
+    {"cli_mesh_size_absurd", box + " --mesh-size 1e-9", 1, {"this solve needs about", "at --mesh-size 1e-09 m", "more than --max-memory", "use a larger --mesh-size or raise --max-memory"}},
+    {"cli_patch_size_absurd", box + " --patch-size 1e-9", 1, {"this solve needs about", "more than --max-memory", "use a larger --patch-size or raise --max-memory"}},
+    {"cli_mesh_size_element_cap", box + " --mesh-size 1e-4 --max-memory 1000000T", 2, {"--mesh-size 0.0001 m would create more than"}},
+    {"cli_patch_size_element_cap", box + " --patch-size 1e-4 --max-memory 1000000T", 2, {"--patch-size 0.0001 m would create more than"}},
+    {"cli_max_memory_tiny", box + " --max-memory 1M", 1, {"this solve needs about", "more than --max-memory 1 MiB"}},
+    {"cli_max_memory_unit", box + " --max-memory 8X", 2, {"--max-memory '8X': unknown unit"}},
     {"cli_mesh_size_zero", box + " --mesh-size 0", 2, {"--mesh-size must be a positive"}},
     {"cli_mesh_size_nan", box + " --mesh-size nan", 2, {"--mesh-size"}},
     {"cli_mesh_size_text", box + " --mesh-size abc", 2, {"--mesh-size", "abc"}},

@@ -28,6 +28,23 @@ endif()
 if(BEAMRAD_TSAN)
   target_compile_options(beamrad_options INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
   target_link_options(beamrad_options INTERFACE -fsanitize=thread)
+  # Debian's libtbb is not instrumented: TSan cannot see its scheduler's
+  # synchronisation and reports every task body as racy. tests/tsan/tbb shadows
+  # the TBB headers beamrad uses with std::thread stand-ins TSan understands
+  # (tests/tsan/README.md).
+  target_include_directories(beamrad_options BEFORE INTERFACE ${PROJECT_SOURCE_DIR}/tests/tsan)
+endif()
+# libFuzzer targets for the input readers (fuzz/, docs/FUZZING.md; scripts/fuzz.sh
+# configures build-fuzz with clang). Instruments every beamrad target for
+# coverage plus ASan/UBSan; the fuzzers themselves link -fsanitize=fuzzer.
+option(BEAMRAD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+if(BEAMRAD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BEAMRAD_FUZZ needs clang (CC=clang CXX=clang++); scripts/fuzz.sh sets it up")
+  endif()
+  target_compile_options(beamrad_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+    -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(beamrad_options INTERFACE -fsanitize=address,undefined)
 endif()
 
 # --- dependencies (Debian 12 packages; scripts/install-deps.sh installs them) ---
@@ -54,6 +71,9 @@ if(BEAMRAD_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(BEAMRAD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(BEAMRAD_BUILD_BENCHMARKS)
   find_package(benchmark CONFIG QUIET)

@@ -214,7 +214,8 @@ int main(int argc, char** argv) {
   std::string solve_max_memory;
   solve->add_option("--max-memory", solve_max_memory,
                     "SIZE (e.g. 8G, 512M, bytes): refuse a solve estimated to need more; "
-                    "default 80% of the physical memory (or cgroup limit)");
+                    "default 80% of the physical memory (or cgroup limit)")
+      ->type_name("SIZE");
   // Tests: behave as if SIGINT arrived once this many shots are done.
   solve->add_option("--stop-after-shots", job.stop_after_shots)->group("");
 
@@ -258,7 +259,8 @@ int main(int argc, char** argv) {
   bench->add_option("--up", bench_options.load.up, "Input up axis")->capture_default_str();
   std::string bench_max_memory;
   bench->add_option("--max-memory", bench_max_memory,
-                    "SIZE (e.g. 8G, 512M): refuse a scene estimated to need more (default 80% of RAM)");
+                    "SIZE (e.g. 8G, 512M): refuse a scene estimated to need more (default 80% of RAM)")
+      ->type_name("SIZE");
   bench->add_flag("--no-raw-embree", bench_no_raw, "Skip the raw rtcOccluded1 throughput measurement");
   bench->add_flag("-q,--quiet", bench_quiet, "No progress line");
 

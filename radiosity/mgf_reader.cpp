@@ -96,7 +96,9 @@
 // inside included files): unreadable file, binary bytes; a wrong number of
 // arguments or a non-number; an undefined vertex, colour or material; values
 // out of range (rd, ed, cxy, radii, sides, …); an unknown transform option;
-// unbalanced xf or o; a missing include, an absolute include, an include cycle.
+// unbalanced xf or o; a missing include, an absolute include, an include cycle;
+// a file that expands (arrays, includes, primitives) beyond
+// MgfOptions::max_statements executed statements or ::max_surfaces faces.
 #include "radiosity/mgf_reader.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -122,6 +124,7 @@ namespace beamrad {
 namespace {
 
 constexpr double kLumensPerWatt = 179.0;
+constexpr double kMaxEmittance = 1e12;  ///< lm/m²: ed above is an error
 
 // --- colour ------------------------------------------------------------------
 
@@ -256,25 +259,43 @@ struct XfSegment {
   glm::dmat4 m{1.0};   ///< the segment's arguments, composed in order
 };
 
+/// m^k by repeated squaring: -i counts cost log k products, not k.
+glm::dmat4 MatrixPower(glm::dmat4 m, long k) {
+  glm::dmat4 r(1.0);
+  for (; k > 0; k >>= 1, m = m * m)
+    if (k & 1) r = m * r;
+  return r;
+}
+
 struct Xform {
   std::vector<XfSegment> segments;
-  std::vector<long> index;  ///< current instance of each array segment
+  std::vector<long> index;         ///< current instance of each array segment
+  std::vector<glm::dmat4> power;   ///< segments[s].m ^ (index[s], or count for -i)
 
+  /// Call once the segments are complete.
+  void Start() {
+    index.assign(segments.size(), 0);
+    power.clear();
+    for (const XfSegment& seg : segments)
+      power.push_back(seg.array ? glm::dmat4(1.0) : MatrixPower(seg.m, seg.count));
+  }
   /// The transform of the current instance: segments act in order.
   glm::dmat4 Instance() const {
     glm::dmat4 m(1.0);
-    for (size_t s = 0; s < segments.size(); ++s) {
-      const long times = segments[s].array ? index[s] : segments[s].count;
-      for (long k = 0; k < times; ++k) m = segments[s].m * m;
-    }
+    for (size_t s = 0; s < segments.size(); ++s) m = power[s] * m;
     return m;
   }
-  /// Advances to the next array instance; false after the last.
+  /// Advances to the next array instance; false after the last. One product
+  /// per step (recomputing m^k for instance k made an N-instance array cost N²).
   bool Next() {
     for (size_t s = segments.size(); s-- > 0;) {
       if (!segments[s].array) continue;
-      if (++index[s] < segments[s].count) return true;
+      if (++index[s] < segments[s].count) {
+        power[s] = segments[s].m * power[s];
+        return true;
+      }
       index[s] = 0;
+      power[s] = glm::dmat4(1.0);
     }
     return false;
   }
@@ -496,7 +517,8 @@ class Reader {
  public:
   Reader(const LoadOptions& options, const MgfOptions& mgf, Scene* scene, LoadWarnings* warnings)
       : options_(options), scene_(scene), warnings_(warnings),
-        segments_(MgfCircleSegments(mgf.chord_tolerance)) {
+        segments_(MgfCircleSegments(mgf.chord_tolerance)), mgf_(mgf),
+        first_surface_(scene->surfaces.size()) {
     xf_.emplace_back();
   }
 
@@ -606,6 +628,10 @@ class Reader {
     const std::shared_ptr<const Statements> statements = Load(path, canonical);
     for (size_t k = 0; k < statements->size(); ++k) {
       files_.back().line = (*statements)[k].line;
+      if (++executed_ > mgf_.max_statements)
+        Fail("the file expands to more than " + std::to_string(mgf_.max_statements) +
+             " statements (transform arrays and includes re-read their bodies; "
+             "xf -a counts too large?)");
       Execute(*statements, &k);
     }
     if (xf_.size() > files_.back().xf_base) {
@@ -688,7 +714,7 @@ class Reader {
       }
       xf.segments.back().m = a * xf.segments.back().m;
     }
-    xf.index.assign(xf.segments.size(), 0);
+    xf.Start();
     return xf;
   }
 
@@ -729,7 +755,7 @@ class Reader {
     if (s.tok.size() == 2) {
       auto it = ctx->named.find(id);
       if (it == ctx->named.end())
-        Fail("undefined " + kind + " '" + id + "' (define it with '" + s.tok[0] + " " + id + " ='");
+        Fail("undefined " + kind + " '" + id + "' (define it with '" + s.tok[0] + " " + id + " =')");
       ctx->current = &it->second;
       ctx->current_name = id;
       return;
@@ -830,6 +856,11 @@ class Reader {
       ExpectArgs(s, 1, 1, "ed epsilon_d (lm/m^2)");
       const double ed = Number(s, 1);
       if (ed < 0) Fail("diffuse emittance ed " + s.tok[1] + " is negative");
+      // The sun's disc emits about 5e9 lm/m²; far beyond it is junk, and
+      // powers, radiosities and their sums would overflow towards inf.
+      if (ed > kMaxEmittance)
+        Fail("diffuse emittance ed " + s.tok[1] + " is absurd (more than " + Num(kMaxEmittance) +
+             " lm/m², 200 times the sun's)");
       MgfMaterial& m = ChangeMaterial();
       m.ed = ed;
       m.ed_colour = colours_.current->xy;
@@ -934,7 +965,7 @@ class Reader {
       for (std::vector<Vec3>& piece : pieces) {
         Surface part = s;
         part.polygon = std::move(piece);
-        scene_->surfaces.push_back(std::move(part));
+        AddSurface(std::move(part));
       }
       return;
     }
@@ -949,12 +980,19 @@ class Reader {
         for (std::vector<Vec3>& triangle : triangles) {
           Surface part = s;
           part.polygon = std::move(triangle);
-          scene_->surfaces.push_back(std::move(part));
+          AddSurface(std::move(part));
         }
         return;
       }
     }
     s.polygon = std::move(points);
+    AddSurface(std::move(s));
+  }
+
+  void AddSurface(Surface&& s) {
+    if (scene_->surfaces.size() - first_surface_ >= mgf_.max_surfaces)
+      Fail("more than " + std::to_string(mgf_.max_surfaces) +
+           " faces and facets (transform arrays too large?)");
     scene_->surfaces.push_back(std::move(s));
   }
 
@@ -1143,6 +1181,9 @@ class Reader {
   Scene* scene_;
   LoadWarnings* warnings_;
   const int segments_;
+  const MgfOptions mgf_;
+  const size_t first_surface_;  ///< scene surfaces before this file
+  size_t executed_ = 0;         ///< statements executed, re-reads and includes counted
   std::vector<FileFrame> files_;
   std::vector<XfFrame> xf_;  ///< [0]: the identity
   std::map<std::string, std::shared_ptr<const Statements>> cache_;

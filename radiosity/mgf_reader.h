@@ -2,6 +2,7 @@
 // mgf_reader.cpp for what is read and how it maps to beamrad's units.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "beams/math.h"
@@ -19,6 +20,14 @@ inline constexpr double kMgfDefaultChordTolerance = 0.0125;
 
 struct MgfOptions {
   double chord_tolerance = kMgfDefaultChordTolerance;  ///< > 0 and < 1
+  /// Bounds on what a small file can expand to through transform arrays
+  /// (xf -a, whose body is re-read per instance, nested arrays multiplying),
+  /// includes and tessellated primitives; beyond them ReadMgf throws
+  /// InputError at the statement that crosses the bound. Statements count
+  /// every execution; surfaces count faces and facets of this file and its
+  /// includes. The largest bundled scene (graz.mgf) needs about 14 000 faces.
+  size_t max_statements = 20'000'000;
+  size_t max_surfaces = 1'000'000;
 };
 
 /// Segments per full circle for a relative chord tolerance: the smallest

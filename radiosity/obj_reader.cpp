@@ -18,10 +18,14 @@
 //
 // Units: coordinates are in file units, mapped by ToSceneFrame (--scale, --up).
 //
+// The pre-pass splits lines (at \n, \r\n or a lone \r) and words (at spaces
+// and tabs) exactly as tinyobjloader does, so both read the same statements.
+//
 // Errors (InputError "file:line: what"): unreadable file; control bytes (a
-// binary file); a `v` with fewer than 3 coordinates or a non-numeric or
-// non-finite one; a face index that is zero, non-numeric, or out of range
-// (positive beyond the vertices so far, negative reaching before the first);
+// binary file; form feed and vertical tab too); a `v` with fewer than 3
+// coordinates or a non-numeric or non-finite one; a face index that is zero,
+// non-numeric, or out of range (positive beyond the vertices so far, negative
+// reaching before the first);
 // a face with fewer than 3 or more than 255 vertices (tinyobjloader's limit);
 // a missing mtllib file (at the mtllib line); usemtl of a material that no
 // mtllib defines (at the usemtl line); Kd outside [0, 1], Ke < 0 (at the MTL
@@ -62,7 +66,10 @@ std::string Directory(const std::string& path) {
   return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
 }
 
-bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+// Blanks and line ends as tinyobjloader sees them (IS_SPACE, safeGetline): a
+// pre-pass that split lines or words differently would check other lines
+// than those tinyobjloader reads.
+bool IsSpace(char c) { return c == ' ' || c == '\t'; }
 
 std::vector<std::string> Tokens(const std::string& line) {
   std::vector<std::string> out;
@@ -76,14 +83,17 @@ std::vector<std::string> Tokens(const std::string& line) {
   return out;
 }
 
-/// Calls fn(line_number, line) for every line; rejects control bytes.
+/// Calls fn(line_number, line) for every line (ended by \n, \r\n or a lone
+/// \r, as tinyobjloader reads them); rejects control bytes (\f and \v too,
+/// which tinyobjloader would take as part of a word).
 template <class Fn>
 void ForEachLine(const std::string& text, const std::string& file, const char* kind, Fn fn) {
   size_t pos = 0;
   int line_no = 0;
   while (pos < text.size()) {
-    size_t end = text.find('\n', pos);
+    size_t end = text.find_first_of("\r\n", pos);
     if (end == std::string::npos) end = text.size();
+    const size_t next = end + (text.compare(end, 2, "\r\n") == 0 ? 2 : 1);
     ++line_no;
     std::string line = text.substr(pos, end - pos);
     for (unsigned char c : line) {
@@ -97,7 +107,7 @@ void ForEachLine(const std::string& text, const std::string& file, const char* k
     size_t hash = line.find('#');
     if (hash != std::string::npos) line.erase(hash);
     fn(line_no, line);
-    pos = end + 1;
+    pos = next;
   }
 }
 
@@ -343,7 +353,7 @@ void ReadObj(const std::string& path, const LoadOptions& options, Scene* scene,
       const int n = mesh.num_face_vertices[f];
       for (int k = 0; k < n; ++k, ++index) {
         const int vi = mesh.indices[index].vertex_index;
-        if (vi < 0 || size_t(3 * vi + 2) >= attrib.vertices.size())
+        if (vi < 0 || 3 * size_t(vi) + 2 >= attrib.vertices.size())
           throw InputError(s.source + ": face vertex index out of range");
         const Vec3 p(attrib.vertices[3 * vi], attrib.vertices[3 * vi + 1],
                      attrib.vertices[3 * vi + 2]);

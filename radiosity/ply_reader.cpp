@@ -1,4 +1,4 @@
-// radiosity/ply_reader.cpp — PLY and OFF scenes through OpenMesh's readers.
+// radiosity/ply_reader.cpp — PLY and OFF scenes (PLY and binary OFF through OpenMesh).
 //
 // Reads: vertices (x y z), polygonal faces (any vertex count, one Surface
 // each), and colours: a face's own colour (PLY face red/green/blue, OFF
@@ -14,23 +14,35 @@
 // PolyMesh: a PolyMesh would reject (and reorder, "repair") non-manifold
 // faces, which rooms have, e.g. a wall meeting a floor in a T. So every face
 // of the file arrives, in file order, and Surface::source is "file: face K"
-// with K the 0-based face index in the file.
+// with K the 0-based face index in the file. ASCII OFF is the exception: our
+// own line-by-line reader (ReadAsciiOff) fills the importer, because
+// OpenMesh's reads words, skips no '#' comments and leaves face colours
+// unread, and misaligned it runs out of memory (see there). '#' comments
+// and blank lines may appear anywhere in an ASCII OFF file; the counts may
+// follow the keyword on its line.
 //
 // Units: file units, mapped by ToSceneFrame (--scale, --up).
-// Errors (InputError naming the file, and the line where it applies): before
-// OpenMesh runs, a pre-pass rejects a missing 'ply'/OFF magic or PLY
-// end_header, negative element counts or more than the file can hold, and in
-// ASCII files a value that is not a finite decimal number, a face with fewer
-// than 3 vertices or an index out of range, and truncation (a missing line);
-// then OpenMesh cannot read it (malformed, binary junk); a face index out of
-// range; a face with fewer than 3 vertices; no faces. OpenMesh's own messages
-// are silenced: the error is one line.
+// Errors (InputError naming the file, and the line where it applies): a
+// missing 'ply'/OFF magic or PLY end_header; a PLY header line that is not
+// exactly 'format TYPE VERSION' (the second line), 'element NAME COUNT',
+// 'property [list T] T NAME', 'comment ...', 'obj_info ...' or 'end_header'
+// (OpenMesh reads the header word by word, and hangs or crashes where the
+// two readings differ); an element with entries but no properties; negative
+// element counts or more than the file can hold; in ASCII files a value that
+// is not a finite decimal number, a face with fewer than 3 vertices or an
+// index out of range, truncation (a missing line), extra words after the OFF
+// counts; binary OFF other than plain 'OFF BINARY', or whose counts, face
+// sizes or indices do not fit the file; then OpenMesh cannot read it
+// (malformed, binary junk); a face index out of range; a face with fewer
+// than 3 vertices; no faces. OpenMesh's own messages are silenced: the error
+// is one line.
 #include "radiosity/ply_reader.h"
 
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
 #include <OpenMesh/Core/System/omstream.hh>
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -268,6 +280,7 @@ struct PlyElement {
   std::string name;
   long long count = 0;
   std::vector<PlyProperty> properties;
+  int line = 0;  ///< of its header line
 };
 
 int PlyTypeBytes(const std::string& t) {
@@ -294,53 +307,107 @@ void PrecheckPly(const std::string& path) {
   ++line_no;
   if (line != "ply" && line != "ply\r")
     throw InputError(path, 1, "not a PLY file (the first line is not 'ply')");
+  // OpenMesh reads the header as a stream of words, not lines: it takes the
+  // three words after "ply" as format, type and version, skips words it does
+  // not know one at a time (so a keyword later in such a line counts), and
+  // loops forever on a word it cannot extract (a version or a count that is no
+  // number) or crashes on a property before any element. So every header line
+  // must be exactly what both parsers read the same way.
+  {  // Junk after the magic is a missing end_header, not a bad header line.
+    std::ifstream scan(path, std::ios::binary);
+    std::string l;
+    bool found = false;
+    while (!found && std::getline(scan, l)) {
+      const std::vector<std::string> t = SplitWhite(l);
+      found = !t.empty() && t[0] == "end_header";
+    }
+    if (!found)
+      throw InputError(path, 0, "no end_header line (truncated header, or not a PLY file)");
+  }
   std::string format;
   int format_line = 0;
   std::vector<PlyElement> elements;
   bool ended = false;
+  auto is_keyword = [](const std::string& w) {
+    return w == "format" || w == "element" || w == "property" || w == "comment" ||
+           w == "end_header";
+  };
   while (!ended && std::getline(in, line)) {
     ++line_no;
     const std::vector<std::string> tok = SplitWhite(line);
     if (tok.empty()) continue;
+    const std::string shown = "'" + line.substr(0, 80) + "'";
+    if (format.empty() && tok[0] != "format")
+      throw InputError(path, line_no, "expected the format line after 'ply', found " + shown);
     if (tok[0] == "end_header") {
+      if (tok.size() != 1) throw InputError(path, line_no, "words after end_header: " + shown);
       ended = true;
     } else if (tok[0] == "format") {
-      if (tok.size() < 2) throw InputError(path, line_no, "format without a value");
+      double version;
+      if (!format.empty()) throw InputError(path, line_no, "a second format line");
+      if (tok.size() != 3 || !ParseFinite(tok[2], &version))
+        throw InputError(path, line_no,
+                         "format line must be 'format TYPE VERSION' (e.g. 'format ascii 1.0'), "
+                         "found " + shown);
       format = tok[1];
       format_line = line_no;
+      if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
+        throw InputError(path, line_no,
+                         "unknown PLY format '" + format.substr(0, 40) +
+                             "' (expected ascii, binary_little_endian or binary_big_endian)");
     } else if (tok[0] == "element") {
       long long count;
-      if (tok.size() < 3) throw InputError(path, line_no, "element needs a name and a count");
+      if (tok.size() != 3)
+        throw InputError(path, line_no, "element needs a name and a count, found " + shown);
       if (!ParseInteger(tok[2], &count))
         throw InputError(path, line_no,
                          "element count '" + tok[2].substr(0, 40) + "' is not an integer");
       if (count < 0)
         throw InputError(path, line_no,
                          "negative count " + tok[2] + " of element '" + tok[1] + "'");
-      elements.push_back({tok[1], count, {}});
+      if (count > 4294967295LL)  // OpenMesh reads counts as unsigned int
+        throw InputError(path, line_no,
+                         "absurd count " + tok[2] + " of element '" + tok[1] + "'");
+      elements.push_back({tok[1], count, {}, line_no});
     } else if (tok[0] == "property") {
       if (elements.empty()) throw InputError(path, line_no, "property before any element");
       PlyProperty p;
       if (tok.size() >= 2 && tok[1] == "list") {
-        if (tok.size() < 5)
+        if (tok.size() != 5)
           throw InputError(path, line_no,
-                           "property list needs a length type, a value type and a name");
+                           "property list needs a length type, a value type and a name, found " +
+                               shown);
         p.list = true;
         p.count_bytes = PlyTypeBytes(tok[2]);
         p.value_bytes = PlyTypeBytes(tok[3]);
         p.name = tok[4];
       } else {
-        if (tok.size() < 3) throw InputError(path, line_no, "property needs a type and a name");
+        if (tok.size() != 3)
+          throw InputError(path, line_no, "property needs a type and a name, found " + shown);
         p.value_bytes = PlyTypeBytes(tok[1]);
         p.name = tok[2];
       }
       if (p.value_bytes == 0 || (p.list && p.count_bytes == 0))
-        throw InputError(path, line_no, "unknown property type in '" + line.substr(0, 80) + "'");
+        throw InputError(path, line_no, "unknown property type in " + shown);
       elements.back().properties.push_back(p);
+    } else if (tok[0] == "obj_info") {
+      for (const std::string& w : tok)
+        if (is_keyword(w))
+          throw InputError(path, line_no, "header keyword '" + w + "' inside an obj_info line");
+    } else if (tok[0] != "comment") {
+      throw InputError(path, line_no, "unknown PLY header line " + shown +
+                                          " (expected element, property, comment, obj_info or "
+                                          "end_header)");
     }
-    // comment, obj_info and anything else: OpenMesh's business.
   }
   if (!ended) throw InputError(path, 0, "no end_header line (truncated header, or not a PLY file)");
+  // Entries without properties take no bytes, so the size check below cannot
+  // bound their count, and OpenMesh would loop over all of them.
+  for (const PlyElement& e : elements)
+    if (e.count > 0 && e.properties.empty())
+      throw InputError(path, e.line,
+                       "element '" + e.name.substr(0, 40) + "' declares " +
+                           Counted(e.count, e.name) + " but no properties");
 
   if (format == "binary_little_endian" || format == "binary_big_endian") {
     // Every element takes at least its scalar values and its list lengths.
@@ -426,7 +493,28 @@ void PrecheckPly(const std::string& path) {
   }
 }
 
-void PrecheckOff(const std::string& path) {
+/// A colour given as 3 or 4 values after a vertex's coordinates or a face's
+/// indices (OFF): 8-bit integers, or floats in [0, 1] when the first value has
+/// a '.' (OpenMesh's rule). Other value counts (a colour-map index) mean none.
+std::optional<Colour8> OffColour(const std::vector<std::string>& tok, size_t first, size_t count) {
+  if (count != 3 && count != 4) return std::nullopt;
+  const bool floats = tok[first].find('.') != std::string::npos;
+  Colour8 c{};
+  for (size_t i = 0; i < 3; ++i) {
+    const double v = std::strtod(tok[first + i].c_str(), nullptr);
+    c[i] = floats ? ToByte(float(v)) : uint8_t(std::clamp(v, 0.0, 255.0));
+  }
+  return c;
+}
+
+/// Reads an ASCII OFF file into *importer, line by line, checking every value
+/// (errors name the line). OpenMesh's OFF reader is not used for ASCII files:
+/// it reads words, not lines, skips no comments, ignores counts on the
+/// keyword line and leaves face colours unread, so a file that is valid line
+/// by line could misalign it onto a negative number read as an unsigned
+/// vertex count (four billion indices: out of memory). Binary OFF goes to
+/// OpenMesh after CheckBinaryOff. Returns false for a binary file.
+bool ReadAsciiOff(const std::string& path, CollectingImporter* importer) {
   std::ifstream in(path, std::ios::binary);
   int line_no = 0;
   std::vector<std::string> tok;
@@ -438,7 +526,7 @@ void PrecheckOff(const std::string& path) {
   if (off == std::string::npos || off + 3 != keyword.size() ||
       keyword.substr(0, off).find_first_not_of("STCN4n") != std::string::npos)
     throw InputError(path, line_no, "not an OFF file (the first word is not OFF, COFF, NOFF, ...)");
-  if (tok.size() > 1 && tok[1] == "BINARY") return;  // OpenMesh's business
+  if (tok.size() > 1 && tok[1] == "BINARY") return false;
   std::vector<std::pair<std::string, int>> header;   // tokens after the keyword, with lines
   for (size_t i = 1; i < tok.size(); ++i) header.push_back({tok[i], line_no});
   const bool n_dim = keyword.find('n') != std::string::npos;
@@ -447,6 +535,10 @@ void PrecheckOff(const std::string& path) {
     for (const std::string& t : tok) header.push_back({t, line_no});
   if (header.size() < wanted)
     throw InputError(path, line_no, "truncated OFF file: no vertex, face and edge counts");
+  if (header.size() > wanted)
+    throw InputError(path, header[wanted].second,
+                     "unexpected '" + header[wanted].first.substr(0, 40) +
+                         "' after the OFF header counts");
   long long dims = keyword.find('4') != std::string::npos ? 4 : 3;
   long long counts[3];
   for (size_t i = 0; i < wanted; ++i) {
@@ -463,22 +555,39 @@ void PrecheckOff(const std::string& path) {
     else
       counts[i - (n_dim ? 1 : 0)] = v;
   }
+  if (dims < 3 || dims > 4)
+    throw InputError(path, header[0].second,
+                     "OFF vertices of dimension " + std::to_string(dims) + " (3 or 4 supported)");
   const long long vertices = counts[0], faces = counts[1];
-  double x;
+  // Per vertex: coordinates, [normal], [colour], [texture coordinates].
+  const size_t normal = keyword.find('N') != std::string::npos ? 3 : 0;
+  const bool colours = keyword.find('C') != std::string::npos;
+  const size_t texcoords = keyword.find("ST") != std::string::npos ? 2 : 0;
+  double x[3];
   for (long long i = 0; i < vertices; ++i) {
     if (!NextTokens(in, &line_no, true, &tok))
       throw InputError(path, line_no,
                        "truncated OFF file: it ends after " + std::to_string(i) + " of its " +
                            Counted(vertices, "vertex"));
-    if (static_cast<long long>(tok.size()) < dims)
+    if (tok.size() < size_t(dims) + normal + texcoords)
       throw InputError(path, line_no,
                        "vertex " + std::to_string(i) + " has " + std::to_string(tok.size()) +
-                           " coordinates (" + std::to_string(dims) + " needed)");
-    for (const std::string& t : tok)
-      if (!ParseFinite(t, &x))
+                           " values (" + std::to_string(dims + normal + texcoords) + " needed)");
+    for (size_t k = 0; k < tok.size(); ++k) {
+      double v;
+      if (!ParseFinite(tok[k], &v))
         throw InputError(path, line_no,
-                         "vertex " + std::to_string(i) + ": " + NotANumber(t, "OFF"));
+                         "vertex " + std::to_string(i) + ": " + NotANumber(tok[k], "OFF"));
+      if (k < 3) x[k] = v;
+    }
+    importer->add_vertex(OM::Vec3d(x[0], x[1], x[2]));  // a 4OFF w is ignored, as OpenMesh did
+    if (colours) {
+      const size_t first = size_t(dims) + normal;
+      if (auto c = OffColour(tok, first, tok.size() - first - texcoords))
+        importer->vertex_colours.back() = c;
+    }
   }
+  OM::IO::BaseImporter::VHandles handles;
   for (long long i = 0; i < faces; ++i) {
     if (!NextTokens(in, &line_no, true, &tok))
       throw InputError(path, line_no,
@@ -495,10 +604,12 @@ void PrecheckOff(const std::string& path) {
       throw InputError(path, line_no,
                        what + ": " + std::to_string(n) + " vertices announced, " +
                            std::to_string(tok.size() - 1) + " given");
+    handles.clear();
     for (size_t k = 1; k < tok.size(); ++k) {
       long long index;
       if (static_cast<long long>(k) > n) {
-        if (!ParseFinite(tok[k], &x))
+        double v;
+        if (!ParseFinite(tok[k], &v))
           throw InputError(path, line_no, what + ": " + NotANumber(tok[k], "OFF"));
       } else if (!ParseInteger(tok[k], &index)) {
         throw InputError(path, line_no,
@@ -507,8 +618,62 @@ void PrecheckOff(const std::string& path) {
         throw InputError(path, line_no,
                          what + ": vertex index " + tok[k] + " out of range (" +
                              std::to_string(vertices) + " vertices)");
+      } else {
+        handles.push_back(OM::VertexHandle(int(index)));
       }
     }
+    importer->add_face(handles);
+    if (auto c = OffColour(tok, size_t(n) + 1, tok.size() - size_t(n) - 1))
+      importer->face_colours.back() = c;
+  }
+  return true;
+}
+
+/// Binary OFF (OpenMesh reads it): only plain "OFF BINARY", whose records
+/// OpenMesh 9 reads as 3 float coordinates per vertex and, per face, a count
+/// and that many indices, all 32-bit little-endian. Its face loop does not
+/// stop at the end of the file, so the counts, every face's size and every
+/// index are checked here against the bytes the file has.
+void CheckBinaryOff(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string keyword_line;
+  std::getline(in, keyword_line);
+  if (SplitWhite(keyword_line) != std::vector<std::string>{"OFF", "BINARY"})
+    throw InputError(path, 1,
+                     "binary OFF is supported only as plain 'OFF BINARY' (found '" +
+                         keyword_line.substr(0, 40) + "')");
+  auto u32 = [&](uint32_t* v) {
+    unsigned char b[4];
+    if (!in.read(reinterpret_cast<char*>(b), 4)) return false;
+    *v = uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 | uint32_t(b[3]) << 24;
+    return true;
+  };
+  uint32_t nv, nf, ne;
+  if (!u32(&nv) || !u32(&nf) || !u32(&ne))
+    throw InputError(path, 0, "truncated binary OFF file: no vertex, face and edge counts");
+  const std::streamoff data = in.tellg();
+  std::error_code error;
+  const uintmax_t size = std::filesystem::file_size(path, error);
+  if (error || uintmax_t(data) + 12ull * nv + 16ull * nf > size)
+    throw InputError(path, 0,
+                     "truncated binary OFF file or absurd counts: " + Counted(nv, "vertex") +
+                         " and " + Counted(nf, "face") + " cannot fit in its " +
+                         std::to_string(size) + " bytes");
+  in.seekg(data + std::streamoff(12ull * nv));
+  for (uint32_t f = 0; f < nf; ++f) {
+    uint32_t n, index;
+    const std::string what = "binary OFF face " + std::to_string(f);
+    if (!u32(&n)) throw InputError(path, 0, "truncated binary OFF file at " + what);
+    if (n < 3)
+      throw InputError(path, 0, what + " has " + std::to_string(n) + " vertices (3 needed)");
+    if (uintmax_t(in.tellg()) + 4ull * n > size)
+      throw InputError(path, 0,
+                       what + ": " + std::to_string(n) + " vertices do not fit in the file");
+    for (uint32_t k = 0; k < n; ++k)
+      if (!u32(&index) || index >= nv)
+        throw InputError(path, 0,
+                         what + ": vertex index " + std::to_string(index) + " out of range (" +
+                             std::to_string(nv) + " vertices)");
   }
 }
 
@@ -540,19 +705,22 @@ void ReadWithOpenMesh(const std::string& path, const char* format, const LoadOpt
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw InputError(path, 0, "cannot open " + std::string(format) + " file");
   }
-  if (std::string(format) == "PLY")
-    PrecheckPly(path);
-  else
-    PrecheckOff(path);
   CollectingImporter importer;
+  const bool ply = std::string(format) == "PLY";
+  bool ascii_off = false;  // read by ReadAsciiOff, not by OpenMesh
+  if (ply)
+    PrecheckPly(path);
+  else if (!(ascii_off = ReadAsciiOff(path, &importer)))
+    CheckBinaryOff(path);
   OM::IO::Options opt = OM::IO::Options::VertexColor | OM::IO::Options::FaceColor;
   QuietOpenMesh quiet;
-  if (!OM::IO::IOManager().read(path, importer, opt))
+  if (!ascii_off && !OM::IO::IOManager().read(path, importer, opt))
     throw InputError(path, 0,
                      std::string("OpenMesh could not read this ") + format +
                          " file (malformed, truncated or not " + format + ")");
   long declared_vertices, declared_faces;
-  if (DeclaredCounts(path, std::string(format) == "PLY", &declared_vertices, &declared_faces) &&
+  if (!ascii_off &&
+      DeclaredCounts(path, ply, &declared_vertices, &declared_faces) &&
       (size_t(declared_vertices) != importer.points.size() ||
        size_t(declared_faces) != importer.faces.size()))
     throw InputError(path, 0,

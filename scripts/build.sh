@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Configures and builds beamrad (Release) in build/. Extra arguments go to CMake.
+# Configures and builds beamrad (Release) in build/ (or $BEAMRAD_BUILD_DIR).
+# Extra arguments go to CMake.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
-cmake --build build -j"$(nproc)"
+build=${BEAMRAD_BUILD_DIR:-build}
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+cmake --build "$build" -j"$(nproc)"

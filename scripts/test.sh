@@ -1,9 +1,22 @@
 #!/usr/bin/env bash
-# Quick start (b): install what is missing, build Release with the tests and
-# run the whole suite through ctest.
+# CI (.ci/run) and the README's test command: install what is missing, build
+# Release with the tests and run the whole suite through ctest; then the
+# sanitizer stages of scripts/sanitizers.sh (the whole suite under
+# AddressSanitizer + UndefinedBehaviorSanitizer, the parallel solver and
+# culling tests under ThreadSanitizer). BEAMRAD_SKIP_SANITIZERS=1 skips those
+# (local use). The Release tree is build/ (or $BEAMRAD_BUILD_DIR). The wall
+# time of every stage is printed at the end; the CI budget is 30 minutes on
+# 2 cores (measured times: docs/ARCHITECTURE.md, "Continuous integration").
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh
-bash scripts/build.sh
-cd build
-ctest --output-on-failure -j"$(nproc)" --timeout 600
+. scripts/stages.sh
+build=${BEAMRAD_BUILD_DIR:-build}
+
+stage "install dependencies" bash scripts/install-deps.sh
+stage "Release: build" env BEAMRAD_BUILD_DIR="$build" bash scripts/build.sh
+stage "Release: tests" ctest --test-dir "$build" --output-on-failure -j"$(nproc)" --timeout 600
+if [ "${BEAMRAD_SKIP_SANITIZERS:-0}" = 1 ]; then
+  echo "test.sh: BEAMRAD_SKIP_SANITIZERS=1: sanitizer stages skipped" >&2
+else
+  . scripts/sanitizers.sh
+fi

@@ -13,7 +13,13 @@ foreach(area ${TEST_AREAS})
         BEAMRAD_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
         BEAMRAD_BINARY="$<TARGET_FILE:beamrad>")
       add_dependencies(${area}_tests beamrad)
-      gtest_discover_tests(${area}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+      if(BEAMRAD_SANITIZE OR BEAMRAD_TSAN)
+        # UBSan's checks make optimised builds of these GoogleTest-heavy files about
+        # 3x slower to compile; the library under test keeps the build type's -O.
+        target_compile_options(${area}_tests PRIVATE -O0)
+      endif()
+      # LABELS: the area, so that a stage can pick areas (scripts/sanitizers.sh: ctest -L).
+      gtest_discover_tests(${area}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS ${area})
     endif()
   endif()
 endforeach()

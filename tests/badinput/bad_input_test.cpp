@@ -10,7 +10,7 @@
 // and no other line but warnings; leave T empty (no output, no temporary
 // file) and the inputs untouched. Then the recoverable oddities: a zero-area
 // and a duplicate face are dropped with one counted warning and the solve
-// succeeds; a sliver meshes quickly. MGF cases belong to the MGF reader.
+// succeeds; a sliver meshes quickly; an unknown MGF entity is a counted warning.
 #include <gtest/gtest.h>
 
 #include "../common/cli_util.h"
@@ -110,6 +110,24 @@ std::vector<Case> Cases() {
     {"off_negative_counts", "solve @C/off_negative_counts.off", 1, {"off_negative_counts.off:2:", "negative count -8"}},
     {"off_nan_vertex", "solve @C/off_nan_vertex.off", 1, {"off_nan_vertex.off:9:", "'nan' is not a finite number"}},
     {"off_no_faces", "solve @C/off_no_faces.off", 1, {"off_no_faces.off:", "no faces in the scene"}},
+    // --- MGF (radiosity/mgf_reader.cpp; mgf_box.mgf is the good file, 38 lines)
+    {"mgf_truncated", "solve @C/mgf_truncated.mgf", 1, {"mgf_truncated.mgf:17:", "'p' takes 3 arguments (p x y z), got 2"}},
+    {"mgf_binary_junk", "solve @I/junk.mgf", 1, {"junk.mgf:2:", "control byte 0x12: binary data, not an MGF file"}},
+    {"mgf_undefined_vertex", "solve @C/mgf_undefined_vertex.mgf", 1, {"mgf_undefined_vertex.mgf:31:", "undefined vertex 'v99'"}},
+    {"mgf_undefined_material", "solve @C/mgf_undefined_material.mgf", 1, {"mgf_undefined_material.mgf:30:", "undefined material 'grey' (define it with 'm grey =')"}},
+    {"mgf_missing_include", "solve @C/mgf_missing_include.mgf", 1, {"mgf_missing_include.mgf:39:", "cannot open included file 'no_such_file.mgf'"}},
+    {"mgf_absolute_include", "solve @C/mgf_absolute_include.mgf", 1, {"mgf_absolute_include.mgf:39:", "absolute include path '/etc/passwd'"}},
+    {"mgf_include_cycle", "solve @C/mgf_include_cycle.mgf", 1, {"mgf_include_cycle_b.mgf:2:", "include cycle:", "(included from @C/mgf_include_cycle.mgf:39)"}},
+    {"mgf_face_two_vertices", "solve @C/mgf_face_two_vertices.mgf", 1, {"mgf_face_two_vertices.mgf:31:", "'f' takes at least 3 arguments (f v1 v2 v3 ...), got 2"}},
+    {"mgf_nan_vertex", "solve @C/mgf_nan_vertex.mgf", 1, {"mgf_nan_vertex.mgf:19:", "'p' argument 'nan' is not a finite number"}},
+    {"mgf_inf_vertex", "solve @C/mgf_inf_vertex.mgf", 1, {"mgf_inf_vertex.mgf:19:", "'p' argument '1e999' is not a finite number"}},
+    {"mgf_huge_coordinates", "solve @C/mgf_huge_coordinates.mgf", 1, {"mgf_huge_coordinates.mgf:32:", "vertex (2e+10 2 2) m lies beyond"}},
+    {"mgf_ed_negative", "solve @C/mgf_ed_negative.mgf", 1, {"mgf_ed_negative.mgf:5:", "diffuse emittance ed -1000 is negative"}},
+    {"mgf_ed_absurd", "solve @C/mgf_ed_absurd.mgf", 1, {"mgf_ed_absurd.mgf:5:", "diffuse emittance ed 1e300 is absurd"}},
+    {"mgf_rd_above_one", "solve @C/mgf_rd_above_one.mgf", 1, {"mgf_rd_above_one.mgf:3:", "diffuse reflectance rd 1.5 outside [0, 1]"}},
+    {"mgf_unclosed_xf", "solve @C/mgf_unclosed_xf.mgf", 1, {"mgf_unclosed_xf.mgf:30:", "xf not ended in this file"}},
+    {"mgf_no_emitters", "solve @C/mgf_no_emitters.mgf", 1, {"mgf_no_emitters.mgf:", "no emitters"}},
+    {"mgf_directory", "solve @I/dir.mgf", 1, {"dir.mgf:", "is a directory"}},
     // --- sensors CSV
     {"csv_bad_header", sensors + "@C/csv_bad_header.csv", 1, {"csv_bad_header.csv:1:", "expected the header 'x,y,z,nx,ny,nz'"}},
     {"csv_wrong_field_count", sensors + "@C/csv_wrong_field_count.csv", 1, {"csv_wrong_field_count.csv:3:", "found 5"}},
@@ -227,6 +245,8 @@ class BadInput : public ::testing::TestWithParam<Case> {
     Spit(in / "junk_header.ply", "ply\n" + Junk(4096, 4));
     Spit(in / "junk.off", Junk(4096, 5));
     Spit(in / "junk.csv", Junk(4096, 6));
+    Spit(in / "junk.mgf", Junk(4096, 8));
+    fs::create_directories(in / "dir.mgf");
     Spit(in / "nan_binary.ply", BinaryPlyWithNan());
     Spit(in / "absurd.ply",
          "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
@@ -307,13 +327,13 @@ TEST(BadInputCorpus, CoversEveryFormatAndUsesEveryFile) {
   std::map<std::string, int> per_kind;
   for (const Case& c : Cases()) ++per_kind[c.name.substr(0, c.name.find('_'))];
   EXPECT_GE(Cases().size(), 25u);
-  for (const char* kind : {"obj", "mtl", "ply", "off", "csv", "cli"})
+  for (const char* kind : {"obj", "mtl", "ply", "off", "mgf", "csv", "cli"})
     EXPECT_GE(per_kind[kind], 5) << kind;
   // Every corpus file is exercised by a case (an OBJ case reads its MTL).
   std::string all_args;
   for (const Case& c : Cases()) all_args += c.args + " ";
-  for (const char* odd :
-       {"odd_zero_area_face", "odd_duplicate_face", "odd_sliver_face", "csv_header_only"})
+  for (const char* odd : {"odd_zero_area_face", "odd_duplicate_face", "odd_sliver_face", "csv_header_only",
+                          "mgf_box", "mgf_unknown_entity", "mgf_include_cycle_b"})
     all_args += odd;
   for (const auto& entry : fs::directory_iterator(kCorpus)) {
     const std::string stem = entry.path().stem().string();
@@ -394,6 +414,26 @@ TEST_F(Recoverable, SliverFaceIsMeshedIntoAFewElements) {
   EXPECT_EQ(stats["surfaces"], 8);
   EXPECT_LT(stats["elements"].get<int>(), 1000);
   EXPECT_TRUE(stats["converged"].get<bool>());
+}
+
+TEST_F(Recoverable, MgfBoxSolves) {
+  EXPECT_TRUE(Solve(kCorpus / "mgf_box.mgf").empty());
+  const nlohmann::json stats = Stats();
+  EXPECT_EQ(stats["surfaces"], 7);
+  EXPECT_TRUE(stats["converged"].get<bool>());
+}
+
+// MGF's reference parser skips what it does not know, and real files rely on
+// it (graz.mgf has stray path lines): one counted warning, not an error.
+TEST_F(Recoverable, UnknownMgfEntityIsACountedWarning) {
+  const std::vector<std::string> warnings = Solve(kCorpus / "mgf_unknown_entity.mgf");
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("ignored 1 unknown MGF entities (first at " +
+                             (kCorpus / "mgf_unknown_entity.mgf").string() + ":31)"),
+            std::string::npos)
+      << warnings[0];
+  EXPECT_EQ(Stats()["load_warnings"], 1);
+  EXPECT_EQ(Stats()["surfaces"], 7);
 }
 
 TEST_F(Recoverable, HeaderOnlySensorsFileGivesAHeaderOnlyCsv) {

@@ -1,11 +1,14 @@
 // The command-line contract (README, apps/beamrad.cpp): exit codes 0 / 1 / 2,
 // errors that name the file and line, no output left behind on failure, the
-// statistics keys, deterministic generators, and `bench` agreeing with none.
+// statistics keys, deterministic generators, `bench` agreeing with none, and
+// --max-memory refusing what cannot fit before it allocates.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "../common/cli_util.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -149,3 +152,61 @@ TEST_F(Cli, BenchAgreesAndWritesJson) {
 }
 
 }  // namespace
+
+// --- --max-memory (radiosity/memory_budget.h) -------------------------------------------------
+
+namespace {
+
+// One line, exit 1, the documented wording, nothing written.
+void ExpectMemoryRefusal(const Result& r, const std::string& limit) {
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(r.err.rfind("beamrad: error: this solve needs about ", 0), 0u) << r.err;
+  const size_t more = r.err.find("more than --max-memory " + limit);
+  EXPECT_NE(more, std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("; use a larger --mesh-size or raise --max-memory\n", more), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+}  // namespace
+
+TEST_F(Cli, AbsurdMeshSizeIsRefusedBeforeMeshing) {
+  const std::string outputs =
+      " -o " + (dir_ / "a.vtp").string() + " -o " + (dir_ / "a.ply").string() + " --stats " + (dir_ / "a.json").string();
+  const auto start = std::chrono::steady_clock::now();
+  const Result r = Run("solve --mesh-size 0.0001" + outputs);  // the bundled office: ~10¹⁰ elements
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ExpectMemoryRefusal(r, "");
+  EXPECT_NE(r.err.find("TiB (at least "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("at --mesh-size 0.0001 m"), std::string::npos) << r.err;
+  EXPECT_LT(seconds, 20) << "refused only after meshing?";
+  OnlyExpectedFiles({});
+}
+
+TEST_F(Cli, SmallMaxMemoryIsRefusedAndSizesParse) {
+  const std::string outputs = " -o " + (dir_ / "a.vtp").string() + " --stats " + (dir_ / "a.json").string();
+  ExpectMemoryRefusal(Run("solve --max-memory 1M" + outputs), "1 MiB");
+  ExpectMemoryRefusal(Run("solve --max-memory 1048576" + outputs), "1 MiB");
+  const fs::path box = WriteBox();
+  ExpectMemoryRefusal(Run("bench " + box.string() + " --quiet --max-memory 512K --repeat 1"), "512 KiB");
+  for (const char* bad : {"8X", "-1G", "0", "G", "1.2.3M", "1e3"}) {
+    const Result r = Run("solve --max-memory " + std::string(bad) + outputs);
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("--max-memory '" + std::string(bad) + "'"), std::string::npos) << r.err;
+  }
+  OnlyExpectedFiles({"box.obj", "box.mtl"});
+}
+
+TEST_F(Cli, DefaultMaxMemoryPassesAndTheEstimateIsReported) {
+  const Result r = Run("solve --quiet --stats " + (dir_ / "a.json").string());  // the bundled office
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json stats = nlohmann::json::parse(Slurp(dir_ / "a.json"));
+  const double limit = stats["max_memory_bytes"], estimate = stats["memory_estimate_bytes"],
+               peak = stats["memory_peak_rss_bytes"];
+  EXPECT_GT(estimate, 16 << 20);
+  EXPECT_LT(estimate, limit);
+  EXPECT_GT(peak, 0);
+  // An explicit limit just above the estimate passes too.
+  const Result fits = Run("solve --quiet --max-memory " + std::to_string(uint64_t(estimate) + 4096) +
+                          " --stats " + (dir_ / "b.json").string());
+  EXPECT_EQ(fits.exit_code, 0) << fits.err;
+}

@@ -30,8 +30,8 @@
 // two readings differ); an element with entries but no properties; negative
 // element counts or more than the file can hold; in ASCII files a value that
 // is not a finite decimal number, a face with fewer than 3 vertices or an
-// index out of range, truncation (a missing line), extra words after the OFF
-// counts; binary OFF other than plain 'OFF BINARY', or whose counts, face
+// index out of range, truncation (a missing line), a PLY entry line with more
+// values than its properties, extra words after the OFF counts; binary OFF other than plain 'OFF BINARY', or whose counts, face
 // sizes or indices do not fit the file; then OpenMesh cannot read it
 // (malformed, binary junk); a face index out of range; a face with fewer
 // than 3 vertices; no faces. OpenMesh's own messages are silenced: the error
@@ -343,9 +343,14 @@ void PrecheckPly(const std::string& path) {
       if (tok.size() != 1) throw InputError(path, line_no, "words after end_header: " + shown);
       ended = true;
     } else if (tok[0] == "format") {
-      double version;
+      // OpenMesh reads the version as a float: one out of float's range
+      // (1e39) fails the stream and hangs its header loop. PLY has only 1.0.
+      const std::string& v = tok.size() == 3 ? tok[2] : std::string();
+      const bool version_ok = !v.empty() && v.size() <= 6 && v != "." &&
+                              v.find_first_not_of("0123456789.") == std::string::npos &&
+                              std::count(v.begin(), v.end(), '.') <= 1;
       if (!format.empty()) throw InputError(path, line_no, "a second format line");
-      if (tok.size() != 3 || !ParseFinite(tok[2], &version))
+      if (!version_ok)
         throw InputError(path, line_no,
                          "format line must be 'format TYPE VERSION' (e.g. 'format ascii 1.0'), "
                          "found " + shown);
@@ -442,6 +447,8 @@ void PrecheckPly(const std::string& path) {
   for (const PlyElement& e : elements)
     if (e.name == "vertex") vertices = e.count;
   std::vector<std::string> tok;
+  int extra_line = 0;  ///< the first entry with values left over, and its message
+  std::string extra;
   for (const PlyElement& e : elements) {
     for (long long i = 0; i < e.count; ++i) {
       if (!NextTokens(in, &line_no, false, &tok))
@@ -489,8 +496,17 @@ void PrecheckPly(const std::string& path) {
           }
         }
       }
+      // OpenMesh reads words, not lines: a value left over would shift every
+      // later one (a coordinate taken for a list length: gigabytes of indices).
+      // Reported after the whole pass, so that absurd counts read as truncation.
+      if (t != tok.size() && extra.empty()) {
+        extra_line = line_no;
+        extra = what + ": " + std::to_string(tok.size() - t) +
+                " values more than its properties (one entry per line)";
+      }
     }
   }
+  if (!extra.empty()) throw InputError(path, extra_line, extra);
 }
 
 /// A colour given as 3 or 4 values after a vertex's coordinates or a face's

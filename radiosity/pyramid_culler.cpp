@@ -493,6 +493,28 @@ class PyramidCuller final : public ShotCuller {
     return !too_many;
   }
 
+  // Sort key of Choi's shadow form factor f = (A/d)|N·P| (negated: ascending
+  // order puts the largest f first).
+  double ShadowFormFactorKey(uint32_t id, const Patch& shooter, const Shaft& shaft) const {
+    const Piece& p = pieces_[id];
+    const double d = std::max(Length(p.centroid - shooter.centroid), 1e-12);
+    return -(p.area / d) * std::fabs(Dot(p.normal, shaft.axis));
+  }
+
+  // Does the umbra of one of the first kUmbraCandidates of `ranked` hold every
+  // point of `hull`? (Its vertices suffice: the umbra is convex.)
+  bool HiddenByTopCandidate(const std::vector<std::pair<double, uint32_t>>& ranked,
+                            const std::vector<Vec3>& hull, const Patch& shooter) {
+    for (size_t k = 0; k < std::min(ranked.size(), kUmbraCandidates); ++k) {
+      const ConvexPolytope* umbra = Umbra(ranked[k].second, shooter);
+      if (!umbra) continue;
+      bool all_inside = true;
+      for (const Vec3& o : hull) all_inside = all_inside && ContainsPoint(*umbra, o, inside_epsilon_);
+      if (all_inside) return true;
+    }
+    return false;
+  }
+
   // Phase 1 of a shot: one shaft per receiver surface, whose candidates the
   // surface's patches then filter instead of walking the grid themselves.
   bool ClassifySurface(uint32_t s, const Patch& shooter, const Vec3& shooter_normal,
@@ -522,27 +544,10 @@ class PyramidCuller final : public ShotCuller {
     }
     std::vector<std::pair<double, uint32_t>>& ranked = scratch->ranked;
     ranked.clear();
-    for (uint32_t id : surface_list_[s]) {
-      const Piece& p = pieces_[id];
-      const double d = std::max(Length(p.centroid - shooter.centroid), 1e-12);
-      ranked.push_back({-(p.area / d) * std::fabs(Dot(p.normal, shaft.axis)), id});
-    }
+    for (uint32_t id : surface_list_[s]) ranked.push_back({ShadowFormFactorKey(id, shooter, shaft), id});
     const size_t top = std::min(ranked.size(), kUmbraCandidates);
     std::partial_sort(ranked.begin(), ranked.begin() + top, ranked.end());
-    for (size_t k = 0; k < top; ++k) {
-      const ConvexPolytope* umbra = Umbra(ranked[k].second, shooter);
-      if (!umbra) continue;
-      bool all_inside = true;
-      for (const Vec3& o : hull)
-        if (!ContainsPoint(*umbra, o, inside_epsilon_)) {
-          all_inside = false;
-          break;
-        }
-      if (all_inside) {
-        surface_list_ok_[s] = kSurfaceHidden;
-        return true;
-      }
-    }
+    if (HiddenByTopCandidate(ranked, hull, shooter)) surface_list_ok_[s] = kSurfaceHidden;
     return true;
   }
 
@@ -605,27 +610,9 @@ class PyramidCuller final : public ShotCuller {
     if (found.empty()) return GroupState::kVisible;
     std::vector<std::pair<double, uint32_t>>& ranked = scratch->ranked;
     ranked.clear();
-    for (uint32_t id : found) {
-      // Choi's shadow form factor f = (A/d)|N·P|.
-      const Piece& p = pieces_[id];
-      const double d = std::max(Length(p.centroid - shooter.centroid), 1e-12);
-      ranked.push_back({-(p.area / d) * std::fabs(Dot(p.normal, shaft.axis)), id});
-    }
+    for (uint32_t id : found) ranked.push_back({ShadowFormFactorKey(id, shooter, shaft), id});
     std::sort(ranked.begin(), ranked.end());  // f descending, then id: deterministic
-
-    // One candidate whose umbra holds every ray origin (the hull's vertices
-    // suffice: the umbra is convex) hides the patch.
-    for (size_t k = 0; k < std::min(ranked.size(), kUmbraCandidates); ++k) {
-      const ConvexPolytope* umbra = Umbra(ranked[k].second, shooter);
-      if (!umbra) continue;
-      bool all_inside = true;
-      for (const Vec3& o : hull)
-        if (!ContainsPoint(*umbra, o, inside_epsilon_)) {
-          all_inside = false;
-          break;
-        }
-      if (all_inside) return GroupState::kHidden;
-    }
+    if (HiddenByTopCandidate(ranked, hull, shooter)) return GroupState::kHidden;
 
     // PYSHA: receivers with few rays go to Embree.
     const size_t rays_at_least = vertices.size() * 4;  // 4^min_depth samples per vertex

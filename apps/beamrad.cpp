@@ -16,6 +16,7 @@
 #include "radiosity/culling.h"
 #include "radiosity/error.h"
 #include "radiosity/memory_budget.h"
+#include "radiosity/render.h"
 #include "radiosity/scene_generators.h"
 #include "radiosity/solve_job.h"
 #include "radiosity/version.h"
@@ -196,6 +197,21 @@ int main(int argc, char** argv) {
                     "Write the work-plane points (grid,x,y,z,nx,ny,nz,E_r,E_g,E_b,illuminance_lux) to this CSV");
   solve->add_option("--falsecolor", job.falsecolor_path,
                     "Write a plan-view false-colour PNG of the work planes (else of the floors), with a lux legend");
+  solve->add_option("--render", job.renders,
+                    "Render the solved scene to this image (.png tone-mapped sRGB, .pfm/.hdr linear radiance); repeatable");
+  solve->add_option("--camera", job.camera,
+                    "ex,ey,ez,tx,ty,tz[,ux,uy,uz]: eye, target (and up) in metres; default: the scene's '# camera:' comment, else automatic");
+  solve->add_option("--fov", job.fov_deg, "Vertical field of view in degrees (default: the scene's '# fov:', else 50)");
+  std::string render_size = "800x600", render_mode = "beams", background;
+  solve->add_option("--size", render_size, "Rendered image size WxH")->capture_default_str();
+  solve->add_option("--aa-depth", job.render.aa_depth,
+                    "Antialiasing levels below the pixel: leaves of 1/2^D pixel per side (3: 8x8 = 1/64 pixel)")
+      ->capture_default_str();
+  solve->add_option("--render-mode", render_mode,
+                    "beams (pyramidal beam tracing) | supersample ((2^D)^2 jittered rays per pixel, the reference)")
+      ->capture_default_str();
+  solve->add_option("--background", background, "R,G,B radiance where no surface is seen (default 0,0,0)");
+  solve->add_flag("--wireframe", job.render.wireframe, "Darken the element edges in the rendered image");
   solve->add_option("--scale", job.load.scale, "Multiply input coordinates by this to get metres")
       ->capture_default_str();
   solve->add_option("--up", job.load.up, "Input up axis: x, y, z, -x, -y or -z")->capture_default_str();
@@ -329,6 +345,9 @@ int main(int argc, char** argv) {
     }
     if (solve->parsed()) {
       job.cull = beamrad::ParseCullMode(cull);
+      beamrad::ParseImageSize(render_size, &job.render.width, &job.render.height);
+      job.render.mode = beamrad::ParseRenderMode(render_mode);
+      if (!background.empty()) job.render.background = beamrad::ParseBackground(background);
       if (!solve_max_memory.empty()) job.max_memory = beamrad::ParseMemorySize(solve_max_memory);
       job.workplane = !workplane_spec.empty();
       if (job.workplane)
@@ -355,6 +374,13 @@ int main(int argc, char** argv) {
         if (!job.sensors_out.empty()) std::fprintf(stderr, "beamrad: wrote %s\n", job.sensors_out.c_str());
         if (!job.workplane_out.empty()) std::fprintf(stderr, "beamrad: wrote %s\n", job.workplane_out.c_str());
         if (!job.falsecolor_path.empty()) std::fprintf(stderr, "beamrad: wrote %s\n", job.falsecolor_path.c_str());
+        if (!job.renders.empty())
+          std::fprintf(stderr, "beamrad: rendered %s in %.2f s (%s, %.1f%% of the pixels uniform)\n",
+                       job.renders.front().c_str(), stats["time_render_s"].get<double>(),
+                       stats["render_mode"].get<std::string>().c_str(),
+                       100 * stats["pixels_uniform_fraction"].get<double>());
+        for (size_t i = 1; i < job.renders.size(); ++i)
+          std::fprintf(stderr, "beamrad: wrote %s\n", job.renders[i].c_str());
       }
     }
   } catch (const beamrad::Interrupted& e) {

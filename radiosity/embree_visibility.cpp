@@ -6,7 +6,10 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <limits>
 #include <chrono>
 #include <cstdio>
 #include <stdexcept>
@@ -135,10 +138,56 @@ class EmbreeVisibility final : public Visibility {
   std::vector<unsigned> first_triangle_;  ///< surface s owns [first[s], first[s+1])
 };
 
+class EmbreeIntersector final : public SurfaceIntersector {
+ public:
+  explicit EmbreeIntersector(const Scene& scene) {
+    device_ = rtcNewDevice(nullptr);
+    if (!device_) throw std::runtime_error("Embree: rtcNewDevice failed");
+    rtcSetDeviceErrorFunction(device_, EmbreeError, nullptr);
+    scene_ = BuildTriangleScene(device_, scene, nullptr, &first_triangle_);
+  }
+  ~EmbreeIntersector() override {
+    rtcReleaseScene(scene_);
+    rtcReleaseDevice(device_);
+  }
+  bool Intersect(const Vec3& origin, const Vec3& dir, double t_max, Hit* hit) const override {
+    if (first_triangle_.size() < 2) return false;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rh{};
+    rh.ray.org_x = float(origin.x);
+    rh.ray.org_y = float(origin.y);
+    rh.ray.org_z = float(origin.z);
+    rh.ray.dir_x = float(dir.x);
+    rh.ray.dir_y = float(dir.y);
+    rh.ray.dir_z = float(dir.z);
+    rh.ray.tnear = 0.0f;
+    rh.ray.tfar = std::isfinite(t_max) ? float(t_max) : std::numeric_limits<float>::infinity();
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene_, &context, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+    // Surface s owns triangles [first[s], first[s+1]).
+    const auto it = std::upper_bound(first_triangle_.begin(), first_triangle_.end(), rh.hit.primID);
+    hit->surface = uint32_t(it - first_triangle_.begin()) - 1;
+    hit->t = rh.ray.tfar;
+    return true;
+  }
+
+ private:
+  RTCDevice device_ = nullptr;
+  RTCScene scene_ = nullptr;
+  std::vector<unsigned> first_triangle_;
+};
+
 }  // namespace
 
 std::unique_ptr<Visibility> MakeEmbreeVisibility(const Scene& scene, double ray_epsilon) {
   return std::make_unique<EmbreeVisibility>(scene, ray_epsilon);
+}
+
+std::unique_ptr<SurfaceIntersector> MakeEmbreeIntersector(const Scene& scene) {
+  return std::make_unique<EmbreeIntersector>(scene);
 }
 
 double RawEmbreeOccludedThroughput(const Scene& scene,

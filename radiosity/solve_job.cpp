@@ -20,9 +20,11 @@
 #include "radiosity/checkpoint.h"
 #include "radiosity/error.h"
 #include "radiosity/export_mesh.h"
+#include "radiosity/image_io.h"
 #include "radiosity/memory_budget.h"
 #include "radiosity/ply_writer.h"
 #include "radiosity/progress.h"
+#include "radiosity/render.h"
 #include "radiosity/sensors.h"
 #include "radiosity/version.h"
 #include "radiosity/vtp_writer.h"
@@ -79,6 +81,19 @@ void CheckOutputs(const SolveJobOptions& options) {
     throw UsageError("--workplane: the height must be ≥ 0 m and the spacing > 0 m");
   if (!options.falsecolor_path.empty() && Extension(options.falsecolor_path) != ".png")
     throw UsageError("--falsecolor " + options.falsecolor_path + ": expected a .png file");
+  for (const std::string& out : options.renders) {
+    const std::string ext = Extension(out);
+    if (ext != ".png" && ext != ".pfm" && ext != ".hdr")
+      throw UsageError("--render " + out + ": unknown image format '" + ext + "' (expected .png, .pfm or .hdr)");
+  }
+  if (options.render.width <= 0 || options.render.height <= 0 || options.render.width > 16384 ||
+      options.render.height > 16384)
+    throw UsageError("--size: width and height must be in [1, 16384]");
+  if (options.render.aa_depth < 0 || options.render.aa_depth > 6)
+    throw UsageError("--aa-depth must be in [0, 6]");
+  if (!options.camera.empty()) (void)ParseCameraSpec(options.camera);
+  if (options.fov_deg != 0 && !(options.fov_deg > 0 && options.fov_deg < 179))
+    throw UsageError("--fov must be in (0, 179) degrees");
   if (!(options.solver.converge > 0) || options.solver.converge >= 1)
     throw UsageError("--converge must be in (0, 1)");
   if (options.threads < 0) throw UsageError("--threads must be ≥ 0");
@@ -92,6 +107,7 @@ void CheckOutputs(const SolveJobOptions& options) {
   const std::vector<std::string> inputs = {
       options.scene_path.empty() ? DefaultScenePath() : options.scene_path, options.sensors_in};
   for (const std::string& out : options.outputs) CheckOutputPath("-o", out, inputs);
+  for (const std::string& out : options.renders) CheckOutputPath("--render", out, inputs);
   for (const auto& [option, path] :
        {std::pair<const char*, const std::string&>{"--stats", options.stats_path},
         {"--sensors-out", options.sensors_out},
@@ -317,6 +333,28 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
     MeasureWorkplanes(scene, mesh, solver, *visibility, ray_epsilon, options.solver.seed, &workplanes);
   const double time_sensors = Seconds(t);
 
+  // Display pass.
+  ImageRGB picture;
+  RenderStatistics render_stats;
+  Camera camera;
+  if (!options.renders.empty()) {
+    if (!options.camera.empty()) {
+      camera = ParseCameraSpec(options.camera);
+    } else if (!FindSceneCamera(scene_path, [&](const Vec3& p) { return ToSceneFrame(options.load, p); },
+                                &camera)) {
+      camera = AutomaticCamera(scene.Bounds());
+    }
+    double fov = options.fov_deg;
+    if (!(fov > 0) && !FindSceneFov(scene_path, &fov)) fov = 50;
+    camera.fov_deg = fov;
+    RenderOptions render = options.render;
+    render.sampling = solver_options.sampling;
+    render.seed = options.solver.seed;
+    render.ray_epsilon = ray_epsilon;
+    render.grid = options.cull_options.grid;
+    picture = RenderImage(scene, mesh, solver, *visibility, camera, render, &render_stats);
+  }
+
   // Statistics.
   const SolverStatistics& st = solver.Statistics();
   const EnergyBalance energy = solver.Energy();
@@ -364,6 +402,23 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   if (options.cull == CullMode::kBeams || options.cull == CullMode::kAll)
     stats["culled_by_beams"] = st.vertex_shots_hidden;
   if (culler) culler->AddStatistics(&stats);
+  if (!options.renders.empty()) {
+    stats["time_render_s"] = render_stats.time_s;
+    stats["render_rays"] = render_stats.RenderRays();
+    stats["render_primary_rays"] = render_stats.primary_rays;
+    stats["render_shadow_rays"] = render_stats.shadow_rays;
+    stats["render_shadow_rays_embree"] = render_stats.shadow_rays_embree;
+    stats["render_shadow_pyramids"] = render_stats.shadow_shafts;
+    stats["render_regions"] = render_stats.regions;
+    stats["pixels_uniform_fraction"] = render_stats.UniformFraction();
+    stats["render_mode"] = RenderModeName(options.render.mode);
+    stats["render_size"] = nlohmann::json::array({options.render.width, options.render.height});
+    stats["render_aa_depth"] = options.render.aa_depth;
+    stats["render_camera"] = nlohmann::json::array({camera.eye.x, camera.eye.y, camera.eye.z, camera.target.x,
+                                                     camera.target.y, camera.target.z, camera.up.x,
+                                                     camera.up.y, camera.up.z});
+    stats["render_fov_deg"] = camera.fov_deg;
+  }
   stats["sensors"] = sensors.size();
   if (options.workplane) stats["workplanes"] = WorkplaneStatistics(workplanes);
   stats["memory_bytes_per_vertex"] =
@@ -383,6 +438,19 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
                                  "beamrad: illuminance (lux) on the floors")
             : WriteFalsecolorPng(options.falsecolor_path, WorkplanePlan(workplanes), title);
     stats["falsecolor_scale_lux"] = scale.max;
+  }
+  if (!options.renders.empty()) {
+    // The mesh colours' exposure, so the picture and the .vtp/.ply look alike.
+    const double exposure =
+        options.exposure > 0
+            ? options.exposure
+            : std::stod(BuildExportMesh(scene, mesh, solver, 0).field_data.at("tonemap_exposure"));
+    for (const std::string& out : options.renders) {
+      const std::filesystem::path dir = std::filesystem::path(out).parent_path();
+      if (!dir.empty()) std::filesystem::create_directories(dir);
+      WriteImage(out, picture, exposure);
+    }
+    stats["render_exposure"] = exposure;
   }
   if (!options.outputs.empty()) {
     const ExportMesh exported = BuildExportMesh(scene, mesh, solver, options.exposure);

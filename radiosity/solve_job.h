@@ -27,6 +27,7 @@
 
 #include "radiosity/culling.h"
 #include "radiosity/mesh.h"
+#include "radiosity/render.h"
 #include "radiosity/scene_io.h"
 #include "radiosity/solver.h"
 
@@ -57,6 +58,11 @@ struct SolveJobOptions {
   std::string resume_path;            ///< continue from this checkpoint
   uint64_t stop_after_shots = 0;      ///< tests: act as if SIGINT came once this many shots are done
   uint64_t max_memory = 0;            ///< --max-memory, bytes; 0: DefaultMaxMemory() (memory_budget.h)
+  // Display pass (render.h): every path gets the same picture (.png, .pfm, .hdr).
+  std::vector<std::string> renders;
+  std::string camera;                 ///< --camera spec; empty: the scene's "# camera:" or automatic
+  double fov_deg = 0;                 ///< vertical; ≤ 0: the scene's "# fov:" comment, else 50
+  RenderOptions render;               ///< size, aa_depth, mode, background, wireframe
 };
 
 /// Thrown by RunSolveJob when SIGINT or SIGTERM (or stop_after_shots) stopped

@@ -39,6 +39,22 @@ class Visibility {
 };
 
 std::unique_ptr<Visibility> MakeEmbreeVisibility(const Scene& scene, double ray_epsilon);
+
+/// Closest hits, for the display pass's brute-force reference (render.h): the
+/// same triangles and build settings as the Embree Visibility back end,
+/// rtcIntersect1 per ray.
+class SurfaceIntersector {
+ public:
+  virtual ~SurfaceIntersector() = default;
+  struct Hit {
+    uint32_t surface = 0;
+    double t = 0;  ///< ray parameter (units of |dir|)
+  };
+  /// First surface met by origin + t·dir with 0 < t < t_max; false when none.
+  virtual bool Intersect(const Vec3& origin, const Vec3& dir, double t_max, Hit* hit) const = 0;
+};
+
+std::unique_ptr<SurfaceIntersector> MakeEmbreeIntersector(const Scene& scene);
 std::unique_ptr<Visibility> MakeBruteForceVisibility(const Scene& scene, double ray_epsilon);
 
 }  // namespace beamrad

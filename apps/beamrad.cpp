@@ -211,6 +211,8 @@ int main(int argc, char** argv) {
                     "beams (pyramidal beam tracing) | supersample ((2^D)^2 jittered rays per pixel, the reference)")
       ->capture_default_str();
   solve->add_option("--background", background, "R,G,B radiance where no surface is seen (default 0,0,0)");
+  std::string render_crop;
+  solve->add_option("--render-crop", render_crop, "x,y,w,h: render only these pixels (the rest stays black)");
   solve->add_flag("--wireframe", job.render.wireframe, "Darken the element edges in the rendered image");
   solve->add_option("--scale", job.load.scale, "Multiply input coordinates by this to get metres")
       ->capture_default_str();
@@ -347,6 +349,7 @@ int main(int argc, char** argv) {
       job.cull = beamrad::ParseCullMode(cull);
       beamrad::ParseImageSize(render_size, &job.render.width, &job.render.height);
       job.render.mode = beamrad::ParseRenderMode(render_mode);
+      if (!render_crop.empty()) beamrad::ParseRenderCrop(render_crop, &job.render);
       if (!background.empty()) job.render.background = beamrad::ParseBackground(background);
       if (!solve_max_memory.empty()) job.max_memory = beamrad::ParseMemorySize(solve_max_memory);
       job.workplane = !workplane_spec.empty();

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <memory>
 #include <mutex>
@@ -361,8 +362,15 @@ class Renderer {
     const int w = options_.width, h = options_.height;
     image_ = ImageRGB::Black(w, h);
     uniform_.assign(size_t(w) * h, 0);
-    const int tiles_x = (w + kTilePixels - 1) / kTilePixels;
-    const int tiles_y = (h + kTilePixels - 1) / kTilePixels;
+    int cx0 = 0, cy0 = 0, cx1 = w, cy1 = h;
+    if (options_.crop_x1 > options_.crop_x0 && options_.crop_y1 > options_.crop_y0) {
+      cx0 = std::clamp(options_.crop_x0, 0, w);
+      cy0 = std::clamp(options_.crop_y0, 0, h);
+      cx1 = std::clamp(options_.crop_x1, cx0, w);
+      cy1 = std::clamp(options_.crop_y1, cy0, h);
+    }
+    const int tiles_x = (cx1 - cx0 + kTilePixels - 1) / kTilePixels;
+    const int tiles_y = (cy1 - cy0 + kTilePixels - 1) / kTilePixels;
     tbb::enumerable_thread_specific<ThreadScratch> scratch;
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
                       [&](const tbb::blocked_range<int>& range) {
@@ -370,8 +378,8 @@ class Renderer {
       local.mailbox.Resize(pieces_.size());
       local.rays.Configure(&pieces_, &visibility_, ray_epsilon_, margin_);
       for (int tile = range.begin(); tile != range.end(); ++tile) {
-        const int px0 = (tile % tiles_x) * kTilePixels, py0 = (tile / tiles_x) * kTilePixels;
-        const int px1 = std::min(px0 + kTilePixels, w), py1 = std::min(py0 + kTilePixels, h);
+        const int px0 = cx0 + (tile % tiles_x) * kTilePixels, py0 = cy0 + (tile / tiles_x) * kTilePixels;
+        const int px1 = std::min(px0 + kTilePixels, cx1), py1 = std::min(py0 + kTilePixels, cy1);
         if (options_.mode == RenderMode::kBeams)
           BeamTile(px0, py0, px1, py1, &local);
         else
@@ -388,7 +396,7 @@ class Renderer {
       total.shadow_rays += local.rays.rays_;
       total.shadow_rays_embree += local.rays.embree_;
     }
-    total.pixels = uint64_t(w) * h;
+    total.pixels = uint64_t(cx1 - cx0) * uint64_t(cy1 - cy0);
     for (uint8_t u : uniform_) total.pixels_uniform += u;
     total.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (stats) *stats = total;
@@ -630,6 +638,16 @@ class Renderer {
     image_.At(px, py) += weight * radiance;
   }
 
+  // Where the ray of leaf (lx, ly) passes, in leaf units: jittered inside the leaf exactly as the
+  // supersample reference jitters the same cell (so both modes trace the same rays where the
+  // beams need rays), or the leaf's centre without jitter.
+  void LeafSample(int lx, int ly, double* sx, double* sy) const {
+    const int px = lx / leaves_, py = ly / leaves_;
+    const uint64_t sample = uint64_t(ly - py * leaves_) * leaves_ + (lx - px * leaves_);
+    const uint64_t h = PixelSeed(px, py, sample + 0x5151);
+    *sx = lx + (options_.jitter ? HashToUnit(h) : 0.5);
+    *sy = ly + (options_.jitter ? HashToUnit(HashMix(h)) : 0.5);
+  }
   bool SubPixel(const Region& r) const { return r.x1 - r.x0 <= leaves_ && r.y1 - r.y0 <= leaves_; }
   uint64_t PixelSeed(int px, int py, uint64_t sample) const {
     return HashCombine(options_.seed, HashCombine(uint64_t(py) * options_.width + px, sample));
@@ -673,7 +691,9 @@ class Renderer {
         const int px = lx / leaves_, py = ly / leaves_;
         const uint64_t sample = uint64_t(ly - py * leaves_) * leaves_ + (lx - px * leaves_);
         Vec3 x;
-        if (point_at(lx + 0.5, ly + 0.5, &x))
+        double sx, sy;
+        LeafSample(lx, ly, &sx, &sy);
+        if (point_at(sx, sy, &x))
           AddToPixels(Region{lx, ly, lx + 1, ly + 1}, Shade(x, s, &states, PixelSeed(px, py, sample), local));
       }
   }
@@ -781,7 +801,9 @@ class Renderer {
     if (leaf) {
       // One ray through the leaf's centre against the inherited list.
       ++local->stats.primary_rays;
-      const Vec3 d = LeafDirection(r.x0 + 0.5, r.y0 + 0.5);
+      double sx, sy;
+      LeafSample(r.x0, r.y0, &sx, &sy);
+      const Vec3 d = LeafDirection(sx, sy);
       double best = INFINITY;
       uint32_t hit = 0;
       for (uint32_t id : kept) {
@@ -823,10 +845,9 @@ class Renderer {
         for (int j = 0; j < n; ++j)
           for (int i = 0; i < n; ++i) {
             const uint64_t sample = uint64_t(j) * n + i;
-            const uint64_t h = PixelSeed(px, py, sample + 0x5151);
-            const double u = options_.jitter ? HashToUnit(h) : 0.5;
-            const double v = options_.jitter ? HashToUnit(HashMix(h)) : 0.5;
-            const Vec3 d = Direction(px + (i + u) / n, py + (j + v) / n);
+            double sx, sy;
+            LeafSample(px * n + i, py * n + j, &sx, &sy);
+            const Vec3 d = LeafDirection(sx, sy);
             ++local->stats.primary_rays;
             SurfaceIntersector::Hit hit;
             if (!intersector_->Intersect(eye_, d, INFINITY, &hit)) {
@@ -928,6 +949,19 @@ Camera AutomaticCamera(const AABB& bounds) {
   camera.up = Vec3(0, 0, 1);
   camera.fov_deg = 60;
   return camera;
+}
+
+void ParseRenderCrop(const std::string& text, RenderOptions* options) {
+  int x = 0, y = 0, w = 0, h = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%d,%d,%d,%d%c", &x, &y, &w, &h, &tail) != 4 || x < 0 || y < 0 ||
+      w <= 0 || h <= 0 || x + w > options->width || y + h > options->height)
+    throw UsageError("--render-crop '" + text + "': expected x,y,w,h with w, h > 0 inside the " +
+                     std::to_string(options->width) + "x" + std::to_string(options->height) + " image");
+  options->crop_x0 = x;
+  options->crop_y0 = y;
+  options->crop_x1 = x + w;
+  options->crop_y1 = y + h;
 }
 
 Vec3 ParseBackground(const std::string& text) {

@@ -80,11 +80,16 @@ struct RenderOptions {
   Vec3 background{0.0};  ///< radiance where no surface is seen
   bool wireframe = false;  ///< darken the element edges (about one pixel wide)
   bool jitter = true;      ///< supersample: jitter inside each cell (false: cell centres; tests)
+  /// Render only the pixels [x0, x1) × [y0, y1) (the others stay black); all zero: the whole image.
+  int crop_x0 = 0, crop_y0 = 0, crop_x1 = 0, crop_y1 = 0;
   int grid = 0;            ///< voxel grid resolution of the candidate pieces (0: automatic)
   uint64_t seed = 1;
   SourceSamplingOptions sampling;  ///< shadow-ray samples on the emitters (the solver's)
   double ray_epsilon = 0;          ///< shadow-ray offset, metres (RayEpsilon(scene) if ≤ 0)
 };
+
+/// "x,y,w,h" (pixels, inside the image) → options->crop_*; UsageError naming --render-crop otherwise.
+void ParseRenderCrop(const std::string& text, RenderOptions* options);
 
 struct RenderStatistics {
   double time_s = 0;
@@ -94,7 +99,7 @@ struct RenderStatistics {
   uint64_t regions = 0;         ///< regions classified (beams)
   uint64_t shadow_shafts = 0;   ///< shadow pyramids built (beams)
   uint64_t pixels_uniform = 0;  ///< pixels covered by one uniform region (no subdivision, no ray)
-  uint64_t pixels = 0;
+  uint64_t pixels = 0;          ///< pixels rendered (the crop's)
   uint64_t candidates_total = 0;  ///< candidates gathered per tile, summed
   uint64_t tiles = 0;
   uint64_t RenderRays() const { return primary_rays + shadow_rays; }

@@ -211,6 +211,10 @@ int main(int argc, char** argv) {
                     "beams (pyramidal beam tracing) | supersample ((2^D)^2 jittered rays per pixel, the reference)")
       ->capture_default_str();
   solve->add_option("--background", background, "R,G,B radiance where no surface is seen (default 0,0,0)");
+  solve->add_option("--penumbra-refine", job.render.penumbra_refine,
+                    "Beams: extra source-subdivision levels (4x the shadow samples each) where a shadow pyramid is partial; 0: the supersample reference's sampling")
+      ->check(CLI::Range(0, 3))
+      ->capture_default_str();
   std::string render_crop;
   solve->add_option("--render-crop", render_crop, "x,y,w,h: render only these pixels (the rest stays black)");
   solve->add_flag("--wireframe", job.render.wireframe, "Darken the element edges in the rendered image");

@@ -14,6 +14,7 @@ bash scripts/build.sh >/dev/null
 B=build/apps/beamrad
 W=out/bench
 mkdir -p "$W"
+git rev-parse --short HEAD > "$W/commit.txt" 2>/dev/null || rm -f "$W/commit.txt"  # the commit measured
 $B gen office-floor -o "$W/office-floor.obj" 2>/dev/null          # 4 x 3 rooms, ~21 000 elements
 $B gen office-floor --rooms 1x1 -o "$W/one-room.obj" 2>/dev/null  # one furnished room
 $B gen cubes -o "$W/cubes.obj" 2>/dev/null
@@ -31,6 +32,8 @@ run grid-sweep "$W/office-floor.obj" --modes none,beams --grid 0,10,30,60,90 --m
 run cubes "$W/cubes.obj" --modes $M --mesh-size 1 --patch-size 2 --max-shots 400
 build/bench/beamrad_microbench --benchmark_filter='Umbra|Voxel|Shaft|List|Embree' \
   --benchmark_format=json --benchmark_out="$W/micro.json" >/dev/null 2>&1 || rm -f "$W/micro.json"
+
+python3 bench/render_bench.py $B "$W" --repeat "$REPEAT" --threads "$THREADS"
 
 python3 bench/write_benchmarks_md.py "$W" > docs/BENCHMARKS.md.tmp
 mv docs/BENCHMARKS.md.tmp docs/BENCHMARKS.md

@@ -355,6 +355,11 @@ class Renderer {
     umbra_once_ = std::make_unique<std::once_flag[]>(emitters_.size() * pieces_.size());
     umbrae_.resize(emitters_.size() * pieces_.size());
     if (options.mode == RenderMode::kSupersample) intersector_ = MakeEmbreeIntersector(scene);
+    penumbra_sampling_ = options.sampling;
+    if (options.mode == RenderMode::kBeams && options.penumbra_refine > 0) {
+      penumbra_sampling_.min_depth += options.penumbra_refine;
+      penumbra_sampling_.max_depth += options.penumbra_refine;
+    }
   }
 
   ImageRGB Render(RenderStatistics* stats, std::vector<uint8_t>* uniform_mask) {
@@ -447,7 +452,8 @@ class Renderer {
           vis = &local->rays;  // counts the rays; forwards every one to the scene's back end
         }
         uint64_t rays = 0;
-        f = EstimateFormFactor(x, origin, n, e.polygon, e.centroid, e.normal, options_.sampling,
+        f = EstimateFormFactor(x, origin, n, e.polygon, e.centroid, e.normal,
+                               states ? penumbra_sampling_ : options_.sampling,
                                HashCombine(seed, k), *vis, e.surface, &local->samples, &rays);
       }
       direct += f * e.exitance;
@@ -806,8 +812,10 @@ class Renderer {
       const Vec3 d = LeafDirection(sx, sy);
       double best = INFINITY;
       uint32_t hit = 0;
+      // Nearly Embree's own edge rule: a tolerance of 1e-9 of the scene keeps shared edges
+      // watertight without letting a ray that passes beside a piece seen at a grazing angle hit it.
       for (uint32_t id : kept) {
-        const double t = RayHitsPiece(eye_, d, pieces_[id].test, plane_eps_);
+        const double t = RayHitsPiece(eye_, d, pieces_[id].test, 1e-3 * plane_eps_);
         if (t < best) best = t, hit = id;
       }
       if (!std::isfinite(best)) {
@@ -873,6 +881,7 @@ class Renderer {
   VoxelGrid grid_;
   std::unique_ptr<std::once_flag[]> umbra_once_;
   std::vector<std::unique_ptr<ConvexPolytope>> umbrae_;
+  SourceSamplingOptions penumbra_sampling_;
   int leaves_ = 8;
   double plane_eps_ = 0, ray_epsilon_ = 0, inside_eps_ = 0, margin_ = 0;
   Vec3 ambient_{0.0};

@@ -85,6 +85,11 @@ struct RenderOptions {
   int grid = 0;            ///< voxel grid resolution of the candidate pieces (0: automatic)
   uint64_t seed = 1;
   SourceSamplingOptions sampling;  ///< shadow-ray samples on the emitters (the solver's)
+  /// Beams only: extra source-subdivision levels (4× the samples per level) for the shading points
+  /// of a region whose shadow pyramid is partial. The beams know where the penumbrae are and test
+  /// those rays against short candidate lists, so they can spend more samples there; 0 gives the
+  /// supersample reference's sampling everywhere.
+  int penumbra_refine = 1;
   double ray_epsilon = 0;          ///< shadow-ray offset, metres (RayEpsilon(scene) if ≤ 0)
 };
 

@@ -127,6 +127,45 @@ TEST_F(Cli, BeamCullingReportsItsStatistics) {
   EXPECT_EQ(stats["culling"], "beams");
 }
 
+TEST_F(Cli, RenderWritesEveryImageWithItsStatistics) {
+  const fs::path box = WriteBox();
+  const std::string out = " --quiet --mesh-size 0.5 --stats " + (dir_ / "r.json").string() + " --render " +
+                          (dir_ / "r.png").string() + " --render " + (dir_ / "r.pfm").string() +
+                          " --size 64x48 --camera 0.3,0.3,1,1.7,1.7,0.8";
+  const Result r = Run("solve " + box.string() + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // PNG signature; PFM header "PF\n64 48\n-1.0\n" then 64 × 48 × 3 floats.
+  EXPECT_EQ(Slurp(dir_ / "r.png").substr(1, 3), "PNG");
+  const std::string pfm = Slurp(dir_ / "r.pfm");
+  EXPECT_EQ(pfm.substr(0, 3), "PF\n");
+  EXPECT_EQ(pfm.size(), std::string("PF\n64 48\n-1.0\n").size() + 64 * 48 * 3 * sizeof(float));
+  const nlohmann::json stats = nlohmann::json::parse(Slurp(dir_ / "r.json"));
+  for (const char* key : {"time_render_s", "render_rays", "pixels_uniform_fraction", "render_mode",
+                          "render_camera", "render_exposure"})
+    EXPECT_TRUE(stats.contains(key)) << key;
+  EXPECT_EQ(stats["render_mode"], "beams");
+  EXPECT_GT(stats["pixels_uniform_fraction"].get<double>(), 0.5);
+  OnlyExpectedFiles({"box.obj", "box.mtl", "r.png", "r.pfm", "r.json", "stderr.txt"});
+}
+
+TEST_F(Cli, BadRenderOptionsExitTwoAndWriteNothing) {
+  const fs::path box = WriteBox();
+  const std::string stats = " --stats " + (dir_ / "x.json").string();
+  for (const std::string bad : {" --render " + (dir_ / "x.jpg").string(),
+                                " --render " + (dir_ / "x.png").string() + " --camera 1,2,3",
+                                " --render " + (dir_ / "x.png").string() + " --render-mode rays",
+                                " --render " + (dir_ / "x.png").string() + " --size 10x",
+                                " --render " + (dir_ / "x.png").string() + " --aa-depth 9",
+                                " --render " + (dir_ / "x.png").string() + " --fov 200",
+                                " --render " + (dir_ / "x.png").string() + " --render-crop 0,0,900,10",
+                                " --render " + (dir_ / "x.png").string() + " --background 1,1"}) {
+    const Result r = Run("solve " + box.string() + stats + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
+    EXPECT_FALSE(r.err.empty()) << bad;
+  }
+  OnlyExpectedFiles({"box.obj", "box.mtl", "stderr.txt"});
+}
+
 TEST_F(Cli, GeneratorsAreDeterministicForASeed) {
   // Same file name in three folders: the OBJ names its MTL.
   for (const char* d : {"a", "b", "c"}) fs::create_directories(dir_ / d);

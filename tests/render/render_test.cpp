@@ -240,6 +240,7 @@ TEST(RenderBeams, CornellBoxMatchesSupersampleAndThreads) {
   RenderOptions beams;
   beams.width = 96;
   beams.height = 96;
+  beams.penumbra_refine = 0;  // the reference's sampling everywhere: the same picture expected
   RenderStatistics beam_stats, ss_stats;
   ImageRGB a;
   {
@@ -260,6 +261,10 @@ TEST(RenderBeams, CornellBoxMatchesSupersampleAndThreads) {
   // The beams cast far fewer rays than brute force for the same picture.
   EXPECT_LT(beam_stats.RenderRays() * 3, ss_stats.RenderRays());
   EXPECT_EQ(ss_stats.primary_rays, uint64_t(96 * 96 * 64));
+  // The default spends 4× the shadow samples in the penumbrae: still the same picture, less noise.
+  RenderOptions refined = beams;
+  refined.penumbra_refine = 1;
+  EXPECT_LT(RelativeRmse(Render(*s, camera, refined), b), 0.02);
 }
 
 TEST(RenderOptions, BadValuesAreUsageErrors) {

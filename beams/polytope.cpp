@@ -110,6 +110,20 @@ Containment ClassifyPolygon(const ConvexPolytope& poly, const std::vector<Vec3>&
   return inside ? Containment::kInside : Containment::kOverlap;
 }
 
+bool PolygonOutside(const ConvexPolytope& poly, const std::vector<Vec3>& polygon, double eps) {
+  if (polygon.empty()) return true;
+  for (const Plane& pl : poly.planes) {
+    bool all_out = true;
+    for (const Vec3& p : polygon)
+      if (!(pl.Eval(p) < -eps)) {
+        all_out = false;
+        break;
+      }
+    if (all_out) return true;
+  }
+  return false;
+}
+
 Containment ClassifyAABB(const ConvexPolytope& poly, const AABB& box, double eps) {
   if (box.Empty()) return Containment::kOutside;
   bool inside = true;

@@ -67,6 +67,10 @@ Containment ClassifyPoint(const ConvexPolytope& poly, const Vec3& p, double eps)
 Containment ClassifyPolygon(const ConvexPolytope& poly, const std::vector<Vec3>& polygon,
                             double eps);
 
+/// ClassifyPolygon(...) == kOutside, with an early exit per plane at the first vertex not outside
+/// it (candidate filtering only needs OUTSIDE or not; most planes are decided by one vertex).
+bool PolygonOutside(const ConvexPolytope& poly, const std::vector<Vec3>& polygon, double eps);
+
 /// Haines–Wallace box test (ALGORITHMS.md §2, §3.2): kOutside if for some plane the box corner
 /// maximising Eval (the "nearest" corner) is < -eps; kInside if for every plane the corner
 /// minimising Eval (the "farthest" corner) is > eps; else kOverlap. An empty box is kOutside.

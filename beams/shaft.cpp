@@ -61,8 +61,8 @@ void EdgeVertexPlanes(const std::vector<Vec3>& from, const std::vector<Vec3>& to
     if (!(LengthSquared(edge) > 0)) continue;
     for (const Vec3& q : to) {
       const Vec3 normal = Cross(edge, q - p0);
-      // A vertex on the edge's line gives no plane.
-      if (!(Length(normal) > 1e-12 * Length(edge) * Length(q - p0))) continue;
+      // A vertex on the edge's line gives no plane (squared: no square roots in this hot loop).
+      if (!(LengthSquared(normal) > 1e-24 * LengthSquared(edge) * LengthSquared(q - p0))) continue;
       TrySupportingPlane(normal, p0, a, b, eps, planes);
     }
   }
@@ -93,6 +93,7 @@ Shaft BuildPolygonShaft(const std::vector<Vec3>& a, const Vec3& na, const std::v
   shaft.bounds.hi += Vec3(slack);
 
   std::vector<Candidate> planes;
+  planes.reserve(2 * a.size() + 2 * b.size() + 2);
   OwnPlane(a, na, a, b, eps, &planes);
   OwnPlane(b, nb, a, b, eps, &planes);
   EdgeVertexPlanes(a, b, a, b, eps, &planes);
@@ -119,6 +120,7 @@ Shaft BuildPolygonShaft(const std::vector<Vec3>& a, const Vec3& na, const std::v
       if (valid) planes.push_back(Candidate{bevel, 0, 0});
     }
   }
+  shaft.polytope.planes.reserve(planes.size());
   for (const Candidate& c : planes) {
     Plane p = c.plane;
     p.d += slack;

@@ -23,6 +23,9 @@ namespace {
 // How many of a list's first candidates (largest f) are tried as umbra
 // occluders before the rays; each umbra is built once per shot and shared.
 constexpr size_t kUmbraCandidates = 2;
+// How many of a receiver surface's largest-f candidates each of its patches tries as umbrae
+// before building a shaft of its own (a patch hidden by one of them needs no shaft).
+constexpr size_t kSurfaceTopCandidates = 8;
 
 // Payoff model of the pyramids, in nanoseconds of one thread (calibrated with
 // `beamrad bench` on the office floor and the random cubes, docs/BENCHMARKS.md;
@@ -34,7 +37,7 @@ constexpr size_t kUmbraCandidates = 2;
 // one shot again; each further loss doubles the rest, up to kMaxRestShots. Counts only: the same decisions for any thread count.
 constexpr double kSavedNsPerDecidedVertex = 600, kRaysPerVertex = 6, kEmbreeRayNs = 150,
                  kListTestNs = 8, kNsPerShaft = 1500, kNsPerItemTest = 15;
-constexpr int kRestShots = 8, kMaxRestShots = 64;
+constexpr int kRestShots = 8, kMaxRestShots = 512;
 
 // A surface shaft listing more pieces than this is not used as a prefilter.
 constexpr size_t kSurfaceListLimit = 512;
@@ -270,6 +273,7 @@ class PyramidCuller final : public ShotCuller {
     for (uint32_t s = 0; s < scene.surfaces.size(); ++s)
       surface_hull_[s] = ConvexHullOnPlane(surface_points[s], scene.surfaces[s].normal);
     surface_list_.resize(scene.surfaces.size());
+    surface_top_.resize(scene.surfaces.size());
     surface_list_ok_.assign(scene.surfaces.size(), 0);
     group_state_.assign(mesh.patches.size(), GroupState::kEmbree);
     group_list_.resize(mesh.patches.size());
@@ -467,7 +471,7 @@ class PyramidCuller final : public ShotCuller {
     const double r = sphere_radius_[id];
     for (const Plane& plane : shaft.polytope.planes)
       if (Dot(plane.n, c) + plane.d < -r) return false;
-    return ClassifyPolygon(shaft.polytope, p.vertices, 0) != Containment::kOutside;
+    return !PolygonOutside(shaft.polytope, p.vertices, 0);
   }
 
   // Pieces of the grid not proven outside `shaft` (voxels first), appended to
@@ -545,8 +549,10 @@ class PyramidCuller final : public ShotCuller {
     std::vector<std::pair<double, uint32_t>>& ranked = scratch->ranked;
     ranked.clear();
     for (uint32_t id : surface_list_[s]) ranked.push_back({ShadowFormFactorKey(id, shooter, shaft), id});
-    const size_t top = std::min(ranked.size(), kUmbraCandidates);
+    const size_t top = std::min(ranked.size(), kSurfaceTopCandidates);
     std::partial_sort(ranked.begin(), ranked.begin() + top, ranked.end());
+    surface_top_[s].clear();
+    for (size_t k = 0; k < top; ++k) surface_top_[s].push_back(ranked[k].second);
     if (HiddenByTopCandidate(ranked, hull, shooter)) surface_list_ok_[s] = kSurfaceHidden;
     return true;
   }
@@ -569,6 +575,17 @@ class PyramidCuller final : public ShotCuller {
     }
     if (surface_list_ok_[receiver.surface] == kSurfaceVisible) return GroupState::kVisible;
     if (surface_list_ok_[receiver.surface] == kSurfaceHidden) return GroupState::kHidden;
+    // A patch inside the umbra of one of its surface's largest-f candidates is hidden without a
+    // shaft of its own (the umbra proves it whatever list the piece came from).
+    if (surface_list_ok_[receiver.surface] == 1) {
+      for (uint32_t id : surface_top_[receiver.surface]) {
+        const ConvexPolytope* umbra = Umbra(id, shooter);
+        if (!umbra) continue;
+        bool all_inside = true;
+        for (const Vec3& o : hull) all_inside = all_inside && ContainsPoint(*umbra, o, inside_epsilon_);
+        if (all_inside) return GroupState::kHidden;
+      }
+    }
     const Shaft shaft =
         BuildPolygonShaft(shooter.polygon, shooter_normal, hull, normal, plane_epsilon_, plane_epsilon_);
     if (!shaft.valid) return GroupState::kEmbree;
@@ -655,6 +672,7 @@ class PyramidCuller final : public ShotCuller {
   std::vector<std::vector<uint32_t>> group_list_;
   std::vector<std::vector<Vec3>> group_hull_, surface_hull_;  ///< hulls of the ray origins
   std::vector<std::vector<uint32_t>> surface_list_;           ///< phase 1 candidates per surface
+  std::vector<std::vector<uint32_t>> surface_top_;            ///< their largest-f few, best first
   std::vector<uint8_t> surface_list_ok_;
   std::vector<uint8_t> listable_;
   std::vector<std::optional<ConvexPolytope>> umbrae_;

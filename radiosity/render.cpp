@@ -29,6 +29,8 @@ constexpr int kTilePixels = 16;
 constexpr size_t kShadowListLimit = 64;
 // How many of the largest-f candidates of a shadow pyramid are tried as umbrae.
 constexpr size_t kUmbraCandidates = 2;
+// Largest (emitter, piece) table of cached umbrae.
+constexpr size_t kUmbraCacheLimit = size_t(1) << 22;
 
 // The scene's convex pieces: convex surfaces whole, concave ones as their triangles.
 struct Piece {
@@ -352,8 +354,12 @@ class Renderer {
     grid_ = VoxelGrid(AABB{box.lo - pad, box.hi + pad});
     for (uint32_t i = 0; i < pieces_.size(); ++i) grid_.Add(i, pieces_[i].test.bounds);
     grid_.Build(options.grid);
-    umbra_once_ = std::make_unique<std::once_flag[]>(emitters_.size() * pieces_.size());
-    umbrae_.resize(emitters_.size() * pieces_.size());
+    // Umbrae are cached per (emitter, piece) pair when that table is small enough (4 M pairs,
+    // about 50 MB); beyond it each is built when needed.
+    if (emitters_.size() * pieces_.size() <= kUmbraCacheLimit) {
+      umbra_once_ = std::make_unique<std::once_flag[]>(emitters_.size() * pieces_.size());
+      umbrae_.resize(emitters_.size() * pieces_.size());
+    }
     if (options.mode == RenderMode::kSupersample) intersector_ = MakeEmbreeIntersector(scene);
     penumbra_sampling_ = options.sampling;
     if (options.mode == RenderMode::kBeams && options.penumbra_refine > 0) {
@@ -476,6 +482,22 @@ class Renderer {
 
   // --- shadow pyramids per region (beams) ------------------------------------------------------
 
+  // True when every point of `quad` lies strictly inside the umbra of `piece` lit by `emitter`.
+  bool InUmbra(size_t emitter, uint32_t piece, const std::vector<Vec3>& quad) {
+    std::optional<ConvexPolytope> built;
+    const ConvexPolytope* umbra = nullptr;
+    if (umbra_once_) {
+      umbra = Umbra(emitter, piece);
+    } else {
+      built = BuildUmbra(emitters_[emitter].polygon, pieces_[piece].vertices, plane_eps_);
+      if (built) umbra = &*built;
+    }
+    if (!umbra) return false;
+    for (const Vec3& q : quad)
+      if (!ContainsPoint(*umbra, q, inside_eps_)) return false;
+    return true;
+  }
+
   const ConvexPolytope* Umbra(size_t emitter, uint32_t piece) {
     const size_t slot = emitter * pieces_.size() + piece;
     std::call_once(umbra_once_[slot], [&] {
@@ -490,7 +512,7 @@ class Renderer {
     if (!p.test.bounds.Overlaps(shaft.bounds)) return false;
     for (const Plane& plane : shaft.polytope.planes)
       if (Dot(plane.n, p.sphere_center) + plane.d < -p.sphere_radius) return false;
-    return ClassifyPolygon(shaft.polytope, p.vertices, 0) != Containment::kOutside;
+    return !PolygonOutside(shaft.polytope, p.vertices, 0);
   }
 
   // Every emitter against the section `section` (the shading points' quadrilateral on visible
@@ -567,16 +589,11 @@ class Renderer {
       std::sort(ranked.begin(), ranked.end());
       for (size_t i = 0; i < ranked.size(); ++i) list[i] = ranked[i].second;
       state.light = Light::kRays;
-      for (size_t i = 0; i < std::min(ranked.size(), kUmbraCandidates); ++i) {
-        const ConvexPolytope* umbra = Umbra(k, ranked[i].second);
-        if (!umbra) continue;
-        bool inside = true;
-        for (const Vec3& q : quad) inside = inside && ContainsPoint(*umbra, q, inside_eps_);
-        if (inside) {
+      for (size_t i = 0; i < std::min(ranked.size(), kUmbraCandidates); ++i)
+        if (InUmbra(k, ranked[i].second, quad)) {
           state.light = Light::kShadowed;
           break;
         }
-      }
     }
     return states;
   }

@@ -20,6 +20,13 @@ double SceneEpsilon(const Scene& scene) {
 
 double RayEpsilon(const Scene& scene) { return std::max(1e-6, 2e-5 * scene.Bounds().Diagonal()); }
 
+double ListRayMargin(const Scene& scene) {
+  const AABB bounds = scene.Bounds();
+  const double largest = std::max({std::fabs(bounds.lo.x), std::fabs(bounds.lo.y), std::fabs(bounds.lo.z),
+                                   std::fabs(bounds.hi.x), std::fabs(bounds.hi.y), std::fabs(bounds.hi.z)});
+  return 2e-6 * (largest + bounds.Diagonal()) + 1e-12;
+}
+
 namespace {
 
 bool IsParallelogram(const std::vector<Vec3>& p) {

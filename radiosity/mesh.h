@@ -99,4 +99,9 @@ double SceneEpsilon(const Scene& scene);
 /// well above Embree's float precision and well below any wall thickness.
 double RayEpsilon(const Scene& scene);
 
+/// The margin of the list ray test (beams/shaft.h SegmentHitsPiece) for this scene: about 30
+/// float ulps of its largest coordinate, 2e-6 × (largest |coordinate| + diagonal). A list test
+/// decides only beyond it and hands anything nearer to Embree, whose float rounding it covers.
+double ListRayMargin(const Scene& scene);
+
 }  // namespace beamrad

@@ -677,7 +677,7 @@ void CheckBinaryOff(const std::string& path) {
                          std::to_string(size) + " bytes");
   in.seekg(data + std::streamoff(12ull * nv));
   for (uint32_t f = 0; f < nf; ++f) {
-    uint32_t n, index;
+    uint32_t n = 0, index = 0;
     const std::string what = "binary OFF face " + std::to_string(f);
     if (!u32(&n)) throw InputError(path, 0, "truncated binary OFF file at " + what);
     if (n < 3)

@@ -213,30 +213,18 @@ class PyramidCuller final : public ShotCuller {
     inside_epsilon_ = std::max(options.ray_epsilon, plane_epsilon_);
     // Margin of the list ray test: ~30 float ulps of the largest coordinate.
     const AABB bounds = scene.Bounds();
-    const double largest = std::max({std::fabs(bounds.lo.x), std::fabs(bounds.lo.y),
-                                     std::fabs(bounds.lo.z), std::fabs(bounds.hi.x),
-                                     std::fabs(bounds.hi.y), std::fabs(bounds.hi.z)});
-    margin_ = 2e-6 * (largest + bounds.Diagonal()) + 1e-12;
+    margin_ = ListRayMargin(scene);
 
-    for (uint32_t s = 0; s < scene.surfaces.size(); ++s) {
-      const Surface& surface = scene.surfaces[s];
-      auto add = [&](std::vector<Vec3> vertices) {
-        Piece p;
-        if (!MakeListPiece(vertices, &p.test)) return;
-        p.area = PolygonArea(vertices);
-        p.centroid = PolygonCentroidOfVertices(vertices);
-        p.normal = surface.normal;
-        p.surface = s;
-        p.vertices = std::move(vertices);
-        pieces_.push_back(std::move(p));
-      };
-      if (surface.convex) {
-        add(surface.polygon);
-      } else {
-        for (const auto& t : surface.triangles)
-          add({surface.polygon[t[0]], surface.polygon[t[1]], surface.polygon[t[2]]});
-      }
-    }
+    ForEachConvexPiece(scene, [&](uint32_t s, const std::vector<Vec3>& vertices) {
+      Piece p;
+      if (!MakeListPiece(vertices, &p.test)) return;
+      p.area = PolygonArea(vertices);
+      p.centroid = PolygonCentroidOfVertices(vertices);
+      p.normal = scene.surfaces[s].normal;
+      p.surface = s;
+      p.vertices = vertices;
+      pieces_.push_back(std::move(p));
+    });
     for (const Piece& p : pieces_) {
       sphere_center_.push_back(p.test.bounds.Center());
       sphere_radius_.push_back(0.5 * p.test.bounds.Diagonal());

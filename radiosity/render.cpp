@@ -296,10 +296,7 @@ class Renderer {
     ray_epsilon_ = options.ray_epsilon > 0 ? options.ray_epsilon : RayEpsilon(scene);
     inside_eps_ = std::max(ray_epsilon_, plane_eps_);
     const AABB bounds = scene.Bounds();
-    const double largest = std::max({std::fabs(bounds.lo.x), std::fabs(bounds.lo.y),
-                                     std::fabs(bounds.lo.z), std::fabs(bounds.hi.x),
-                                     std::fabs(bounds.hi.y), std::fabs(bounds.hi.z)});
-    margin_ = 2e-6 * (largest + bounds.Diagonal()) + 1e-12;
+    margin_ = ListRayMargin(scene);
     ambient_ = solver.Ambient();
 
     // Camera frame.
@@ -317,38 +314,29 @@ class Renderer {
     half_h_ = std::tan(0.5 * camera.fov_deg * M_PI / 180.0);
     half_w_ = half_h_ * double(options.width) / double(options.height);
 
-    for (uint32_t s = 0; s < scene.surfaces.size(); ++s) {
-      const Surface& surface = scene.surfaces[s];
-      auto add = [&](std::vector<Vec3> vertices) {
-        Piece p;
-        if (!MakeListPiece(vertices, &p.test)) return;
-        p.area = PolygonArea(vertices);
-        p.centroid = PolygonCentroidOfVertices(vertices);
-        p.sphere_center = p.test.bounds.Center();
-        p.sphere_radius = 0.5 * p.test.bounds.Diagonal();
-        p.surface = s;
-        p.vertices = std::move(vertices);
-        const Material& m = scene.materials[surface.material];
-        if (m.IsEmitter()) {
-          Emitter e;
-          e.piece = uint32_t(pieces_.size());
-          e.surface = s;
-          e.polygon = p.vertices;
-          e.centroid = p.centroid;
-          e.normal = surface.normal;
-          Plane::FromPointNormal(e.centroid, e.normal, &e.plane);
-          e.exitance = m.Exitance();
-          emitters_.push_back(std::move(e));
-        }
-        pieces_.push_back(std::move(p));
-      };
-      if (surface.convex) {
-        add(surface.polygon);
-      } else {
-        for (const auto& t : surface.triangles)
-          add({surface.polygon[t[0]], surface.polygon[t[1]], surface.polygon[t[2]]});
+    ForEachConvexPiece(scene, [&](uint32_t s, const std::vector<Vec3>& vertices) {
+      Piece p;
+      if (!MakeListPiece(vertices, &p.test)) return;
+      p.area = PolygonArea(vertices);
+      p.centroid = PolygonCentroidOfVertices(vertices);
+      p.sphere_center = p.test.bounds.Center();
+      p.sphere_radius = 0.5 * p.test.bounds.Diagonal();
+      p.surface = s;
+      p.vertices = vertices;
+      const Material& m = scene.materials[scene.surfaces[s].material];
+      if (m.IsEmitter()) {
+        Emitter e;
+        e.piece = uint32_t(pieces_.size());
+        e.surface = s;
+        e.polygon = p.vertices;
+        e.centroid = p.centroid;
+        e.normal = scene.surfaces[s].normal;
+        Plane::FromPointNormal(e.centroid, e.normal, &e.plane);
+        e.exitance = m.Exitance();
+        emitters_.push_back(std::move(e));
       }
-    }
+      pieces_.push_back(std::move(p));
+    });
     AABB box = bounds;
     const Vec3 pad(std::max(1e-6, 1e-6 * box.Diagonal()));
     grid_ = VoxelGrid(AABB{box.lo - pad, box.hi + pad});
@@ -910,17 +898,28 @@ class Renderer {
 
 }  // namespace
 
-Camera ParseCameraSpec(const std::string& text) {
+namespace {
+
+// Comma-separated finite numbers (≥ 0 when `non_negative`); UsageError naming `option` otherwise.
+std::vector<double> ParseNumberList(const std::string& text, const char* option, bool non_negative) {
   std::vector<double> v;
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {
     char* end = nullptr;
     const double d = std::strtod(item.c_str(), &end);
-    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(d))
-      throw UsageError("--camera '" + text + "': '" + item + "' is not a finite number");
+    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(d) || (non_negative && d < 0))
+      throw UsageError(std::string(option) + " '" + text + "': '" + item + "' is not a finite number" +
+                       (non_negative ? " ≥ 0" : ""));
     v.push_back(d);
   }
+  return v;
+}
+
+}  // namespace
+
+Camera ParseCameraSpec(const std::string& text) {
+  const std::vector<double> v = ParseNumberList(text, "--camera", false);
   if (v.size() != 6 && v.size() != 9)
     throw UsageError("--camera '" + text + "': expected ex,ey,ez,tx,ty,tz[,ux,uy,uz] (6 or 9 numbers), got " +
                      std::to_string(v.size()));
@@ -991,16 +990,7 @@ void ParseRenderCrop(const std::string& text, RenderOptions* options) {
 }
 
 Vec3 ParseBackground(const std::string& text) {
-  std::vector<double> v;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    char* end = nullptr;
-    const double d = std::strtod(item.c_str(), &end);
-    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(d) || d < 0)
-      throw UsageError("--background '" + text + "': '" + item + "' is not a finite radiance ≥ 0");
-    v.push_back(d);
-  }
+  const std::vector<double> v = ParseNumberList(text, "--background", true);
   if (v.size() != 3) throw UsageError("--background '" + text + "': expected R,G,B (3 numbers)");
   return Vec3(v[0], v[1], v[2]);
 }

@@ -62,6 +62,22 @@ struct Scene {
   }
 };
 
+/// Calls f(surface index, vertices) for every convex piece of the scene: a convex surface whole,
+/// a concave one as the triangles of its triangulation. The pieces are what the shadow pyramids
+/// and the display pass test rays and shafts against.
+template <typename F>
+void ForEachConvexPiece(const Scene& scene, F&& f) {
+  for (uint32_t s = 0; s < scene.surfaces.size(); ++s) {
+    const Surface& surface = scene.surfaces[s];
+    if (surface.convex) {
+      f(s, surface.polygon);
+    } else {
+      for (const auto& t : surface.triangles)
+        f(s, std::vector<Vec3>{surface.polygon[t[0]], surface.polygon[t[1]], surface.polygon[t[2]]});
+    }
+  }
+}
+
 /// Computes normal, area, convexity and triangulation of a freshly read polygon.
 /// Returns false (and leaves *why filled) when the polygon must be dropped:
 /// fewer than 3 distinct vertices or zero area. Throws InputError for NaN/inf.

@@ -8,8 +8,10 @@
 //     to within one leaf; one ray per pixel misses it in most rows.
 //   - Pixels the beams decide as uniform equal a brute-force ray through the pixel centre with the
 //     same shading (the bundled office).
-//   - The Cornell box with beams matches supersample at the same depth (relative RMSE below 2 %),
-//     and the picture does not depend on the thread count.
+//   - The Cornell box with beams matches supersample at the same depth: relative RMSE below 0.5 %
+//     at the same sampling (measured 0.07 % at 96 × 96; 0.02 % at 256 × 256 with
+//     bench/compare_images.py), below 1 % with the default 4× penumbra samples (measured 0.3 %,
+//     the penumbrae's noise); the picture does not depend on the thread count.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -257,14 +259,14 @@ TEST(RenderBeams, CornellBoxMatchesSupersampleAndThreads) {
   ss.mode = RenderMode::kSupersample;
   const ImageRGB b = Render(*s, camera, ss, &ss_stats);
   const double rmse = RelativeRmse(a, b);
-  EXPECT_LT(rmse, 0.02) << "beams vs supersample, relative RMSE";
+  EXPECT_LT(rmse, 0.005) << "beams vs supersample, relative RMSE";
   // The beams cast far fewer rays than brute force for the same picture.
   EXPECT_LT(beam_stats.RenderRays() * 3, ss_stats.RenderRays());
   EXPECT_EQ(ss_stats.primary_rays, uint64_t(96 * 96 * 64));
   // The default spends 4× the shadow samples in the penumbrae: still the same picture, less noise.
   RenderOptions refined = beams;
   refined.penumbra_refine = 1;
-  EXPECT_LT(RelativeRmse(Render(*s, camera, refined), b), 0.02);
+  EXPECT_LT(RelativeRmse(Render(*s, camera, refined), b), 0.01);
 }
 
 TEST(RenderOptions, BadValuesAreUsageErrors) {

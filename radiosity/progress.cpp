@@ -41,6 +41,27 @@ void ProgressBar::Update(double unshot_fraction, double target, uint64_t shots) 
   std::fflush(stderr);
 }
 
+void ProgressBar::UpdateFraction(double fraction, const std::string& detail) {
+  if (!enabled_) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (drawn_ && now - last_draw_ < std::chrono::milliseconds(100) && fraction < 1) return;
+  last_draw_ = now;
+  drawn_ = true;
+  const double progress = std::clamp(fraction, 0.0, 1.0);
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  char eta[32] = "--";
+  if (progress > 0.02 && progress < 1)
+    std::snprintf(eta, sizeof eta, "%.0fs", elapsed * (1 - progress) / progress);
+  constexpr int kWidth = 30;
+  const int filled = int(progress * kWidth);
+  std::string bar(size_t(filled), '=');
+  if (filled < kWidth) bar += '>';
+  bar.resize(kWidth, ' ');
+  std::fprintf(stderr, "\r%s [%s] %5.1f%% | %s | ETA %s   ", label_.c_str(), bar.c_str(), 100 * progress,
+               detail.c_str(), eta);
+  std::fflush(stderr);
+}
+
 void ProgressBar::Finish() {
   if (enabled_ && drawn_) std::fprintf(stderr, "\n");
   drawn_ = false;

@@ -2,7 +2,8 @@
 //
 // Shows the unshot fraction on a log scale between its start and the
 // convergence target, shots per second and an ETA extrapolated from the
-// recent exponential decay of the unshot power. Draws to stderr only when
+// recent exponential decay of the unshot power (or, for the display pass, the
+// fraction of tiles rendered and a linear ETA). Draws to stderr only when
 // stderr is a terminal and the caller did not ask for quiet; redraws at most
 // ten times a second.
 #pragma once
@@ -19,6 +20,9 @@ class ProgressBar {
   explicit ProgressBar(bool enabled, std::string label = "solve");
   static bool AutoEnabled(bool quiet);
   void Update(double unshot_fraction, double target, uint64_t shots);
+  /// Linear progress (e.g. the display pass: tiles done / tiles), with an ETA; `detail` is shown
+  /// after the bar.
+  void UpdateFraction(double fraction, const std::string& detail);
   void Finish();
 
  private:

@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -371,6 +372,9 @@ class Renderer {
     const int tiles_x = (cx1 - cx0 + kTilePixels - 1) / kTilePixels;
     const int tiles_y = (cy1 - cy0 + kTilePixels - 1) / kTilePixels;
     tbb::enumerable_thread_specific<ThreadScratch> scratch;
+    std::atomic<size_t> tiles_done{0};
+    std::mutex progress_mutex;
+    const size_t tile_count = size_t(tiles_x) * size_t(tiles_y);
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
                       [&](const tbb::blocked_range<int>& range) {
       ThreadScratch& local = scratch.local();
@@ -383,6 +387,11 @@ class Renderer {
           BeamTile(px0, py0, px1, py1, &local);
         else
           SupersampleTile(px0, py0, px1, py1, &local);
+        const size_t done = ++tiles_done;
+        if (options_.progress && progress_mutex.try_lock()) {
+          options_.progress(done, tile_count);
+          progress_mutex.unlock();
+        }
       }
     });
     RenderStatistics total;

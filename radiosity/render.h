@@ -34,6 +34,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -91,6 +92,8 @@ struct RenderOptions {
   /// supersample reference's sampling everywhere.
   int penumbra_refine = 1;
   double ray_epsilon = 0;          ///< shadow-ray offset, metres (RayEpsilon(scene) if ≤ 0)
+  /// Called with (tiles done, tiles) as tiles finish, by one worker at a time (a progress bar).
+  std::function<void(size_t, size_t)> progress;
 };
 
 /// "x,y,w,h" (pixels, inside the image) → options->crop_*; UsageError naming --render-crop otherwise.

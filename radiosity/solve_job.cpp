@@ -352,7 +352,13 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
     render.seed = options.solver.seed;
     render.ray_epsilon = ray_epsilon;
     render.grid = options.cull_options.grid;
+    ProgressBar render_bar(options.progress && ProgressBar::AutoEnabled(options.quiet), "render");
+    render.progress = [&](size_t done, size_t total) {
+      render_bar.UpdateFraction(double(done) / double(total),
+                                std::to_string(done) + "/" + std::to_string(total) + " tiles");
+    };
     picture = RenderImage(scene, mesh, solver, *visibility, camera, render, &render_stats);
+    render_bar.Finish();
   }
 
   // Statistics.

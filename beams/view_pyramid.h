@@ -5,8 +5,8 @@
 // side planes through the apex (inside = Eval > 0). The display pass (Ghazanfarpour & Hasenfratz
 // 1998; ALGORITHMS.md §5) positions every candidate convex polygon against it without clipping:
 //   kOut     all of P's vertices lie outside one side plane of the pyramid, or all four corner rays
-//            lie outside one plane through the eye and an edge of P (the cone from the eye over P is
-//            the intersection of those half-spaces), or the eye lies in P's plane (P is seen
+//            lie outside one plane through the eye and an edge of P (the cone from the eye over P
+//            is the intersection of those half-spaces), or the eye lies in P's plane (P is seen
 //            edge-on and covers no solid angle);
 //   kCover   all four corner rays hit P strictly inside (then every ray of the region does: the
 //            region's section by P's plane is the convex hull of the four hits, inside convex P);
@@ -33,9 +33,10 @@ namespace beamrad {
 
 struct ViewPyramid {
   Vec3 apex{0.0};
-  std::array<Vec3, 4> corner{};  ///< corner ray directions (any length), counter-clockwise from the eye
-  std::array<Plane, 4> side{};   ///< side planes through the apex, unit normals, inside = Eval > 0
-  bool valid = false;            ///< false for degenerate (zero-area) or non-finite corners
+  std::array<Vec3, 4>
+      corner{};  ///< corner ray directions (any length), counter-clockwise from the eye
+  std::array<Plane, 4> side{};  ///< side planes through the apex, unit normals, inside = Eval > 0
+  bool valid = false;           ///< false for degenerate (zero-area) or non-finite corners
 };
 
 /// The pyramid from `apex` through the four corner directions (either winding; the side planes are

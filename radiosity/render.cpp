@@ -113,7 +113,8 @@ class ElementLocator {
   ElementLocator(const Scene& scene, const Mesh& mesh) : mesh_(mesh) {
     surfaces_.resize(scene.surfaces.size());
     std::vector<std::vector<uint32_t>> elements(scene.surfaces.size());
-    for (uint32_t e = 0; e < mesh.elements.size(); ++e) elements[mesh.elements[e].surface].push_back(e);
+    for (uint32_t e = 0; e < mesh.elements.size(); ++e)
+      elements[mesh.elements[e].surface].push_back(e);
     for (uint32_t s = 0; s < scene.surfaces.size(); ++s) {
       SurfaceBins& b = surfaces_[s];
       const Surface& surface = scene.surfaces[s];
@@ -122,7 +123,8 @@ class ElementLocator {
       const Vec3 n = surface.normal;
       Vec3 u = surface.polygon[1] - surface.polygon[0];
       u -= Dot(u, n) * n;
-      if (!(Length(u) > 0)) u = std::fabs(n.x) < 0.9 ? Cross(n, Vec3(1, 0, 0)) : Cross(n, Vec3(0, 1, 0));
+      if (!(Length(u) > 0))
+        u = std::fabs(n.x) < 0.9 ? Cross(n, Vec3(1, 0, 0)) : Cross(n, Vec3(0, 1, 0));
       b.u = Normalize(u);
       b.v = Cross(n, b.u);
       double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
@@ -200,7 +202,8 @@ class ElementLocator {
       const double ax = Dot(p0 - b.origin, b.u), ay = Dot(p0 - b.origin, b.v);
       const double bx = Dot(p1 - b.origin, b.u), by = Dot(p1 - b.origin, b.v);
       const double ex = bx - ax, ey = by - ay, len2 = ex * ex + ey * ey;
-      const double t = len2 > 0 ? std::clamp(((px - ax) * ex + (py - ay) * ey) / len2, 0.0, 1.0) : 0.0;
+      const double t =
+          len2 > 0 ? std::clamp(((px - ax) * ex + (py - ay) * ey) / len2, 0.0, 1.0) : 0.0;
       best = std::min(best, std::hypot(px - ax - t * ex, py - ay - t * ey));
     }
     return best;
@@ -377,23 +380,25 @@ class Renderer {
     const size_t tile_count = size_t(tiles_x) * size_t(tiles_y);
     tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
                       [&](const tbb::blocked_range<int>& range) {
-      ThreadScratch& local = scratch.local();
-      local.mailbox.Resize(pieces_.size());
-      local.rays.Configure(&pieces_, &visibility_, ray_epsilon_, margin_);
-      for (int tile = range.begin(); tile != range.end(); ++tile) {
-        const int px0 = cx0 + (tile % tiles_x) * kTilePixels, py0 = cy0 + (tile / tiles_x) * kTilePixels;
-        const int px1 = std::min(px0 + kTilePixels, cx1), py1 = std::min(py0 + kTilePixels, cy1);
-        if (options_.mode == RenderMode::kBeams)
-          BeamTile(px0, py0, px1, py1, &local);
-        else
-          SupersampleTile(px0, py0, px1, py1, &local);
-        const size_t done = ++tiles_done;
-        if (options_.progress && progress_mutex.try_lock()) {
-          options_.progress(done, tile_count);
-          progress_mutex.unlock();
-        }
-      }
-    });
+                        ThreadScratch& local = scratch.local();
+                        local.mailbox.Resize(pieces_.size());
+                        local.rays.Configure(&pieces_, &visibility_, ray_epsilon_, margin_);
+                        for (int tile = range.begin(); tile != range.end(); ++tile) {
+                          const int px0 = cx0 + (tile % tiles_x) * kTilePixels,
+                                    py0 = cy0 + (tile / tiles_x) * kTilePixels;
+                          const int px1 = std::min(px0 + kTilePixels, cx1),
+                                    py1 = std::min(py0 + kTilePixels, cy1);
+                          if (options_.mode == RenderMode::kBeams)
+                            BeamTile(px0, py0, px1, py1, &local);
+                          else
+                            SupersampleTile(px0, py0, px1, py1, &local);
+                          const size_t done = ++tiles_done;
+                          if (options_.progress && progress_mutex.try_lock()) {
+                            options_.progress(done, tile_count);
+                            progress_mutex.unlock();
+                          }
+                        }
+                      });
     RenderStatistics total;
     for (const ThreadScratch& local : scratch) {
       total.primary_rays += local.stats.primary_rays;
@@ -468,7 +473,8 @@ class Renderer {
       const Element& el = mesh_.elements[element];
       for (int k = 0; k < el.count; ++k) indirect += w[k] * solver_.IndirectIrradiance()[el.v[k]];
     }
-    Vec3 radiance = material.emission + material.reflectance * (direct + indirect + ambient_) / M_PI;
+    Vec3 radiance =
+        material.emission + material.reflectance * (direct + indirect + ambient_) / M_PI;
     if (options_.wireframe && locator_.Locate(s, x, &element, w)) {
       // About one pixel at x's distance.
       const double footprint = Length(x - eye_) * 2.0 * half_h_ / options_.height;
@@ -545,26 +551,28 @@ class Renderer {
       std::vector<uint32_t>& list = state.list;
       bool too_many = false;
       local->mailbox.NextBeam();
-      grid_.ForEachVoxelInBoundedPolytope(shaft.polytope, shaft.bounds, 0, [&](uint32_t voxel, bool) {
-        if (too_many) return;
-        for (uint32_t id : grid_.Items(voxel)) {
-          if (!local->mailbox.FirstVisit(id)) continue;
-          const Piece& p = pieces_[id];
-          if (p.surface == s || p.surface == e.surface) continue;
-          double front = -INFINITY, above = -INFINITY;
-          for (const Vec3& v : p.vertices) {
-            front = std::max(front, e.plane.Eval(v));
-            above = std::max(above, own.Eval(v));
-          }
-          if (front < -margin_ || above < -margin_) continue;
-          if (!MayTouch(id, shaft)) continue;
-          list.push_back(id);
-          if (list.size() > kShadowListLimit) {
-            too_many = true;
-            return;
-          }
-        }
-      });
+      grid_.ForEachVoxelInBoundedPolytope(shaft.polytope, shaft.bounds, 0,
+                                          [&](uint32_t voxel, bool) {
+                                            if (too_many) return;
+                                            for (uint32_t id : grid_.Items(voxel)) {
+                                              if (!local->mailbox.FirstVisit(id)) continue;
+                                              const Piece& p = pieces_[id];
+                                              if (p.surface == s || p.surface == e.surface)
+                                                continue;
+                                              double front = -INFINITY, above = -INFINITY;
+                                              for (const Vec3& v : p.vertices) {
+                                                front = std::max(front, e.plane.Eval(v));
+                                                above = std::max(above, own.Eval(v));
+                                              }
+                                              if (front < -margin_ || above < -margin_) continue;
+                                              if (!MayTouch(id, shaft)) continue;
+                                              list.push_back(id);
+                                              if (list.size() > kShadowListLimit) {
+                                                too_many = true;
+                                                return;
+                                              }
+                                            }
+                                          });
       if (too_many) {
         state.light = Light::kRays;
         state.embree = true;
@@ -608,7 +616,8 @@ class Renderer {
 
   // Shadow states of piece `piece` for the pixel (px, py), from the pixel's cache.
   const ShadowStates* PixelStates(int px, int py, uint32_t piece, PixelCache* cache,
-                                  ThreadScratch* local, ShadowStates* fallback, const Region& leaf) {
+                                  ThreadScratch* local, ShadowStates* fallback,
+                                  const Region& leaf) {
     for (const auto& entry : cache->entries)
       if (entry.first == piece) return &entry.second;
     const Region pixel{px * leaves_, py * leaves_, (px + 1) * leaves_, (py + 1) * leaves_};
@@ -674,7 +683,8 @@ class Renderer {
   }
 
   // Shades a region whose visible piece is `front`, with shadow states `states`.
-  void ShadeRegion(const Region& r, uint32_t front, const ShadowStates& states, ThreadScratch* local) {
+  void ShadeRegion(const Region& r, uint32_t front, const ShadowStates& states,
+                   ThreadScratch* local) {
     const uint32_t s = pieces_[front].surface;
     const Plane& plane = pieces_[front].test.plane;
     auto point_at = [&](double lx, double ly, Vec3* x) {
@@ -714,14 +724,15 @@ class Renderer {
         double sx, sy;
         LeafSample(lx, ly, &sx, &sy);
         if (point_at(sx, sy, &x))
-          AddToPixels(Region{lx, ly, lx + 1, ly + 1}, Shade(x, s, &states, PixelSeed(px, py, sample), local));
+          AddToPixels(Region{lx, ly, lx + 1, ly + 1},
+                      Shade(x, s, &states, PixelSeed(px, py, sample), local));
       }
   }
 
   void Split(const Region& r, std::vector<Region>* parts) const {
     auto cut = [&](int a0, int a1) {
       const int w = a1 - a0;
-      if (w <= 1) return a0;  // no cut
+      if (w <= 1) return a0;                                     // no cut
       if (w > leaves_) return a0 + (w / leaves_ / 2) * leaves_;  // pixel-aligned
       return a0 + w / 2;
     };
@@ -742,7 +753,8 @@ class Renderer {
     const bool leaf = r.x1 - r.x0 == 1 && r.y1 - r.y0 == 1;
     PixelCache own_cache;
     // Shadow states of the pieces seen inside one pixel are shared by its sub-regions.
-    if (!cache && SubPixel(r) && r.x1 - r.x0 == leaves_ && r.y1 - r.y0 == leaves_) cache = &own_cache;
+    if (!cache && SubPixel(r) && r.x1 - r.x0 == leaves_ && r.y1 - r.y0 == leaves_)
+      cache = &own_cache;
     const ViewPyramid pyramid = RegionPyramid(r);
     std::vector<uint32_t> kept;
     kept.reserve(inherited.size());
@@ -752,12 +764,13 @@ class Renderer {
     std::vector<uint32_t> cover_piece;
     for (uint32_t id : inherited) {
       CornerHits hits;
-      const PyramidRelation rel = ClassifyAgainstPyramid(pyramid, pieces_[id].test, pieces_[id].vertices,
-                                                         plane_eps_, &hits);
+      const PyramidRelation rel = ClassifyAgainstPyramid(pyramid, pieces_[id].test,
+                                                         pieces_[id].vertices, plane_eps_, &hits);
       if (rel == PyramidRelation::kOut) continue;
       kept.push_back(id);
       if (rel == PyramidRelation::kCover) {
-        covers.push_back({std::max({hits.t[0], hits.t[1], hits.t[2], hits.t[3]}), uint32_t(cover_hits.size())});
+        covers.push_back(
+            {std::max({hits.t[0], hits.t[1], hits.t[2], hits.t[3]}), uint32_t(cover_hits.size())});
         cover_hits.push_back(hits);
         cover_piece.push_back(id);
       }
@@ -782,7 +795,8 @@ class Renderer {
       const uint32_t id = cover_piece[cover.second];
       bool in_front = true;
       for (uint32_t other : kept)
-        if (other != id && !InFrontOfPlane(cover_hits[cover.second], eye_, pieces_[other].test.plane, plane_eps_)) {
+        if (other != id && !InFrontOfPlane(cover_hits[cover.second], eye_,
+                                           pieces_[other].test.plane, plane_eps_)) {
           in_front = false;
           break;
         }
@@ -910,16 +924,18 @@ class Renderer {
 namespace {
 
 // Comma-separated finite numbers (≥ 0 when `non_negative`); UsageError naming `option` otherwise.
-std::vector<double> ParseNumberList(const std::string& text, const char* option, bool non_negative) {
+std::vector<double> ParseNumberList(const std::string& text, const char* option,
+                                    bool non_negative) {
   std::vector<double> v;
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {
     char* end = nullptr;
     const double d = std::strtod(item.c_str(), &end);
-    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(d) || (non_negative && d < 0))
-      throw UsageError(std::string(option) + " '" + text + "': '" + item + "' is not a finite number" +
-                       (non_negative ? " ≥ 0" : ""));
+    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(d) ||
+        (non_negative && d < 0))
+      throw UsageError(std::string(option) + " '" + text + "': '" + item +
+                       "' is not a finite number" + (non_negative ? " ≥ 0" : ""));
     v.push_back(d);
   }
   return v;
@@ -930,7 +946,8 @@ std::vector<double> ParseNumberList(const std::string& text, const char* option,
 Camera ParseCameraSpec(const std::string& text) {
   const std::vector<double> v = ParseNumberList(text, "--camera", false);
   if (v.size() != 6 && v.size() != 9)
-    throw UsageError("--camera '" + text + "': expected ex,ey,ez,tx,ty,tz[,ux,uy,uz] (6 or 9 numbers), got " +
+    throw UsageError("--camera '" + text +
+                     "': expected ex,ey,ez,tx,ty,tz[,ux,uy,uz] (6 or 9 numbers), got " +
                      std::to_string(v.size()));
   Camera camera;
   camera.eye = Vec3(v[0], v[1], v[2]);
@@ -939,7 +956,8 @@ Camera ParseCameraSpec(const std::string& text) {
   if (!(Length(camera.target - camera.eye) > 0))
     throw UsageError("--camera '" + text + "': the eye and the target coincide");
   if (!(Length(Cross(camera.target - camera.eye, camera.up)) > 0))
-    throw UsageError("--camera '" + text + "': the up vector is zero or parallel to the view direction");
+    throw UsageError("--camera '" + text +
+                     "': the up vector is zero or parallel to the view direction");
   return camera;
 }
 
@@ -950,8 +968,9 @@ bool FindSceneCameraText(const std::string& scene_path, std::string* spec) {
     const size_t at = line.find("camera:");
     if (line.empty() || line[0] != '#' || at == std::string::npos) continue;
     std::string rest = line.substr(at + 7);
-    rest.erase(std::remove_if(rest.begin(), rest.end(), [](unsigned char c) { return std::isspace(c); }),
-               rest.end());
+    rest.erase(
+        std::remove_if(rest.begin(), rest.end(), [](unsigned char c) { return std::isspace(c); }),
+        rest.end());
     *spec = rest;
     return true;
   }
@@ -991,7 +1010,8 @@ void ParseRenderCrop(const std::string& text, RenderOptions* options) {
   if (std::sscanf(text.c_str(), "%d,%d,%d,%d%c", &x, &y, &w, &h, &tail) != 4 || x < 0 || y < 0 ||
       w <= 0 || h <= 0 || x + w > options->width || y + h > options->height)
     throw UsageError("--render-crop '" + text + "': expected x,y,w,h with w, h > 0 inside the " +
-                     std::to_string(options->width) + "x" + std::to_string(options->height) + " image");
+                     std::to_string(options->width) + "x" + std::to_string(options->height) +
+                     " image");
   options->crop_x0 = x;
   options->crop_y0 = y;
   options->crop_x1 = x + w;

@@ -12,10 +12,10 @@
 //                section to the emitter, beams/shaft.h) or shadowed (the section inside one
 //                candidate's umbra, beams/umbra.h). Uniform regions are shaded pixel by pixel with
 //                no ray at all; *empty* regions get the background; the others split in four
-//                (Warnock) down to 1/2^D of a pixel per side (D = aa_depth), and each leaf casts one
-//                ray through its centre against its inherited list. A pixel is the area-weighted
-//                mean of its regions and leaves, so an object narrower than a pixel keeps its
-//                coverage to within a leaf, and a thin shadow is found by the shafts.
+//                (Warnock) down to 1/2^D of a pixel per side (D = aa_depth), and each leaf casts
+//                one ray through its centre against its inherited list. A pixel is the
+//                area-weighted mean of its regions and leaves, so an object narrower than a pixel
+//                keeps its coverage to within a leaf, and a thin shadow is found by the shafts.
 //   kSupersample the brute-force reference: (2^D)² rays per pixel, one jittered in each cell of the
 //                2^D × 2^D grid, closest hit by Embree, shadow rays by Embree for every emitter.
 //
@@ -78,12 +78,12 @@ struct RenderOptions {
   int width = 800, height = 600;
   int aa_depth = 3;  ///< levels below the pixel: leaves of 1/2^D pixel per side (3: 8 × 8)
   RenderMode mode = RenderMode::kBeams;
-  Vec3 background{0.0};  ///< radiance where no surface is seen
+  Vec3 background{0.0};    ///< radiance where no surface is seen
   bool wireframe = false;  ///< darken the element edges (about one pixel wide)
   bool jitter = true;      ///< supersample: jitter inside each cell (false: cell centres; tests)
   /// Render only the pixels [x0, x1) × [y0, y1) (the others stay black); all zero: the whole image.
   int crop_x0 = 0, crop_y0 = 0, crop_x1 = 0, crop_y1 = 0;
-  int grid = 0;            ///< voxel grid resolution of the candidate pieces (0: automatic)
+  int grid = 0;  ///< voxel grid resolution of the candidate pieces (0: automatic)
   uint64_t seed = 1;
   SourceSamplingOptions sampling;  ///< shadow-ray samples on the emitters (the solver's)
   /// Beams only: extra source-subdivision levels (4× the samples per level) for the shading points
@@ -91,23 +91,24 @@ struct RenderOptions {
   /// those rays against short candidate lists, so they can spend more samples there; 0 gives the
   /// supersample reference's sampling everywhere.
   int penumbra_refine = 1;
-  double ray_epsilon = 0;          ///< shadow-ray offset, metres (RayEpsilon(scene) if ≤ 0)
+  double ray_epsilon = 0;  ///< shadow-ray offset, metres (RayEpsilon(scene) if ≤ 0)
   /// Called with (tiles done, tiles) as tiles finish, by one worker at a time (a progress bar).
   std::function<void(size_t, size_t)> progress;
 };
 
-/// "x,y,w,h" (pixels, inside the image) → options->crop_*; UsageError naming --render-crop otherwise.
+/// "x,y,w,h" (pixels, inside the image) → options->crop_*; UsageError naming --render-crop
+/// otherwise.
 void ParseRenderCrop(const std::string& text, RenderOptions* options);
 
 struct RenderStatistics {
   double time_s = 0;
-  uint64_t primary_rays = 0;    ///< leaf rays (beams) or pixel sample rays (supersample)
-  uint64_t shadow_rays = 0;     ///< shadow rays cast (list-tested and Embree)
+  uint64_t primary_rays = 0;  ///< leaf rays (beams) or pixel sample rays (supersample)
+  uint64_t shadow_rays = 0;   ///< shadow rays cast (list-tested and Embree)
   uint64_t shadow_rays_embree = 0;
-  uint64_t regions = 0;         ///< regions classified (beams)
-  uint64_t shadow_shafts = 0;   ///< shadow pyramids built (beams)
-  uint64_t pixels_uniform = 0;  ///< pixels covered by one uniform region (no subdivision, no ray)
-  uint64_t pixels = 0;          ///< pixels rendered (the crop's)
+  uint64_t regions = 0;           ///< regions classified (beams)
+  uint64_t shadow_shafts = 0;     ///< shadow pyramids built (beams)
+  uint64_t pixels_uniform = 0;    ///< pixels covered by one uniform region (no subdivision, no ray)
+  uint64_t pixels = 0;            ///< pixels rendered (the crop's)
   uint64_t candidates_total = 0;  ///< candidates gathered per tile, summed
   uint64_t tiles = 0;
   uint64_t RenderRays() const { return primary_rays + shadow_rays; }

@@ -3,11 +3,12 @@
 // For random pyramids and random convex polygons, thousands of rays inside each pyramid check
 // that kOut polygons are hit by none of them, kCover polygons by all of them, and that a covering
 // polygon said to be in front of a plane is nearer than that plane along every ray.
+#include "beams/view_pyramid.h"
+
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "beams/view_pyramid.h"
 #include "random_geometry.h"
 
 namespace beamrad {
@@ -45,7 +46,8 @@ TEST(ViewPyramid, ClassificationAgreesWithRays) {
     const Vec3 mean = pyramid.corner[0] + pyramid.corner[1] + pyramid.corner[2] + pyramid.corner[3];
     // Polygons near the pyramid's axis, at random depths (some behind the eye), of every size.
     const double depth = Uniform(rng, -1.0, 4.0);
-    const Vec3 center = pyramid.apex + depth * Normalize(mean) + Uniform(rng, 0, 0.5) * RandomUnit(rng);
+    const Vec3 center =
+        pyramid.apex + depth * Normalize(mean) + Uniform(rng, 0, 0.5) * RandomUnit(rng);
     const std::vector<Vec3> polygon =
         RandomConvexPolygon(rng, center, RandomUnit(rng), Uniform(rng, 0.01, 2.0));
     ListPiece piece;
@@ -89,9 +91,11 @@ TEST(ViewPyramid, CoverInFrontOfPlaneIsNearerAlongEveryRay) {
     ListPiece piece;
     ASSERT_TRUE(MakeListPiece(cover, &piece));
     CornerHits hits;
-    if (ClassifyAgainstPyramid(pyramid, piece, cover, 1e-9, &hits) != PyramidRelation::kCover) continue;
+    if (ClassifyAgainstPyramid(pyramid, piece, cover, 1e-9, &hits) != PyramidRelation::kCover)
+      continue;
     Plane other;
-    ASSERT_TRUE(Plane::FromPointNormal(pyramid.apex + Uniform(rng, 0.2, 4) * RandomUnit(rng), RandomUnit(rng), &other));
+    ASSERT_TRUE(Plane::FromPointNormal(pyramid.apex + Uniform(rng, 0.2, 4) * RandomUnit(rng),
+                                       RandomUnit(rng), &other));
     if (!InFrontOfPlane(hits, pyramid.apex, other, 1e-9)) continue;
     ++checked;
     for (int r = 0; r < 200; ++r) {
@@ -100,15 +104,17 @@ TEST(ViewPyramid, CoverInFrontOfPlaneIsNearerAlongEveryRay) {
       ASSERT_TRUE(std::isfinite(t_cover));
       const double denom = Dot(other.n, d);
       const double t_plane = denom != 0 ? -other.Eval(pyramid.apex) / denom : INFINITY;
-      if (t_plane > 0) EXPECT_LT(t_cover, t_plane) << "trial " << trial;
+      if (t_plane > 0) {
+        EXPECT_LT(t_cover, t_plane) << "trial " << trial;
+      }
     }
   }
   EXPECT_GT(checked, 200);
 }
 
 TEST(ViewPyramid, EdgeOnPolygonIsOut) {
-  const ViewPyramid p = MakeViewPyramid(Vec3(0.0), {Vec3(-0.1, 1, -0.1), Vec3(0.1, 1, -0.1),
-                                                   Vec3(0.1, 1, 0.1), Vec3(-0.1, 1, 0.1)});
+  const ViewPyramid p = MakeViewPyramid(
+      Vec3(0.0), {Vec3(-0.1, 1, -0.1), Vec3(0.1, 1, -0.1), Vec3(0.1, 1, 0.1), Vec3(-0.1, 1, 0.1)});
   // The plane z = 0 through the eye: seen edge-on.
   const std::vector<Vec3> flat = {Vec3(-1, 1, 0), Vec3(1, 1, 0), Vec3(1, 3, 0), Vec3(-1, 3, 0)};
   ListPiece piece;
@@ -119,7 +125,8 @@ TEST(ViewPyramid, EdgeOnPolygonIsOut) {
   ASSERT_TRUE(MakeListPiece(wall, &piece));
   EXPECT_EQ(ClassifyAgainstPyramid(p, piece, wall, 1e-9), PyramidRelation::kCover);
   // The same wall behind the eye.
-  const std::vector<Vec3> behind = {Vec3(-1, -2, -1), Vec3(1, -2, -1), Vec3(1, -2, 1), Vec3(-1, -2, 1)};
+  const std::vector<Vec3> behind = {Vec3(-1, -2, -1), Vec3(1, -2, -1), Vec3(1, -2, 1),
+                                    Vec3(-1, -2, 1)};
   ASSERT_TRUE(MakeListPiece(behind, &piece));
   EXPECT_EQ(ClassifyAgainstPyramid(p, piece, behind, 1e-9), PyramidRelation::kOut);
 }

@@ -12,6 +12,8 @@
 //     at the same sampling (measured 0.07 % at 96 × 96; 0.02 % at 256 × 256 with
 //     bench/compare_images.py), below 1 % with the default 4× penumbra samples (measured 0.3 %,
 //     the penumbrae's noise); the picture does not depend on the thread count.
+#include "radiosity/render.h"
+
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -22,7 +24,6 @@
 
 #include "../physics/test_scenes.h"
 #include "radiosity/error.h"
-#include "radiosity/render.h"
 #include "radiosity/scene_io.h"
 #include "radiosity/solve_job.h"
 
@@ -76,8 +77,8 @@ Scene StripScene(double width, double x_center) {
   const uint32_t wall = b.AddMaterial("wall", Vec3(0.0), Vec3(1.0));
   const uint32_t black = b.AddMaterial("black", Vec3(0.0));
   b.AddRect(1, 0.0, Vec3(-10, 0, -10), Vec3(10, 0, 12), -1, wall, "wall");
-  b.AddRect(1, -2.0, Vec3(x_center - 0.5 * width, -2, -10), Vec3(x_center + 0.5 * width, -2, 12), -1,
-            black, "strip");
+  b.AddRect(1, -2.0, Vec3(x_center - 0.5 * width, -2, -10), Vec3(x_center + 0.5 * width, -2, 12),
+            -1, black, "strip");
   return b.scene();
 }
 
@@ -94,7 +95,8 @@ TEST(RenderPole, StripNarrowerThanAQuarterPixelIsInEveryRow) {
   for (const auto& [w, h] : {std::pair{64, 48}, std::pair{96, 72}, std::pair{160, 120}}) {
     // Metres per pixel at the strip's depth (its plane faces the eye: constant over the image).
     const double pixel_m = 3.0 * 2.0 * std::tan(0.5 * kStripFov * M_PI / 180) / h;
-    const std::unique_ptr<Solved> s = Solve(StripScene(width_px * pixel_m, 3.37 * pixel_m), 4, 2.0, 4.0);
+    const std::unique_ptr<Solved> s =
+        Solve(StripScene(width_px * pixel_m, 3.37 * pixel_m), 4, 2.0, 4.0);
     Camera camera;
     camera.eye = kStripEye;
     camera.target = Vec3(0, 0, 1);
@@ -119,7 +121,8 @@ TEST(RenderPole, StripNarrowerThanAQuarterPixelIsInEveryRow) {
     const std::vector<double> rows = RowCoverage(Render(*s, camera, one_ray));
     int missed = 0;
     for (double c : rows) missed += c < 0.5;
-    EXPECT_GT(missed, h / 2) << w << "x" << h << ": one ray per pixel should miss the strip in most rows";
+    EXPECT_GT(missed, h / 2) << w << "x" << h
+                             << ": one ray per pixel should miss the strip in most rows";
     EXPECT_LT(missed, h) << w << "x" << h << ": one ray per pixel should hit it somewhere";
   }
 }
@@ -136,7 +139,8 @@ Scene RodScene(double width, double emitter_size, bool with_rod) {
   b.AddRect(2, 0.0, Vec3(-3, -3, 0), Vec3(3, 3, 0), +1, floor, "floor");
   const double e = 0.5 * emitter_size;
   b.AddRect(2, 3.0, Vec3(-1.5 - e, -e, 3), Vec3(-1.5 + e, e, 3), -1, light, "light");
-  if (with_rod) b.AddRect(2, 1.0, Vec3(-0.5 * width, -3, 1), Vec3(0.5 * width, 3, 1), +1, black, "rod");
+  if (with_rod)
+    b.AddRect(2, 1.0, Vec3(-0.5 * width, -3, 1), Vec3(0.5 * width, 3, 1), +1, black, "rod");
   return b.scene();
 }
 
@@ -173,7 +177,8 @@ TEST(RenderPole, ShadowNarrowerThanAQuarterPixelIsInEveryRow) {
     one_ray.mode = RenderMode::kSupersample;
     int missed = 0;
     for (double d : darkening(one_ray)) missed += d < 0.5;
-    EXPECT_GT(missed, h / 2) << w << "x" << h << ": one ray per pixel should miss the shadow in most rows";
+    EXPECT_GT(missed, h / 2) << w << "x" << h
+                             << ": one ray per pixel should miss the shadow in most rows";
   }
 }
 
@@ -186,7 +191,9 @@ std::unique_ptr<Solved> SolveFile(const std::string& path, uint64_t max_shots) {
 
 Camera FileCamera(const std::string& path) {
   Camera camera;
-  EXPECT_TRUE(FindSceneCamera(path, [](const Vec3& p) { return p; }, &camera)) << path;
+  EXPECT_TRUE(FindSceneCamera(
+      path, [](const Vec3& p) { return p; }, &camera))
+      << path;
   double fov = 50;
   FindSceneFov(path, &fov);
   camera.fov_deg = fov;
@@ -254,7 +261,8 @@ TEST(RenderBeams, CornellBoxMatchesSupersampleAndThreads) {
     tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
     a2 = Render(*s, camera, beams);
   }
-  for (size_t i = 0; i < a.pixels.size(); ++i) ASSERT_EQ(a.pixels[i], a2.pixels[i]) << "pixel " << i;
+  for (size_t i = 0; i < a.pixels.size(); ++i)
+    ASSERT_EQ(a.pixels[i], a2.pixels[i]) << "pixel " << i;
   RenderOptions ss = beams;
   ss.mode = RenderMode::kSupersample;
   const ImageRGB b = Render(*s, camera, ss, &ss_stats);

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <mutex>
@@ -520,8 +521,11 @@ class Renderer {
 
   // Every emitter against the section `section` (the shading points' quadrilateral on visible
   // piece `piece`, already lifted to the shadow rays' origins).
+  // `parent`: the states of a region containing this one on the same visible piece. What it
+  // decided holds here too (this section lies inside its section: inside its empty shaft, inside
+  // its umbra, behind the same planes); only its undecided emitters are computed again.
   ShadowStates ComputeShadowStates(const std::array<Vec3, 4>& section, uint32_t piece,
-                                   ThreadScratch* local) {
+                                   ThreadScratch* local, const ShadowStates* parent = nullptr) {
     const uint32_t s = pieces_[piece].surface;
     const Vec3& n = scene_.surfaces[s].normal;
     Plane own;
@@ -531,6 +535,10 @@ class Renderer {
     for (size_t k = 0; k < emitters_.size(); ++k) {
       const Emitter& e = emitters_[k];
       EmitterState& state = states[k];
+      if (parent && (*parent)[k].light != Light::kRays) {
+        state.light = (*parent)[k].light;
+        continue;
+      }
       state.light = Light::kNone;
       if (e.surface == s) continue;
       bool any_front = false;
@@ -616,8 +624,8 @@ class Renderer {
 
   // Shadow states of piece `piece` for the pixel (px, py), from the pixel's cache.
   const ShadowStates* PixelStates(int px, int py, uint32_t piece, PixelCache* cache,
-                                  ThreadScratch* local, ShadowStates* fallback,
-                                  const Region& leaf) {
+                                  ThreadScratch* local, ShadowStates* fallback, const Region& leaf,
+                                  const ShadowStates* parent = nullptr) {
     for (const auto& entry : cache->entries)
       if (entry.first == piece) return &entry.second;
     const Region pixel{px * leaves_, py * leaves_, (px + 1) * leaves_, (py + 1) * leaves_};
@@ -633,7 +641,8 @@ class Renderer {
       }
       return fallback;
     }
-    cache->entries.emplace_back(piece, ComputeShadowStates(Lifted(hits, piece), piece, local));
+    cache->entries.emplace_back(piece,
+                                ComputeShadowStates(Lifted(hits, piece), piece, local, parent));
     return &cache->entries.back().second;
   }
 
@@ -747,8 +756,11 @@ class Renderer {
       }
   }
 
+  // `parent_states`: the shadow states of the enclosing region when its visible piece was
+  // `parent_front` (a penumbra split); they are inherited where they hold.
   void BeamRegion(const Region& r, const std::vector<uint32_t>& inherited, PixelCache* cache,
-                  ThreadScratch* local) {
+                  ThreadScratch* local, const ShadowStates* parent_states = nullptr,
+                  int parent_front = -1) {
     ++local->stats.regions;
     const bool leaf = r.x1 - r.x0 == 1 && r.y1 - r.y0 == 1;
     PixelCache own_cache;
@@ -814,14 +826,18 @@ class Renderer {
         ShadeRegion(r, id, none, local);
         return;
       }
-      if (cache) {
+      const ShadowStates* parent = parent_front == int(id) ? parent_states : nullptr;
+      if (cache && !parent) {
         ShadowStates fallback;
         const ShadowStates* states =
-            PixelStates(r.x0 / leaves_, r.y0 / leaves_, id, cache, local, &fallback, r);
+            PixelStates(r.x0 / leaves_, r.y0 / leaves_, id, cache, local, &fallback, r, parent);
         ShadeRegion(r, id, *states, local);
         return;
       }
-      ShadowStates states = ComputeShadowStates(Lifted(cover_hits[front], id), id, local);
+      ShadowStates states = ComputeShadowStates(Lifted(cover_hits[front], id), id, local, parent);
+      // Inside a pixel a penumbra is shaded leaf by leaf: splitting it further for its shadows
+      // built more shadow pyramids than it saved rays (measured on the office and the MGF
+      // corridor), so the split stops at the pixel.
       if (Decided(states) || SubPixel(r)) {
         ShadeRegion(r, id, states, local);
         return;
@@ -829,7 +845,7 @@ class Renderer {
       // A penumbra crosses the region: split it (its candidates stay the same).
       std::vector<Region> parts;
       Split(r, &parts);
-      for (const Region& part : parts) BeamRegion(part, kept, nullptr, local);
+      for (const Region& part : parts) BeamRegion(part, kept, nullptr, local, &states, int(id));
       return;
     }
     if (leaf) {

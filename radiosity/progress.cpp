@@ -13,6 +13,22 @@ ProgressBar::ProgressBar(bool enabled, std::string label)
 
 bool ProgressBar::AutoEnabled(bool quiet) { return !quiet && isatty(fileno(stderr)); }
 
+namespace {
+
+// "[=====>    ]" for progress in [0, 1], and the ETA extrapolated from the elapsed time.
+void BarAndEta(double progress, double elapsed, std::string* bar, char (&eta)[32]) {
+  std::snprintf(eta, sizeof eta, "--");
+  if (progress > 0.02 && progress < 1)
+    std::snprintf(eta, sizeof eta, "%.0fs", elapsed * (1 - progress) / progress);
+  constexpr int kWidth = 30;
+  const int filled = int(progress * kWidth);
+  bar->assign(size_t(filled), '=');
+  if (filled < kWidth) *bar += '>';
+  bar->resize(kWidth, ' ');
+}
+
+}  // namespace
+
 void ProgressBar::Update(double unshot_fraction, double target, uint64_t shots) {
   if (!enabled_) return;
   const auto now = std::chrono::steady_clock::now();
@@ -28,14 +44,9 @@ void ProgressBar::Update(double unshot_fraction, double target, uint64_t shots) 
     progress = std::clamp((std::log(start_fraction_) - std::log(unshot_fraction)) / span, 0.0, 1.0);
   else if (unshot_fraction <= 0)
     progress = 1;
-  char eta[32] = "--";
-  if (progress > 0.02 && progress < 1)
-    std::snprintf(eta, sizeof eta, "%.0fs", elapsed * (1 - progress) / progress);
-  constexpr int kWidth = 30;
-  const int filled = int(progress * kWidth);
-  std::string bar(size_t(filled), '=');
-  if (filled < kWidth) bar += '>';
-  bar.resize(kWidth, ' ');
+  std::string bar;
+  char eta[32];
+  BarAndEta(progress, elapsed, &bar, eta);
   std::fprintf(stderr, "\r%s [%s] unshot %6.3f%% | %6.1f shots/s | ETA %s   ", label_.c_str(),
                bar.c_str(), 100 * unshot_fraction, elapsed > 0 ? shots / elapsed : 0.0, eta);
   std::fflush(stderr);
@@ -48,15 +59,9 @@ void ProgressBar::UpdateFraction(double fraction, const std::string& detail) {
   last_draw_ = now;
   drawn_ = true;
   const double progress = std::clamp(fraction, 0.0, 1.0);
-  const double elapsed = std::chrono::duration<double>(now - start_).count();
-  char eta[32] = "--";
-  if (progress > 0.02 && progress < 1)
-    std::snprintf(eta, sizeof eta, "%.0fs", elapsed * (1 - progress) / progress);
-  constexpr int kWidth = 30;
-  const int filled = int(progress * kWidth);
-  std::string bar(size_t(filled), '=');
-  if (filled < kWidth) bar += '>';
-  bar.resize(kWidth, ' ');
+  std::string bar;
+  char eta[32];
+  BarAndEta(progress, std::chrono::duration<double>(now - start_).count(), &bar, eta);
   std::fprintf(stderr, "\r%s [%s] %5.1f%% | %s | ETA %s   ", label_.c_str(), bar.c_str(), 100 * progress,
                detail.c_str(), eta);
   std::fflush(stderr);

@@ -200,6 +200,31 @@ Camera FileCamera(const std::string& path) {
   return camera;
 }
 
+// Renders with `beams` and checks that every pixel flagged uniform equals the brute-force ray
+// through its centre with the same shading; returns how many were compared.
+int ExpectUniformPixelsEqualCentreRays(const Solved& s, const Camera& camera,
+                                       const RenderOptions& beams, RenderStatistics* stats,
+                                       ImageRGB* picture = nullptr) {
+  std::vector<uint8_t> uniform;
+  const ImageRGB a = Render(s, camera, beams, stats, &uniform);
+  RenderOptions centre = beams;
+  centre.mode = RenderMode::kSupersample;
+  centre.aa_depth = 0;
+  centre.jitter = false;  // the ray through the pixel centre, where uniform pixels are shaded
+  const ImageRGB c = Render(s, camera, centre);
+  int compared = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      if (!uniform[size_t(y) * a.width + x]) continue;
+      ++compared;
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(a.At(x, y)[k], c.At(x, y)[k], 1e-5 * std::fabs(c.At(x, y)[k]) + 1e-9)
+            << "pixel " << x << "," << y;
+    }
+  if (picture) *picture = a;
+  return compared;
+}
+
 TEST(RenderBeams, UniformPixelsEqualBruteForceRays) {
   const std::string path = DefaultScenePath();
   const std::unique_ptr<Solved> s = SolveFile(path, 60);
@@ -208,22 +233,7 @@ TEST(RenderBeams, UniformPixelsEqualBruteForceRays) {
   beams.width = 120;
   beams.height = 90;
   RenderStatistics stats;
-  std::vector<uint8_t> uniform;
-  const ImageRGB a = Render(*s, camera, beams, &stats, &uniform);
-  RenderOptions centre = beams;
-  centre.mode = RenderMode::kSupersample;
-  centre.aa_depth = 0;
-  centre.jitter = false;  // the ray through the pixel centre, where uniform pixels are shaded
-  const ImageRGB b = Render(*s, camera, centre);
-  int compared = 0;
-  for (int y = 0; y < a.height; ++y)
-    for (int x = 0; x < a.width; ++x) {
-      if (!uniform[size_t(y) * a.width + x]) continue;
-      ++compared;
-      for (int k = 0; k < 3; ++k)
-        ASSERT_NEAR(a.At(x, y)[k], b.At(x, y)[k], 1e-5 * std::fabs(b.At(x, y)[k]) + 1e-9)
-            << "pixel " << x << "," << y;
-    }
+  const int compared = ExpectUniformPixelsEqualCentreRays(*s, camera, beams, &stats);
   EXPECT_EQ(uint64_t(compared), stats.pixels_uniform);
   EXPECT_GT(stats.UniformFraction(), 0.7);
   EXPECT_GT(stats.shadow_shafts, 0u);
@@ -239,6 +249,36 @@ double RelativeRmse(const ImageRGB& a, const ImageRGB& b) {
     }
   const double n = 3.0 * a.pixels.size();
   return std::sqrt(se / n) / (mean / n);
+}
+
+// A room with four ceiling lights and a block on the floor: every region gets four shadow
+// pyramids, and penumbra splits inherit what their parent region decided.
+TEST(RenderBeams, SeveralEmittersUniformPixelsEqualBruteForceRays) {
+  SceneBuilder b;
+  const uint32_t white = b.AddMaterial("white", Vec3(0.6));
+  const uint32_t light = b.AddMaterial("light", Vec3(0.0), Vec3(5.0));
+  b.AddBox(Vec3(0, 0, 0), Vec3(4, 3, 2.5), /*inward=*/true, white, "room");
+  b.AddBox(Vec3(1.5, 1.0, 0), Vec3(2.3, 1.8, 0.8), /*inward=*/false, white, "block");
+  for (double x : {1.0, 3.0})
+    for (double y : {0.8, 2.2})
+      b.AddRect(2, 2.49, Vec3(x - 0.2, y - 0.2, 0), Vec3(x + 0.2, y + 0.2, 0), -1, light, "light");
+  const std::unique_ptr<Solved> s = Solve(b.scene(), 40, 0.25, 1.0);
+  Camera camera;
+  camera.eye = Vec3(0.3, 0.3, 1.6);
+  camera.target = Vec3(3.5, 2.6, 0.4);
+  camera.fov_deg = 60;
+  RenderOptions beams;
+  beams.width = 96;
+  beams.height = 72;
+  beams.penumbra_refine = 0;
+  RenderStatistics stats;
+  ImageRGB a;
+  EXPECT_GT(ExpectUniformPixelsEqualCentreRays(*s, camera, beams, &stats, &a),
+            beams.width * beams.height / 4);
+  RenderOptions ss = beams;
+  ss.mode = RenderMode::kSupersample;
+  const ImageRGB d = Render(*s, camera, ss);
+  EXPECT_LT(RelativeRmse(a, d), 0.005);
 }
 
 TEST(RenderBeams, CornellBoxMatchesSupersampleAndThreads) {

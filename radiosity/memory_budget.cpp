@@ -68,6 +68,16 @@ void AddSolveTerms(const Scene& scene, const MemoryOptions& options, MemoryEstim
                  kVoxelBytes * n * n * n;
   }
   if (options.outputs) e->outputs = kExportVertexBytes * v + kExportElementBytes * el;
+  if (options.render_pixels > 0) {
+    double pieces = 0, emitter_pieces = 0;
+    for (const Surface& s : scene.surfaces) {
+      const double n = s.convex ? 1.0 : double(s.triangles.size());
+      pieces += n;
+      if (scene.materials[s.material].IsEmitter()) emitter_pieces += n;
+    }
+    e->render = 28 * options.render_pixels + 16 * el + 12 * std::min(pieces * emitter_pieces, 4194304.0);
+    if (options.render_supersample) e->render += kEmbreeTriangleBytes * triangles;
+  }
 }
 
 std::string Count(double n) {
@@ -195,7 +205,11 @@ void CheckMemory(const MemoryEstimate& e, uint64_t max_memory, const MeshOptions
                       Count(e.vertices) + " vertices, " + Count(e.elements) + " elements, " +
                       Count(e.patches) + " patches" + sizes + "), more than --max-memory " +
                       FormatBytes(double(max_memory)) + "; use a larger " +
-                      (e.patch_bound ? "--patch-size" : "--mesh-size") + " or raise --max-memory");
+                      (e.patch_bound ? "--patch-size" : "--mesh-size") +
+                      (e.render > 0.5 * e.Total() ? ", a smaller --size (the picture alone needs " +
+                                                        FormatBytes(e.render) + ")"
+                                                  : std::string()) +
+                      " or raise --max-memory");
 }
 
 uint64_t PeakResidentBytes() {

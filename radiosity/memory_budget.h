@@ -24,6 +24,10 @@
 //   outputs   ExportMesh (127 V + 49 E) plus the larger writer's copy
 //             (VTK: ≈ 70 V + 60 E; OpenMesh: ≈ 100 V + 40 E), when meshes are written
 //   checkpoint the state copy and its serialised bytes (112 V + 96 P)
+//   render    --render (render.cpp): the image and its mask (28 per pixel with the
+//             PNG copy), the element locator (16 E), the umbra cache's table
+//             (12 per emitter-piece pair, at most 4 M pairs), and for
+//             supersample a second Embree scene (256 T)
 //   base      32 MiB: the process with its libraries, plus the scene
 // Vertices before meshing: at least E / 2 (triangles) — lower bounds
 // throughout, so the first check refuses only what certainly cannot fit.
@@ -64,13 +68,16 @@ struct MemoryOptions {
   bool outputs = true;       ///< .vtp/.ply meshes are written
   bool checkpoint = false;   ///< --checkpoint / --resume
   int bench_modes = 0;       ///< beamrad bench: modes whose radiosity is kept for the comparison
+  double render_pixels = 0;  ///< --render: width × height (0: no picture)
+  bool render_supersample = false;  ///< --render-mode supersample: a second Embree scene
 };
 
 struct MemoryEstimate {
   bool before_meshing = false;                 ///< counts are lower bounds from the surface areas
   double vertices = 0, elements = 0, patches = 0;
   double mesh = 0, solver = 0, culling = 0, visibility = 0, outputs = 0, base = 0;  ///< bytes
-  double Total() const { return mesh + solver + culling + visibility + outputs + base; }
+  double render = 0;  ///< bytes of the display pass (--render)
+  double Total() const { return mesh + solver + culling + visibility + outputs + render + base; }
   /// Whether --patch-size, not --mesh-size, decides the counts (about one element a patch).
   bool patch_bound = false;
 };

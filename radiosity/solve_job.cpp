@@ -234,6 +234,10 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   memory.threads = threads;
   memory.outputs = !options.outputs.empty();
   memory.checkpoint = !options.checkpoint_path.empty() || !options.resume_path.empty();
+  if (!options.renders.empty()) {
+    memory.render_pixels = double(options.render.width) * double(options.render.height);
+    memory.render_supersample = options.render.mode == RenderMode::kSupersample;
+  }
   CheckMemory(EstimateBeforeMeshing(scene, options.mesh, memory), max_memory, options.mesh);
   for (const std::string& line : load_warnings) std::fprintf(stderr, "%s\n", line.c_str());
   const double time_load = Seconds(t);

@@ -151,7 +151,7 @@ TEST_F(Cli, RenderWritesEveryImageWithItsStatistics) {
 TEST_F(Cli, BadRenderOptionsExitTwoAndWriteNothing) {
   const fs::path box = WriteBox();
   const std::string stats = " --stats " + (dir_ / "x.json").string();
-  for (const std::string bad : {" --render " + (dir_ / "x.jpg").string(),
+  for (const std::string& bad : std::vector<std::string>{" --render " + (dir_ / "x.jpg").string(),
                                 " --render " + (dir_ / "x.png").string() + " --camera 1,2,3",
                                 " --render " + (dir_ / "x.png").string() + " --render-mode rays",
                                 " --render " + (dir_ / "x.png").string() + " --size 10x",
@@ -163,6 +163,15 @@ TEST_F(Cli, BadRenderOptionsExitTwoAndWriteNothing) {
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
     EXPECT_FALSE(r.err.empty()) << bad;
   }
+  OnlyExpectedFiles({"box.obj", "box.mtl", "stderr.txt"});
+}
+
+TEST_F(Cli, RenderTooLargeForMaxMemoryExitsOneAndWritesNothing) {
+  const fs::path box = WriteBox();
+  const Result r = Run("solve " + box.string() + " --stats " + (dir_ / "m.json").string() + " --render " +
+                       (dir_ / "m.png").string() + " --size 8000x8000 --max-memory 500M");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("--size"), std::string::npos) << r.err;
   OnlyExpectedFiles({"box.obj", "box.mtl", "stderr.txt"});
 }
 

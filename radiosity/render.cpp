@@ -738,12 +738,15 @@ class Renderer {
       }
   }
 
+  // Warnock's split in four (or two, or none along an axis that cannot be cut). A region of
+  // whole pixels is cut on pixel boundaries only, so every part is again whole pixels or lies
+  // inside one pixel (ShadeRegion and AddToPixels rely on it); inside a pixel, halves of leaves.
   void Split(const Region& r, std::vector<Region>* parts) const {
+    const bool whole_pixels = !SubPixel(r);
     auto cut = [&](int a0, int a1) {
       const int w = a1 - a0;
-      if (w <= 1) return a0;                                     // no cut
-      if (w > leaves_) return a0 + (w / leaves_ / 2) * leaves_;  // pixel-aligned
-      return a0 + w / 2;
+      if (whole_pixels) return w >= 2 * leaves_ ? a0 + (w / leaves_ / 2) * leaves_ : a0;
+      return w > 1 ? a0 + w / 2 : a0;
     };
     const int mx = cut(r.x0, r.x1), my = cut(r.y0, r.y1);
     const int xs[3] = {r.x0, mx == r.x0 ? r.x1 : mx, r.x1};

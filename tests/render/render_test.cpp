@@ -268,8 +268,8 @@ TEST(RenderBeams, SeveralEmittersUniformPixelsEqualBruteForceRays) {
   camera.target = Vec3(3.5, 2.6, 0.4);
   camera.fov_deg = 60;
   RenderOptions beams;
-  beams.width = 96;
-  beams.height = 72;
+  beams.width = 100;  // odd tiles at the right and bottom borders (4 and 11 pixels)
+  beams.height = 75;
   beams.penumbra_refine = 0;
   RenderStatistics stats;
   ImageRGB a;

@@ -201,7 +201,7 @@ int main(int argc, char** argv) {
                     "Render the solved scene to this image (.png tone-mapped sRGB, .pfm/.hdr linear radiance); repeatable");
   solve->add_option("--camera", job.camera,
                     "ex,ey,ez,tx,ty,tz[,ux,uy,uz]: eye, target (and up) in metres; default: the scene's '# camera:' comment, else automatic");
-  solve->add_option("--fov", job.fov_deg, "Vertical field of view in degrees (default: the scene's '# fov:', else 50)");
+  solve->add_option("--fov", job.fov_deg, "Vertical field of view in degrees (default: the scene's '# fov:', else 50; 60 with the automatic camera)");
   std::string render_size = "800x600", render_mode = "beams", background;
   solve->add_option("--size", render_size, "Rendered image size WxH")->capture_default_str();
   solve->add_option("--aa-depth", job.render.aa_depth,

@@ -342,14 +342,17 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   RenderStatistics render_stats;
   Camera camera;
   if (!options.renders.empty()) {
+    bool automatic = false;
     if (!options.camera.empty()) {
       camera = ParseCameraSpec(options.camera);
     } else if (!FindSceneCamera(scene_path, [&](const Vec3& p) { return ToSceneFrame(options.load, p); },
                                 &camera)) {
       camera = AutomaticCamera(scene.Bounds());
+      automatic = true;
     }
+    // --fov, else the scene's "# fov:", else 50° (the automatic camera's own 60°).
     double fov = options.fov_deg;
-    if (!(fov > 0) && !FindSceneFov(scene_path, &fov)) fov = 50;
+    if (!(fov > 0) && !FindSceneFov(scene_path, &fov)) fov = automatic ? camera.fov_deg : 50;
     camera.fov_deg = fov;
     RenderOptions render = options.render;
     render.sampling = solver_options.sampling;

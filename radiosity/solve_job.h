@@ -61,7 +61,7 @@ struct SolveJobOptions {
   // Display pass (render.h): every path gets the same picture (.png, .pfm, .hdr).
   std::vector<std::string> renders;
   std::string camera;                 ///< --camera spec; empty: the scene's "# camera:" or automatic
-  double fov_deg = 0;                 ///< vertical; ≤ 0: the scene's "# fov:" comment, else 50
+  double fov_deg = 0;                 ///< vertical; ≤ 0: the scene's "# fov:", else 50 (automatic camera: 60)
   RenderOptions render;               ///< size, aa_depth, mode, background, wireframe
 };
 

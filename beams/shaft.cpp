@@ -252,6 +252,14 @@ Shaft BuildBoxShaft(const AABB& a, const AABB& b, double slack) {
   return shaft;
 }
 
+bool MayTouchShaft(const Shaft& shaft, const AABB& box, const Vec3& sphere_center,
+                   double sphere_radius, const std::vector<Vec3>& vertices) {
+  if (!box.Overlaps(shaft.bounds)) return false;
+  for (const Plane& plane : shaft.polytope.planes)
+    if (Dot(plane.n, sphere_center) + plane.d < -sphere_radius) return false;
+  return !PolygonOutside(shaft.polytope, vertices, 0);
+}
+
 bool MakeListPiece(const std::vector<Vec3>& polygon, ListPiece* out) {
   if (polygon.size() < 3) return false;
   const Vec3 newell = NewellNormal(polygon);

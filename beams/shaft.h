@@ -57,6 +57,12 @@ std::vector<Vec3> ConvexHullOnPlane(const std::vector<Vec3>& points, const Vec3&
 /// The box-box shaft of §2 (extent box planes + joining planes), grown by `slack`.
 Shaft BuildBoxShaft(const AABB& a, const AABB& b, double slack);
 
+/// Candidate filter of a shaft: false when a convex polygon is proven outside it — its box misses
+/// the shaft's box, its bounding sphere (centre, radius) lies wholly outside one plane, or all its
+/// vertices do (beams/polytope.h PolygonOutside). True means "may touch": a candidate.
+bool MayTouchShaft(const Shaft& shaft, const AABB& box, const Vec3& sphere_center,
+                   double sphere_radius, const std::vector<Vec3>& vertices);
+
 /// A convex planar polygon prepared for the list ray test.
 struct ListPiece {
   Plane plane;               ///< unit normal

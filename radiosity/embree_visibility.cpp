@@ -87,12 +87,18 @@ RTCScene BuildTriangleScene(RTCDevice device, const Scene& scene, RTCFilterFunct
   return rtc_scene;
 }
 
+// A device with the error callback attached; throws when Embree cannot start.
+RTCDevice NewDevice() {
+  RTCDevice device = rtcNewDevice(nullptr);
+  if (!device) throw std::runtime_error("cannot create the Embree device");
+  rtcSetDeviceErrorFunction(device, EmbreeError, nullptr);
+  return device;
+}
+
 class EmbreeVisibility final : public Visibility {
  public:
   EmbreeVisibility(const Scene& scene, double ray_epsilon) : ray_epsilon_(ray_epsilon) {
-    device_ = rtcNewDevice(nullptr);
-    if (!device_) throw std::runtime_error("cannot create the Embree device");
-    rtcSetDeviceErrorFunction(device_, EmbreeError, nullptr);
+    device_ = NewDevice();
     scene_ = BuildTriangleScene(device_, scene, IgnoreTargetSurface, &first_triangle_);
   }
 
@@ -141,9 +147,7 @@ class EmbreeVisibility final : public Visibility {
 class EmbreeIntersector final : public SurfaceIntersector {
  public:
   explicit EmbreeIntersector(const Scene& scene) {
-    device_ = rtcNewDevice(nullptr);
-    if (!device_) throw std::runtime_error("Embree: rtcNewDevice failed");
-    rtcSetDeviceErrorFunction(device_, EmbreeError, nullptr);
+    device_ = NewDevice();
     scene_ = BuildTriangleScene(device_, scene, nullptr, &first_triangle_);
   }
   ~EmbreeIntersector() override {

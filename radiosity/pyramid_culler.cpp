@@ -12,6 +12,7 @@
 #include <optional>
 #include <vector>
 
+#include "beams/occluders.h"
 #include "beams/polytope.h"
 #include "beams/shaft.h"
 #include "beams/umbra.h"
@@ -454,12 +455,7 @@ class PyramidCuller final : public ShotCuller {
   // a plane, early exit), then the vertices.
   bool MayTouch(uint32_t id, const Shaft& shaft) const {
     const Piece& p = pieces_[id];
-    if (!p.test.bounds.Overlaps(shaft.bounds)) return false;
-    const Vec3& c = sphere_center_[id];
-    const double r = sphere_radius_[id];
-    for (const Plane& plane : shaft.polytope.planes)
-      if (Dot(plane.n, c) + plane.d < -r) return false;
-    return !PolygonOutside(shaft.polytope, p.vertices, 0);
+    return MayTouchShaft(shaft, p.test.bounds, sphere_center_[id], sphere_radius_[id], p.vertices);
   }
 
   // Pieces of the grid not proven outside `shaft` (voxels first), appended to
@@ -490,7 +486,7 @@ class PyramidCuller final : public ShotCuller {
   double ShadowFormFactorKey(uint32_t id, const Patch& shooter, const Shaft& shaft) const {
     const Piece& p = pieces_[id];
     const double d = std::max(Length(p.centroid - shooter.centroid), 1e-12);
-    return -(p.area / d) * std::fabs(Dot(p.normal, shaft.axis));
+    return -ChoiShadowFactor(p.area, d, p.normal, shaft.axis);
   }
 
   // Does the umbra of one of the first kUmbraCandidates of `ranked` hold every

@@ -16,6 +16,7 @@
 #include <optional>
 #include <sstream>
 
+#include "beams/occluders.h"
 #include "beams/polytope.h"
 #include "beams/shaft.h"
 #include "beams/umbra.h"
@@ -513,10 +514,7 @@ class Renderer {
 
   bool MayTouch(uint32_t id, const Shaft& shaft) const {
     const Piece& p = pieces_[id];
-    if (!p.test.bounds.Overlaps(shaft.bounds)) return false;
-    for (const Plane& plane : shaft.polytope.planes)
-      if (Dot(plane.n, p.sphere_center) + plane.d < -p.sphere_radius) return false;
-    return !PolygonOutside(shaft.polytope, p.vertices, 0);
+    return MayTouchShaft(shaft, p.test.bounds, p.sphere_center, p.sphere_radius, p.vertices);
   }
 
   // Every emitter against the section `section` (the shading points' quadrilateral on visible
@@ -597,7 +595,7 @@ class Renderer {
       for (uint32_t id : list) {
         const Piece& p = pieces_[id];
         const double d = std::max(Length(p.centroid - e.centroid), 1e-12);
-        ranked.push_back({-(p.area / d) * std::fabs(Dot(p.test.plane.n, shaft.axis)), id});
+        ranked.push_back({-ChoiShadowFactor(p.area, d, p.test.plane.n, shaft.axis), id});
       }
       std::sort(ranked.begin(), ranked.end());
       for (size_t i = 0; i < ranked.size(); ++i) list[i] = ranked[i].second;

@@ -452,21 +452,18 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
             : WriteFalsecolorPng(options.falsecolor_path, WorkplanePlan(workplanes), title);
     stats["falsecolor_scale_lux"] = scale.max;
   }
-  if (!options.renders.empty()) {
-    // The mesh colours' exposure, so the picture and the .vtp/.ply look alike.
-    const double exposure =
-        options.exposure > 0
-            ? options.exposure
-            : std::stod(BuildExportMesh(scene, mesh, solver, 0).field_data.at("tonemap_exposure"));
+  if (!options.outputs.empty() || !options.renders.empty()) {
+    // One export mesh for the meshes and for the picture's exposure (the mesh colours' one, so
+    // the picture and the .vtp/.ply look alike).
+    const ExportMesh exported = BuildExportMesh(scene, mesh, solver, options.exposure);
+    const double mesh_exposure = std::stod(exported.field_data.at("tonemap_exposure"));
+    const double exposure = options.exposure > 0 ? options.exposure : mesh_exposure;
     for (const std::string& out : options.renders) {
       const std::filesystem::path dir = std::filesystem::path(out).parent_path();
       if (!dir.empty()) std::filesystem::create_directories(dir);
       WriteImage(out, picture, exposure);
     }
-    stats["render_exposure"] = exposure;
-  }
-  if (!options.outputs.empty()) {
-    const ExportMesh exported = BuildExportMesh(scene, mesh, solver, options.exposure);
+    if (!options.renders.empty()) stats["render_exposure"] = exposure;
     for (const std::string& out : options.outputs) {
       const std::filesystem::path dir = std::filesystem::path(out).parent_path();
       if (!dir.empty()) std::filesystem::create_directories(dir);
@@ -475,7 +472,7 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
       else
         WritePly(out, exported);
     }
-    stats["tonemap_exposure"] = std::stod(exported.field_data.at("tonemap_exposure"));
+    if (!options.outputs.empty()) stats["tonemap_exposure"] = mesh_exposure;
   }
   stats["time_write_s"] = Seconds(t);
   stats["max_memory_bytes"] = max_memory;

@@ -279,30 +279,4 @@ bool MakeListPiece(const std::vector<Vec3>& polygon, ListPiece* out) {
   return true;
 }
 
-SegmentHit SegmentHitsPiece(const Vec3& a, const Vec3& b, const ListPiece& piece, double margin) {
-  // Box test first: a segment whose box is more than `margin` from the piece's misses it clearly.
-  const Vec3 lo = glm::min(a, b), hi = glm::max(a, b);
-  if (lo.x > piece.bounds.hi.x + margin || hi.x < piece.bounds.lo.x - margin ||
-      lo.y > piece.bounds.hi.y + margin || hi.y < piece.bounds.lo.y - margin ||
-      lo.z > piece.bounds.hi.z + margin || hi.z < piece.bounds.lo.z - margin)
-    return SegmentHit::kMiss;
-  const double da = piece.plane.Eval(a), db = piece.plane.Eval(b);
-  if ((da > margin && db > margin) || (da < -margin && db < -margin)) return SegmentHit::kMiss;
-  // An end point within the margin of the plane, and the boxes overlap: leave it to the exact test.
-  if (std::fabs(da) <= margin || std::fabs(db) <= margin) return SegmentHit::kAmbiguous;
-  const double t = da / (da - db);
-  const Vec3 d = b - a;
-  const Vec3 p = a + t * d;
-  // The ray line passes an edge line at distance ≥ |e| · sin θ (θ: ray to plane), so the margin is
-  // applied to e · sin θ: for grazing rays the float test may move the crossing far in the plane.
-  const double sine = std::fabs(Dot(piece.plane.n, d)) / Length(d);
-  double smallest = INFINITY;
-  for (const Plane& edge : piece.edges) {
-    const double e = edge.Eval(p) * sine;
-    if (e < -margin) return SegmentHit::kMiss;
-    smallest = std::min(smallest, e);
-  }
-  return smallest > margin ? SegmentHit::kHit : SegmentHit::kAmbiguous;
-}
-
 }  // namespace beamrad

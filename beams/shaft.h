@@ -27,6 +27,7 @@
 // This header is part of beams/ and knows nothing about radiosity.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -75,7 +76,51 @@ bool MakeListPiece(const std::vector<Vec3>& polygon, ListPiece* out);
 
 enum class SegmentHit : uint8_t { kMiss, kHit, kAmbiguous };
 
+/// A segment prepared once for many list tests (its box and length).
+struct ListSegment {
+  ListSegment(const Vec3& from, const Vec3& to) : ListSegment(from, to, Length(to - from)) {}
+  /// With its length |to − from| known already.
+  ListSegment(const Vec3& from, const Vec3& to, double known_length)
+      : a(from), b(to), d(to - from), lo(glm::min(from, to)), hi(glm::max(from, to)),
+        length(known_length) {}
+  Vec3 a, b, d, lo, hi;
+  double length;
+};
+
 /// Does the closed segment [a, b] cross the piece? See the file comment for the margins.
-SegmentHit SegmentHitsPiece(const Vec3& a, const Vec3& b, const ListPiece& piece, double margin);
+/// Inline: the pyramid culler's last-occluder caches test a handful of pieces on every ray.
+[[gnu::always_inline]] inline SegmentHit SegmentHitsPiece(const ListSegment& s,
+                                                          const ListPiece& piece, double margin) {
+  // Box test first: a segment whose box is more than `margin` from the piece's misses it clearly.
+  if (s.lo.x > piece.bounds.hi.x + margin || s.hi.x < piece.bounds.lo.x - margin ||
+      s.lo.y > piece.bounds.hi.y + margin || s.hi.y < piece.bounds.lo.y - margin ||
+      s.lo.z > piece.bounds.hi.z + margin || s.hi.z < piece.bounds.lo.z - margin)
+    return SegmentHit::kMiss;
+  const double da = piece.plane.Eval(s.a), db = piece.plane.Eval(s.b);
+  if ((da > margin && db > margin) || (da < -margin && db < -margin)) return SegmentHit::kMiss;
+  // An end point within the margin of the plane, and the boxes overlap: leave it to the exact test.
+  if (std::fabs(da) <= margin || std::fabs(db) <= margin) return SegmentHit::kAmbiguous;
+  // The crossing p = a + t·d, t = da / (da − db). The ray line passes an edge line at distance
+  // ≥ |e(p)| · sin θ (θ: ray to plane, sin θ = |da − db| / |d|), so the margin is applied to
+  // e(p) · sin θ: for grazing rays the float test may move the crossing far in the plane. With
+  // e(p)·(da − db) = e(a)·(da − db) + da·(m·d) for an edge plane (m, c), that is
+  //   e(p) · sin θ = [e(a)·(da − db) + da·(m·d)] · sign(da − db) / |d|,
+  // compared with margin·|d| instead: no division.
+  const double dd = da - db;
+  const double sign = dd > 0 ? 1.0 : -1.0;
+  const double bound = margin * s.length;
+  double smallest = INFINITY;
+  for (const Plane& edge : piece.edges) {
+    const double e = (edge.Eval(s.a) * dd + da * Dot(edge.n, s.d)) * sign;
+    if (e < -bound) return SegmentHit::kMiss;
+    smallest = std::min(smallest, e);
+  }
+  return smallest > bound ? SegmentHit::kHit : SegmentHit::kAmbiguous;
+}
+
+inline SegmentHit SegmentHitsPiece(const Vec3& a, const Vec3& b, const ListPiece& piece,
+                                   double margin) {
+  return SegmentHitsPiece(ListSegment(a, b), piece, margin);
+}
 
 }  // namespace beamrad

@@ -27,14 +27,16 @@ namespace {
 struct TargetContext {
   RTCIntersectContext context;  // must be first: Embree passes &context back
   unsigned ignore_begin, ignore_end;
+  unsigned accepted_prim;  ///< the last hit the filter let through (the one that ended the ray)
 };
 
 void IgnoreTargetSurface(const RTCFilterFunctionNArguments* args) {
-  const TargetContext* target = reinterpret_cast<const TargetContext*>(args->context);
+  TargetContext* target = reinterpret_cast<TargetContext*>(args->context);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
     const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
     if (prim >= target->ignore_begin && prim < target->ignore_end) args->valid[i] = 0;
+    else target->accepted_prim = prim;
   }
 }
 
@@ -100,6 +102,8 @@ class EmbreeVisibility final : public Visibility {
   EmbreeVisibility(const Scene& scene, double ray_epsilon) : ray_epsilon_(ray_epsilon) {
     device_ = NewDevice();
     scene_ = BuildTriangleScene(device_, scene, IgnoreTargetSurface, &first_triangle_);
+    for (uint32_t s = 0; s + 1 < first_triangle_.size(); ++s)
+      triangle_surface_.insert(triangle_surface_.end(), first_triangle_[s + 1] - first_triangle_[s], s);
   }
 
   ~EmbreeVisibility() override {
@@ -108,12 +112,19 @@ class EmbreeVisibility final : public Visibility {
   }
 
   bool Occluded(const Vec3& from, const Vec3& to, uint32_t target_surface) const override {
+    uint32_t blocker;
+    return OccludedBy(from, to, target_surface, &blocker);
+  }
+  bool OccludedBy(const Vec3& from, const Vec3& to, uint32_t target_surface,
+                  uint32_t* blocker) const override {
+    *blocker = kNoSurface;
     const Vec3 d = to - from;
     const double len = Length(d);
     if (!(len > ray_epsilon_)) return false;
     TargetContext target;
     rtcInitIntersectContext(&target.context);
     target.ignore_begin = target.ignore_end = 0;
+    target.accepted_prim = RTC_INVALID_GEOMETRY_ID;
     if (target_surface != kNoSurface && target_surface + 1 < first_triangle_.size()) {
       target.ignore_begin = first_triangle_[target_surface];
       target.ignore_end = first_triangle_[target_surface + 1];
@@ -132,7 +143,9 @@ class EmbreeVisibility final : public Visibility {
     ray.id = 0;
     ray.flags = 0;
     rtcOccluded1(scene_, &target.context, &ray);
-    return ray.tfar < 0.0f;  // Embree sets tfar = -inf on a hit
+    if (!(ray.tfar < 0.0f)) return false;  // Embree sets tfar = -inf on a hit
+    if (target.accepted_prim < triangle_surface_.size()) *blocker = triangle_surface_[target.accepted_prim];
+    return true;
   }
 
   std::string Name() const override { return "embree"; }
@@ -142,6 +155,7 @@ class EmbreeVisibility final : public Visibility {
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
   std::vector<unsigned> first_triangle_;  ///< surface s owns [first[s], first[s+1])
+  std::vector<uint32_t> triangle_surface_;  ///< the surface of each triangle
 };
 
 class EmbreeIntersector final : public SurfaceIntersector {

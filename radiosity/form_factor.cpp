@@ -211,8 +211,6 @@ double EstimateFormFactor(const Vec3& position, const Vec3& ray_origin, const Ve
                           std::vector<SourceSample>* samples, uint64_t* rays) {
   if (!SourceFacesReceiver(position, normal, source, source_centroid, source_normal)) return 0.0;
 
-  const double unoccluded = PointToPolygonFormFactor(position, normal, source);
-  if (!(unoccluded > 0)) return 0.0;
   SampleSource(source, source_normal, position, normal, options, seed, samples);
   if (samples->empty()) {
     // Every jittered sample fell behind the receiver's plane (a source cut by
@@ -226,6 +224,11 @@ double EstimateFormFactor(const Vec3& position, const Vec3& ray_origin, const Ve
     if (!visibility.Occluded(ray_origin, s.position, source_surface)) visible += s.weight;
   }
   *rays += samples->size();
+  // Lambert's exact unoccluded value (an atan2 per source edge) only when some ray got through:
+  // in shadow-heavy scenes most vertex-shots are wholly blocked, and F = 0 needs no more work.
+  if (!(visible > 0)) return 0.0;
+  const double unoccluded = PointToPolygonFormFactor(position, normal, source);
+  if (!(unoccluded > 0)) return 0.0;
   return unoccluded * (visible / total);
 }
 

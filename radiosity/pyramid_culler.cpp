@@ -73,18 +73,24 @@ class ListVisibility final : public Visibility {
  public:
   ListVisibility() = default;
 
-  void Configure(const std::vector<Piece>* pieces, const Visibility* exact, double ray_epsilon,
-                 double margin, uint64_t shot) {
+  void Configure(const std::vector<Piece>* pieces, const std::vector<uint32_t>* surface_first_piece,
+                 const Visibility* exact, double ray_epsilon, double margin, uint64_t shot) {
     pieces_ = pieces;
+    surface_first_piece_ = surface_first_piece;
     exact_ = exact;
     ray_epsilon_ = ray_epsilon;
     margin_ = margin;
     if (shot != shot_) {
       shot_ = shot;
       recent_.fill(kNone);  // last blockers are only valid for the shot they were found in
+      sample_cache_.fill(kNone);
     }
   }
-  void UseList(const std::vector<uint32_t>* list) { list_ = list; }
+  /// The rays of a new vertex follow, one per source sample in the sampler's order.
+  void BeginVertex(const std::vector<uint32_t>* list) {
+    list_ = list;
+    sample_ = 0;
+  }
 
   int verify_state_ = -1;  // debug: group state to check against the exact back end
   bool Occluded(const Vec3& from, const Vec3& to, uint32_t target_surface) const override {
@@ -101,35 +107,45 @@ class ListVisibility final : public Visibility {
     return OccludedList(from, to, target_surface);
   }
   bool OccludedList(const Vec3& from, const Vec3& to, uint32_t target_surface) const {
-    if (!list_) {
-      ++embree_rays_;
-      return exact_->Occluded(from, to, target_surface);
-    }
     const Vec3 d = to - from;
     const double len = Length(d);
     if (!(len > ray_epsilon_)) {
-      ++list_rays_;
+      if (list_) ++list_rays_;
       return false;  // what the exact back end answers for such a segment
     }
     const Vec3 end = from + (1.0 - ray_epsilon_ / len) * d;
+    const ListSegment segment(from, end, len - ray_epsilon_);
     bool ambiguous = false;
-    // Choi's cache: the thread's last blockers first (any piece that clearly
-    // blocks the segment blocks it, listed or not; all were listed this shot).
-    for (uint32_t id : recent_) {
-      if (id == kNone) continue;
-      const SegmentHit hit = SegmentHitsPiece(from, end, (*pieces_)[id].test, margin_);
+    // Choi's last-occluder caches: the piece that blocked this source sample's ray from the
+    // previous vertex, then the thread's last blockers (the sub-list). A piece that clearly
+    // blocks the segment blocks it whether it is listed or not (and none is of the shooter's
+    // surface: Embree ignores those, and the lists never hold them), so a hit is final.
+    const size_t sample = sample_++ % kSampleSlots;
+    const uint32_t last = sample_cache_[sample];
+    if (last != kNone) {
+      const SegmentHit hit = SegmentHitsPiece(segment, (*pieces_)[last].test, margin_);
       if (hit == SegmentHit::kHit) {
-        ++list_rays_;
+        ++(list_ ? list_rays_ : cache_hits_);
         return true;
       }
       ambiguous |= hit == SegmentHit::kAmbiguous;
     }
-    for (uint32_t id : *list_) {
-      if (std::find(recent_.begin(), recent_.end(), id) != recent_.end()) continue;
-      const SegmentHit hit = SegmentHitsPiece(from, end, (*pieces_)[id].test, margin_);
+    for (uint32_t id : recent_) {
+      if (id == kNone || id == last) continue;
+      const SegmentHit hit = SegmentHitsPiece(segment, (*pieces_)[id].test, margin_);
       if (hit == SegmentHit::kHit) {
-        recent_[next_slot_] = id;  // true round robin
-        next_slot_ = (next_slot_ + 1) % recent_.size();
+        sample_cache_[sample] = id;
+        ++(list_ ? list_rays_ : cache_hits_);
+        return true;
+      }
+      ambiguous |= hit == SegmentHit::kAmbiguous;
+    }
+    if (!list_) return ExactAndRemember(sample, segment, to, target_surface);
+    for (uint32_t id : *list_) {
+      if (id == last || std::find(recent_.begin(), recent_.end(), id) != recent_.end()) continue;
+      const SegmentHit hit = SegmentHitsPiece(segment, (*pieces_)[id].test, margin_);
+      if (hit == SegmentHit::kHit) {
+        Remember(sample, id);
         ++list_rays_;
         return true;
       }
@@ -137,24 +153,84 @@ class ListVisibility final : public Visibility {
     }
     if (ambiguous) {
       ++ambiguous_rays_;
-      ++embree_rays_;
-      return exact_->Occluded(from, to, target_surface);
+      return ExactAndRemember(sample, segment, to, target_surface);
     }
     ++list_rays_;
     return false;
   }
+  /// Does one cached blocker hide the whole `shooter` from `origin`? The source points whose
+  /// segment from `origin` crosses a convex piece form a convex set (origin + t·(p − origin),
+  /// p in the piece, t ≥ 1), so it is enough that the segments to the shooter's vertices cross
+  /// the piece clearly, with every vertex more than ray_epsilon + margin beyond the piece's
+  /// plane so that the solver's shortened rays to any sample cross it too. Then every ray of the
+  /// vertex is blocked: F = 0, what the rays would find, without sampling the shooter.
+  bool HidesShooter(const Vec3& origin, const std::vector<Vec3>& shooter) const {
+    // The first sample's last blocker and the newest of the sub-list (trying more costs more in
+    // the vertices they do not hide than it saves in those they do, on the random cubes).
+    const uint32_t newest = recent_[(next_slot_ + recent_.size() - 1) % recent_.size()];
+    for (const uint32_t id : {sample_cache_[0], newest}) {
+      if (id == kNone) continue;
+      const ListPiece& piece = (*pieces_)[id].test;
+      const double side = piece.plane.Eval(origin);
+      if (!(std::fabs(side) > margin_)) continue;
+      bool all = true;
+      for (const Vec3& v : shooter) {
+        const double beyond = side > 0 ? -piece.plane.Eval(v) : piece.plane.Eval(v);
+        all = beyond > ray_epsilon_ + margin_ &&
+              SegmentHitsPiece(ListSegment(origin, v), piece, margin_) == SegmentHit::kHit;
+        if (!all) break;
+      }
+      if (all) return true;
+      if (newest == sample_cache_[0]) break;
+    }
+    return false;
+  }
+
   std::string Name() const override { return "candidate-list"; }
 
-  mutable uint64_t list_rays_ = 0, embree_rays_ = 0, ambiguous_rays_ = 0;
+  mutable uint64_t list_rays_ = 0, embree_rays_ = 0, ambiguous_rays_ = 0, cache_hits_ = 0, embree_blocked_ = 0,
+                          cache_hidden_ = 0;
 
  private:
   static constexpr uint32_t kNone = 0xFFFFFFFFu;
+
+  static constexpr size_t kSampleSlots = 16;
+  static constexpr size_t kSubListSize = 4;
+
+  // A new blocker of source sample `sample`: its last occluder, and into the sub-list by true
+  // round robin.
+  void Remember(size_t sample, uint32_t id) const {
+    sample_cache_[sample] = id;
+    recent_[next_slot_] = id;
+    next_slot_ = (next_slot_ + 1) % recent_.size();
+  }
+  // The exact back end's answer; the piece that blocked it (one of the blocker surface's pieces
+  // that clearly crosses [from, end]) goes into the cache.
+  bool ExactAndRemember(size_t sample, const ListSegment& segment, const Vec3& to,
+                        uint32_t target_surface) const {
+    const Vec3& from = segment.a;
+    ++embree_rays_;
+    uint32_t blocker = Visibility::kNoSurface;
+    const bool occluded = exact_->OccludedBy(from, to, target_surface, &blocker);
+    embree_blocked_ += occluded;
+    if (occluded && blocker != Visibility::kNoSurface && blocker + 1 < surface_first_piece_->size()) {
+      for (uint32_t id = (*surface_first_piece_)[blocker]; id < (*surface_first_piece_)[blocker + 1]; ++id)
+        if (SegmentHitsPiece(segment, (*pieces_)[id].test, margin_) == SegmentHit::kHit) {
+          Remember(sample, id);
+          break;
+        }
+    }
+    return occluded;
+  }
   const std::vector<Piece>* pieces_ = nullptr;
+  const std::vector<uint32_t>* surface_first_piece_ = nullptr;  ///< surface s owns [first[s], first[s+1])
   const Visibility* exact_ = nullptr;
   const std::vector<uint32_t>* list_ = nullptr;
   double ray_epsilon_ = 0, margin_ = 0;
   uint64_t shot_ = ~uint64_t(0);
-  mutable std::array<uint32_t, 4> recent_{{kNone, kNone, kNone, kNone}};
+  mutable std::array<uint32_t, kSubListSize> recent_;
+  mutable std::array<uint32_t, kSampleSlots> sample_cache_;
+  mutable size_t sample_ = 0;  ///< index of the vertex's next ray (its source sample)
   mutable size_t next_slot_ = 0;
 };
 
@@ -205,6 +281,12 @@ std::vector<Vec3> EnclosingPolygon(const std::vector<Vec3>& polygon, const Vec3&
   return out;
 }
 
+// Serial numbers of the pyramid cullers of this process (LocalList), from 1.
+uint64_t NextSerial() {
+  static std::atomic<uint64_t> next{0};
+  return ++next;
+}
+
 class PyramidCuller final : public ShotCuller {
  public:
   PyramidCuller(const Scene& scene, const Mesh& mesh, const Visibility& exact,
@@ -216,6 +298,7 @@ class PyramidCuller final : public ShotCuller {
     const AABB bounds = scene.Bounds();
     margin_ = ListRayMargin(scene);
 
+    surface_first_piece_.assign(scene.surfaces.size() + 1, 0);
     ForEachConvexPiece(scene, [&](uint32_t s, const std::vector<Vec3>& vertices) {
       Piece p;
       if (!MakeListPiece(vertices, &p.test)) return;
@@ -225,7 +308,11 @@ class PyramidCuller final : public ShotCuller {
       p.surface = s;
       p.vertices = vertices;
       pieces_.push_back(std::move(p));
+      surface_first_piece_[s + 1] = uint32_t(pieces_.size());
     });
+    // Surfaces without pieces own empty ranges (ForEachConvexPiece visits them in order).
+    for (size_t s = 1; s < surface_first_piece_.size(); ++s)
+      surface_first_piece_[s] = std::max(surface_first_piece_[s], surface_first_piece_[s - 1]);
     for (const Piece& p : pieces_) {
       sphere_center_.push_back(p.test.bounds.Center());
       sphere_radius_.push_back(0.5 * p.test.bounds.Diagonal());
@@ -284,7 +371,7 @@ class PyramidCuller final : public ShotCuller {
       ++shots_resting_;
       std::fill(group_state_.begin(), group_state_.end(), GroupState::kEmbree);
       for (ListVisibility& lv : lists_)
-        lv.Configure(&pieces_, &exact_, options_.ray_epsilon, margin_, shot);
+        lv.Configure(&pieces_, &surface_first_piece_, &exact_, options_.ray_epsilon, margin_, shot);
       time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       return;
     }
@@ -358,7 +445,7 @@ class PyramidCuller final : public ShotCuller {
     payoff_cost_ = shots_measured_ ? 0.8 * payoff_cost_ + 0.2 * cost : cost;
     ++shots_measured_;
     if (payoff_saved_ < payoff_cost_) {
-      rest_shots_ = rest_length_;
+      rest_shots_ = getenv("BEAMRAD_NO_REST") ? 0 : rest_length_;
       rest_length_ = std::min(rest_length_ * 2, kMaxRestShots);  // back off while it keeps losing
     } else {
       rest_length_ = kRestShots;
@@ -368,7 +455,7 @@ class PyramidCuller final : public ShotCuller {
     shafts_ += shafts;
     candidates_ += candidates;
     for (ListVisibility& lv : lists_)
-      lv.Configure(&pieces_, &exact_, options_.ray_epsilon, margin_, shot);
+      lv.Configure(&pieces_, &surface_first_piece_, &exact_, options_.ray_epsilon, margin_, shot);
     time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
 
@@ -376,32 +463,40 @@ class PyramidCuller final : public ShotCuller {
     if (verify_) return Verdict::kUnknown;
     if (first_ && first_->Classify(vertex) == Verdict::kHidden) return Verdict::kHidden;
     const uint32_t g = vertex_group_[vertex];
-    if (g == UINT32_MAX) return Verdict::kUnknown;
-    switch (group_state_[g]) {
-      case GroupState::kVisible: return Verdict::kVisible;
-      case GroupState::kHidden: return Verdict::kHidden;
-      default: return Verdict::kUnknown;
+    if (g != UINT32_MAX) {
+      if (group_state_[g] == GroupState::kVisible) return Verdict::kVisible;
+      if (group_state_[g] == GroupState::kHidden) return Verdict::kHidden;
     }
+    // One of the thread's last blockers may hide the whole shooter from this vertex.
+    ListVisibility& lv = LocalList();
+    lv.Configure(&pieces_, &surface_first_piece_, &exact_, options_.ray_epsilon, margin_, shot_);
+    if (lv.HidesShooter(mesh_.vertices[vertex].ray_origin, mesh_.patches[shooter_].polygon)) {
+      ++lv.cache_hidden_;
+      return Verdict::kHidden;
+    }
+    return Verdict::kUnknown;
   }
 
+  // Every ray of the shot goes through the thread's ListVisibility: the patch's candidate list
+  // when it has one, and Choi's last-occluder cache before Embree for all of them.
   const Visibility* RayVisibility(uint32_t vertex) const override {
-    const uint32_t group = vertex_group_[vertex];
-    if (!verify_ && (group == UINT32_MAX || group_state_[group] != GroupState::kList)) return nullptr;
-    ListVisibility& lv = lists_.local();
-    lv.Configure(&pieces_, &exact_, options_.ray_epsilon, margin_, shot_);
+    ListVisibility& lv = LocalList();
+    lv.Configure(&pieces_, &surface_first_piece_, &exact_, options_.ray_epsilon, margin_, shot_);
     const uint32_t g = vertex_group_[vertex];
     const bool listed = g != UINT32_MAX && group_state_[g] == GroupState::kList;
-    // Without a list the solver calls the exact back end itself (no extra indirection).
-    if (!listed && !verify_) return nullptr;
-    lv.UseList(listed ? &group_list_[g] : nullptr);
+    lv.BeginVertex(listed ? &group_list_[g] : nullptr);
     if (verify_) lv.verify_state_ = g == UINT32_MAX ? 0 : int(group_state_[g]);
     return &lv;
   }
 
   void AddStatistics(nlohmann::json* stats) const override {
     if (first_) first_->AddStatistics(stats);
-    uint64_t list_rays = 0, embree_rays = 0, ambiguous = 0;
+    uint64_t list_rays = 0, embree_rays = 0, ambiguous = 0, cache_hits = 0, embree_blocked = 0,
+             cache_hidden = 0;
     for (const ListVisibility& lv : lists_) {
+      cache_hits += lv.cache_hits_;
+      embree_blocked += lv.embree_blocked_;
+      cache_hidden += lv.cache_hidden_;
       list_rays += lv.list_rays_;
       embree_rays += lv.embree_rays_;
       ambiguous += lv.ambiguous_rays_;
@@ -411,7 +506,10 @@ class PyramidCuller final : public ShotCuller {
     (*stats)["rays_list_tested"] = list_rays;
     // Rays the exact back end cast: all of them but those the lists decided.
     if (stats->contains("rays_cast"))
-      (*stats)["rays_embree"] = (*stats)["rays_cast"].get<uint64_t>() - list_rays;
+      (*stats)["rays_embree"] = (*stats)["rays_cast"].get<uint64_t>() - list_rays - cache_hits;
+    (*stats)["rays_cache_hits"] = cache_hits;
+    (*stats)["vertex_shots_hidden_by_cache"] = cache_hidden;
+    (*stats)["rays_cache_missed_blocked"] = embree_blocked;  // blocked rays the caches did not answer
     (*stats)["rays_list_forwarded"] = embree_rays;
     (*stats)["rays_list_ambiguous"] = ambiguous;
     (*stats)["shafts_built"] = shafts_;
@@ -426,6 +524,19 @@ class PyramidCuller final : public ShotCuller {
   }
 
  private:
+  // The calling thread's ListVisibility. tbb's local() hashes the thread id; two lookups a
+  // vertex-shot cost a few percent of a shadow-heavy solve, so each thread keeps its pointer,
+  // keyed by this culler's serial number (never reused, unlike an address).
+  ListVisibility& LocalList() const {
+    thread_local uint64_t owner = 0;
+    thread_local ListVisibility* list = nullptr;
+    if (owner != serial_) {
+      list = &lists_.local();
+      owner = serial_;
+    }
+    return *list;
+  }
+
   // Lower bound of cosθ at the shooter over the rays from the points of `hull`:
   // min height over the shooter's plane / max distance to the shooter
   // (height is linear and distance convex, so the hull's vertices suffice).
@@ -647,6 +758,7 @@ class PyramidCuller final : public ShotCuller {
   std::unique_ptr<ShotCuller> first_;
   double plane_epsilon_ = 0, inside_epsilon_ = 0, margin_ = 0;
   std::vector<Piece> pieces_;
+  std::vector<uint32_t> surface_first_piece_;  ///< surface s owns pieces [first[s], first[s+1])
   std::vector<Vec3> sphere_center_;     ///< bounding sphere of each piece (its box's)
   std::vector<double> sphere_radius_;
   VoxelGrid grid_;
@@ -665,6 +777,7 @@ class PyramidCuller final : public ShotCuller {
   std::mutex umbra_ids_mutex_;
   tbb::enumerable_thread_specific<ThreadScratch> scratch_;
   mutable tbb::enumerable_thread_specific<ListVisibility> lists_;
+  const uint64_t serial_ = NextSerial();
   uint64_t shot_ = 0;
   uint32_t shooter_ = 0;
   bool verify_ = getenv("BEAMRAD_PYRAMID_VERIFY") != nullptr;

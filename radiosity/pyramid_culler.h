@@ -11,9 +11,15 @@
 //                            → kHidden, F = 0, no rays;
 //   - otherwise the rays of the patch's vertices are tested against the candidate list only,
 //     sorted by Choi's shadow form factor f = (A/d)|N·P| (A area, d distance from the shooter's
-//     centroid, N normal, P unit shaft axis), after the thread's last blockers (Choi's
-//     last-occluder cache and sub-list, as a 4-entry round robin); or, when the list is longer
-//     than N_max or the patch needs fewer than R_min rays (PYSHA), with full-scene Embree rays.
+//     centroid, N normal, P unit shaft axis); or, when the list is longer than N_max or the
+//     patch needs fewer than R_min rays (PYSHA), with full-scene Embree rays.
+// Every ray of the shot, listed or not (and also while the payoff model rests the shafts),
+// first tries Choi's last-occluder caches of the thread: the piece that blocked the same source
+// sample's ray from the previous vertex, then the sub-list of the last 4 blockers (true round
+// robin). A piece that clearly blocks the segment is a final answer. Blockers come from the list
+// tests and from Embree, which names the surface it hit (Visibility::OccludedBy). In scenes of
+// many small occluders (the random cubes) most shadow rays are blocked, neighbouring vertices
+// are blocked by the same pieces, and the caches answer three rays in four without Embree.
 // The list test (SegmentHitsPiece) decides only with a margin of about 30 float ulps of the
 // scene's coordinates; a ray it cannot decide clearly goes to Embree. So the rays report what
 // Embree reports, and --cull pyramids gives the same radiosity as --cull none.

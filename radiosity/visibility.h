@@ -34,6 +34,14 @@ class Visibility {
   /// surface other than `target_surface`.
   virtual bool Occluded(const Vec3& from, const Vec3& to,
                         uint32_t target_surface = kNoSurface) const = 0;
+  /// Occluded(), and when the segment is blocked, the surface of one triangle it hits in
+  /// `*blocker` (kNoSurface when the back end cannot tell). Choi's last-occluder cache
+  /// (radiosity/pyramid_culler.h) keeps these blockers to test them first on the next rays.
+  virtual bool OccludedBy(const Vec3& from, const Vec3& to, uint32_t target_surface,
+                          uint32_t* blocker) const {
+    *blocker = kNoSurface;
+    return Occluded(from, to, target_surface);
+  }
   /// Back-end name for statistics ("embree", "brute-force").
   virtual std::string Name() const = 0;
 };

@@ -8,6 +8,7 @@
 
 #include "../physics/test_scenes.h"
 #include "radiosity/culling.h"
+#include "radiosity/form_factor.h"
 #include "radiosity/mesh.h"
 #include "radiosity/scene_generators.h"
 #include "radiosity/scene_io.h"
@@ -105,6 +106,76 @@ TEST(PyramidCulling, GeneratedOfficeFloorSameAnswer) {
   const Scene scene = LoadScene(dir + "/floor.obj");
   for (CullMode mode : {CullMode::kPyramids, CullMode::kAll})
     ExpectSameRadiosity(scene, 0.4, 0.05, 0, true, mode, 1e-5);
+}
+
+// The random cubes: most shadow rays are blocked, and Choi's last-occluder caches answer most of
+// them without Embree (rays_cache_hits); the answer stays that of --cull none.
+TEST(PyramidCulling, RandomCubesSameAnswerWithTheCache) {
+  const std::string dir = ::testing::TempDir() + "/beamrad_cubes_pyramids";
+  std::filesystem::create_directories(dir);
+  GeneratorOptions go;
+  go.cubes = 400;
+  GenerateScene("cubes", go, dir + "/cubes.obj");
+  const Scene scene = LoadScene(dir + "/cubes.obj");
+  for (CullMode mode : {CullMode::kPyramids, CullMode::kAll})
+    ExpectSameRadiosity(scene, 1.0, 0.01, 60, false, mode, 1e-5);
+  const Result pyramids = SolveWith(scene, CullMode::kPyramids, 1.0, 0.01, 60);
+  const uint64_t hits = pyramids.culler_stats["rays_cache_hits"].get<uint64_t>();
+  EXPECT_GT(hits, pyramids.stats.rays_cast / 10) << hits << " of " << pyramids.stats.rays_cast;
+  // Every ray went through the caches: answered there, by a list, or by Embree.
+  const uint64_t forwarded = pyramids.culler_stats.at("rays_list_forwarded").get<uint64_t>();
+  const uint64_t listed = pyramids.culler_stats.at("rays_list_tested").get<uint64_t>();
+  EXPECT_LE(hits + forwarded + listed, pyramids.stats.rays_cast);
+  EXPECT_GE(hits + forwarded + listed, pyramids.stats.rays_cast * 99 / 100);
+}
+
+TEST(PyramidCulling, VerticesTheCacheHidesWouldHaveBeenFullyBlocked) {
+  // Direct check of the contract of HidesShooter: a vertex that one of the thread's last
+  // blockers hides gets F = 0 from the exact rays too (same samples). The cache is filled the
+  // way the solver fills it, by the rays of the vertices before.
+  const std::string dir = ::testing::TempDir() + "/beamrad_cubes_hidden";
+  std::filesystem::create_directories(dir);
+  GeneratorOptions go;
+  go.cubes = 400;
+  GenerateScene("cubes", go, dir + "/cubes.obj");
+  const Scene scene = LoadScene(dir + "/cubes.obj");
+  MeshOptions mo;
+  mo.mesh_size = 1.0;
+  mo.patch_size = 2.0;
+  const double eps = RayEpsilon(scene);
+  const Mesh mesh = BuildMesh(scene, mo, eps);
+  auto visibility = MakeEmbreeVisibility(scene, eps);
+  CullOptions co;
+  co.ray_epsilon = eps;
+  auto culler = MakeShotCuller(CullMode::kPyramids, scene, mesh, co, visibility.get());
+  ProgressiveSolver solver(scene, mesh, *visibility, SolverOptions());
+  size_t checked = 0;
+  for (uint32_t p = 0; p < mesh.patches.size(); p += 97) {
+    culler->BeginShot(p, p);
+    const Patch& shooter = mesh.patches[p];
+    for (uint32_t v = 0; v < mesh.vertices.size(); ++v) {
+      const MeshVertex& vertex = mesh.vertices[v];
+      // What the solver asks about: vertices facing the shooter, and it them.
+      if (vertex.surface == shooter.surface ||
+          !SourceFacesReceiver(vertex.ray_origin, scene.surfaces[vertex.surface].normal, shooter.polygon,
+                               shooter.centroid, scene.surfaces[shooter.surface].normal))
+        continue;
+      const Verdict verdict = culler->Classify(v);
+      if (verdict == Verdict::kHidden) {
+        ++checked;
+        ASSERT_EQ(solver.VertexFormFactor(v, p, 12345), 0.0) << "vertex " << v << " patch " << p;
+      } else if (verdict == Verdict::kUnknown) {
+        const Visibility* rays = culler->RayVisibility(v);
+        ASSERT_NE(rays, nullptr);
+        for (const Vec3& y : shooter.polygon)
+          rays->Occluded(mesh.vertices[v].ray_origin, 0.9 * y + 0.1 * shooter.centroid, shooter.surface);
+      }
+    }
+  }
+  nlohmann::json stats;
+  culler->AddStatistics(&stats);
+  EXPECT_GT(stats["vertex_shots_hidden_by_cache"].get<uint64_t>(), 1000u);
+  EXPECT_GT(checked, 1000u);
 }
 
 TEST(BeamCulling, TwoRoomsSameAnswer) {

@@ -6,6 +6,7 @@
 
 #include <random>
 
+#include "beams/shaft.h"
 #include "radiosity/mesh.h"
 #include "radiosity/visibility.h"
 #include "test_scenes.h"
@@ -175,6 +176,45 @@ TEST(Visibility, EmbreeAgreesWithBruteForce) {
   }
   EXPECT_GT(blocked, n / 10);
   EXPECT_LE(disagree, n / 10000) << disagree << " of " << n << " rays disagree";
+}
+
+// OccludedBy names a surface the blocked segment really crosses (Choi's last-occluder cache
+// keeps it, radiosity/pyramid_culler.h): within a float-rounding margin, the segment meets one of
+// the surface's convex pieces.
+TEST(Visibility, EmbreeNamesASurfaceTheBlockedSegmentCrosses) {
+  const Scene scene = testing::TwoRoomsSharingAWall();
+  const double eps = RayEpsilon(scene);
+  auto embree = MakeEmbreeVisibility(scene, eps);
+  std::vector<std::vector<ListPiece>> pieces(scene.surfaces.size());
+  ForEachConvexPiece(scene, [&](uint32_t s, const std::vector<Vec3>& vertices) {
+    ListPiece piece;
+    if (MakeListPiece(vertices, &piece)) pieces[s].push_back(piece);
+  });
+  const double margin = ListRayMargin(scene);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> x(-0.5, 8.7), y(-0.5, 3.5), z(-0.5, 3.0);
+  int blocked = 0, named = 0, crossing = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec3 a(x(rng), y(rng), z(rng)), b(x(rng), y(rng), z(rng));
+    uint32_t blocker = 0;
+    const bool occluded = embree->OccludedBy(a, b, Visibility::kNoSurface, &blocker);
+    ASSERT_EQ(occluded, embree->Occluded(a, b));
+    if (!occluded) {
+      EXPECT_EQ(blocker, Visibility::kNoSurface);
+      continue;
+    }
+    ++blocked;
+    if (blocker == Visibility::kNoSurface) continue;
+    ++named;
+    ASSERT_LT(blocker, scene.surfaces.size());
+    const Vec3 end = a + (1.0 - eps / Length(b - a)) * (b - a);
+    bool meets = false;
+    for (const ListPiece& p : pieces[blocker]) meets |= SegmentHitsPiece(a, end, p, margin) != SegmentHit::kMiss;
+    crossing += meets;
+  }
+  EXPECT_GT(blocked, 2000);
+  EXPECT_EQ(named, blocked);
+  EXPECT_EQ(crossing, named);
 }
 
 TEST(Solver, EmbreeAndBruteForceSolutionsAgree) {

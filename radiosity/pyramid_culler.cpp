@@ -445,7 +445,7 @@ class PyramidCuller final : public ShotCuller {
     payoff_cost_ = shots_measured_ ? 0.8 * payoff_cost_ + 0.2 * cost : cost;
     ++shots_measured_;
     if (payoff_saved_ < payoff_cost_) {
-      rest_shots_ = getenv("BEAMRAD_NO_REST") ? 0 : rest_length_;
+      rest_shots_ = rest_length_;
       rest_length_ = std::min(rest_length_ * 2, kMaxRestShots);  // back off while it keeps losing
     } else {
       rest_length_ = kRestShots;

@@ -20,6 +20,12 @@
 // tests and from Embree, which names the surface it hit (Visibility::OccludedBy). In scenes of
 // many small occluders (the random cubes) most shadow rays are blocked, neighbouring vertices
 // are blocked by the same pieces, and the caches answer three rays in four without Embree.
+// Before a vertex's rays, Classify tries the first sample's last blocker and the newest of the
+// sub-list as a whole-shooter occluder: when the segments from the vertex's ray origin to every
+// corner of the shooter cross that piece clearly (and the corners lie beyond its plane by more
+// than ray_epsilon + margin), every ray to any source point crosses it too (the source points a
+// convex piece hides from a point form a convex set), so the vertex is hidden with no sampling
+// and no rays (vertex_shots_hidden_by_cache).
 // The list test (SegmentHitsPiece) decides only with a margin of about 30 float ulps of the
 // scene's coordinates; a ray it cannot decide clearly goes to Embree. So the rays report what
 // Embree reports, and --cull pyramids gives the same radiosity as --cull none.

@@ -51,17 +51,18 @@ def git_commit(folder=None):
 
 def table(report):
     rows = ["| scene | grid | mode | median s | speedup | rays cast | vertex-shots culled | beams s | "
-            "pyramids s | list rays | ray loop s | max rel. diff vs none | agrees |",
-            "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+            "pyramids s | list rays | cache hits | ray loop s | max rel. diff vs none | agrees |",
+            "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
     for s in report["scenes"]:
         name = os.path.basename(s["scene"])
         for r in s["runs"]:
             beams = r["culler"].get("time_beams_s", 0.0)
             pyramids = r["culler"].get("time_pyramids_s", 0.0)
             listed = r["culler"].get("rays_list_tested", 0)
+            cached = r["culler"].get("rays_cache_hits", 0)
             rows.append(f"| {name} | {r['grid']} | {r['mode']} | {r['median_s']:.3f} | "
                         f"{r['speedup_vs_none']:.2f}× | {r['rays_cast']:,} | {r['culled_vertex_shots']:,} | "
-                        f"{beams:.3f} | {pyramids:.3f} | {listed:,} | {r['time_visibility_s']:.3f} | "
+                        f"{beams:.3f} | {pyramids:.3f} | {listed:,} | {cached:,} | {r['time_visibility_s']:.3f} | "
                         f"{r['max_rel_diff_vs_none']:.1e} | {'yes' if r['agrees'] else 'NO'} |")
     return "\n".join(rows)
 
@@ -105,7 +106,7 @@ def main():
     print(f"- every figure is the median of {any_report['repeat']} solves per mode, the modes interleaved "
           "in one process on the same mesh and samples; the speedup is median(none) / median(mode)")
     print("- 'beams s' (first repeat) is the time spent building and walking the umbrae, 'ray loop s' (median) the per-vertex "
-          "form-factor and shadow-ray loop, 'pyramids s' (first repeat) the time spent on shafts and candidate lists, 'list rays' the rays decided by the candidate lists alone; all are parts of the median wall time\n")
+          "form-factor and shadow-ray loop, 'pyramids s' (first repeat) the time spent on shafts and candidate lists, 'list rays' the rays decided by the candidate lists (their last-occluder caches included), 'cache hits' the rays of unlisted vertices that the last-occluder caches answered without Embree; the times are parts of the median wall time\n")
     for key, title in SECTIONS:
         if key not in reports:
             continue

@@ -19,6 +19,13 @@ class BruteForceVisibility final : public Visibility {
   }
 
   bool Occluded(const Vec3& from, const Vec3& to, uint32_t target_surface) const override {
+    uint32_t blocker;
+    return OccludedBy(from, to, target_surface, &blocker);
+  }
+
+  bool OccludedBy(const Vec3& from, const Vec3& to, uint32_t target_surface,
+                  uint32_t* blocker) const override {
+    *blocker = kNoSurface;
     const Vec3 d = to - from;
     const double len = Length(d);
     if (!(len > ray_epsilon_)) return false;
@@ -37,7 +44,10 @@ class BruteForceVisibility final : public Visibility {
       const double v = Dot(d, q) * inv;
       if (v < 0.0 || u + v > 1.0) continue;
       const double t = Dot(e2, q) * inv;
-      if (t >= 0.0 && t <= t_max) return true;
+      if (t >= 0.0 && t <= t_max) {
+        *blocker = tri.surface;
+        return true;
+      }
     }
     return false;
   }

@@ -108,15 +108,20 @@ TEST(PyramidCulling, GeneratedOfficeFloorSameAnswer) {
     ExpectSameRadiosity(scene, 0.4, 0.05, 0, true, mode, 1e-5);
 }
 
-// The random cubes: most shadow rays are blocked, and Choi's last-occluder caches answer most of
-// them without Embree (rays_cache_hits); the answer stays that of --cull none.
-TEST(PyramidCulling, RandomCubesSameAnswerWithTheCache) {
-  const std::string dir = ::testing::TempDir() + "/beamrad_cubes_pyramids";
+// `beamrad gen cubes` with 400 cubes, written under the test's temporary folder `name`.
+Scene RandomCubes(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/" + name;
   std::filesystem::create_directories(dir);
   GeneratorOptions go;
   go.cubes = 400;
   GenerateScene("cubes", go, dir + "/cubes.obj");
-  const Scene scene = LoadScene(dir + "/cubes.obj");
+  return LoadScene(dir + "/cubes.obj");
+}
+
+// The random cubes: most shadow rays are blocked, and Choi's last-occluder caches answer most of
+// them without Embree (rays_cache_hits); the answer stays that of --cull none.
+TEST(PyramidCulling, RandomCubesSameAnswerWithTheCache) {
+  const Scene scene = RandomCubes("beamrad_cubes_pyramids");
   for (CullMode mode : {CullMode::kPyramids, CullMode::kAll})
     ExpectSameRadiosity(scene, 1.0, 0.01, 60, false, mode, 1e-5);
   const Result pyramids = SolveWith(scene, CullMode::kPyramids, 1.0, 0.01, 60);
@@ -133,12 +138,7 @@ TEST(PyramidCulling, VerticesTheCacheHidesWouldHaveBeenFullyBlocked) {
   // Direct check of the contract of HidesShooter: a vertex that one of the thread's last
   // blockers hides gets F = 0 from the exact rays too (same samples). The cache is filled the
   // way the solver fills it, by the rays of the vertices before.
-  const std::string dir = ::testing::TempDir() + "/beamrad_cubes_hidden";
-  std::filesystem::create_directories(dir);
-  GeneratorOptions go;
-  go.cubes = 400;
-  GenerateScene("cubes", go, dir + "/cubes.obj");
-  const Scene scene = LoadScene(dir + "/cubes.obj");
+  const Scene scene = RandomCubes("beamrad_cubes_hidden");
   MeshOptions mo;
   mo.mesh_size = 1.0;
   mo.patch_size = 2.0;

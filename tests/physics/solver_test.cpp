@@ -179,42 +179,44 @@ TEST(Visibility, EmbreeAgreesWithBruteForce) {
 }
 
 // OccludedBy names a surface the blocked segment really crosses (Choi's last-occluder cache
-// keeps it, radiosity/pyramid_culler.h): within a float-rounding margin, the segment meets one of
-// the surface's convex pieces.
-TEST(Visibility, EmbreeNamesASurfaceTheBlockedSegmentCrosses) {
+// keeps it, radiosity/pyramid_culler.h), in both back ends: within a float-rounding margin, the
+// segment meets one of the surface's convex pieces.
+TEST(Visibility, BackEndsNameASurfaceTheBlockedSegmentCrosses) {
   const Scene scene = testing::TwoRoomsSharingAWall();
   const double eps = RayEpsilon(scene);
-  auto embree = MakeEmbreeVisibility(scene, eps);
   std::vector<std::vector<ListPiece>> pieces(scene.surfaces.size());
   ForEachConvexPiece(scene, [&](uint32_t s, const std::vector<Vec3>& vertices) {
     ListPiece piece;
     if (MakeListPiece(vertices, &piece)) pieces[s].push_back(piece);
   });
   const double margin = ListRayMargin(scene);
-  std::mt19937_64 rng(9);
-  std::uniform_real_distribution<double> x(-0.5, 8.7), y(-0.5, 3.5), z(-0.5, 3.0);
-  int blocked = 0, named = 0, crossing = 0;
-  for (int i = 0; i < 20000; ++i) {
-    const Vec3 a(x(rng), y(rng), z(rng)), b(x(rng), y(rng), z(rng));
-    uint32_t blocker = 0;
-    const bool occluded = embree->OccludedBy(a, b, Visibility::kNoSurface, &blocker);
-    ASSERT_EQ(occluded, embree->Occluded(a, b));
-    if (!occluded) {
-      EXPECT_EQ(blocker, Visibility::kNoSurface);
-      continue;
+  for (bool brute_force : {false, true}) {
+    auto back_end = brute_force ? MakeBruteForceVisibility(scene, eps) : MakeEmbreeVisibility(scene, eps);
+    std::mt19937_64 rng(9);
+    std::uniform_real_distribution<double> x(-0.5, 8.7), y(-0.5, 3.5), z(-0.5, 3.0);
+    int blocked = 0, named = 0, crossing = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const Vec3 a(x(rng), y(rng), z(rng)), b(x(rng), y(rng), z(rng));
+      uint32_t blocker = 0;
+      const bool occluded = back_end->OccludedBy(a, b, Visibility::kNoSurface, &blocker);
+      ASSERT_EQ(occluded, back_end->Occluded(a, b));
+      if (!occluded) {
+        EXPECT_EQ(blocker, Visibility::kNoSurface);
+        continue;
+      }
+      ++blocked;
+      if (blocker == Visibility::kNoSurface) continue;
+      ++named;
+      ASSERT_LT(blocker, scene.surfaces.size());
+      const Vec3 end = a + (1.0 - eps / Length(b - a)) * (b - a);
+      bool meets = false;
+      for (const ListPiece& p : pieces[blocker]) meets |= SegmentHitsPiece(a, end, p, margin) != SegmentHit::kMiss;
+      crossing += meets;
     }
-    ++blocked;
-    if (blocker == Visibility::kNoSurface) continue;
-    ++named;
-    ASSERT_LT(blocker, scene.surfaces.size());
-    const Vec3 end = a + (1.0 - eps / Length(b - a)) * (b - a);
-    bool meets = false;
-    for (const ListPiece& p : pieces[blocker]) meets |= SegmentHitsPiece(a, end, p, margin) != SegmentHit::kMiss;
-    crossing += meets;
+    EXPECT_GT(blocked, 2000) << back_end->Name();
+    EXPECT_EQ(named, blocked) << back_end->Name();
+    EXPECT_EQ(crossing, named) << back_end->Name();
   }
-  EXPECT_GT(blocked, 2000);
-  EXPECT_EQ(named, blocked);
-  EXPECT_EQ(crossing, named);
 }
 
 TEST(Solver, EmbreeAndBruteForceSolutionsAgree) {

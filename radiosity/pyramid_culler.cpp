@@ -39,6 +39,10 @@ constexpr size_t kSurfaceTopCandidates = 8;
 constexpr double kSavedNsPerDecidedVertex = 600, kRaysPerVertex = 6, kEmbreeRayNs = 150,
                  kListTestNs = 8, kNsPerShaft = 1500, kNsPerItemTest = 15;
 constexpr int kRestShots = 8, kMaxRestShots = 512;
+// A measuring shot that follows a rest (and the first shot) probes: it builds the shafts of one
+// surface in kProbeStride only, and a win makes the next shot measure in full. On the random cubes
+// the measuring shots were 4 % of the solve; probing cuts that to about a sixth.
+constexpr uint32_t kProbeStride = 8;
 
 // A surface shaft listing more pieces than this is not used as a prefilter.
 constexpr size_t kSurfaceListLimit = 512;
@@ -375,6 +379,9 @@ class PyramidCuller final : public ShotCuller {
       time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       return;
     }
+    // A measuring shot after a rest (and the first shot) is a probe: only the surfaces with
+    // index ≡ shot (mod kProbeStride) and their patches get shafts, the rest go to Embree.
+    const bool probe = probe_;
     // Umbrae of this shot are built on demand, once each (the mutexes are per shot).
     for (uint32_t id : umbra_ids_) {
       umbrae_[id].reset();
@@ -401,8 +408,13 @@ class PyramidCuller final : public ShotCuller {
       ThreadScratch& scratch = scratch_.local();
       scratch.mailbox.Resize(pieces_.size());
       uint64_t built = 0;
-      for (size_t s = range.begin(); s != range.end(); ++s)
+      for (size_t s = range.begin(); s != range.end(); ++s) {
+        if (!InProbe(uint32_t(s), probe, shot)) {
+          surface_list_ok_[s] = 0;
+          continue;
+        }
         built += ClassifySurface(uint32_t(s), shooter, shooter_normal, shooter_plane, &scratch);
+      }
       surface_shafts += built;
     });
     surface_shafts_this_shot_ = surface_shafts;
@@ -415,6 +427,10 @@ class PyramidCuller final : public ShotCuller {
       uint64_t local_lit = 0, local_hidden = 0, local_shafts = 0, local_candidates = 0,
                local_embree = 0, local_list_work = 0, local_list_vertices = 0;
       for (size_t g = range.begin(); g != range.end(); ++g) {
+        if (!InProbe(mesh_.patches[g].surface, probe, shot)) {
+          group_state_[g] = GroupState::kEmbree;
+          continue;
+        }
         const GroupState state = ClassifyGroup(uint32_t(g), shooter, shooter_normal, shooter_plane,
                                                &scratch, &local_shafts, &local_candidates);
         group_state_[g] = state;
@@ -435,20 +451,24 @@ class PyramidCuller final : public ShotCuller {
       candidates += local_candidates;
       embree_groups += local_embree;
     });
-    // Payoff (deterministic: counts only, like the beams' adaptive count).
-    const double saved = kSavedNsPerDecidedVertex * double(lit + hidden) +
-                         kRaysPerVertex * (kEmbreeRayNs * double(list_vertices.load()) -
-                                           kListTestNs * double(list_work.load()));
-    const double cost = kNsPerShaft * double(shafts.load() + surface_shafts_this_shot_) +
-                        kNsPerItemTest * double(items.load());
+    // Payoff (deterministic: counts only, like the beams' adaptive count); a probe's counts
+    // stand for kProbeStride times as many surfaces.
+    const double scale = probe ? double(kProbeStride) : 1.0;
+    const double saved = scale * (kSavedNsPerDecidedVertex * double(lit + hidden) +
+                                  kRaysPerVertex * (kEmbreeRayNs * double(list_vertices.load()) -
+                                                    kListTestNs * double(list_work.load())));
+    const double cost = scale * (kNsPerShaft * double(shafts.load() + surface_shafts_this_shot_) +
+                                 kNsPerItemTest * double(items.load()));
     payoff_saved_ = shots_measured_ ? 0.8 * payoff_saved_ + 0.2 * saved : saved;
     payoff_cost_ = shots_measured_ ? 0.8 * payoff_cost_ + 0.2 * cost : cost;
     ++shots_measured_;
     if (payoff_saved_ < payoff_cost_) {
       rest_shots_ = rest_length_;
       rest_length_ = std::min(rest_length_ * 2, kMaxRestShots);  // back off while it keeps losing
+      probe_ = true;  // and measure on a sample of the surfaces when the rest ends
     } else {
       rest_length_ = kRestShots;
+      probe_ = false;
     }
     receivers_lit_ += lit;
     receivers_hidden_ += hidden;
@@ -524,6 +544,11 @@ class PyramidCuller final : public ShotCuller {
   }
 
  private:
+  // Is surface `s` one of a probe's? (Every surface is, outside probes.)
+  static bool InProbe(uint32_t s, bool probe, uint64_t shot) {
+    return !probe || s % kProbeStride == shot % kProbeStride;
+  }
+
   // The calling thread's ListVisibility. tbb's local() hashes the thread id; two lookups a
   // vertex-shot cost a few percent of a shadow-heavy solve, so each thread keeps its pointer,
   // keyed by this culler's serial number (never reused, unlike an address).
@@ -785,6 +810,7 @@ class PyramidCuller final : public ShotCuller {
   uint64_t surface_shafts_this_shot_ = 0, shots_measured_ = 0, shots_resting_ = 0;
   double payoff_saved_ = 0, payoff_cost_ = 0;
   int rest_shots_ = 0, rest_length_ = kRestShots;
+  bool probe_ = true;
   double time_s_ = 0;
 };
 

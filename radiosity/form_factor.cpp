@@ -173,8 +173,26 @@ void SampleSource(const std::vector<Vec3>& polygon, const Vec3& source_normal, c
                   std::vector<SourceSample>* samples) {
   samples->clear();
   SamplerContext ctx{source_normal, x, n, options, seed, samples};
-  ctx.shrink = InsetShrink(polygon, options.edge_inset, &ctx.centre);
-  if (IsParallelogram(polygon)) {
+  // The source's own constants (edge inset, parallelogram test: a dozen square roots) are the
+  // same for every receiver of a shot; each thread keeps those of the last source it sampled.
+  // The memo holds a copy of the vertices and is used only when they are equal: same results.
+  struct SourceShape {
+    std::vector<Vec3> polygon;
+    double inset = NAN;
+    Vec3 centre{0.0};
+    double shrink = 0;
+    bool parallelogram = false;
+  };
+  thread_local SourceShape shape;
+  if (!(shape.inset == options.edge_inset) || shape.polygon != polygon) {
+    shape.polygon = polygon;
+    shape.inset = options.edge_inset;
+    shape.shrink = InsetShrink(polygon, options.edge_inset, &shape.centre);
+    shape.parallelogram = IsParallelogram(polygon);
+  }
+  ctx.shrink = shape.shrink;
+  ctx.centre = shape.centre;
+  if (shape.parallelogram) {
     const Vec3 a = polygon[1] - polygon[0], b = polygon[3] - polygon[0];
     Subdivide(ctx, {polygon[0], a, b, false, Length(Cross(a, b))}, 0);
     return;

@@ -75,7 +75,10 @@ struct Piece {
 // scene's back end for what the list cannot decide.
 class ListVisibility final : public Visibility {
  public:
-  ListVisibility() = default;
+  ListVisibility() {
+    recent_.fill(kNone);
+    sample_cache_.fill(kNone);
+  }
 
   void Configure(const std::vector<Piece>* pieces, const std::vector<uint32_t>* surface_first_piece,
                  const Visibility* exact, double ray_epsilon, double margin, uint64_t shot) {
@@ -164,27 +167,21 @@ class ListVisibility final : public Visibility {
   }
   /// Does one cached blocker hide the whole `shooter` from `origin`? The source points whose
   /// segment from `origin` crosses a convex piece form a convex set (origin + t·(p − origin),
-  /// p in the piece, t ≥ 1), so it is enough that the segments to the shooter's vertices cross
-  /// the piece clearly, with every vertex more than ray_epsilon + margin beyond the piece's
-  /// plane so that the solver's shortened rays to any sample cross it too. Then every ray of the
-  /// vertex is blocked: F = 0, what the rays would find, without sampling the shooter.
+  /// p in the piece, t ≥ 1), so the shooter's vertices decide, with the list test's margin kept
+  /// for every ray to a point of the shooter: the crossing points of those rays lie in the hull
+  /// of the vertices' crossings, so their in-plane distance e to the piece's edges is at least
+  /// the vertices' smallest, and sin θ (ray to plane) is at least the vertices' smallest too
+  /// (a positive affine function over a convex one is quasi-concave); the test asks
+  /// min e · min sin θ > margin, as SegmentHitsPiece asks e · sin θ > margin of one ray. Every
+  /// vertex must also lie beyond the piece's plane by more than ray_epsilon + margin, so the
+  /// solver's shortened rays cross it too. Then every ray of the vertex is blocked: F = 0, what
+  /// the rays would find, without sampling the shooter.
   bool HidesShooter(const Vec3& origin, const std::vector<Vec3>& shooter) const {
     // The first sample's last blocker and the newest of the sub-list (trying more costs more in
     // the vertices they do not hide than it saves in those they do, on the random cubes).
     const uint32_t newest = recent_[(next_slot_ + recent_.size() - 1) % recent_.size()];
     for (const uint32_t id : {sample_cache_[0], newest}) {
-      if (id == kNone) continue;
-      const ListPiece& piece = (*pieces_)[id].test;
-      const double side = piece.plane.Eval(origin);
-      if (!(std::fabs(side) > margin_)) continue;
-      bool all = true;
-      for (const Vec3& v : shooter) {
-        const double beyond = side > 0 ? -piece.plane.Eval(v) : piece.plane.Eval(v);
-        all = beyond > ray_epsilon_ + margin_ &&
-              SegmentHitsPiece(ListSegment(origin, v), piece, margin_) == SegmentHit::kHit;
-        if (!all) break;
-      }
-      if (all) return true;
+      if (id != kNone && PieceHidesShooter((*pieces_)[id].test, origin, shooter)) return true;
       if (newest == sample_cache_[0]) break;
     }
     return false;
@@ -199,6 +196,27 @@ class ListVisibility final : public Visibility {
   static constexpr uint32_t kNone = 0xFFFFFFFFu;
 
   static constexpr size_t kSampleSlots = 16;
+
+  bool PieceHidesShooter(const ListPiece& piece, const Vec3& origin,
+                         const std::vector<Vec3>& shooter) const {
+    const double side = piece.plane.Eval(origin);
+    if (!(std::fabs(side) > margin_)) return false;
+    double smallest_e = INFINITY, smallest_sine = INFINITY;
+    for (const Vec3& v : shooter) {
+      const double dv = piece.plane.Eval(v);
+      const double beyond = side > 0 ? -dv : dv;
+      if (!(beyond > ray_epsilon_ + margin_)) return false;
+      const Vec3 d = v - origin;
+      const double t = side / (side - dv);
+      const Vec3 p = origin + t * d;
+      for (const Plane& edge : piece.edges) {
+        smallest_e = std::min(smallest_e, edge.Eval(p));
+        if (!(smallest_e > 0)) return false;
+      }
+      smallest_sine = std::min(smallest_sine, std::fabs(side - dv) / Length(d));
+    }
+    return smallest_e * smallest_sine > margin_;
+  }
   static constexpr size_t kSubListSize = 4;
 
   // A new blocker of source sample `sample`: its last occluder, and into the sub-list by true

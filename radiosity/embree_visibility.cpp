@@ -103,7 +103,8 @@ class EmbreeVisibility final : public Visibility {
     device_ = NewDevice();
     scene_ = BuildTriangleScene(device_, scene, IgnoreTargetSurface, &first_triangle_);
     for (uint32_t s = 0; s + 1 < first_triangle_.size(); ++s)
-      triangle_surface_.insert(triangle_surface_.end(), first_triangle_[s + 1] - first_triangle_[s], s);
+      triangle_surface_.insert(triangle_surface_.end(),
+                               first_triangle_[s + 1] - first_triangle_[s], s);
   }
 
   ~EmbreeVisibility() override {
@@ -144,7 +145,8 @@ class EmbreeVisibility final : public Visibility {
     ray.flags = 0;
     rtcOccluded1(scene_, &target.context, &ray);
     if (!(ray.tfar < 0.0f)) return false;  // Embree sets tfar = -inf on a hit
-    if (target.accepted_prim < triangle_surface_.size()) *blocker = triangle_surface_[target.accepted_prim];
+    if (target.accepted_prim < triangle_surface_.size())
+      *blocker = triangle_surface_[target.accepted_prim];
     return true;
   }
 

@@ -189,8 +189,8 @@ class ListVisibility final : public Visibility {
 
   std::string Name() const override { return "candidate-list"; }
 
-  mutable uint64_t list_rays_ = 0, embree_rays_ = 0, ambiguous_rays_ = 0, cache_hits_ = 0, embree_blocked_ = 0,
-                          cache_hidden_ = 0;
+  mutable uint64_t list_rays_ = 0, embree_rays_ = 0, ambiguous_rays_ = 0, cache_hits_ = 0;
+  mutable uint64_t embree_blocked_ = 0, cache_hidden_ = 0;
 
  private:
   static constexpr uint32_t kNone = 0xFFFFFFFFu;
@@ -235,8 +235,9 @@ class ListVisibility final : public Visibility {
     uint32_t blocker = Visibility::kNoSurface;
     const bool occluded = exact_->OccludedBy(from, to, target_surface, &blocker);
     embree_blocked_ += occluded;
-    if (occluded && blocker != Visibility::kNoSurface && blocker + 1 < surface_first_piece_->size()) {
-      for (uint32_t id = (*surface_first_piece_)[blocker]; id < (*surface_first_piece_)[blocker + 1]; ++id)
+    const std::vector<uint32_t>& first = *surface_first_piece_;
+    if (occluded && size_t(blocker) + 1 < first.size()) {  // kNoSurface is never below it
+      for (uint32_t id = first[blocker]; id < first[blocker + 1]; ++id)
         if (SegmentHitsPiece(segment, (*pieces_)[id].test, margin_) == SegmentHit::kHit) {
           Remember(sample, id);
           break;
@@ -245,7 +246,7 @@ class ListVisibility final : public Visibility {
     return occluded;
   }
   const std::vector<Piece>* pieces_ = nullptr;
-  const std::vector<uint32_t>* surface_first_piece_ = nullptr;  ///< surface s owns [first[s], first[s+1])
+  const std::vector<uint32_t>* surface_first_piece_ = nullptr;  ///< see PyramidCuller's
   const Visibility* exact_ = nullptr;
   const std::vector<uint32_t>* list_ = nullptr;
   double ray_epsilon_ = 0, margin_ = 0;
@@ -547,7 +548,7 @@ class PyramidCuller final : public ShotCuller {
       (*stats)["rays_embree"] = (*stats)["rays_cast"].get<uint64_t>() - list_rays - cache_hits;
     (*stats)["rays_cache_hits"] = cache_hits;
     (*stats)["vertex_shots_hidden_by_cache"] = cache_hidden;
-    (*stats)["rays_cache_missed_blocked"] = embree_blocked;  // blocked rays the caches did not answer
+    (*stats)["rays_cache_missed_blocked"] = embree_blocked;  // blocked, but not by a cached piece
     (*stats)["rays_list_forwarded"] = embree_rays;
     (*stats)["rays_list_ambiguous"] = ambiguous;
     (*stats)["shafts_built"] = shafts_;

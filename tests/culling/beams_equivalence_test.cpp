@@ -157,8 +157,9 @@ TEST(PyramidCulling, VerticesTheCacheHidesWouldHaveBeenFullyBlocked) {
       const MeshVertex& vertex = mesh.vertices[v];
       // What the solver asks about: vertices facing the shooter, and it them.
       if (vertex.surface == shooter.surface ||
-          !SourceFacesReceiver(vertex.ray_origin, scene.surfaces[vertex.surface].normal, shooter.polygon,
-                               shooter.centroid, scene.surfaces[shooter.surface].normal))
+          !SourceFacesReceiver(vertex.ray_origin, scene.surfaces[vertex.surface].normal,
+                               shooter.polygon, shooter.centroid,
+                               scene.surfaces[shooter.surface].normal))
         continue;
       const Verdict verdict = culler->Classify(v);
       if (verdict == Verdict::kHidden) {
@@ -168,7 +169,7 @@ TEST(PyramidCulling, VerticesTheCacheHidesWouldHaveBeenFullyBlocked) {
         const Visibility* rays = culler->RayVisibility(v);
         ASSERT_NE(rays, nullptr);
         for (const Vec3& y : shooter.polygon)
-          rays->Occluded(mesh.vertices[v].ray_origin, 0.9 * y + 0.1 * shooter.centroid, shooter.surface);
+          rays->Occluded(vertex.ray_origin, 0.9 * y + 0.1 * shooter.centroid, shooter.surface);
       }
     }
   }

@@ -191,7 +191,8 @@ TEST(Visibility, BackEndsNameASurfaceTheBlockedSegmentCrosses) {
   });
   const double margin = ListRayMargin(scene);
   for (bool brute_force : {false, true}) {
-    auto back_end = brute_force ? MakeBruteForceVisibility(scene, eps) : MakeEmbreeVisibility(scene, eps);
+    auto back_end =
+        brute_force ? MakeBruteForceVisibility(scene, eps) : MakeEmbreeVisibility(scene, eps);
     std::mt19937_64 rng(9);
     std::uniform_real_distribution<double> x(-0.5, 8.7), y(-0.5, 3.5), z(-0.5, 3.0);
     int blocked = 0, named = 0, crossing = 0;
@@ -210,7 +211,8 @@ TEST(Visibility, BackEndsNameASurfaceTheBlockedSegmentCrosses) {
       ASSERT_LT(blocker, scene.surfaces.size());
       const Vec3 end = a + (1.0 - eps / Length(b - a)) * (b - a);
       bool meets = false;
-      for (const ListPiece& p : pieces[blocker]) meets |= SegmentHitsPiece(a, end, p, margin) != SegmentHit::kMiss;
+      for (const ListPiece& p : pieces[blocker])
+        meets |= SegmentHitsPiece(a, end, p, margin) != SegmentHit::kMiss;
       crossing += meets;
     }
     EXPECT_GT(blocked, 2000) << back_end->Name();

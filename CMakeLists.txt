@@ -67,6 +67,18 @@ add_subdirectory(beams)
 add_subdirectory(radiosity)
 add_subdirectory(apps)
 
+# The bundled scenes are found relative to the executable (radiosity/data_paths.h):
+# <prefix>/bin/beamrad reads <prefix>/share/beamrad/scenes, and the build tree
+# gets the same layout through a link, so build/apps/beamrad and the test
+# binaries under build/ read build/share/beamrad/scenes.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/beamrad)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/scenes ${CMAKE_BINARY_DIR}/share/beamrad/scenes SYMBOLIC)
+
+include(GNUInstallDirs)
+install(TARGETS beamrad RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/beamrad/scenes
+        PATTERN "*.py" EXCLUDE)
+
 if(BEAMRAD_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

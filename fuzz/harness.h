@@ -89,14 +89,14 @@ inline void LoadSceneOrInputError(const std::string& path, const LoadOptions& op
 
 /// OBJ (radiosity/obj_reader.cpp): the input is scene.obj, next to the
 /// repository's MTL files (office.mtl, cornell-box.mtl, box.mtl, the badinput
-/// cases', ../shared's CornellBox-Original.mtl), so the seed scenes' `mtllib`
+/// cases', scenes/cornell's CornellBox-Original.mtl), so the seed scenes' `mtllib`
 /// and `usemtl` lines resolve and the material code is reached.
 inline void FuzzObj(const uint8_t* data, size_t size) {
   static const ScratchDir dir = [] {
     ScratchDir d("obj");
     d.CopyFrom(std::string(BEAMRAD_SOURCE_DIR) + "/scenes", ".mtl");
     d.CopyFrom(std::string(BEAMRAD_SOURCE_DIR) + "/tests/badinput/corpus", ".mtl");
-    d.CopyFrom(std::string(BEAMRAD_SOURCE_DIR) + "/../shared/scenes/cornell", ".mtl");
+    d.CopyFrom(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/cornell", ".mtl");
     return d;
   }();
   LoadSceneOrInputError(dir.Write("scene.obj", data, size), LoadOptions());

@@ -151,6 +151,11 @@ template <class Spectrum>
 bool ChromaticityOfSpectrum(const Spectrum& power, Chromaticity* out) {
   Vec3 xyz(0.0);
   for (int l = 380; l <= 780; ++l) xyz += power(double(l)) * CieColourMatching(double(l));
+  // A signed spectrum (legal in MGF) can integrate to a negative X or Z: such
+  // a colour lies outside the spectral locus and would be clipped to the
+  // gamut anyway, so clip its tristimulus values first (keeps x, y ≥ 0).
+  xyz.x = std::max(xyz.x, 0.0);
+  xyz.z = std::max(xyz.z, 0.0);
   const double sum = xyz.x + xyz.y + xyz.z;
   if (!(xyz.y > 0) || !(sum > 0) || !std::isfinite(sum)) return false;
   out->x = xyz.x / sum;
@@ -785,10 +790,18 @@ class Reader {
     return m;
   }
 
-  Chromaticity CheckedXy(double x, double y) const {
-    if (!(x >= 0 && y > 0 && x + y <= 1 + 1e-9))
+  /// mgflib's rule (c_hcolor, "cxy"): x ≥ 0, y ≥ 0, x + y ≤ 1. y = 0 is legal
+  /// but names no luminance, so no colour (XYZ = (x/y, 1, …) diverges): it is
+  /// read as MGF's neutral grey, one counted warning (README, "MGF").
+  Chromaticity CheckedXy(double x, double y) {
+    if (!(x >= 0 && y >= 0 && x + y <= 1 + 1e-9))
       Fail("chromaticity (" + Num(x) + ", " + Num(y) +
-           ") is not a colour (needs x ≥ 0, y > 0, x + y ≤ 1)");
+           ") is not a colour (needs x ≥ 0, y ≥ 0, x + y ≤ 1)");
+    if (y == 0) {
+      Warn("read {count} chromaticities with y = 0 (legal in MGF, but without luminance) as "
+           "neutral grey (1/3, 1/3)");
+      return {};
+    }
     return {x, y};
   }
 
@@ -801,11 +814,20 @@ class Reader {
       ExpectArgs(s, 4, size_t(-1), "cspec l_min l_max v1 v2 ...");
       const double lo = Number(s, 1), hi = Number(s, 2);
       if (!(lo >= 0 && hi > lo)) Fail("cspec needs 0 ≤ l_min < l_max (nm)");
+      // mgflib (c_hcolor, "cspec") takes signed samples, scaled by the largest
+      // magnitude; only a spectrum whose luminance Y is not positive is illegal.
+      // Negative samples (the CIE daylight basis S1, S2 of illums.mgf) are
+      // integrated as given, one counted warning; a chromaticity outside the
+      // spectral locus is then clipped to the gamut like any other colour.
       std::vector<double> values;
+      bool negative = false;
       for (size_t i = 3; i < s.tok.size(); ++i) {
         values.push_back(Number(s, i));
-        if (values.back() < 0) Fail("cspec value " + s.tok[i] + " is negative");
+        negative = negative || values.back() < 0;
       }
+      if (negative)
+        Warn("integrated {count} cspec spectra with negative samples as given (legal in MGF; "
+             "the colour is clipped to the RGB gamut)");
       auto power = [&](double l) {
         if (l < lo || l > hi) return 0.0;
         const double f = (l - lo) / (hi - lo) * double(values.size() - 1);
@@ -814,7 +836,7 @@ class Reader {
       };
       Chromaticity xy;
       if (!ChromaticityOfSpectrum(power, &xy))
-        Fail("cspec spectrum has no visible power between 380 and 780 nm");
+        Fail("cspec spectrum has no positive luminance Y between 380 and 780 nm");
       colours_.current->xy = xy;
     } else if (key == "cct") {
       ExpectArgs(s, 1, 1, "cct temperature");

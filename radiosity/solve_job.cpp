@@ -196,8 +196,6 @@ class StopSignals {
 
 }  // namespace
 
-std::string DefaultScenePath() { return std::string(BEAMRAD_SCENES_DIR) + "/office.obj"; }
-
 nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   const auto job_start = Clock::now();
   CheckOutputs(options);

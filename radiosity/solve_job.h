@@ -25,6 +25,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "radiosity/data_paths.h"  // DefaultScenePath
 #include "radiosity/culling.h"
 #include "radiosity/mesh.h"
 #include "radiosity/render.h"
@@ -78,9 +79,6 @@ class Interrupted : public std::runtime_error {
  private:
   int signal_;
 };
-
-/// The bundled default scene (scenes/office.obj).
-std::string DefaultScenePath();
 
 /// Runs the whole job and returns the statistics (also written to stats_path).
 nlohmann::json RunSolveJob(const SolveJobOptions& options);

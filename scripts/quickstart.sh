@@ -5,5 +5,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-bash scripts/build.sh
+# Only the beamrad tool: the tests and benchmarks are built by scripts/test.sh.
+BEAMRAD_TARGETS=beamrad bash scripts/build.sh
 ./build/apps/beamrad solve -o out/office.vtp -o out/office.ply --stats out/office.json --render out/office.png

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Solves the public MGF scenes of ../shared/scenes/mgf to convergence (--cull beams,
+# Solves the bundled MGF scenes of scenes/mgf to convergence (--cull beams,
 # default sizes) and prints a Markdown table of what each took; the README's MGF
 # section quotes it. Statistics go to out/mgf/<scene>.json.
 #
@@ -9,7 +9,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 THREADS=${THREADS:-0}
-MGF=${MGF:-../shared/scenes/mgf}
+MGF=${MGF:-scenes/mgf}
 B=build/apps/beamrad
 [ -x "$B" ] || bash scripts/build.sh >/dev/null
 mkdir -p out/mgf

@@ -10,7 +10,6 @@ foreach(area ${TEST_AREAS})
       target_link_libraries(${area}_tests PRIVATE beamrad_radiosity beamrad_beams GTest::gtest_main beamrad_options embree)
       target_compile_definitions(${area}_tests PRIVATE
         BEAMRAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-        BEAMRAD_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
         BEAMRAD_BINARY="$<TARGET_FILE:beamrad>")
       add_dependencies(${area}_tests beamrad)
       if(BEAMRAD_SANITIZE OR BEAMRAD_TSAN)
@@ -29,3 +28,11 @@ endforeach()
 if(TARGET output_tests)
   target_link_libraries(output_tests PRIVATE ${VTK_LIBRARIES} OpenMeshCore PkgConfig::STB)
 endif()
+
+# The installed tree: `cmake --install` into a temporary prefix and the
+# default scene solved from another folder (tests/install/).
+add_test(NAME Install.InstalledBinarySolvesTheDefaultSceneFromAnyDirectory
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/installed_default_scene.sh
+                 ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Install.InstalledBinarySolvesTheDefaultSceneFromAnyDirectory
+                     PROPERTIES TIMEOUT 600 LABELS install)

@@ -149,7 +149,7 @@ TEST(ObjReader, CornellBox) {
   LoadOptions options;
   options.up = "y";
   std::vector<std::string> warnings;
-  const std::string path = BEAMRAD_SHARED_DIR "/scenes/cornell/CornellBox-Original.obj";
+  const std::string path = BEAMRAD_SOURCE_DIR "/scenes/cornell/CornellBox-Original.obj";
   Scene scene = LoadScene(path, options, &warnings);
   // 18 faces, of which two repeat earlier ones (lines 107 and 155 are the faces
   // of lines 93 and 148 again): dropped, with one warning.

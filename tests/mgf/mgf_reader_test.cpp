@@ -1,6 +1,6 @@
 // tests/mgf/mgf_reader_test.cpp — the MGF reader (radiosity/mgf_reader.h): each
 // construct of the MGF specification on a small hand-written file, the errors,
-// and the public MGF scenes in ../shared/scenes/mgf.
+// and the public MGF scenes in scenes/mgf (copied from the MGF distribution).
 #include "radiosity/mgf_reader.h"
 
 #include <gtest/gtest.h>
@@ -645,7 +645,7 @@ EmitterSummary Emitters(const Scene& scene) {
 
 Loaded LoadShared(const std::string& name) {
   Loaded l;
-  l.scene = LoadScene(std::string(BEAMRAD_SHARED_DIR) + "/scenes/mgf/" + name, LoadOptions(),
+  l.scene = LoadScene(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/mgf/" + name, LoadOptions(),
                       &l.warnings);
   return l;
 }
@@ -668,7 +668,7 @@ TEST(MgfScenes, OfficeIsYUpWithLightsAtTheCeiling) {
   LoadOptions options;
   options.up = "y";
   Loaded l;
-  l.scene = LoadScene(std::string(BEAMRAD_SHARED_DIR) + "/scenes/mgf/office.mgf", options,
+  l.scene = LoadScene(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/mgf/office.mgf", options,
                       &l.warnings);
   const AABB room = l.scene.Bounds();
   EXPECT_NEAR(room.hi.z, 51 * 0.0762, 1e-9);  // xf -s .0762 of a 51-unit ceiling
@@ -709,6 +709,112 @@ TEST(MgfScenes, GrazLuminairesAtTheCeiling) {
   EXPECT_EQ(e.facing_down, 4);
   EXPECT_NEAR(e.box.lo.z, 2.55975, 1e-9);  // xf -s .001: millimetres
   EXPECT_NEAR(e.box.hi.z, 2.56025, 1e-9);
+}
+
+
+// --- the MGF distribution's standard libraries (scenes/mgf/Materials) ----------
+// mgflib accepts all eight files; so must beamrad, with the degenerate-but-legal
+// values (signed cspec samples, y = 0 chromaticities) read by the documented
+// rules and one warning per kind naming the first file:line.
+
+std::string MaterialsDir() { return std::string(BEAMRAD_SOURCE_DIR) + "/scenes/mgf/Materials/"; }
+
+TEST(MgfLibraries, EveryStandardLibraryLoads) {
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(MaterialsDir())) {
+    if (entry.path().extension() != ".mgf") continue;
+    ++files;
+    Scene scene;
+    LoadWarnings warnings;
+    EXPECT_NO_THROW(ReadMgf(entry.path().string(), LoadOptions(), &scene, &warnings))
+        << entry.path();
+  }
+  EXPECT_EQ(files, 8);
+}
+
+TEST(MgfLibraries, TestSceneIncludingAllLibrariesLoads) {
+  // test.mgf includes dupont, munsell, objects, realobj and illums and has a
+  // face and a light of its own.
+  Loaded l;
+  l.scene = LoadScene(MaterialsDir() + "test.mgf", LoadOptions(), &l.warnings);
+  EXPECT_EQ(l.scene.surfaces.size(), 2u);
+  EXPECT_TRUE(l.scene.HasEmitters());
+  const std::string w = Warning(l, "cspec spectra with negative samples");
+  EXPECT_CONTAINS(w, "illums.mgf:");
+}
+
+TEST(MgfLibraries, SceneUsingNamesFromEveryLibrary) {
+  // A model beside a copy of Materials/, including each library and using a
+  // colour or material from each; the light's colour is the CIE daylight
+  // basis S2 (day2), whose samples go negative.
+  const std::string dir = Dir() + "libs/";
+  fs::remove_all(dir);
+  fs::create_directories(dir + "model");
+  fs::copy(MaterialsDir(), dir + "Materials", fs::copy_options::recursive);
+  const char* libs[] = {"illums", "macbeth", "munsell", "dupont", "objects", "realobj", "custommats"};
+  std::string text;
+  for (const char* lib : libs) text += std::string("i ../Materials/") + lib + ".mgf\n";
+  text +=
+      "m macbeth_skin =\n  c DarkSkin\n  rd 0.4\n"
+      "m daylight =\n  c day2\n  ed 1000\n"
+      "v a =\n  p 0 0 0\nv b =\n  p 1 0 0\nv c =\n  p 1 1 0\nv d =\n  p 0 1 0\n";
+  const char* materials[] = {"macbeth_skin", "Munsell_10YR_8/10", "Dupont_Chip1", "Rock1",
+                             "PineNeedles", "Chrome", "daylight"};
+  double z = 0;
+  for (const char* m : materials) {
+    text += std::string("m ") + m + "\nxf -t 0 0 " + std::to_string(z) + "\nf a b c d\nxf\n";
+    z += 0.5;
+  }
+  std::ofstream(dir + "model/uses_libraries.mgf") << text;
+  Loaded l;
+  l.scene = LoadScene(dir + "model/uses_libraries.mgf", LoadOptions(), &l.warnings);
+  EXPECT_EQ(l.scene.surfaces.size(), std::size(materials));
+  int emitters = 0;
+  for (const Surface& s : l.scene.surfaces) {
+    const Material& m = l.scene.materials[s.material];
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_GE(m.reflectance[c], 0) << m.name;
+      EXPECT_LE(m.reflectance[c], 1) << m.name;
+      EXPECT_TRUE(std::isfinite(m.emission[c]) && m.emission[c] >= 0) << m.name;
+    }
+    if (!m.IsEmitter()) {
+      EXPECT_GT(Lum(m.reflectance), 0) << m.name;
+      continue;
+    }
+    ++emitters;
+    // ed 1000 lm/m² of a clipped but luminance-kept colour: Ke luminance ed/(179 π).
+    EXPECT_NEAR(Lum(m.emission), 1000 / (179 * M_PI), 1e-6);
+  }
+  EXPECT_EQ(emitters, 1);
+  EXPECT_CONTAINS(Warning(l, "cspec spectra with negative samples"), "illums.mgf:");
+}
+
+TEST(MgfLibraries, DegenerateButLegalColoursWarnOncePerKind) {
+  // mgflib: cxy needs x ≥ 0, y ≥ 0, x + y ≤ 1, so y = 0 is legal; it has no
+  // luminance and is read as neutral grey. Both offending lines are loaded in
+  // one run and the warning names the first.
+  const Loaded l = Load("y_zero.mgf", std::string("c black_a =\n  cxy 0 0\nc black_b =\n  cxy 0.4 0\n") +
+                                          "m grey =\n  c black_b\n  rd 0.5\n" +
+                                          "v a =\n  p 0 0 0\nv b =\n  p 1 0 0\n" +
+                                          "v c =\n  p 1 1 0\nv d =\n  p 0 1 0\n" +
+                                          "f a b c d\nm lamp =\n  ed 100\n" +
+                                          "xf -t 0 0 1\nf d c b a\nxf\n");
+  const std::string w = Warning(l, "chromaticities with y = 0");
+  EXPECT_CONTAINS(w, "2 chromaticities");
+  EXPECT_CONTAINS(w, "y_zero.mgf:2");
+  // Neutral grey: equal channels.
+  bool found = false;
+  for (const Material& m : l.scene.materials)
+    if (m.name == "grey") {
+      found = true;
+      EXPECT_NEAR(m.reflectance.x, m.reflectance.z, 1e-9);
+      EXPECT_NEAR(Lum(m.reflectance), 0.5, 1e-9);
+    }
+  EXPECT_TRUE(found);
+  // What mgflib rejects, beamrad rejects.
+  EXPECT_CONTAINS(LoadError("neg_y.mgf", "c x =\n cxy 0.3 -0.1\n"), "neg_y.mgf:2: chromaticity");
+  EXPECT_CONTAINS(LoadError("neg_spec.mgf", "c x =\n cspec 380 780 -1 -2 -1\n"),
+                  "neg_spec.mgf:2: cspec spectrum has no positive luminance Y");
 }
 
 }  // namespace

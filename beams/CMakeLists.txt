@@ -1,13 +1,19 @@
 # beams/: geometry of beams — convex polytopes, umbrae, shafts, voxel grid,
-# view pyramids. Must not include anything from radiosity/.
-file(GLOB BEAMS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER BEAMS_SOURCES EXCLUDE REGEX "_test\\.cpp$")
-if(BEAMS_SOURCES)
-  add_library(beamrad_beams STATIC ${BEAMS_SOURCES})
-  target_include_directories(beamrad_beams PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(beamrad_beams PUBLIC glm::glm TBB::tbb PRIVATE beamrad_options)
-else()
-  add_library(beamrad_beams INTERFACE)
-  target_include_directories(beamrad_beams INTERFACE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(beamrad_beams INTERFACE glm::glm TBB::tbb)
-endif()
+# view pyramids. It knows nothing of light: it must not include anything from
+# radiosity/ (scripts/check_layering.py fails the build if it does), and it
+# links nothing of beamrad. Includes are "beams/<file>.h" from the
+# repository root.
+add_library(beamrad_beams STATIC
+  occluders.cpp
+  polytope.cpp
+  shaft.cpp
+  umbra.cpp
+  view_pyramid.cpp
+  voxel_grid.cpp)
+add_library(beamrad::beams ALIAS beamrad_beams)
+set_target_properties(beamrad_beams PROPERTIES EXPORT_NAME beams)
+target_include_directories(beamrad_beams PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/beamrad>)
+target_link_libraries(beamrad_beams PUBLIC glm::glm TBB::tbb PRIVATE $<BUILD_INTERFACE:beamrad_options>)
+add_dependencies(beamrad_beams beamrad_layering_check)

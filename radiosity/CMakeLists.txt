@@ -1,11 +1,96 @@
-# radiosity/: scene, readers, meshing, form factors, visibility, solver, display, writers.
-file(GLOB RADIOSITY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER RADIOSITY_SOURCES EXCLUDE REGEX "_test\\.cpp$")
-add_library(beamrad_radiosity STATIC ${RADIOSITY_SOURCES})
-target_include_directories(beamrad_radiosity PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(beamrad_radiosity PUBLIC BEAMRAD_VERSION="${PROJECT_VERSION}")
-target_link_libraries(beamrad_radiosity
-  PUBLIC beamrad_beams glm::glm TBB::tbb nlohmann_json::nlohmann_json
-  PRIVATE beamrad_options embree tinyobjloader::tinyobjloader_double OpenMeshCore
-          CGAL::CGAL ${VTK_LIBRARIES} PkgConfig::STB)
-vtk_module_autoinit(TARGETS beamrad_radiosity MODULES ${VTK_LIBRARIES})
+# radiosity/: everything about light, one static library per concern. Each
+# library lists its sources and states the libraries it may use; the
+# direction is one way (docs/ARCHITECTURE.md draws it):
+#
+#   util ← scene ← io ← mesh ← visibility ← culling ← transport ← measure ← display ← pipeline
+#                 (io/mgf is part of io)         generators: util, scene
+#
+# beamrad_library() records each library's allowed dependencies for the
+# layering check (scripts/check_layering.py), which every build runs first:
+# an #include of a library that is not below the including one fails the
+# build. Includes name the library: #include "transport/solver.h".
+
+function(beamrad_library name)
+  cmake_parse_arguments(L "" "" "SOURCES;USES;PUBLIC_LINK;PRIVATE_LINK" ${ARGN})
+  add_library(beamrad_${name} STATIC ${L_SOURCES})
+  add_library(beamrad::${name} ALIAS beamrad_${name})
+  target_include_directories(beamrad_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/beamrad>)
+  set(deps)
+  foreach(use ${L_USES})
+    list(APPEND deps beamrad_${use})
+  endforeach()
+  target_link_libraries(beamrad_${name} PUBLIC ${deps} ${L_PUBLIC_LINK}
+                        PRIVATE $<BUILD_INTERFACE:beamrad_options> ${L_PRIVATE_LINK})
+  set_target_properties(beamrad_${name} PROPERTIES EXPORT_NAME ${name})
+  add_dependencies(beamrad_${name} beamrad_layering_check)
+  set_property(GLOBAL APPEND_STRING PROPERTY BEAMRAD_LAYERS "${name}:${L_USES}\n")
+  set_property(GLOBAL APPEND PROPERTY BEAMRAD_LIBRARIES beamrad_${name})
+endfunction()
+
+beamrad_library(util
+  SOURCES util/atomic_file.cpp util/data_paths.cpp util/progress.cpp util/version.cpp
+  PUBLIC_LINK beamrad_beams)
+target_compile_definitions(beamrad_util PUBLIC BEAMRAD_VERSION="${PROJECT_VERSION}")
+
+beamrad_library(scene
+  SOURCES scene/polygon.cpp
+  USES util
+  PRIVATE_LINK CGAL::CGAL)
+
+beamrad_library(io
+  SOURCES io/scene_io.cpp io/obj_reader.cpp io/ply_reader.cpp io/mgf/mgf_reader.cpp
+          io/image_io.cpp io/tonemap.cpp io/vtp_writer.cpp io/ply_writer.cpp
+  USES scene util
+  PRIVATE_LINK tinyobjloader::tinyobjloader_double OpenMeshCore ${VTK_LIBRARIES} PkgConfig::STB)
+
+beamrad_library(mesh
+  SOURCES mesh/mesh.cpp mesh/surface_cuts.cpp
+  USES scene util)
+
+beamrad_library(visibility
+  SOURCES visibility/embree_visibility.cpp visibility/brute_force_visibility.cpp
+  USES mesh scene util
+  PUBLIC_LINK TBB::tbb
+  PRIVATE_LINK embree)
+
+beamrad_library(culling
+  SOURCES culling/culling.cpp culling/beam_culler.cpp culling/pyramid_culler.cpp
+  USES visibility mesh scene util
+  PUBLIC_LINK nlohmann_json::nlohmann_json TBB::tbb)
+
+beamrad_library(transport
+  SOURCES transport/form_factor.cpp transport/solver.cpp transport/checkpoint.cpp
+  USES culling visibility mesh scene util
+  PUBLIC_LINK TBB::tbb)
+
+beamrad_library(measure
+  SOURCES measure/sensors.cpp measure/workplane.cpp measure/falsecolor.cpp
+          measure/export_builder.cpp
+  USES transport culling visibility mesh io scene util
+  PUBLIC_LINK nlohmann_json::nlohmann_json
+  PRIVATE_LINK PkgConfig::STB)
+
+beamrad_library(display
+  SOURCES display/render.cpp display/vtk_view.cpp
+  USES measure transport culling visibility mesh io scene util
+  PRIVATE_LINK ${VTK_LIBRARIES})
+
+beamrad_library(pipeline
+  SOURCES pipeline/solve_job.cpp pipeline/bench_job.cpp pipeline/memory_budget.cpp
+  USES display measure transport culling visibility mesh io scene util
+  PUBLIC_LINK nlohmann_json::nlohmann_json)
+
+beamrad_library(generators
+  SOURCES generators/scene_generators.cpp
+  USES scene util)
+
+vtk_module_autoinit(TARGETS beamrad_io beamrad_display MODULES ${VTK_LIBRARIES})
+
+# Everything, for the tests and for find_package(beamrad) users who want it all.
+add_library(beamrad_radiosity INTERFACE)
+add_library(beamrad::radiosity ALIAS beamrad_radiosity)
+set_target_properties(beamrad_radiosity PROPERTIES EXPORT_NAME radiosity)
+target_link_libraries(beamrad_radiosity INTERFACE beamrad_pipeline beamrad_generators)
+set_property(GLOBAL APPEND PROPERTY BEAMRAD_LIBRARIES beamrad_radiosity)

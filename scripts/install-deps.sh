@@ -4,13 +4,14 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ninja-build pkg-config
+  build-essential cmake ninja-build pkg-config python3
   libembree-dev libtbb-dev          # exact visibility (Embree 3) and parallelism
   libcgal-dev libgmp-dev libmpfr-dev # constrained Delaunay meshing of polygons
   libvtk9-dev                        # .vtp output and `beamrad view`
   libopenmesh-dev                    # PLY/OFF input and PLY output
   libglm-dev libtinyobjloader-dev libcli11-dev nlohmann-json3-dev libstb-dev
   libgtest-dev libbenchmark-dev
+  clang-format                       # the format check of CI (scripts/check_format.sh)
   xvfb xauth                         # offscreen VTK rendering in tests
 )
 

@@ -22,7 +22,7 @@ asan=${BEAMRAD_ASAN_BUILD_DIR:-build-asan}
 tsan=${BEAMRAD_TSAN_BUILD_DIR:-build-tsan}
 jobs=$(nproc)
 flags="-O1 -g1 -DNDEBUG"
-configure=(-G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$flags"
+configure=(-G Ninja -DBEAMRAD_WERROR=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=$flags"
            "-DCMAKE_C_FLAGS_RELWITHDEBINFO=$flags" -DBEAMRAD_BUILD_BENCHMARKS=OFF)
 
 # Distinct exit codes, so that a sanitizer report is never mistaken for

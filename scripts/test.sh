@@ -13,7 +13,9 @@ cd "$(dirname "$0")/.."
 build=${BEAMRAD_BUILD_DIR:-build}
 
 stage "install dependencies" bash scripts/install-deps.sh
-stage "Release: build" env BEAMRAD_BUILD_DIR="$build" bash scripts/build.sh
+stage "format check" bash scripts/check_format.sh
+# -Werror: a warning fails CI. The build runs the layering check first.
+stage "Release: build" env BEAMRAD_BUILD_DIR="$build" bash scripts/build.sh -DBEAMRAD_WERROR=ON
 stage "Release: tests" ctest --test-dir "$build" --output-on-failure -j"$(nproc)" --timeout 600
 if [ "${BEAMRAD_SKIP_SANITIZERS:-0}" = 1 ]; then
   echo "test.sh: BEAMRAD_SKIP_SANITIZERS=1: sanitizer stages skipped" >&2

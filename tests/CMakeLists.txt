@@ -1,27 +1,69 @@
-# One GoogleTest binary per folder under tests/ (tests/<area>/*_test.cpp),
-# registered with CTest through gtest_discover_tests.
+# One GoogleTest binary per area (tests/<area>/, sources listed here),
+# registered with CTest through gtest_discover_tests; the label is the area,
+# so that a stage can pick areas (scripts/sanitizers.sh: ctest -L).
 include(GoogleTest)
-file(GLOB TEST_AREAS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
-foreach(area ${TEST_AREAS})
-  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${area})
-    file(GLOB AREA_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_test.cpp)
-    if(AREA_SOURCES)
-      add_executable(${area}_tests ${AREA_SOURCES})
-      target_link_libraries(${area}_tests PRIVATE beamrad_radiosity beamrad_beams GTest::gtest_main beamrad_options embree)
-      target_compile_definitions(${area}_tests PRIVATE
-        BEAMRAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-        BEAMRAD_BINARY="$<TARGET_FILE:beamrad>")
-      add_dependencies(${area}_tests beamrad)
-      if(BEAMRAD_SANITIZE OR BEAMRAD_TSAN)
-        # UBSan's checks make optimised builds of these GoogleTest-heavy files about
-        # 3x slower to compile; the library under test keeps the build type's -O.
-        target_compile_options(${area}_tests PRIVATE -O0)
-      endif()
-      # LABELS: the area, so that a stage can pick areas (scripts/sanitizers.sh: ctest -L).
-      gtest_discover_tests(${area}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS ${area})
-    endif()
+function(beamrad_test_area area)
+  list(TRANSFORM ARGN PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/${area}/)
+  add_executable(${area}_tests ${ARGN})
+  target_link_libraries(${area}_tests PRIVATE beamrad_radiosity beamrad_beams GTest::gtest_main
+                        beamrad_options embree)
+  target_compile_definitions(${area}_tests PRIVATE
+    BEAMRAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    BEAMRAD_BINARY="$<TARGET_FILE:beamrad>")
+  add_dependencies(${area}_tests beamrad)
+  if(BEAMRAD_SANITIZE OR BEAMRAD_TSAN)
+    # UBSan's checks make optimised builds of these GoogleTest-heavy files about
+    # 3x slower to compile; the library under test keeps the build type's -O.
+    target_compile_options(${area}_tests PRIVATE -O0)
   endif()
-endforeach()
+  gtest_discover_tests(${area}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS ${area})
+endfunction()
+
+beamrad_test_area(badinput
+  bad_input_test.cpp)
+beamrad_test_area(beams
+  occluders_test.cpp
+  polytope_test.cpp
+  shaft_test.cpp
+  umbra_test.cpp
+  view_pyramid_test.cpp
+  voxel_grid_test.cpp)
+beamrad_test_area(checkpoint
+  checkpoint_test.cpp)
+beamrad_test_area(cli
+  cli_test.cpp
+  memory_budget_test.cpp)
+beamrad_test_area(culling
+  beams_equivalence_test.cpp
+  list_ray_agreement_test.cpp)
+beamrad_test_area(fuzz_regress
+  fuzz_regress_test.cpp)
+beamrad_test_area(generators
+  scene_generators_test.cpp)
+beamrad_test_area(io
+  obj_reader_test.cpp
+  ply_reader_test.cpp
+  polygon_cuts_test.cpp
+  polygon_test.cpp)
+beamrad_test_area(mgf
+  mgf_reader_test.cpp)
+beamrad_test_area(output
+  atomic_file_test.cpp
+  image_io_test.cpp
+  mesh_writers_test.cpp
+  scenes_test.cpp
+  tonemap_test.cpp)
+beamrad_test_area(physics
+  form_factor_test.cpp
+  solver_test.cpp)
+beamrad_test_area(render
+  render_test.cpp)
+beamrad_test_area(robustness
+  robustness_test.cpp)
+beamrad_test_area(validation
+  room_direct_test.cpp)
+beamrad_test_area(workplane
+  workplane_test.cpp)
 
 # tests/output reads the files back with the libraries that wrote them (VTK,
 # OpenMesh) and stb_image; beamrad_radiosity links those PRIVATE.
@@ -29,10 +71,18 @@ if(TARGET output_tests)
   target_link_libraries(output_tests PRIVATE ${VTK_LIBRARIES} OpenMeshCore PkgConfig::STB)
 endif()
 
-# The installed tree: `cmake --install` into a temporary prefix and the
-# default scene solved from another folder (tests/install/).
+# The installed tree: `cmake --install` into a temporary prefix, the default
+# scene solved from another folder, and a find_package(beamrad) consumer
+# project built against it (tests/install/).
 add_test(NAME Install.InstalledBinarySolvesTheDefaultSceneFromAnyDirectory
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/installed_default_scene.sh
-                 ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+                 ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR} $<IF:$<OR:$<BOOL:${BEAMRAD_SANITIZE}>,$<BOOL:${BEAMRAD_TSAN}>,$<BOOL:${BEAMRAD_FUZZ}>>,OFF,ON>)
 set_tests_properties(Install.InstalledBinarySolvesTheDefaultSceneFromAnyDirectory
                      PROPERTIES TIMEOUT 600 LABELS install)
+
+# The layering check (scripts/check_layering.py, run by every build) passes on
+# the tree and rejects upward includes (tests/layering/).
+add_test(NAME Layering.UpwardIncludesAreRejected
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layering_test.sh
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/beamrad_layers.txt)
+set_tests_properties(Layering.UpwardIncludesAreRejected PROPERTIES LABELS layering)

@@ -1,7 +1,7 @@
 // Checkpoint and resume (checkpoint.h, solve_job.h): a solve stopped after any
 // shot and resumed from its checkpoint ends bitwise where an uninterrupted
 // solve ends; a checkpoint of another run, or a damaged one, is refused.
-#include "radiosity/checkpoint.h"
+#include "transport/checkpoint.h"
 
 #include <gtest/gtest.h>
 
@@ -19,12 +19,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "radiosity/error.h"
-#include "radiosity/mesh.h"
-#include "radiosity/scene_io.h"
-#include "radiosity/solve_job.h"
-#include "radiosity/solver.h"
-#include "radiosity/visibility.h"
+#include "util/error.h"
+#include "mesh/mesh.h"
+#include "io/scene_io.h"
+#include "pipeline/solve_job.h"
+#include "transport/solver.h"
+#include "visibility/visibility.h"
 
 namespace beamrad {
 namespace {

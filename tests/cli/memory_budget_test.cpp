@@ -1,14 +1,14 @@
 // The memory model behind --max-memory (radiosity/memory_budget.h): size
 // parsing, the machine default, and estimates that bound the counts from below
 // before meshing and follow the built mesh after it.
-#include "radiosity/memory_budget.h"
+#include "pipeline/memory_budget.h"
 
 #include <gtest/gtest.h>
 
-#include "radiosity/error.h"
-#include "radiosity/mesh.h"
-#include "radiosity/scene_io.h"
-#include "radiosity/solve_job.h"
+#include "util/error.h"
+#include "mesh/mesh.h"
+#include "io/scene_io.h"
+#include "pipeline/solve_job.h"
 
 namespace beamrad {
 namespace {

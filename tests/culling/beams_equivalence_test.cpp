@@ -7,13 +7,13 @@
 #include <filesystem>
 
 #include "../physics/test_scenes.h"
-#include "radiosity/culling.h"
-#include "radiosity/form_factor.h"
-#include "radiosity/mesh.h"
-#include "radiosity/scene_generators.h"
-#include "radiosity/scene_io.h"
-#include "radiosity/solver.h"
-#include "radiosity/visibility.h"
+#include "culling/culling.h"
+#include "transport/form_factor.h"
+#include "mesh/mesh.h"
+#include "generators/scene_generators.h"
+#include "io/scene_io.h"
+#include "transport/solver.h"
+#include "visibility/visibility.h"
 
 namespace beamrad {
 namespace {

@@ -9,9 +9,9 @@
 #include <random>
 
 #include "beams/shaft.h"
-#include "radiosity/mesh.h"
-#include "radiosity/scene_io.h"
-#include "radiosity/visibility.h"
+#include "mesh/mesh.h"
+#include "io/scene_io.h"
+#include "visibility/visibility.h"
 
 namespace beamrad {
 namespace {

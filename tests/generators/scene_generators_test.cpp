@@ -16,11 +16,11 @@
 #include <vector>
 
 #include "beams/math.h"
-#include "radiosity/error.h"
-#include "radiosity/mesh.h"
-#include "radiosity/scene.h"
-#include "radiosity/scene_generators.h"
-#include "radiosity/scene_io.h"
+#include "util/error.h"
+#include "mesh/mesh.h"
+#include "scene/scene.h"
+#include "generators/scene_generators.h"
+#include "io/scene_io.h"
 
 namespace beamrad {
 namespace {

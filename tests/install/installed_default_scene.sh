@@ -1,12 +1,17 @@
 #!/usr/bin/env bash
-# tests/install/installed_default_scene.sh BUILD_DIR SOURCE_DIR — the installed
-# beamrad finds its bundled scenes relative to itself: `cmake --install` into
-# an empty prefix, then `beamrad solve` with no argument from an unrelated
-# folder must solve the default scene (the office) and write its outputs there.
-# The binary must not hold the source tree's scenes path (no baked path).
+# tests/install/installed_default_scene.sh BUILD_DIR SOURCE_DIR CONSUMER — the
+# installed beamrad finds its bundled scenes relative to itself: `cmake
+# --install` into an empty prefix, then `beamrad solve` with no argument from
+# an unrelated folder must solve the default scene (the office) and write its
+# outputs there. The binary must not hold the source tree's scenes path (no
+# baked path). With CONSUMER=ON (not in sanitizer builds, whose libraries need
+# the sanitizer runtime) a separate CMake project, tests/install/consumer,
+# finds the installed libraries with find_package(beamrad), links them and
+# solves a scene.
 set -euo pipefail
 build=$1
 source_dir=$2
+consumer=${3:-OFF}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
@@ -27,3 +32,10 @@ for f in out/office.vtp out/office.ply out/office.json; do
 done
 grep -q '"converged": true' out/office.json || { echo "FAIL: not converged" >&2; exit 1; }
 echo "installed beamrad solved the default scene from $PWD"
+if [ "$consumer" = ON ]; then
+  cmake -S "$source_dir/tests/install/consumer" -B "$work/consumer" -G Ninja \
+    -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$work/prefix" > "$work/consumer.log" 2>&1 ||
+    { cat "$work/consumer.log" >&2; exit 1; }
+  cmake --build "$work/consumer" >> "$work/consumer.log" 2>&1 || { cat "$work/consumer.log" >&2; exit 1; }
+  "$work/consumer/consumer" "$work/prefix/share/beamrad/scenes/cornell-box.obj"
+fi

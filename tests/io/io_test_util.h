@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "radiosity/error.h"
-#include "radiosity/scene_io.h"
+#include "util/error.h"
+#include "io/scene_io.h"
 
 namespace beamrad::io_test {
 

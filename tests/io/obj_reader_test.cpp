@@ -1,5 +1,5 @@
 // tests/io/obj_reader_test.cpp — OBJ + MTL through LoadScene, good and malformed files.
-#include "radiosity/obj_reader.h"
+#include "io/obj_reader.h"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <fstream>
 #include <string>
 
-#include "radiosity/error.h"
-#include "radiosity/scene_io.h"
+#include "util/error.h"
+#include "io/scene_io.h"
 
 namespace beamrad {
 namespace {

@@ -1,5 +1,5 @@
 // tests/io/ply_reader_test.cpp — PLY and OFF through LoadScene, and --emit rules.
-#include "radiosity/ply_reader.h"
+#include "io/ply_reader.h"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <fstream>
 #include <string>
 
-#include "radiosity/error.h"
-#include "radiosity/scene_io.h"
+#include "util/error.h"
+#include "io/scene_io.h"
 
 namespace beamrad {
 namespace {

@@ -1,12 +1,13 @@
 // tests/io/polygon_cuts_test.cpp — MeshPolygonCDTWithCuts on the inputs that
 // broke it: cuts ending on slanted outline edges, cuts 1e-15 m apart, cuts
 // overlapping the outline. Each must terminate, cover the polygon exactly
-// (to the snapping tolerance) and give only proper, counter-clockwise triangles.
+// (to the snapping tolerance), give only proper, counter-clockwise triangles,
+// and follow every cut with triangle edges (no triangle straddles a cut).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "radiosity/polygon.h"
+#include "scene/polygon.h"
 
 namespace beamrad {
 namespace {
@@ -48,6 +49,42 @@ double CheckedArea(const CutMesh& m, const Vec3& n, double max_edge) {
   return area;
 }
 
+// Every cut is made of triangle edges: no point of a cut lies inside a
+// triangle farther than `tol` from that triangle's edges (a mesher that
+// ignored the cuts would have triangles straddling them). Returns how many
+// cut points fell inside the polygon (checked ones).
+int CheckCutsFollowEdges(const CutMesh& m, const Vec3& n,
+                         const std::vector<std::pair<Vec3, Vec3>>& cuts, double tol) {
+  int checked = 0;
+  for (const auto& [a, b] : cuts) {
+    for (int i = 1; i < 64; ++i) {
+      const Vec3 p = a + (b - a) * (double(i) / 64);
+      for (const auto& t : m.triangles) {
+        // Signed distances from p to the triangle's three edge lines (inside: all > 0).
+        double inside = 1e300;
+        for (int k = 0; k < 3; ++k) {
+          const Vec3& u = m.points[t[k]];
+          const Vec3& w = m.points[t[(k + 1) % 3]];
+          const Vec3 edge_normal = Normalize(Cross(n, w - u));
+          inside = std::min(inside, Dot(p - u, edge_normal));
+        }
+        if (inside > -tol) ++checked;
+        EXPECT_LE(inside, tol) << "cut point " << p.x << "," << p.y << "," << p.z
+                               << " lies inside a triangle: the mesh crosses the cut";
+      }
+    }
+  }
+  return checked;
+}
+
+// The mesher snaps to a grid of 1e-6 × diameter: a cut may move that far.
+double CutTolerance(const std::vector<Vec3>& poly) {
+  double diameter = 0;
+  for (const Vec3& p : poly)
+    for (const Vec3& q : poly) diameter = std::max(diameter, Length(q - p));
+  return 2e-6 * diameter;
+}
+
 // classroom.mgf:303: a 5 cm wide jamb, its top edge slanted, with a cut
 // polyline that starts on the slanted edge. Refinement used to build a NaN
 // point and crash in GMP (SIGFPE).
@@ -64,6 +101,7 @@ TEST(MeshWithCuts, CutStartingOnSlantedEdgeOfThinFace) {
   ASSERT_FALSE(m.triangles.empty());
   const double area = 0.05 * 1.6 + 0.5 * 0.05 * 0.2;
   EXPECT_NEAR(CheckedArea(m, n, 1.0), area, SnapTolerance(poly));
+  EXPECT_GT(CheckCutsFollowEdges(m, n, cuts, CutTolerance(poly)), 0);
 }
 
 // graz.mgf:1189: touching boxes give parallel cuts 1.6e-15 m apart, one
@@ -79,6 +117,7 @@ TEST(MeshWithCuts, ParallelCutsRoundingApart) {
   const CutMesh m = Mesh(poly, n, 0.5, cuts);
   EXPECT_NEAR(CheckedArea(m, n, 0.5), 12.0, SnapTolerance(poly));
   EXPECT_LT(m.points.size(), 400u) << "refinement cascaded";
+  EXPECT_GT(CheckCutsFollowEdges(m, n, cuts, CutTolerance(poly)), 0);
 }
 
 // A cut along part of the outline (a wall flush with the floor's edge), one
@@ -95,6 +134,7 @@ TEST(MeshWithCuts, CutsOnTheOutlineAndCrossingCuts) {
   const CutMesh m = Mesh(poly, n, 0.4, cuts);
   const double area = 3 * 1 + 1 * 1 + 0.5 * 2 * 1;
   EXPECT_NEAR(CheckedArea(m, n, 0.4), area, SnapTolerance(poly));
+  EXPECT_GT(CheckCutsFollowEdges(m, n, cuts, CutTolerance(poly)), 0);
 }
 
 // Many random cuts, some crossing, some nearly touching: every mesh
@@ -118,6 +158,7 @@ TEST(MeshWithCuts, RandomCutsTerminateAndCover) {
     }
     const CutMesh m = Mesh(poly, n, 0.5, cuts);
     EXPECT_NEAR(CheckedArea(m, n, 0.5), 16.0, SnapTolerance(poly)) << "trial " << trial;
+    CheckCutsFollowEdges(m, n, cuts, CutTolerance(poly));
   }
 }
 

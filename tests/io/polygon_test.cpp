@@ -1,12 +1,12 @@
 // tests/io/polygon_test.cpp — FinishSurface / FinishPolygon and MeshPolygonCDT.
-#include "radiosity/polygon.h"
+#include "scene/polygon.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
-#include "radiosity/error.h"
+#include "util/error.h"
 
 namespace beamrad {
 namespace {

@@ -1,7 +1,7 @@
 // tests/mgf/mgf_reader_test.cpp — the MGF reader (radiosity/mgf_reader.h): each
 // construct of the MGF specification on a small hand-written file, the errors,
 // and the public MGF scenes in scenes/mgf (copied from the MGF distribution).
-#include "radiosity/mgf_reader.h"
+#include "io/mgf/mgf_reader.h"
 
 #include <gtest/gtest.h>
 
@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "radiosity/error.h"
-#include "radiosity/scene_io.h"
+#include "util/error.h"
+#include "io/scene_io.h"
 
 namespace beamrad {
 namespace {

@@ -1,5 +1,5 @@
 // tests/output/atomic_file_test.cpp — all-or-nothing writes (radiosity/atomic_file.h).
-#include "radiosity/atomic_file.h"
+#include "util/atomic_file.h"
 
 #include <gtest/gtest.h>
 

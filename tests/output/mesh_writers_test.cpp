@@ -26,8 +26,8 @@
 
 #include <stdexcept>
 
-#include "radiosity/ply_writer.h"
-#include "radiosity/vtp_writer.h"
+#include "io/ply_writer.h"
+#include "io/vtp_writer.h"
 #include "tests/output/output_test_util.h"
 
 namespace beamrad {

@@ -1,5 +1,5 @@
 // Form factors against the closed forms of ALGORITHMS.md §6 a–f.
-#include "radiosity/form_factor.h"
+#include "transport/form_factor.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // The whole solver on enclosures with known answers (ALGORITHMS.md §6g–h, §7).
-#include "radiosity/solver.h"
+#include "transport/solver.h"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -7,8 +7,9 @@
 #include <random>
 
 #include "beams/shaft.h"
-#include "radiosity/mesh.h"
-#include "radiosity/visibility.h"
+#include "mesh/mesh.h"
+#include "transport/form_factor.h"
+#include "visibility/visibility.h"
 #include "test_scenes.h"
 
 namespace beamrad {
@@ -62,11 +63,39 @@ TEST(Solver, WhiteFurnace) {
 }
 
 TEST(Solver, EnergyBookkeepingCloses) {
+  // Each term recomputed from the solved state, not from the solver's running
+  // sums: emitted from the scene's materials, unshot from the patches, and
+  // absorbed from the final vertex irradiance through the patches' gather
+  // weights — each shot books A_p (1 − ρ_p) Σ_k w_pk ΔB F_k, and the vertex
+  // irradiance is Σ over shots of ΔB F_k, so the sums must agree to rounding.
+  // Escaped, what is left, must then match the running sum and be ≥ 0.
+  // (A bug that books ρ instead of 1 − ρ, or forgets a shot's gather, fails.)
   auto s = Solve(testing::TwoRoomsSharingAWall(), 0.5, 1.0, 0.02);
   const EnergyBalance e = s->solver->Energy();
+  Vec3 emitted(0.0), unshot(0.0), absorbed(0.0);
+  const Mesh& mesh = s->mesh;
+  for (uint32_t p = 0; p < mesh.patches.size(); ++p) {
+    const Material& m = s->scene.materials[s->scene.surfaces[mesh.patches[p].surface].material];
+    const double area = mesh.patches[p].area;
+    emitted += m.Exitance() * area;
+    unshot += s->solver->PatchUnshot(p) * area;
+    Vec3 irradiance(0.0);
+    for (uint32_t k = mesh.patch_gather_offset[p]; k < mesh.patch_gather_offset[p + 1]; ++k) {
+      const uint32_t v = mesh.patch_gather_vertex[k];
+      irradiance += mesh.patch_gather_weight[k] *
+                    (s->solver->DirectIrradiance()[v] + s->solver->IndirectIrradiance()[v]);
+    }
+    absorbed += (Vec3(1.0) - m.reflectance) * irradiance * area;
+  }
   for (int c = 0; c < 3; ++c) {
-    const double sum = e.absorbed[c] + e.unshot[c] + e.escaped[c];
-    EXPECT_NEAR(sum / e.emitted[c], 1.0, 1e-9) << "channel " << c;
+    const double tol = 1e-9 * emitted[c];
+    ASSERT_GT(emitted[c], 0);
+    EXPECT_NEAR(e.emitted[c], emitted[c], tol) << "channel " << c;
+    EXPECT_NEAR(e.unshot[c], unshot[c], tol) << "channel " << c;
+    EXPECT_NEAR(e.absorbed[c], absorbed[c], 1e-7 * emitted[c]) << "channel " << c;
+    EXPECT_NEAR(e.absorbed[c] + e.unshot[c] + e.escaped[c], e.emitted[c], tol) << "channel " << c;
+    EXPECT_GE(e.escaped[c], -tol) << "channel " << c;
+    EXPECT_LT(e.unshot[c], 0.02 * e.emitted[c] * 3) << "channel " << c;  // converged to 2 % (luminance)
   }
 }
 
@@ -147,16 +176,52 @@ TEST(Solver, BitwiseDeterministicAcrossThreadCounts) {
 }
 
 TEST(Solver, SeedChangesOnlyPenumbraNoise) {
+  // The seed only moves the source samples (§1.1), so it can only change the
+  // direct irradiance of a vertex that sees an emitter patch partly: where a
+  // patch is wholly visible, F is Lambert's unoccluded value, and where it is
+  // wholly hidden, 0, whatever the samples. Classify each vertex in each run
+  // against Lambert's F (computed here, at the vertex's ray origin, as the
+  // estimator does); a vertex decided (lit or dark) in both runs must have
+  // the same direct irradiance to rounding. The answer must differ somewhere
+  // (the jitter does depend on the seed: here through the penumbrae of the
+  // reflected light at the door) and stay noise: the mean radiosity moves by
+  // less than 1 %.
   auto a = Solve(testing::TwoRoomsSharingAWall(), 0.5, 1.0, 0.05, false, 1);
   auto b = Solve(testing::TwoRoomsSharingAWall(), 0.5, 1.0, 0.05, false, 2);
-  double max_diff = 0, any_diff = 0;
-  for (uint32_t v = 0; v < a->mesh.vertices.size(); ++v) {
-    const double d = std::fabs(a->solver->VertexRadiosity(v).y - b->solver->VertexRadiosity(v).y);
-    any_diff += d;
-    max_diff = std::max(max_diff, d / (a->solver->VertexRadiosity(v).y + 1e-3));
+  const Scene& scene = a->scene;
+  const Mesh& mesh = a->mesh;
+  std::vector<double> lit(mesh.vertices.size(), 0.0);  // direct if every emitter patch is visible
+  for (uint32_t p = 0; p < mesh.patches.size(); ++p) {
+    const Patch& patch = mesh.patches[p];
+    const Surface& emitter = scene.surfaces[patch.surface];
+    const double exitance = scene.materials[emitter.material].Exitance().y;
+    if (exitance == 0) continue;
+    for (uint32_t v = 0; v < mesh.vertices.size(); ++v) {
+      const MeshVertex& vertex = mesh.vertices[v];
+      if (vertex.surface == patch.surface) continue;
+      const Vec3& n = scene.surfaces[vertex.surface].normal;
+      lit[v] += exitance * PointToPolygonFormFactor(vertex.ray_origin, n, patch.polygon);
+    }
   }
-  EXPECT_GT(any_diff, 0);  // the jitter does depend on the seed
-  EXPECT_LT(max_diff, 0.5);
+  auto decided = [&](const Solved& s, uint32_t v) {
+    const double d = s.solver->DirectIrradiance()[v].y;
+    return d == 0 || std::fabs(d - lit[v]) <= 1e-9 * lit[v];
+  };
+  int both_decided = 0, differing = 0;
+  double mean_a = 0, mean_b = 0;
+  for (uint32_t v = 0; v < mesh.vertices.size(); ++v) {
+    const double da = a->solver->DirectIrradiance()[v].y, db = b->solver->DirectIrradiance()[v].y;
+    if (decided(*a, v) && decided(*b, v)) {
+      ++both_decided;
+      EXPECT_NEAR(da, db, 1e-12 * std::max(da, 1.0)) << "vertex " << v << " is not in a penumbra";
+    }
+    differing += a->solver->VertexRadiosity(v).y != b->solver->VertexRadiosity(v).y;
+    mean_a += a->solver->VertexRadiosity(v).y;
+    mean_b += b->solver->VertexRadiosity(v).y;
+  }
+  EXPECT_GT(differing, 0);                                   // the jitter depends on the seed
+  EXPECT_GT(both_decided, int(mesh.vertices.size()) / 2);    // most vertices are not penumbra
+  EXPECT_NEAR(mean_b / mean_a, 1.0, 0.01);
 }
 
 TEST(Visibility, EmbreeAgreesWithBruteForce) {

@@ -20,10 +20,10 @@
 #include <vector>
 
 #include "../physics/test_scenes.h"
-#include "radiosity/culling.h"
-#include "radiosity/mesh.h"
-#include "radiosity/solver.h"
-#include "radiosity/visibility.h"
+#include "culling/culling.h"
+#include "mesh/mesh.h"
+#include "transport/solver.h"
+#include "visibility/visibility.h"
 
 namespace beamrad {
 namespace {
@@ -304,6 +304,30 @@ TEST(Robustness, VerticesOnOccluderAndEmitterPlanes) {
       EXPECT_GE(none.direct[v].y, 0);
     }
   EXPECT_GT(in_lamp_plane, 0);
+  // The cabinet stands on the floor: its foot [3.4, 4] × [2.4, 3] is cut into
+  // the floor's mesh (surface_cuts.h), so no floor element has vertices both
+  // strictly under the cabinet and strictly outside it, and the floor under
+  // it exists as elements of its own that get no direct light at all.
+  int under_cabinet = 0;
+  for (const Element& e : none.mesh.elements) {
+    if (scene.surfaces[e.surface].name != "floor") continue;
+    bool inside = false, outside = false;
+    for (int k = 0; k < e.count; ++k) {
+      const Vec3& p = none.mesh.vertices[e.v[k]].position;
+      inside = inside || (p.x > 3.4 + 1e-9 && p.y > 2.4 + 1e-9);
+      outside = outside || p.x < 3.4 - 1e-9 || p.y < 2.4 - 1e-9;
+    }
+    EXPECT_FALSE(inside && outside) << "a floor element straddles the cabinet's foot";
+    if (!inside) continue;
+    ++under_cabinet;
+    for (int k = 0; k < e.count; ++k) {
+      const uint32_t v = e.v[k];
+      const Vec3& p = none.mesh.vertices[v].position;
+      if (p.x > 3.4 + 1e-9 && p.y > 2.4 + 1e-9)
+        EXPECT_EQ(none.direct[v].y, 0) << Where(scene, none, v) << ": light under the cabinet";
+    }
+  }
+  EXPECT_GT(under_cabinet, 0);
 }
 
 // --- closed walls --------------------------------------------------------------------------------

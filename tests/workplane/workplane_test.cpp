@@ -41,10 +41,10 @@
 #pragma GCC diagnostic pop
 #endif
 
-#include "radiosity/error.h"
-#include "radiosity/falsecolor.h"
-#include "radiosity/scene_io.h"
-#include "radiosity/workplane.h"
+#include "util/error.h"
+#include "measure/falsecolor.h"
+#include "io/scene_io.h"
+#include "measure/workplane.h"
 
 namespace {
 

@@ -1,0 +1,136 @@
+// apps/bench_command.cpp — `beamrad bench`: options and the call into the libraries.
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "culling/culling.h"
+#include "pipeline/bench_job.h"
+#include "pipeline/memory_budget.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+
+namespace beamrad::apps {
+namespace {
+
+constexpr const char* kBenchHelp =
+    R"(Run every culling mode on the same mesh and report the speedups.
+
+For each SCENE (default: the bundled office) the mesh, the Embree scene and the
+source samples are built once; each mode in --modes is solved --repeat times
+(interleaved with the others), and the table gives the median wall time of the
+solve, the speedup versus --cull none, rays cast, vertex-shots culled, time in
+the beams and in the ray loop, and the largest per-vertex relative difference
+of the radiosity versus none. It exits 1 if any mode differs from none by more
+than --tolerance. It also casts the solver's own recorded shadow rays with bare
+rtcOccluded1 calls and prints the solver's rays/s as a fraction of that.
+
+Examples:
+  beamrad gen office-floor -o out/floor.obj
+  beamrad bench out/floor.obj --modes none,beams --repeat 3 --json out/bench.json
+  beamrad bench out/floor.obj --grid 10,30,60,90      # voxel resolution sweep)";
+
+class BenchCommand final : public Command {
+ public:
+  void Add(CLI::App& parent) override {
+    CLI::App* bench = app_ = parent.add_subcommand("bench", kBenchHelp);
+    bench->add_option("scenes", bench_options.scenes, "Scene files; default: the bundled office");
+    bench->add_option("--modes", bench_modes, "Comma-separated culling modes")
+        ->capture_default_str();
+    bench->add_option("--repeat", bench_options.repeat, "Solves per mode (median reported)")
+        ->capture_default_str();
+    bench
+        ->add_option("--grid", bench_grids,
+                     "Comma-separated voxel resolutions to sweep (0: automatic)")
+        ->capture_default_str();
+    bench->add_option("--json", bench_json, "Write the full report as JSON to this file");
+    bench
+        ->add_option("--tolerance", bench_options.tolerance,
+                     "Largest allowed per-vertex relative difference versus none")
+        ->capture_default_str();
+    bench->add_option("--mesh-size", bench_options.mesh.mesh_size, "Element size in metres")
+        ->capture_default_str();
+    bench->add_option("--patch-size", bench_options.mesh.patch_size, "Patch size in metres")
+        ->capture_default_str();
+    bench->add_option("--converge", bench_options.solver.converge, "Convergence target")
+        ->capture_default_str();
+    bench->add_option("--max-shots", bench_options.solver.max_shots, "Shot limit (0: none)")
+        ->capture_default_str();
+    bench->add_option("--occluders", bench_options.cull.occluders, "Umbrae per shot for beams")
+        ->capture_default_str();
+    bench
+        ->add_option("--pyramid-max-candidates", bench_options.cull.pyramid_max_candidates,
+                     "PYSHA N_max for pyramids and all")
+        ->capture_default_str();
+    bench
+        ->add_option("--pyramid-min-rays", bench_options.cull.pyramid_min_rays,
+                     "PYSHA R_min for pyramids and all")
+        ->capture_default_str();
+    bench->add_option("--threads", bench_options.threads, "Worker threads (0: all cores)")
+        ->capture_default_str();
+    bench->add_option("--seed", bench_options.solver.seed, "Source-sample seed")
+        ->capture_default_str();
+    bench->add_option("--scale", bench_options.load.scale, "Input units to metres")
+        ->capture_default_str();
+    bench->add_option("--up", bench_options.load.up, "Input up axis")->capture_default_str();
+    bench
+        ->add_option(
+            "--max-memory", bench_max_memory,
+            "SIZE (e.g. 8G, 512M): refuse a scene estimated to need more (default 80% of RAM)")
+        ->type_name("SIZE");
+    bench->add_flag("--no-raw-embree", bench_no_raw,
+                    "Skip the raw rtcOccluded1 throughput measurement");
+    bench->add_flag("-q,--quiet", bench_quiet, "No progress line");
+  }
+
+  int Run() override {
+    bench_options.modes.clear();
+    for (const std::string& m : SplitList(bench_modes))
+      bench_options.modes.push_back(beamrad::ParseCullMode(m));
+    bench_options.grids.clear();
+    for (const std::string& g : SplitList(bench_grids)) {
+      size_t used = 0;
+      int n = -1;
+      try {
+        n = std::stoi(g, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != g.size() || n < 0 || n > 512)
+        throw beamrad::UsageError("--grid: '" + g + "' is not a resolution in [0, 512]");
+      bench_options.grids.push_back(n);
+    }
+    if (!bench_max_memory.empty())
+      bench_options.max_memory = beamrad::ParseMemorySize(bench_max_memory);
+    bench_options.raw_embree = !bench_no_raw;
+    bench_options.progress = !bench_quiet;
+    const beamrad::BenchResult result = beamrad::RunBench(bench_options);
+    std::fputs(beamrad::FormatBenchTable(result.report).c_str(), stdout);
+    if (!bench_json.empty()) {
+      const std::filesystem::path dir = std::filesystem::path(bench_json).parent_path();
+      if (!dir.empty()) std::filesystem::create_directories(dir);
+      beamrad::WriteStringAtomically(bench_json, result.report.dump(2) + "\n");
+    }
+    if (!result.agree) {
+      std::fprintf(
+          stderr, "beamrad: bench: a culling mode disagrees with --cull none beyond --tolerance\n");
+      return 1;
+    }
+    return 0;
+  }
+
+ private:
+  beamrad::BenchOptions bench_options;
+  std::string bench_modes = "none,beams", bench_grids = "0", bench_json;
+  bool bench_no_raw = false, bench_quiet = false;
+  std::string bench_max_memory;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> MakeBenchCommand() {
+  return std::make_unique<BenchCommand>();
+}
+
+}  // namespace beamrad::apps

@@ -1,0 +1,252 @@
+// apps/solve_command.cpp — `beamrad solve`: options and the call into the libraries.
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "culling/culling.h"
+#include "display/render.h"
+#include "display/vtk_view.h"  // ParseImageSize
+#include "measure/workplane.h"
+#include "pipeline/memory_budget.h"
+#include "pipeline/solve_job.h"
+#include "util/data_paths.h"
+#include "util/error.h"
+
+namespace beamrad::apps {
+namespace {
+
+constexpr const char* kSolveHelp = R"(Solve progressive radiosity on a scene and write the lit mesh.
+
+Reads an OBJ+MTL (Kd = reflectance, Ke = emitted radiance W/sr/m^2), PLY or OFF
+scene in metres, meshes it into patches (shooters) and elements (receivers),
+shoots light from the patch with the most unshot power until the unshot
+fraction drops below --converge, and writes the radiosity at every element
+vertex: .vtp for ParaView (Colors, radiosity, irradiance, illuminance_lux),
+.ply with vertex colours for MeshLab, illuminance at --sensors points, and
+JSON statistics.
+
+Without -o and --stats it writes out/<scene>.vtp, out/<scene>.ply and
+out/<scene>.json. Without SCENE it solves the bundled office.
+
+Checkpoints: with --checkpoint FILE the solver state is written to FILE
+(atomically) every --checkpoint-every seconds, between shots. Ctrl-C (SIGINT)
+or SIGTERM stops the solve after the current shot, writes FILE, writes no other
+output and exits with 130 (SIGINT) or 143 (SIGTERM); a second Ctrl-C kills at
+once. The same command plus --resume FILE continues to exactly the result of an
+uninterrupted run; a checkpoint from another scene, mesh or solver setting is
+refused (exit 1).
+
+Memory: before meshing and again before the solver allocates, the memory the
+solve needs (mesh, solver state, culling grid, Embree, outputs) is estimated;
+more than --max-memory (default: 80 % of the physical memory or of the
+cgroup's limit, whichever is smaller) fails at once with exit 1 and says how
+much it would need, instead of an out-of-memory kill later. SIZE is bytes or a
+number with K, M, G or T (powers of 1024): 512M, 8G, 1.5T.
+
+Examples:
+  beamrad solve                                    # the bundled office
+  beamrad solve scenes/cornell-box.obj -o out/cb.vtp --stats out/cb.json
+  beamrad solve room.obj --sensors pts.csv --sensors-out lux.csv
+  beamrad solve room.obj --workplane 0.8 --workplane-out grid.csv --falsecolor plan.png
+  beamrad solve model.obj --scale 0.001 --up y     # millimetres, Y up
+  beamrad solve big.obj --checkpoint out/big.ckpt   # Ctrl-C, then:
+  beamrad solve big.obj --checkpoint out/big.ckpt --resume out/big.ckpt)";
+
+class SolveCommand final : public Command {
+ public:
+  void Add(CLI::App& parent) override {
+    CLI::App* solve = app_ = parent.add_subcommand("solve", kSolveHelp);
+    solve->add_option("scene", job.scene_path,
+                      "Scene file (.obj, .ply, .off); default: the bundled office");
+    solve->add_option("-o,--output", job.outputs, "Output mesh (.vtp, .ply); repeatable");
+    solve->add_option("--stats", job.stats_path, "Write statistics as JSON to this file");
+    solve->add_option("--mesh-size", job.mesh.mesh_size, "Element (receiver) size in metres")
+        ->capture_default_str();
+    solve->add_option("--patch-size", job.mesh.patch_size, "Patch (shooter) size in metres")
+        ->capture_default_str();
+    solve
+        ->add_option("--converge", job.solver.converge,
+                     "Stop when unshot power / emitted power falls below this")
+        ->capture_default_str();
+    solve
+        ->add_option("--max-shots", job.solver.max_shots,
+                     "Stop after this many shots (0: no limit)")
+        ->check([](const std::string& v) {  // else "-1" wraps to 2^64 - 1
+          return v.find('-') == std::string::npos ? std::string() : "must be ≥ 0, got " + v;
+        })
+        ->capture_default_str();
+    solve
+        ->add_option("--cull", cull,
+                     "Visibility culling before rays: none | beams | pyramids | all (all give the "
+                     "same answer)")
+        ->capture_default_str();
+    solve
+        ->add_option("--grid", job.cull_options.grid,
+                     "Voxel grid resolution N (N^3) for the culling stages; 0: automatic")
+        ->capture_default_str();
+    solve
+        ->add_option("--occluders", job.cull_options.occluders,
+                     "Occluder beams (umbrae) built per shot by --cull beams")
+        ->capture_default_str();
+    solve
+        ->add_option(
+            "--pyramid-max-candidates", job.cull_options.pyramid_max_candidates,
+            "PYSHA N_max: receivers whose shadow pyramid lists more candidates use full-scene rays")
+        ->capture_default_str();
+    solve
+        ->add_option("--pyramid-min-rays", job.cull_options.pyramid_min_rays,
+                     "PYSHA R_min: receivers needing fewer rays use full-scene rays")
+        ->capture_default_str();
+    solve
+        ->add_option("--threads", job.threads,
+                     "Worker threads (0: all cores); results do not depend on it")
+        ->capture_default_str();
+    solve->add_option("--seed", job.solver.seed, "Seed of the source-sample jitter")
+        ->capture_default_str();
+    solve
+        ->add_option("--kappa", job.solver.sampling.kappa,
+                     "Source subdivision: split a source piece while sqrt(area) > kappa * distance")
+        ->capture_default_str();
+    solve->add_option("--sensors", job.sensors_in, "Sensor points CSV (header x,y,z,nx,ny,nz)");
+    solve->add_option("--sensors-out", job.sensors_out,
+                      "Write irradiance (W/m^2) and illuminance (lux) at the sensors to this CSV");
+    solve->add_option(
+        "--workplane", workplane_spec,
+        "HEIGHT[,SPACING]: illuminance grids HEIGHT m above every floor, spacing in m "
+        "(default EN 12464-1: 0.2*5^log10(d)); E_avg/E_min/E_max/U0 in the statistics");
+    solve->add_option("--workplane-out", job.workplane_out,
+                      "Write the work-plane points "
+                      "(grid,x,y,z,nx,ny,nz,E_r,E_g,E_b,illuminance_lux) to this CSV");
+    solve->add_option("--falsecolor", job.falsecolor_path,
+                      "Write a plan-view false-colour PNG of the work planes (else of the floors), "
+                      "with a lux legend");
+    solve->add_option("--render", job.renders,
+                      "Render the solved scene to this image (.png tone-mapped sRGB, .pfm/.hdr "
+                      "linear radiance); repeatable");
+    solve->add_option("--camera", job.camera,
+                      "ex,ey,ez,tx,ty,tz[,ux,uy,uz]: eye, target (and up) in metres; default: the "
+                      "scene's '# camera:' comment, else automatic");
+    solve->add_option("--fov", job.fov_deg,
+                      "Vertical field of view in degrees (default: the scene's '# fov:', else 50; "
+                      "60 with the automatic camera)");
+    solve->add_option("--size", render_size, "Rendered image size WxH")->capture_default_str();
+    solve
+        ->add_option("--aa-depth", job.render.aa_depth,
+                     "Antialiasing levels below the pixel: leaves of 1/2^D pixel per side (3: 8x8 "
+                     "= 1/64 pixel)")
+        ->capture_default_str();
+    solve
+        ->add_option("--render-mode", render_mode,
+                     "beams (pyramidal beam tracing) | supersample ((2^D)^2 jittered rays per "
+                     "pixel, the reference)")
+        ->capture_default_str();
+    solve->add_option("--background", background,
+                      "R,G,B radiance where no surface is seen (default 0,0,0)");
+    solve
+        ->add_option("--penumbra-refine", job.render.penumbra_refine,
+                     "Beams: extra source-subdivision levels (4x the shadow samples each) where a "
+                     "shadow pyramid is partial; 0: the supersample reference's sampling")
+        ->check(CLI::Range(0, 3))
+        ->capture_default_str();
+    solve->add_option("--render-crop", render_crop,
+                      "x,y,w,h: render only these pixels (the rest stays black)");
+    solve->add_flag("--wireframe", job.render.wireframe,
+                    "Darken the element edges in the rendered image");
+    solve->add_option("--scale", job.load.scale, "Multiply input coordinates by this to get metres")
+        ->capture_default_str();
+    solve->add_option("--up", job.load.up, "Input up axis: x, y, z, -x, -y or -z")
+        ->capture_default_str();
+    solve->add_option(
+        "--emit", emit_rules,
+        "PLY/OFF emitter rule (see the README), e.g. 'color=255,255,255:10,10,10'; repeatable");
+    solve->add_option("--exposure", job.exposure,
+                      "Tone-map exposure for Colors (default: automatic)");
+    solve->add_flag("-q,--quiet", job.quiet, "No progress bar");
+    solve->add_option("--checkpoint", job.checkpoint_path,
+                      "Write the solver state to this file periodically and on SIGINT/SIGTERM");
+    checkpoint_every = solve
+                           ->add_option("--checkpoint-every", job.checkpoint_every,
+                                        "Seconds between checkpoints (0: after every shot)")
+                           ->capture_default_str();
+    solve->add_option("--resume", job.resume_path,
+                      "Continue from this checkpoint (same scene and settings)");
+    solve
+        ->add_option("--max-memory", solve_max_memory,
+                     "SIZE (e.g. 8G, 512M, bytes): refuse a solve estimated to need more; "
+                     "default 80% of the physical memory (or cgroup limit)")
+        ->type_name("SIZE");
+    // Tests: behave as if SIGINT arrived once this many shots are done.
+    solve->add_option("--stop-after-shots", job.stop_after_shots)->group("");
+  }
+
+  int Run() override {
+    job.cull = beamrad::ParseCullMode(cull);
+    beamrad::ParseImageSize(render_size, &job.render.width, &job.render.height);
+    job.render.mode = beamrad::ParseRenderMode(render_mode);
+    if (!render_crop.empty()) beamrad::ParseRenderCrop(render_crop, &job.render);
+    if (!background.empty()) job.render.background = beamrad::ParseBackground(background);
+    if (!solve_max_memory.empty()) job.max_memory = beamrad::ParseMemorySize(solve_max_memory);
+    job.workplane = !workplane_spec.empty();
+    if (job.workplane)
+      beamrad::ParseWorkplaneSpec(workplane_spec, &job.workplane_height, &job.workplane_spacing);
+    if (checkpoint_every->count() > 0 && job.checkpoint_path.empty())
+      throw beamrad::UsageError("--checkpoint-every needs --checkpoint FILE");
+    for (const std::string& rule : emit_rules)
+      job.load.emitters.push_back(beamrad::ParseEmitterRule(rule));
+    explicit_stats = !job.stats_path.empty();
+    if (job.outputs.empty() && !explicit_stats) {
+      const std::string scene =
+          job.scene_path.empty() ? beamrad::DefaultScenePath() : job.scene_path;
+      const std::string stem = std::filesystem::path(scene).stem().string();
+      job.outputs = {"out/" + stem + ".vtp", "out/" + stem + ".ply"};
+      job.stats_path = "out/" + stem + ".json";
+    }
+    const nlohmann::json stats = beamrad::RunSolveJob(job);
+    if (!job.quiet) {
+      std::fprintf(
+          stderr, "beamrad: %s: %d elements, %d vertices, %d shots, unshot %.3g%%, %.2f s\n",
+          stats["scene"].get<std::string>().c_str(), stats["elements"].get<int>(),
+          stats["vertices"].get<int>(), stats["shots"].get<int>(),
+          100 * stats["unshot_fraction"].get<double>(), stats["time_total_s"].get<double>());
+      for (const std::string& out : job.outputs)
+        std::fprintf(stderr, "beamrad: wrote %s\n", out.c_str());
+      if (!job.stats_path.empty())
+        std::fprintf(stderr, "beamrad: wrote %s\n", job.stats_path.c_str());
+      if (!job.sensors_out.empty())
+        std::fprintf(stderr, "beamrad: wrote %s\n", job.sensors_out.c_str());
+      if (!job.workplane_out.empty())
+        std::fprintf(stderr, "beamrad: wrote %s\n", job.workplane_out.c_str());
+      if (!job.falsecolor_path.empty())
+        std::fprintf(stderr, "beamrad: wrote %s\n", job.falsecolor_path.c_str());
+      if (!job.renders.empty())
+        std::fprintf(stderr, "beamrad: rendered %s in %.2f s (%s, %.1f%% of the pixels uniform)\n",
+                     job.renders.front().c_str(), stats["time_render_s"].get<double>(),
+                     stats["render_mode"].get<std::string>().c_str(),
+                     100 * stats["pixels_uniform_fraction"].get<double>());
+      for (size_t i = 1; i < job.renders.size(); ++i)
+        std::fprintf(stderr, "beamrad: wrote %s\n", job.renders[i].c_str());
+    }
+    return 0;
+  }
+
+ private:
+  beamrad::SolveJobOptions job;
+  std::string cull = "none";
+  std::vector<std::string> emit_rules;
+  bool explicit_stats = false;
+  std::string workplane_spec;
+  std::string render_size = "800x600", render_mode = "beams", background;
+  std::string render_crop;
+  std::string solve_max_memory;
+  CLI::Option* checkpoint_every = nullptr;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> MakeSolveCommand() {
+  return std::make_unique<SolveCommand>();
+}
+
+}  // namespace beamrad::apps

@@ -1,0 +1,19 @@
+// radiosity/measure/export_builder.h — the solved mesh flattened for the
+// writers (io/export_mesh.h): radiometric arrays per vertex, display colours.
+#pragma once
+
+#include "io/export_mesh.h"
+
+namespace beamrad {
+
+struct Mesh;
+class ProgressiveSolver;
+struct Scene;
+
+/// Flattens the solved mesh for the writers. `exposure` ≤ 0 means automatic
+/// (tonemap.h AutoExposure over the display radiance of non-emitting vertices).
+/// Records units, the exposure used and the ambient term in field_data.
+ExportMesh BuildExportMesh(const Scene& scene, const Mesh& mesh, const ProgressiveSolver& solver,
+                           double exposure, bool ambient_in_colors = true);
+
+}  // namespace beamrad

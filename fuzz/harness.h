@@ -22,11 +22,11 @@
 #include <string>
 #include <vector>
 
-#include "util/error.h"
 #include "io/mgf/mgf_reader.h"
-#include "scene/polygon.h"
 #include "io/scene_io.h"
 #include "measure/sensors.h"
+#include "scene/polygon.h"
+#include "util/error.h"
 
 namespace beamrad::fuzz {
 

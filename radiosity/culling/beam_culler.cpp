@@ -113,7 +113,8 @@ class BeamCuller final : public ShotCuller {
       for (const Vec3& y : shooter.polygon)
         too_close |= std::fabs(plane.Eval(y)) <= 4 * options_.ray_epsilon;
       if (too_close) continue;
-      std::optional<ConvexPolytope> umbra = BuildUmbra(shooter.polygon, occluder.vertices, plane_epsilon_);
+      std::optional<ConvexPolytope> umbra =
+          BuildUmbra(shooter.polygon, occluder.vertices, plane_epsilon_);
       if (umbra) umbrae_.push_back(std::move(*umbra));
     }
     const int used = int(umbrae_.size());
@@ -166,13 +167,15 @@ class BeamCuller final : public ShotCuller {
     useful_marked_ += useful;
     // Exponentially averaged payoff over the recent shots; halve or double.
     const double saved = kSavedNsPerCulledVertex * double(useful.load());
-    const double cost = kNsPerVoxel * double(voxels.load()) + kNsPerPointTest * double(partial_items.load()) +
-                        kNsPerUmbra * double(used);
+    const double cost = kNsPerVoxel * double(voxels.load()) +
+                        kNsPerPointTest * double(partial_items.load()) + kNsPerUmbra * double(used);
     if (used > 0) {
       payoff_saved_ = 0.8 * payoff_saved_ + 0.2 * saved;
       payoff_cost_ = 0.8 * payoff_cost_ + 0.2 * cost;
-      if (payoff_saved_ < payoff_cost_) active_occluders_ = std::max(1, budget / 2);
-      else if (payoff_saved_ > 2 * payoff_cost_) active_occluders_ = std::min(options_.occluders, budget * 2);
+      if (payoff_saved_ < payoff_cost_)
+        active_occluders_ = std::max(1, budget / 2);
+      else if (payoff_saved_ > 2 * payoff_cost_)
+        active_occluders_ = std::min(options_.occluders, budget * 2);
     }
     active_sum_ += uint64_t(budget);
     ++shots_;
@@ -209,8 +212,8 @@ class BeamCuller final : public ShotCuller {
   size_t merged_pieces_ = 0;
   VoxelGrid grid_;
   size_t vertex_count_ = 0;
-  std::vector<ConvexPolytope> umbrae_;                ///< this shot's beams
-  tbb::enumerable_thread_specific<Mailbox> mailboxes_;  ///< one per worker thread
+  std::vector<ConvexPolytope> umbrae_;                     ///< this shot's beams
+  tbb::enumerable_thread_specific<Mailbox> mailboxes_;     ///< one per worker thread
   std::unique_ptr<std::atomic<uint64_t>[]> hidden_stamp_;  ///< == stamp_: hidden this shot
   uint64_t stamp_ = 0;
   uint64_t occluders_used_ = 0, voxels_visited_ = 0, marked_ = 0, useful_marked_ = 0;

@@ -14,9 +14,8 @@
 
 #include <cstdint>
 #include <memory>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace beamrad {
 
@@ -27,11 +26,11 @@ CullMode ParseCullMode(const std::string& name);
 const char* CullModeName(CullMode mode);
 
 struct CullOptions {
-  int grid = 0;          ///< voxel grid resolution N (N³); 0 = automatic from the scene
-  int occluders = 16;    ///< occluders (umbra beams) per shot, best first (--occluders K)
+  int grid = 0;        ///< voxel grid resolution N (N³); 0 = automatic from the scene
+  int occluders = 16;  ///< occluders (umbra beams) per shot, best first (--occluders K)
   int pyramid_max_candidates = 32;  ///< PYSHA N_max: longer candidate lists use full-scene rays
-  int pyramid_min_rays = 0;         ///< PYSHA R_min: receivers needing fewer rays use full-scene rays
-  double ray_epsilon = 0;  ///< the solver's ray offset (RayEpsilon), metres
+  int pyramid_min_rays = 0;  ///< PYSHA R_min: receivers needing fewer rays use full-scene rays
+  double ray_epsilon = 0;    ///< the solver's ray offset (RayEpsilon), metres
 };
 
 class Visibility;

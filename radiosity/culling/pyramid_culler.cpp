@@ -1,4 +1,5 @@
-// radiosity/culling/pyramid_culler.cpp — shadow pyramids, candidate lists, PYSHA (see pyramid_culler.h).
+// radiosity/culling/pyramid_culler.cpp — shadow pyramids, candidate lists, PYSHA (see
+// pyramid_culler.h).
 #include "culling/pyramid_culler.h"
 
 #include <tbb/enumerable_thread_specific.h>
@@ -35,7 +36,8 @@ constexpr size_t kSurfaceTopCandidates = 8;
 // candidate; a shaft costs its planes, a piece test its plane evaluations.
 // When the exponential average of the savings falls below that of the costs,
 // the pyramids rest for kRestShots shots (every ray to Embree), then measure
-// one shot again; each further loss doubles the rest, up to kMaxRestShots. Counts only: the same decisions for any thread count.
+// one shot again; each further loss doubles the rest, up to kMaxRestShots. Counts only: the same
+// decisions for any thread count.
 constexpr double kSavedNsPerDecidedVertex = 600, kRaysPerVertex = 6, kEmbreeRayNs = 150,
                  kListTestNs = 8, kNsPerShaft = 1500, kNsPerItemTest = 15;
 constexpr int kRestShots = 8, kMaxRestShots = 512;
@@ -103,11 +105,16 @@ class ListVisibility final : public Visibility {
   bool Occluded(const Vec3& from, const Vec3& to, uint32_t target_surface) const override {
     if (verify_state_ >= 0) {
       const bool exact = exact_->Occluded(from, to, target_surface);
-      if (verify_state_ == 1 && exact) fprintf(stderr, "VERIFY visible-but-occluded from %.9g %.9g %.9g to %.9g %.9g %.9g\n", from.x, from.y, from.z, to.x, to.y, to.z);
+      if (verify_state_ == 1 && exact)
+        fprintf(stderr, "VERIFY visible-but-occluded from %.9g %.9g %.9g to %.9g %.9g %.9g\n",
+                from.x, from.y, from.z, to.x, to.y, to.z);
       if (verify_state_ == 2 && !exact) fprintf(stderr, "VERIFY hidden-but-visible\n");
       if (verify_state_ == 3) {
         const bool mine = OccludedList(from, to, target_surface);
-        if (mine != exact) fprintf(stderr, "VERIFY list mismatch mine=%d exact=%d from %.9g %.9g %.9g to %.9g %.9g %.9g\n", mine, exact, from.x, from.y, from.z, to.x, to.y, to.z);
+        if (mine != exact)
+          fprintf(stderr,
+                  "VERIFY list mismatch mine=%d exact=%d from %.9g %.9g %.9g to %.9g %.9g %.9g\n",
+                  mine, exact, from.x, from.y, from.z, to.x, to.y, to.z);
       }
       return exact;
     }
@@ -417,59 +424,65 @@ class PyramidCuller final : public ShotCuller {
       }
       double front = -INFINITY;
       for (const Vec3& x : p.vertices) front = std::max(front, shooter_plane.Eval(x));
-      if (front < -margin_) listable_[i] = 0;                  // clearly behind the shooter's plane
-      else if (front <= plane_epsilon_) listable_[i] = kCoplanar;  // in it
+      if (front < -margin_)
+        listable_[i] = 0;  // clearly behind the shooter's plane
+      else if (front <= plane_epsilon_)
+        listable_[i] = kCoplanar;  // in it
     }
 
     std::atomic<uint64_t> surface_shafts{0};
     tbb::parallel_for(tbb::blocked_range<size_t>(0, scene_.surfaces.size(), 8),
                       [&](const tbb::blocked_range<size_t>& range) {
-      ThreadScratch& scratch = scratch_.local();
-      scratch.mailbox.Resize(pieces_.size());
-      uint64_t built = 0;
-      for (size_t s = range.begin(); s != range.end(); ++s) {
-        if (!InProbe(uint32_t(s), probe, shot)) {
-          surface_list_ok_[s] = 0;
-          continue;
-        }
-        built += ClassifySurface(uint32_t(s), shooter, shooter_normal, shooter_plane, &scratch);
-      }
-      surface_shafts += built;
-    });
+                        ThreadScratch& scratch = scratch_.local();
+                        scratch.mailbox.Resize(pieces_.size());
+                        uint64_t built = 0;
+                        for (size_t s = range.begin(); s != range.end(); ++s) {
+                          if (!InProbe(uint32_t(s), probe, shot)) {
+                            surface_list_ok_[s] = 0;
+                            continue;
+                          }
+                          built += ClassifySurface(uint32_t(s), shooter, shooter_normal,
+                                                   shooter_plane, &scratch);
+                        }
+                        surface_shafts += built;
+                      });
     surface_shafts_this_shot_ = surface_shafts;
     std::atomic<uint64_t> items{0}, list_work{0}, list_vertices{0};
     std::atomic<uint64_t> lit{0}, hidden{0}, shafts{0}, candidates{0}, embree_groups{0};
     tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh_.patches.size(), 16),
                       [&](const tbb::blocked_range<size_t>& range) {
-      ThreadScratch& scratch = scratch_.local();
-      scratch.mailbox.Resize(pieces_.size());
-      uint64_t local_lit = 0, local_hidden = 0, local_shafts = 0, local_candidates = 0,
-               local_embree = 0, local_list_work = 0, local_list_vertices = 0;
-      for (size_t g = range.begin(); g != range.end(); ++g) {
-        if (!InProbe(mesh_.patches[g].surface, probe, shot)) {
-          group_state_[g] = GroupState::kEmbree;
-          continue;
-        }
-        const GroupState state = ClassifyGroup(uint32_t(g), shooter, shooter_normal, shooter_plane,
-                                               &scratch, &local_shafts, &local_candidates);
-        group_state_[g] = state;
-        const uint64_t n = group_vertices_[g].size();
-        if (state == GroupState::kVisible) local_lit += n;
-        if (state == GroupState::kHidden) local_hidden += n;
-        if (state == GroupState::kEmbree) local_embree += n;
-        if (state == GroupState::kList) local_list_work += n * group_list_[g].size();
-        if (state == GroupState::kList) local_list_vertices += n;
-      }
-      items += scratch.items;
-      scratch.items = 0;
-      list_work += local_list_work;
-      list_vertices += local_list_vertices;
-      lit += local_lit;
-      hidden += local_hidden;
-      shafts += local_shafts;
-      candidates += local_candidates;
-      embree_groups += local_embree;
-    });
+                        ThreadScratch& scratch = scratch_.local();
+                        scratch.mailbox.Resize(pieces_.size());
+                        uint64_t local_lit = 0, local_hidden = 0, local_shafts = 0,
+                                 local_candidates = 0, local_embree = 0, local_list_work = 0,
+                                 local_list_vertices = 0;
+                        for (size_t g = range.begin(); g != range.end(); ++g) {
+                          if (!InProbe(mesh_.patches[g].surface, probe, shot)) {
+                            group_state_[g] = GroupState::kEmbree;
+                            continue;
+                          }
+                          const GroupState state =
+                              ClassifyGroup(uint32_t(g), shooter, shooter_normal, shooter_plane,
+                                            &scratch, &local_shafts, &local_candidates);
+                          group_state_[g] = state;
+                          const uint64_t n = group_vertices_[g].size();
+                          if (state == GroupState::kVisible) local_lit += n;
+                          if (state == GroupState::kHidden) local_hidden += n;
+                          if (state == GroupState::kEmbree) local_embree += n;
+                          if (state == GroupState::kList)
+                            local_list_work += n * group_list_[g].size();
+                          if (state == GroupState::kList) local_list_vertices += n;
+                        }
+                        items += scratch.items;
+                        scratch.items = 0;
+                        list_work += local_list_work;
+                        list_vertices += local_list_vertices;
+                        lit += local_lit;
+                        hidden += local_hidden;
+                        shafts += local_shafts;
+                        candidates += local_candidates;
+                        embree_groups += local_embree;
+                      });
     // Payoff (deterministic: counts only, like the beams' adaptive count); a probe's counts
     // stand for kProbeStride times as many surfaces.
     const double scale = probe ? double(kProbeStride) : 1.0;
@@ -652,7 +665,8 @@ class PyramidCuller final : public ShotCuller {
       const ConvexPolytope* umbra = Umbra(ranked[k].second, shooter);
       if (!umbra) continue;
       bool all_inside = true;
-      for (const Vec3& o : hull) all_inside = all_inside && ContainsPoint(*umbra, o, inside_epsilon_);
+      for (const Vec3& o : hull)
+        all_inside = all_inside && ContainsPoint(*umbra, o, inside_epsilon_);
       if (all_inside) return true;
     }
     return false;
@@ -670,8 +684,8 @@ class PyramidCuller final : public ShotCuller {
     if (mesh_.surface_first_patch[s + 1] - mesh_.surface_first_patch[s] < 3) return false;
     const Vec3& normal = scene_.surfaces[s].normal;
     if (!Faces(hull, normal, shooter, shooter_plane)) return false;
-    const Shaft shaft =
-        BuildPolygonShaft(shooter.polygon, shooter_normal, hull, normal, plane_epsilon_, plane_epsilon_);
+    const Shaft shaft = BuildPolygonShaft(shooter.polygon, shooter_normal, hull, normal,
+                                          plane_epsilon_, plane_epsilon_);
     if (!shaft.valid) return false;
     const bool list_coplanar =
         options_.ray_epsilon * GrazingBound(hull, shooter, shooter_plane) <= 16 * margin_;
@@ -687,7 +701,8 @@ class PyramidCuller final : public ShotCuller {
     }
     std::vector<std::pair<double, uint32_t>>& ranked = scratch->ranked;
     ranked.clear();
-    for (uint32_t id : surface_list_[s]) ranked.push_back({ShadowFormFactorKey(id, shooter, shaft), id});
+    for (uint32_t id : surface_list_[s])
+      ranked.push_back({ShadowFormFactorKey(id, shooter, shaft), id});
     const size_t top = std::min(ranked.size(), kSurfaceTopCandidates);
     std::partial_sort(ranked.begin(), ranked.begin() + top, ranked.end());
     surface_top_[s].clear();
@@ -721,12 +736,13 @@ class PyramidCuller final : public ShotCuller {
         const ConvexPolytope* umbra = Umbra(id, shooter);
         if (!umbra) continue;
         bool all_inside = true;
-        for (const Vec3& o : hull) all_inside = all_inside && ContainsPoint(*umbra, o, inside_epsilon_);
+        for (const Vec3& o : hull)
+          all_inside = all_inside && ContainsPoint(*umbra, o, inside_epsilon_);
         if (all_inside) return GroupState::kHidden;
       }
     }
-    const Shaft shaft =
-        BuildPolygonShaft(shooter.polygon, shooter_normal, hull, normal, plane_epsilon_, plane_epsilon_);
+    const Shaft shaft = BuildPolygonShaft(shooter.polygon, shooter_normal, hull, normal,
+                                          plane_epsilon_, plane_epsilon_);
     if (!shaft.valid) return GroupState::kEmbree;
     // Every ray origin must be inside (it is, by construction; this guards the rounding).
     for (const Vec3& o : hull)
@@ -803,7 +819,7 @@ class PyramidCuller final : public ShotCuller {
   double plane_epsilon_ = 0, inside_epsilon_ = 0, margin_ = 0;
   std::vector<Piece> pieces_;
   std::vector<uint32_t> surface_first_piece_;  ///< surface s owns pieces [first[s], first[s+1])
-  std::vector<Vec3> sphere_center_;     ///< bounding sphere of each piece (its box's)
+  std::vector<Vec3> sphere_center_;            ///< bounding sphere of each piece (its box's)
   std::vector<double> sphere_radius_;
   VoxelGrid grid_;
   std::vector<uint32_t> vertex_group_;

@@ -1,5 +1,5 @@
-// radiosity/culling/pyramid_culler.h — Choi-style shadow pyramids with sorted candidate lists and the
-// PYSHA switch (Choi & Kyung 1992; ALGORITHMS.md §2 and §4).
+// radiosity/culling/pyramid_culler.h — Choi-style shadow pyramids with sorted candidate lists and
+// the PYSHA switch (Choi & Kyung 1992; ALGORITHMS.md §2 and §4).
 //
 // Per shot and per receiver patch (the vertices it owns), the pyramid culler builds the shaft
 // hull(shooter ∪ ray origins of the patch's vertices) (beams/shaft.h), collects from a voxel grid

@@ -39,10 +39,10 @@
 #include <vector>
 
 #include "beams/math.h"
-#include "transport/form_factor.h"
 #include "io/image_io.h"
 #include "mesh/mesh.h"
 #include "scene/scene.h"
+#include "transport/form_factor.h"
 #include "transport/solver.h"
 #include "visibility/visibility.h"
 

@@ -34,9 +34,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "measure/falsecolor.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
-#include "measure/falsecolor.h"
 
 // Last: Xlib's macros (None, Status, Bool, …) would break the VTK headers.
 #include <X11/Xlib.h>
@@ -49,7 +49,8 @@ std::vector<double> ParseNumbers(const std::string& text, const std::string& opt
   size_t start = 0;
   while (true) {
     const size_t comma = text.find(',', start);
-    const std::string field = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::string field =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     const char* begin = field.c_str();
     char* end = nullptr;
     const double v = std::strtod(begin, &end);
@@ -71,7 +72,8 @@ const char* kXvfbAdvice =
     "beamrad view renders with VTK through an X server; run it under a virtual one: "
     "xvfb-run -a beamrad view SOLUTION.vtp -o FILE.png (Debian package xvfb)";
 
-void Render(const ViewOptions& options, vtkPolyData* polydata, vtkDataArray* array, Display* display) {
+void Render(const ViewOptions& options, vtkPolyData* polydata, vtkDataArray* array,
+            Display* display) {
   vtkNew<vtkPolyDataMapper> mapper;
   mapper->SetInputData(polydata);
   mapper->ScalarVisibilityOn();
@@ -79,7 +81,8 @@ void Render(const ViewOptions& options, vtkPolyData* polydata, vtkDataArray* arr
   mapper->SelectColorArray(options.array.c_str());
   vtkNew<vtkLookupTable> lut;
   vtkNew<vtkScalarBarActor> bar;
-  const bool direct = vtkUnsignedCharArray::SafeDownCast(array) && array->GetNumberOfComponents() == 3;
+  const bool direct =
+      vtkUnsignedCharArray::SafeDownCast(array) && array->GetNumberOfComponents() == 3;
   if (direct) {
     mapper->SetColorModeToDirectScalars();
   } else {
@@ -182,15 +185,16 @@ void ParseCamera(const std::string& text, ViewOptions* options) {
 void ParseImageSize(const std::string& text, int* width, int* height) {
   int w = 0, h = 0;
   char sep = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &sep, &h, &extra) != 3 || (sep != 'x' && sep != 'X') ||
-      w < 16 || h < 16 || w > 8192 || h > 8192)
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &sep, &h, &extra) != 3 ||
+      (sep != 'x' && sep != 'X') || w < 16 || h < 16 || w > 8192 || h > 8192)
     throw UsageError("--size must look like 800x600 (16 to 8192 pixels each), got '" + text + "'");
   *width = w;
   *height = h;
 }
 
 void RenderView(const ViewOptions& options) {
-  if (!std::ifstream(options.input)) throw InputError(options.input, 0, "cannot open the solution file");
+  if (!std::ifstream(options.input))
+    throw InputError(options.input, 0, "cannot open the solution file");
   vtkNew<vtkXMLPolyDataReader> reader;
   std::string error;
   vtkNew<vtkCallbackCommand> on_error;
@@ -219,11 +223,12 @@ void RenderView(const ViewOptions& options) {
   // Before any VTK window exists: VTK aborts the process on a bad X connection.
   const char* display_name = std::getenv("DISPLAY");
   if (!display_name || !*display_name)
-    throw std::runtime_error(std::string("view: no X display ($DISPLAY is not set). ") + kXvfbAdvice);
+    throw std::runtime_error(std::string("view: no X display ($DISPLAY is not set). ") +
+                             kXvfbAdvice);
   Display* display = XOpenDisplay(nullptr);
   if (!display)
-    throw std::runtime_error("view: cannot open the X display '" + std::string(display_name) + "'. " +
-                             kXvfbAdvice);
+    throw std::runtime_error("view: cannot open the X display '" + std::string(display_name) +
+                             "'. " + kXvfbAdvice);
   try {
     Render(options, polydata, array, display);
   } catch (...) {

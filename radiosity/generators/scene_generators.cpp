@@ -38,7 +38,9 @@ class Random {
 };
 
 /// Round to a multiple of `step` (keeps printed coordinates short and exact).
-double Snap(double x, double step) { return std::round(x / step) * step; }
+double Snap(double x, double step) {
+  return std::round(x / step) * step;
+}
 
 // --- axis-aligned faces ------------------------------------------------------
 
@@ -252,8 +254,8 @@ bool PlaceFootprint(Random& rng, const AABB& room, double sx, double sy,
     const double x_hi = room.hi.x - kWallClearance - w, y_hi = room.hi.y - kWallClearance - d;
     const double x = rng.Grid(room.lo.x + kWallClearance, x_hi, 0.01);
     const double y = rng.Grid(room.lo.y + kWallClearance, y_hi, 0.01);
-    const AABB footprint = Box(Vec3(Snap(x, 0.01), Snap(y, 0.01), 0),
-                               Vec3(Snap(x + w, 0.01), Snap(y + d, 0.01), 0));
+    const AABB footprint =
+        Box(Vec3(Snap(x, 0.01), Snap(y, 0.01), 0), Vec3(Snap(x + w, 0.01), Snap(y + d, 0.01), 0));
     bool free = true;
     for (const AABB& t : taken) free = free && !Overlap2D(Inflate2D(t, kPieceClearance), footprint);
     for (const AABB& z : zones) free = free && !Overlap2D(z, footprint);
@@ -324,17 +326,17 @@ OfficeFloorPlan PlanOfficeFloor(const GeneratorOptions& options) {
     door.room_a = p.a;
     door.room_b = p.b;
     if (p.in_x) {
-      const double d0 = rng.Grid(ra.lo.y + kDoorFromCorner, ra.hi.y - kDoorFromCorner - kDoorWidth,
-                                 0.01);
-      door.opening = Box(Vec3(ra.hi.x, Snap(d0, 0.01), 0),
-                         Vec3(plan.rooms[p.b].interior.lo.x, Snap(d0 + kDoorWidth, 0.01),
-                              kDoorHeight));
+      const double d0 =
+          rng.Grid(ra.lo.y + kDoorFromCorner, ra.hi.y - kDoorFromCorner - kDoorWidth, 0.01);
+      door.opening =
+          Box(Vec3(ra.hi.x, Snap(d0, 0.01), 0),
+              Vec3(plan.rooms[p.b].interior.lo.x, Snap(d0 + kDoorWidth, 0.01), kDoorHeight));
     } else {
-      const double d0 = rng.Grid(ra.lo.x + kDoorFromCorner, ra.hi.x - kDoorFromCorner - kDoorWidth,
-                                 0.01);
-      door.opening = Box(Vec3(Snap(d0, 0.01), ra.hi.y, 0),
-                         Vec3(Snap(d0 + kDoorWidth, 0.01), plan.rooms[p.b].interior.lo.y,
-                              kDoorHeight));
+      const double d0 =
+          rng.Grid(ra.lo.x + kDoorFromCorner, ra.hi.x - kDoorFromCorner - kDoorWidth, 0.01);
+      door.opening =
+          Box(Vec3(Snap(d0, 0.01), ra.hi.y, 0),
+              Vec3(Snap(d0 + kDoorWidth, 0.01), plan.rooms[p.b].interior.lo.y, kDoorHeight));
     }
     plan.doors.push_back(door);
   }
@@ -368,12 +370,11 @@ OfficeFloorPlan PlanOfficeFloor(const GeneratorOptions& options) {
     }
     if (room.panel) {
       const double cy = Snap(in.lo.y + 0.5 * kRoomY, 0.01);
-      plan.solids.push_back(
-          {Box(Vec3(Snap(cx - kPanelX / 2, 0.01), Snap(cy - kPanelY / 2, 0.01),
-                    kHeight - kPanelDrop - kPanelThick),
-               Vec3(Snap(cx + kPanelX / 2, 0.01), Snap(cy + kPanelY / 2, 0.01),
-                    kHeight - kPanelDrop)),
-           r, piece++, "panel"});
+      plan.solids.push_back({Box(Vec3(Snap(cx - kPanelX / 2, 0.01), Snap(cy - kPanelY / 2, 0.01),
+                                      kHeight - kPanelDrop - kPanelThick),
+                                 Vec3(Snap(cx + kPanelX / 2, 0.01), Snap(cy + kPanelY / 2, 0.01),
+                                      kHeight - kPanelDrop)),
+                             r, piece++, "panel"});
     }
 
     // Keep the doorways clear: the opening widened by 0.2 m, 1 m into the room.
@@ -400,17 +401,17 @@ OfficeFloorPlan PlanOfficeFloor(const GeneratorOptions& options) {
       taken.push_back(f);
       const std::string what = kind.what;
       if (what == "desk") {
-        plan.solids.push_back({Box(Vec3(f.lo.x, f.lo.y, kDeskTop - kDeskThick),
-                                   Vec3(f.hi.x, f.hi.y, kDeskTop)),
-                               r, piece, what});
+        plan.solids.push_back(
+            {Box(Vec3(f.lo.x, f.lo.y, kDeskTop - kDeskThick), Vec3(f.hi.x, f.hi.y, kDeskTop)), r,
+             piece, what});
         for (int sx = 0; sx < 2; ++sx) {
           for (int sy = 0; sy < 2; ++sy) {
             const double x0 = sx ? f.hi.x - kLegInset - kLeg : f.lo.x + kLegInset;
             const double y0 = sy ? f.hi.y - kLegInset - kLeg : f.lo.y + kLegInset;
-            plan.solids.push_back({Box(Vec3(Snap(x0, 0.01), Snap(y0, 0.01), 0),
-                                       Vec3(Snap(x0 + kLeg, 0.01), Snap(y0 + kLeg, 0.01),
-                                            kDeskTop - kDeskThick)),
-                                   r, piece, what});
+            plan.solids.push_back(
+                {Box(Vec3(Snap(x0, 0.01), Snap(y0, 0.01), 0),
+                     Vec3(Snap(x0 + kLeg, 0.01), Snap(y0 + kLeg, 0.01), kDeskTop - kDeskThick)),
+                 r, piece, what});
           }
         }
       } else {
@@ -502,9 +503,12 @@ void WriteOfficeFloor(const GeneratorOptions& options, ObjBuilder* obj,
       if (s.room != r) continue;
       if (s.piece != last_piece) {
         last_piece = s.piece;
-        if (s.what == "desk") group = prefix + "desk" + std::to_string(desks++);
-        else if (s.what == "chair") group = prefix + "chair" + std::to_string(chairs++);
-        else group = prefix + s.what;
+        if (s.what == "desk")
+          group = prefix + "desk" + std::to_string(desks++);
+        else if (s.what == "chair")
+          group = prefix + "chair" + std::to_string(chairs++);
+        else
+          group = prefix + s.what;
         obj->Use(group, s.what == "panel" ? "acoustic_panel" : s.what);
         if (s.what == "desk") {
           obj->Faces(BoxFaces(s.box));  // the top; the legs follow
@@ -534,20 +538,19 @@ void WriteOfficeFloor(const GeneratorOptions& options, ObjBuilder* obj,
   for (int r = 0; r < n; ++r)
     if (!plan.rooms[r].lit) unlit += " " + room_name(r);
   int camera_room = 0;
-  while (camera_room + 1 < n &&
-         !(plan.rooms[camera_room].lit && !plan.rooms[camera_room].sealed))
+  while (camera_room + 1 < n && !(plan.rooms[camera_room].lit && !plan.rooms[camera_room].sealed))
     ++camera_room;
   const AABB& first = plan.rooms[camera_room].interior;
-  *header = {
-      "office-floor scene written by beamrad gen (seed " + std::to_string(options.seed) + ", " +
-          std::to_string(options.rooms_x) + " x " + std::to_string(options.rooms_y) + " rooms).",
-      "Metres, Z up. Rooms 4.0 x 3.5 x 2.8 m behind 0.15 m walls with 0.9 x 2.1 m doorways;",
-      "faces are counter-clockwise seen from the air. See radiosity/scene_generators.h.",
-      "sealed room (no door, own luminaires): " + room_name(plan.sealed_room),
-      "rooms without luminaires (lit through doors):" + (unlit.empty() ? " none" : unlit),
-      std::to_string(plan.doors.size()) + " doors, " + std::to_string(plan.luminaires.size()) +
-          " luminaires.",
-      CameraLine(first.lo + Vec3(0.3, 0.3, 1.65), first.lo + Vec3(3.2, 2.3, 0.95))};
+  *header = {"office-floor scene written by beamrad gen (seed " + std::to_string(options.seed) +
+                 ", " + std::to_string(options.rooms_x) + " x " + std::to_string(options.rooms_y) +
+                 " rooms).",
+             "Metres, Z up. Rooms 4.0 x 3.5 x 2.8 m behind 0.15 m walls with 0.9 x 2.1 m doorways;",
+             "faces are counter-clockwise seen from the air. See radiosity/scene_generators.h.",
+             "sealed room (no door, own luminaires): " + room_name(plan.sealed_room),
+             "rooms without luminaires (lit through doors):" + (unlit.empty() ? " none" : unlit),
+             std::to_string(plan.doors.size()) + " doors, " +
+                 std::to_string(plan.luminaires.size()) + " luminaires.",
+             CameraLine(first.lo + Vec3(0.3, 0.3, 1.65), first.lo + Vec3(3.2, 2.3, 0.95))};
   *materials = {{"walls", Vec3(0.6)},
                 {"floor", Vec3(0.2)},
                 {"ceiling", Vec3(0.7)},
@@ -652,14 +655,13 @@ void WriteCity(const GeneratorOptions& options, ObjBuilder* obj, std::vector<std
   }
   obj->Use("sky", "sky");
   obj->Face(PlaneZ(kSkyHeight, -1, 0, size, 0, size));
-  *header = {
-      "city scene written by beamrad gen (seed " + std::to_string(options.seed) + ", " +
-          std::to_string(blocks) + " x " + std::to_string(blocks) + " blocks, " +
-          std::to_string(buildings) + " buildings).",
-      "Metres, Z up. 40 m blocks, 12 m streets, box buildings; one emitting sky rectangle",
-      "200 m up: the virtual city of Hasenfratz & Ghazanfarpour 1998. Mesh it coarsely",
-      "(e.g. --patch-size 8 --mesh-size 2).",
-      CameraLine(Vec3(-0.1 * size, -0.1 * size, 120), Vec3(centre, centre, 0))};
+  *header = {"city scene written by beamrad gen (seed " + std::to_string(options.seed) + ", " +
+                 std::to_string(blocks) + " x " + std::to_string(blocks) + " blocks, " +
+                 std::to_string(buildings) + " buildings).",
+             "Metres, Z up. 40 m blocks, 12 m streets, box buildings; one emitting sky rectangle",
+             "200 m up: the virtual city of Hasenfratz & Ghazanfarpour 1998. Mesh it coarsely",
+             "(e.g. --patch-size 8 --mesh-size 2).",
+             CameraLine(Vec3(-0.1 * size, -0.1 * size, 120), Vec3(centre, centre, 0))};
   *materials = {{"street", Vec3(0.1)},
                 {"pavement", Vec3(0.3)},
                 {"facade_a", Vec3(0.45, 0.42, 0.38)},
@@ -671,13 +673,15 @@ void WriteCity(const GeneratorOptions& options, ObjBuilder* obj, std::vector<std
 
 }  // namespace
 
-std::vector<std::string> GeneratorKinds() { return {"office-floor", "cubes", "city"}; }
+std::vector<std::string> GeneratorKinds() {
+  return {"office-floor", "cubes", "city"};
+}
 
 void GenerateScene(const std::string& kind, const GeneratorOptions& options,
                    const std::string& obj_path) {
   const std::string base = Base(obj_path);
-  if (base.size() <= 4 || !(base.substr(base.size() - 4) == ".obj" ||
-                            base.substr(base.size() - 4) == ".OBJ"))
+  if (base.size() <= 4 ||
+      !(base.substr(base.size() - 4) == ".obj" || base.substr(base.size() - 4) == ".OBJ"))
     throw UsageError("gen: output '" + obj_path + "' must be a .obj file");
   ObjBuilder obj;
   std::vector<std::string> header;
@@ -695,9 +699,9 @@ void GenerateScene(const std::string& kind, const GeneratorOptions& options,
   const std::string stem = obj_path.substr(0, obj_path.size() - 4);
   const std::string mtl_name = base.substr(0, base.size() - 4) + ".mtl";
   // The MTL first: an OBJ never names an MTL that is not there.
-  WriteStringAtomically(stem + ".mtl", MtlText(mtl_name + " - written by beamrad gen " + kind +
-                                                   " (do not edit).",
-                                               materials));
+  WriteStringAtomically(
+      stem + ".mtl",
+      MtlText(mtl_name + " - written by beamrad gen " + kind + " (do not edit).", materials));
   WriteStringAtomically(obj_path, obj.Text(header, mtl_name));
 }
 

@@ -127,16 +127,16 @@ struct OfficeDoor {
 /// An axis-aligned solid: a furniture part or an acoustic panel.
 struct OfficeSolid {
   AABB box;
-  int room = 0;        ///< index into OfficeFloorPlan::rooms
-  int piece = 0;       ///< parts of one piece (a desk's top and legs) share it
-  std::string what;    ///< "desk", "chair", "cabinet" or "panel"
+  int room = 0;      ///< index into OfficeFloorPlan::rooms
+  int piece = 0;     ///< parts of one piece (a desk's top and legs) share it
+  std::string what;  ///< "desk", "chair", "cabinet" or "panel"
 };
 
 struct OfficeFloorPlan {
   std::vector<OfficeRoom> rooms;  ///< index iy · rooms_x + ix
   std::vector<OfficeDoor> doors;
   std::vector<OfficeSolid> solids;
-  std::vector<AABB> luminaires;   ///< flat boxes (zero z extent)
+  std::vector<AABB> luminaires;  ///< flat boxes (zero z extent)
   int sealed_room = 0;
 };
 

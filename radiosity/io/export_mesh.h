@@ -20,10 +20,10 @@ struct ExportMesh {
   // Points.
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;
-  std::vector<Vec3> radiosity;          ///< converged B = E + ρH (no ambient term), W/m²
-  std::vector<Vec3> irradiance;         ///< total incident H, W/m²
-  std::vector<Vec3> direct_irradiance;  ///< first bounce from emitters, W/m²
-  std::vector<float> illuminance_lux;   ///< 179·(0.265,0.670,0.065)·H
+  std::vector<Vec3> radiosity;                 ///< converged B = E + ρH (no ambient term), W/m²
+  std::vector<Vec3> irradiance;                ///< total incident H, W/m²
+  std::vector<Vec3> direct_irradiance;         ///< first bounce from emitters, W/m²
+  std::vector<float> illuminance_lux;          ///< 179·(0.265,0.670,0.065)·H
   std::vector<std::array<uint8_t, 3>> colors;  ///< display: tone-mapped sRGB of (B + ρ·ambient)/π
   // Cells: triangles or quads (count 3 or 4, unused index ignored).
   std::vector<std::array<uint32_t, 4>> cells;

@@ -17,9 +17,9 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "io/tonemap.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
-#include "io/tonemap.h"
 
 namespace beamrad {
 namespace {
@@ -67,8 +67,8 @@ void WritePng(const std::string& path, const ImageRGB& image, double exposure) {
 void WritePfm(const std::string& path, const ImageRGB& image) {
   CheckImage(image, "WritePfm");
   // Header "PF\n<w> <h>\n-1.0\n": a negative scale means little-endian floats.
-  std::string data = "PF\n" + std::to_string(image.width) + " " + std::to_string(image.height) +
-                     "\n-1.0\n";
+  std::string data =
+      "PF\n" + std::to_string(image.width) + " " + std::to_string(image.height) + "\n-1.0\n";
   data.reserve(data.size() + 12 * image.pixels.size());
   for (int y = image.height - 1; y >= 0; --y) {  // PFM rows run bottom to top
     for (int x = 0; x < image.width; ++x) {

@@ -69,7 +69,9 @@ std::string Directory(const std::string& path) {
 // Blanks and line ends as tinyobjloader sees them (IS_SPACE, safeGetline): a
 // pre-pass that split lines or words differently would check other lines
 // than those tinyobjloader reads.
-bool IsSpace(char c) { return c == ' ' || c == '\t'; }
+bool IsSpace(char c) {
+  return c == ' ' || c == '\t';
+}
 
 std::vector<std::string> Tokens(const std::string& line) {
   std::vector<std::string> out;
@@ -160,8 +162,10 @@ void ScanMtl(const std::string& path, std::map<std::string, MtlValues>* out) {
     const std::string& key = tok[0];
     if (!current) throw InputError(path, line_no, key + " before any newmtl");
     if (tok.size() != 2 && tok.size() != 4)
-      throw InputError(path, line_no, key + " needs 1 or 3 numbers (spectral/xyz forms are not "
-                                            "supported)");
+      throw InputError(path, line_no,
+                       key +
+                           " needs 1 or 3 numbers (spectral/xyz forms are not "
+                           "supported)");
     double c[3];
     for (size_t i = 1; i < tok.size(); ++i)
       if (!ParseNumber(tok[i], &c[i - 1]))
@@ -212,11 +216,13 @@ void CheckIndex(const std::string& file, int line_no, const std::string& token,
       throw InputError(file, line_no,
                        std::string("face ") + what + " index " + part + " out of range (" +
                            std::to_string(count) + " " + (count == 1 ? what : whats) + " so far)");
-    throw InputError(file, line_no, std::string("non-numeric face ") + what + " index '" + token + "'");
+    throw InputError(file, line_no,
+                     std::string("non-numeric face ") + what + " index '" + token + "'");
   }
   if (idx == 0)
-    throw InputError(file, line_no,
-                     std::string("face ") + what + " index 0 (OBJ indices start at 1) in '" + token + "'");
+    throw InputError(
+        file, line_no,
+        std::string("face ") + what + " index 0 (OBJ indices start at 1) in '" + token + "'");
   if (idx > count || idx < -count)
     throw InputError(file, line_no,
                      std::string("face ") + what + " index " + std::to_string(idx) +
@@ -226,11 +232,11 @@ void CheckIndex(const std::string& file, int line_no, const std::string& token,
 
 ObjScan ScanObj(const std::string& path, const std::string& text) {
   static const std::set<std::string> kKnown = {
-      "v",   "vt",   "vn",   "vp",    "f",     "l",     "p",     "g",        "o",
-      "s",   "mg",   "usemtl", "mtllib", "cstype", "deg", "bmat", "step",   "curv",
-      "curv2", "surf", "parm", "trim", "hole", "scrv", "sp", "end", "con", "bevel",
-      "c_interp", "d_interp", "lod", "usemap", "maplib", "shadow_obj", "trace_obj",
-      "ctech", "stech", "call", "csh"};
+      "v",      "vt",         "vn",        "vp",     "f",        "l",        "p",    "g",
+      "o",      "s",          "mg",        "usemtl", "mtllib",   "cstype",   "deg",  "bmat",
+      "step",   "curv",       "curv2",     "surf",   "parm",     "trim",     "hole", "scrv",
+      "sp",     "end",        "con",       "bevel",  "c_interp", "d_interp", "lod",  "usemap",
+      "maplib", "shadow_obj", "trace_obj", "ctech",  "stech",    "call",     "csh"};
   ObjScan scan;
   long nv = 0, nvt = 0, nvn = 0;
   const std::string dir = Directory(path);
@@ -240,13 +246,14 @@ ObjScan ScanObj(const std::string& path, const std::string& text) {
     const std::string& key = tok[0];
     if (key == "v") {
       if (tok.size() < 4)
-        throw InputError(path, line_no,
-                         "vertex has " + std::to_string(tok.size() - 1) + " coordinates (3 needed)");
+        throw InputError(
+            path, line_no,
+            "vertex has " + std::to_string(tok.size() - 1) + " coordinates (3 needed)");
       for (size_t i = 1; i < tok.size(); ++i) {
         double x;
         if (!ParseNumber(tok[i], &x))
-          throw InputError(path, line_no, "vertex coordinate '" + tok[i] +
-                                              "' is not a finite number");
+          throw InputError(path, line_no,
+                           "vertex coordinate '" + tok[i] + "' is not a finite number");
       }
       ++nv;
     } else if (key == "vt") {
@@ -258,8 +265,8 @@ ObjScan ScanObj(const std::string& path, const std::string& text) {
       if (n < 3)
         throw InputError(path, line_no, "face has " + std::to_string(n) + " vertices (3 needed)");
       if (n > 255)
-        throw InputError(path, line_no, "face has " + std::to_string(n) +
-                                            " vertices (at most 255 supported)");
+        throw InputError(path, line_no,
+                         "face has " + std::to_string(n) + " vertices (at most 255 supported)");
       for (size_t i = 1; i < tok.size(); ++i) {
         const std::string& t = tok[i];
         size_t s1 = t.find('/');
@@ -269,8 +276,7 @@ ObjScan ScanObj(const std::string& path, const std::string& text) {
         CheckIndex(path, line_no, t, t.substr(0, s1), "vertex", "vertices", nv, true);
         if (s1 != std::string::npos)
           CheckIndex(path, line_no, t, t.substr(s1 + 1, s2 == std::string::npos ? s2 : s2 - s1 - 1),
-                     "texture coordinate", "texture coordinates", nvt,
-                     false);
+                     "texture coordinate", "texture coordinates", nvt, false);
         if (s2 != std::string::npos)
           CheckIndex(path, line_no, t, t.substr(s2 + 1), "normal", "normals", nvn, false);
       }
@@ -284,8 +290,8 @@ ObjScan ScanObj(const std::string& path, const std::string& text) {
         const std::string mtl = tok[i][0] == '/' ? tok[i] : dir + tok[i];
         std::ifstream probe(mtl);
         if (!probe)
-          throw InputError(path, line_no, "material library '" + tok[i] + "' not found (looked for " +
-                                              mtl + ")");
+          throw InputError(path, line_no,
+                           "material library '" + tok[i] + "' not found (looked for " + mtl + ")");
         scan.mtl_files.push_back(mtl);
       }
     } else if (!kKnown.count(key)) {

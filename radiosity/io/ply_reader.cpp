@@ -31,8 +31,8 @@
 // element counts or more than the file can hold; in ASCII files a value that
 // is not a finite decimal number, a face with fewer than 3 vertices or an
 // index out of range, truncation (a missing line), a PLY entry line with more
-// values than its properties, extra words after the OFF counts; binary OFF other than plain 'OFF BINARY', or whose counts, face
-// sizes or indices do not fit the file; then OpenMesh cannot read it
+// values than its properties, extra words after the OFF counts; binary OFF other than plain 'OFF
+// BINARY', or whose counts, face sizes or indices do not fit the file; then OpenMesh cannot read it
 // (malformed, binary junk); a face index out of range; a face with fewer
 // than 3 vertices; no faces. OpenMesh's own messages are silenced: the error
 // is one line.
@@ -114,7 +114,8 @@ class CollectingImporter : public OM::IO::BaseImporter {
                           const std::vector<OM::Vec3f>&) override {}
   void set_face_texindex(OM::FaceHandle, int) override {}
   void set_point(OM::VertexHandle vh, const OM::Vec3f& p) override {
-    if (vh.is_valid() && size_t(vh.idx()) < points.size()) points[vh.idx()] = Vec3(p[0], p[1], p[2]);
+    if (vh.is_valid() && size_t(vh.idx()) < points.size())
+      points[vh.idx()] = Vec3(p[0], p[1], p[2]);
   }
   void set_halfedge(OM::VertexHandle, OM::HalfedgeHandle) override {}
   void set_normal(OM::VertexHandle, const OM::Vec3f&) override {}
@@ -353,7 +354,8 @@ void PrecheckPly(const std::string& path) {
       if (!version_ok)
         throw InputError(path, line_no,
                          "format line must be 'format TYPE VERSION' (e.g. 'format ascii 1.0'), "
-                         "found " + shown);
+                         "found " +
+                             shown);
       format = tok[1];
       format_line = line_no;
       if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
@@ -371,17 +373,16 @@ void PrecheckPly(const std::string& path) {
         throw InputError(path, line_no,
                          "negative count " + tok[2] + " of element '" + tok[1] + "'");
       if (count > 4294967295LL)  // OpenMesh reads counts as unsigned int
-        throw InputError(path, line_no,
-                         "absurd count " + tok[2] + " of element '" + tok[1] + "'");
+        throw InputError(path, line_no, "absurd count " + tok[2] + " of element '" + tok[1] + "'");
       elements.push_back({tok[1], count, {}, line_no});
     } else if (tok[0] == "property") {
       if (elements.empty()) throw InputError(path, line_no, "property before any element");
       PlyProperty p;
       if (tok.size() >= 2 && tok[1] == "list") {
         if (tok.size() != 5)
-          throw InputError(path, line_no,
-                           "property list needs a length type, a value type and a name, found " +
-                               shown);
+          throw InputError(
+              path, line_no,
+              "property list needs a length type, a value type and a name, found " + shown);
         p.list = true;
         p.count_bytes = PlyTypeBytes(tok[2]);
         p.value_bytes = PlyTypeBytes(tok[3]);
@@ -400,9 +401,10 @@ void PrecheckPly(const std::string& path) {
         if (is_keyword(w))
           throw InputError(path, line_no, "header keyword '" + w + "' inside an obj_info line");
     } else if (tok[0] != "comment") {
-      throw InputError(path, line_no, "unknown PLY header line " + shown +
-                                          " (expected element, property, comment, obj_info or "
-                                          "end_header)");
+      throw InputError(path, line_no,
+                       "unknown PLY header line " + shown +
+                           " (expected element, property, comment, obj_info or "
+                           "end_header)");
     }
   }
   if (!ended) throw InputError(path, 0, "no end_header line (truncated header, or not a PLY file)");
@@ -543,7 +545,7 @@ bool ReadAsciiOff(const std::string& path, CollectingImporter* importer) {
       keyword.substr(0, off).find_first_not_of("STCN4n") != std::string::npos)
     throw InputError(path, line_no, "not an OFF file (the first word is not OFF, COFF, NOFF, ...)");
   if (tok.size() > 1 && tok[1] == "BINARY") return false;
-  std::vector<std::pair<std::string, int>> header;   // tokens after the keyword, with lines
+  std::vector<std::pair<std::string, int>> header;  // tokens after the keyword, with lines
   for (size_t i = 1; i < tok.size(); ++i) header.push_back({tok[i], line_no});
   const bool n_dim = keyword.find('n') != std::string::npos;
   const size_t wanted = n_dim ? 4 : 3;
@@ -552,9 +554,9 @@ bool ReadAsciiOff(const std::string& path, CollectingImporter* importer) {
   if (header.size() < wanted)
     throw InputError(path, line_no, "truncated OFF file: no vertex, face and edge counts");
   if (header.size() > wanted)
-    throw InputError(path, header[wanted].second,
-                     "unexpected '" + header[wanted].first.substr(0, 40) +
-                         "' after the OFF header counts");
+    throw InputError(
+        path, header[wanted].second,
+        "unexpected '" + header[wanted].first.substr(0, 40) + "' after the OFF header counts");
   long long dims = keyword.find('4') != std::string::npos ? 4 : 3;
   long long counts[3];
   for (size_t i = 0; i < wanted; ++i) {
@@ -735,14 +737,13 @@ void ReadWithOpenMesh(const std::string& path, const char* format, const LoadOpt
                      std::string("OpenMesh could not read this ") + format +
                          " file (malformed, truncated or not " + format + ")");
   long declared_vertices, declared_faces;
-  if (!ascii_off &&
-      DeclaredCounts(path, ply, &declared_vertices, &declared_faces) &&
+  if (!ascii_off && DeclaredCounts(path, ply, &declared_vertices, &declared_faces) &&
       (size_t(declared_vertices) != importer.points.size() ||
        size_t(declared_faces) != importer.faces.size()))
     throw InputError(path, 0,
-                     "truncated or malformed " + std::string(format) + " file: its header declares " +
-                         std::to_string(declared_vertices) + " vertices and " +
-                         std::to_string(declared_faces) + " faces, " +
+                     "truncated or malformed " + std::string(format) +
+                         " file: its header declares " + std::to_string(declared_vertices) +
+                         " vertices and " + std::to_string(declared_faces) + " faces, " +
                          std::to_string(importer.points.size()) + " and " +
                          std::to_string(importer.faces.size()) + " could be read");
   if (!importer.error.empty()) throw InputError(path, 0, importer.error);
@@ -752,7 +753,8 @@ void ReadWithOpenMesh(const std::string& path, const char* format, const LoadOpt
   for (size_t f = 0; f < importer.faces.size(); ++f) {
     Surface s;
     s.source = path + ": face " + std::to_string(f);
-    for (int vi : importer.faces[f]) s.polygon.push_back(ToSceneFrame(options, importer.points[vi]));
+    for (int vi : importer.faces[f])
+      s.polygon.push_back(ToSceneFrame(options, importer.points[vi]));
 
     std::optional<Colour8> colour = importer.face_colours[f];
     if (!colour) {
@@ -763,8 +765,9 @@ void ReadWithOpenMesh(const std::string& path, const char* format, const LoadOpt
         ++count;
       }
       if (count == int(importer.faces[f].size()) && count > 0)
-        colour = Colour8{uint8_t((sum[0] + count / 2) / count), uint8_t((sum[1] + count / 2) / count),
-                         uint8_t((sum[2] + count / 2) / count)};
+        colour =
+            Colour8{uint8_t((sum[0] + count / 2) / count), uint8_t((sum[1] + count / 2) / count),
+                    uint8_t((sum[2] + count / 2) / count)};
     }
     if (!colour)
       warnings->Add("gave {count} faces without a colour the default grey (reflectance 0.5)",
@@ -780,8 +783,9 @@ void ReadWithOpenMesh(const std::string& path, const char* format, const LoadOpt
       }
     }
 
-    auto key = colour ? std::make_tuple(int((*colour)[0]), int((*colour)[1]), int((*colour)[2]), rule)
-                      : std::make_tuple(-1, -1, -1, rule);
+    auto key = colour
+                   ? std::make_tuple(int((*colour)[0]), int((*colour)[1]), int((*colour)[2]), rule)
+                   : std::make_tuple(-1, -1, -1, rule);
     auto it = material_of.find(key);
     if (it == material_of.end()) {
       Material m;

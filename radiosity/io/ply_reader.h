@@ -3,8 +3,8 @@
 
 #include <string>
 
-#include "scene/scene.h"
 #include "io/scene_io.h"
+#include "scene/scene.h"
 
 namespace beamrad {
 

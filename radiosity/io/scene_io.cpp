@@ -18,11 +18,11 @@
 #include <iostream>
 #include <unordered_map>
 
-#include "util/error.h"
 #include "io/mgf/mgf_reader.h"
 #include "io/obj_reader.h"
 #include "io/ply_reader.h"
 #include "scene/polygon.h"
+#include "util/error.h"
 
 namespace beamrad {
 namespace {
@@ -139,8 +139,8 @@ EmitterRule ParseEmitterRule(const std::string& text_in) {
   size_t start = 0;
   while (true) {
     size_t comma = value.find(',', start);
-    std::string part = Trim(value.substr(start, comma == std::string::npos ? std::string::npos
-                                                                           : comma - start));
+    std::string part =
+        Trim(value.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
     double x;
     if (!ParseDouble(part, &x)) throw fail("radiance '" + part + "' is not a number");
     if (!std::isfinite(x) || x < 0) throw fail("radiance must be finite and non-negative");
@@ -156,9 +156,9 @@ EmitterRule ParseEmitterRule(const std::string& text_in) {
 
   // Selector.
   if (selector.size() >= 1 && selector[0] == '#') {
-    if (selector.size() != 7 ||
-        !std::all_of(selector.begin() + 1, selector.end(),
-                     [](char c) { return std::isxdigit(static_cast<unsigned char>(c)); }))
+    if (selector.size() != 7 || !std::all_of(selector.begin() + 1, selector.end(), [](char c) {
+          return std::isxdigit(static_cast<unsigned char>(c));
+        }))
       throw fail("colour '" + selector + "' is not #RRGGBB");
     rule.kind = EmitterRule::Kind::kColour;
     for (int i = 0; i < 3; ++i)
@@ -263,8 +263,10 @@ Scene LoadScene(const std::string& path, const LoadOptions& options,
   const std::string ext = Extension(path);
   if (ext == ".obj") {
     if (!options.emitters.empty())
-      throw UsageError("--emit applies to PLY and OFF scenes only; an OBJ scene's emitters are "
-                       "its MTL materials with Ke > 0 (" + path + ")");
+      throw UsageError(
+          "--emit applies to PLY and OFF scenes only; an OBJ scene's emitters are "
+          "its MTL materials with Ke > 0 (" +
+          path + ")");
     ReadObj(path, options, &scene, &warnings);
   } else if (ext == ".ply") {
     ReadPly(path, options, &scene, &warnings);
@@ -272,8 +274,10 @@ Scene LoadScene(const std::string& path, const LoadOptions& options,
     ReadOff(path, options, &scene, &warnings);
   } else if (ext == ".mgf") {
     if (!options.emitters.empty())
-      throw UsageError("--emit applies to PLY and OFF scenes only; an MGF scene's emitters are "
-                       "its materials with ed > 0 (" + path + ")");
+      throw UsageError(
+          "--emit applies to PLY and OFF scenes only; an MGF scene's emitters are "
+          "its materials with ed > 0 (" +
+          path + ")");
     ReadMgf(path, options, &scene, &warnings);
   } else {
     throw InputError(path, 0,

@@ -76,8 +76,8 @@ struct EmitterRule {
 EmitterRule ParseEmitterRule(const std::string& text);
 
 struct LoadOptions {
-  double scale = 1.0;   ///< file units → metres; must be finite and > 0
-  std::string up = "z"; ///< the file's up axis: "x", "y", "z", "-x", "-y" or "-z"
+  double scale = 1.0;                 ///< file units → metres; must be finite and > 0
+  std::string up = "z";               ///< the file's up axis: "x", "y", "z", "-x", "-y" or "-z"
   std::vector<EmitterRule> emitters;  ///< PLY/OFF only
 };
 

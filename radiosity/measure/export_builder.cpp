@@ -3,9 +3,9 @@
 
 #include <cstdio>
 
+#include "io/tonemap.h"
 #include "mesh/mesh.h"
 #include "transport/solver.h"
-#include "io/tonemap.h"
 
 namespace beamrad {
 

@@ -29,7 +29,7 @@ struct Stop {
   double t;
   uint8_t r, g, b;
 };
-constexpr Stop kStops[] = {{0.0, 0, 0, 128},     {0.125, 0, 0, 255},  {0.375, 0, 255, 255},
+constexpr Stop kStops[] = {{0.0, 0, 0, 128},     {0.125, 0, 0, 255},   {0.375, 0, 255, 255},
                            {0.5, 128, 255, 128}, {0.625, 255, 255, 0}, {0.875, 255, 0, 0},
                            {1.0, 128, 0, 0}};
 
@@ -49,8 +49,8 @@ class Canvas {
   }
   void Set(int x, int y, Rgb8 c) {
     if (x < 0 || y < 0 || x >= image_.width || y >= image_.height) return;
-    image_.At(x, y) = Vec3(SrgbToLinear(c[0] / 255.0), SrgbToLinear(c[1] / 255.0),
-                           SrgbToLinear(c[2] / 255.0));
+    image_.At(x, y) =
+        Vec3(SrgbToLinear(c[0] / 255.0), SrgbToLinear(c[1] / 255.0), SrgbToLinear(c[2] / 255.0));
   }
   void Fill(int x0, int y0, int x1, int y1, Rgb8 c) {  // [x0, x1) × [y0, y1)
     for (int y = y0; y < y1; ++y)
@@ -97,7 +97,9 @@ std::array<uint8_t, 3> FalseColor(double t) {
       const Stop& a = kStops[k - 1];
       const Stop& b = kStops[k];
       const double f = (t - a.t) / (b.t - a.t);
-      auto mix = [f](uint8_t x, uint8_t y) { return uint8_t(std::lround(x + f * (double(y) - x))); };
+      auto mix = [f](uint8_t x, uint8_t y) {
+        return uint8_t(std::lround(x + f * (double(y) - x)));
+      };
       return {mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b)};
     }
   }
@@ -148,12 +150,15 @@ FalsecolorScale WriteFalsecolorPng(const std::string& path, const std::vector<Pl
   for (const PlanTriangle& t : plan) {
     Vec2 p[3];
     for (int k = 0; k < 3; ++k) p[k] = Vec2(ox + s * t.xy[k].x, oy - s * t.xy[k].y);
-    const double area = (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[1].y - p[0].y) * (p[2].x - p[0].x);
+    const double area =
+        (p[1].x - p[0].x) * (p[2].y - p[0].y) - (p[1].y - p[0].y) * (p[2].x - p[0].x);
     if (!(std::fabs(area) > 1e-12)) continue;
     const int px0 = std::max(0, int(std::floor(std::min({p[0].x, p[1].x, p[2].x}))));
-    const int px1 = std::min(kFalsecolorWidth - 1, int(std::ceil(std::max({p[0].x, p[1].x, p[2].x}))));
+    const int px1 =
+        std::min(kFalsecolorWidth - 1, int(std::ceil(std::max({p[0].x, p[1].x, p[2].x}))));
     const int py0 = std::max(0, int(std::floor(std::min({p[0].y, p[1].y, p[2].y}))));
-    const int py1 = std::min(kFalsecolorHeight - 1, int(std::ceil(std::max({p[0].y, p[1].y, p[2].y}))));
+    const int py1 =
+        std::min(kFalsecolorHeight - 1, int(std::ceil(std::max({p[0].y, p[1].y, p[2].y}))));
     for (int py = py0; py <= py1; ++py) {
       for (int px = px0; px <= px1; ++px) {
         const double cx = px + 0.5, cy = py + 0.5;

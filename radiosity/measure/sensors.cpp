@@ -8,9 +8,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "transport/form_factor.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
-#include "transport/form_factor.h"
 
 namespace beamrad {
 namespace {
@@ -54,21 +54,24 @@ std::vector<Sensor> ReadSensors(const std::string& path) {
     if (!header_seen) {
       const std::vector<std::string> expected = {"x", "y", "z", "nx", "ny", "nz"};
       if (fields != expected)
-        throw InputError(path, line_number, "expected the header 'x,y,z,nx,ny,nz', found '" + text + "'");
+        throw InputError(path, line_number,
+                         "expected the header 'x,y,z,nx,ny,nz', found '" + text + "'");
       header_seen = true;
       continue;
     }
     if (fields.size() != 6)
-      throw InputError(path, line_number,
-                       "expected 6 comma-separated numbers, found " + std::to_string(fields.size()));
+      throw InputError(
+          path, line_number,
+          "expected 6 comma-separated numbers, found " + std::to_string(fields.size()));
     double values[6];
     for (int i = 0; i < 6; ++i) {
       const char* begin = fields[i].c_str();
       char* end = nullptr;
       values[i] = std::strtod(begin, &end);
       if (fields[i].empty() || end != begin + fields[i].size())
-        throw InputError(path, line_number, "field " + std::to_string(i + 1) + " ('" + fields[i] +
-                                                "') is not a number");
+        throw InputError(
+            path, line_number,
+            "field " + std::to_string(i + 1) + " ('" + fields[i] + "') is not a number");
       if (!std::isfinite(values[i]))
         throw InputError(path, line_number, "field " + std::to_string(i + 1) + " is not finite");
     }
@@ -77,7 +80,8 @@ std::vector<Sensor> ReadSensors(const std::string& path) {
     if (!(len > 0)) throw InputError(path, line_number, "sensor normal is zero");
     sensors.push_back({Vec3(values[0], values[1], values[2]), normal / len});
   }
-  if (!header_seen) throw InputError(path, 0, "empty sensors file (expected the header 'x,y,z,nx,ny,nz')");
+  if (!header_seen)
+    throw InputError(path, 0, "empty sensors file (expected the header 'x,y,z,nx,ny,nz')");
   return sensors;
 }
 
@@ -122,10 +126,9 @@ std::vector<SensorReading> MeasureSensors(const Scene& scene, const Mesh& mesh,
       const Surface& surface = scene.surfaces[patch.surface];
       const Material& material = scene.materials[surface.material];
       if (!material.IsEmitter()) continue;
-      const double f = EstimateFormFactor(origin, origin, sensor.normal, patch.polygon,
-                                          patch.centroid, surface.normal, direct_sampling,
-                                          HashCombine(sensor_seed, p), visibility, patch.surface,
-                                          &samples, &rays);
+      const double f = EstimateFormFactor(
+          origin, origin, sensor.normal, patch.polygon, patch.centroid, surface.normal,
+          direct_sampling, HashCombine(sensor_seed, p), visibility, patch.surface, &samples, &rays);
       direct += material.Exitance() * f;
     }
     for (size_t e = 0; e < mesh.elements.size(); ++e) {
@@ -134,8 +137,7 @@ std::vector<SensorReading> MeasureSensors(const Scene& scene, const Mesh& mesh,
       const Element& el = mesh.elements[e];
       const Patch& patch = mesh.patches[el.patch];
       const Vec3 centre = PolygonCentroidOfVertices(element_polygon[e]);
-      const double f = EstimateFormFactor(origin, origin, sensor.normal,
-                                          element_polygon[e], centre,
+      const double f = EstimateFormFactor(origin, origin, sensor.normal, element_polygon[e], centre,
                                           scene.surfaces[patch.surface].normal, indirect_sampling,
                                           HashCombine(sensor_seed, ~uint64_t(e)), visibility,
                                           patch.surface, &samples, &rays);

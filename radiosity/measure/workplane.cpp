@@ -170,8 +170,9 @@ std::vector<WorkplaneGrid> BuildWorkplaneGrids(const Scene& scene, const std::st
     const double nu = std::max(1.0, std::ceil(grid.length_u / grid.spacing - 1e-9));
     const double nv = std::max(1.0, std::ceil(grid.length_v / grid.spacing - 1e-9));
     if (nu * nv + double(total) > double(max_points))
-      throw UsageError("--workplane: spacing " + std::to_string(grid.spacing) + " m puts more than " +
-                       std::to_string(max_points) + " points on the work planes");
+      throw UsageError("--workplane: spacing " + std::to_string(grid.spacing) +
+                       " m puts more than " + std::to_string(max_points) +
+                       " points on the work planes");
     grid.nu = int(nu);
     grid.nv = int(nv);
     grid.spacing_u = grid.length_u / nu;
@@ -181,7 +182,8 @@ std::vector<WorkplaneGrid> BuildWorkplaneGrids(const Scene& scene, const std::st
         const Vec3 xy = grid.origin + (i + 0.5) * grid.spacing_u * grid.axis_u +
                         (j + 0.5) * grid.spacing_v * grid.axis_v;
         if (!ProjectionContains(surface, xy.x, xy.y)) continue;
-        grid.points.push_back({Vec3(xy.x, xy.y, PlaneZ(surface, xy.x, xy.y) + height), Vec3(0, 0, 1)});
+        grid.points.push_back(
+            {Vec3(xy.x, xy.y, PlaneZ(surface, xy.x, xy.y) + height), Vec3(0, 0, 1)});
         grid.cells.push_back({i, j});
       }
     }

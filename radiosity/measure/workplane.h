@@ -35,15 +35,14 @@
 
 #include <array>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "measure/falsecolor.h"
+#include "measure/sensors.h"
 #include "mesh/mesh.h"
 #include "scene/scene.h"
-#include "measure/sensors.h"
 #include "transport/solver.h"
 
 namespace beamrad {
@@ -64,13 +63,13 @@ std::vector<uint32_t> FindFloors(const Scene& scene, double height);
 
 struct WorkplaneGrid {
   uint32_t surface = 0;
-  std::string name;            ///< the surface's name, or "surface N"
-  double height = 0;           ///< m above the floor
-  double spacing = 0;          ///< p, m (requested or EN 12464-1)
+  std::string name;                     ///< the surface's name, or "surface N"
+  double height = 0;                    ///< m above the floor
+  double spacing = 0;                   ///< p, m (requested or EN 12464-1)
   double spacing_u = 0, spacing_v = 0;  ///< actual spacings L/n, m
   double length_u = 0, length_v = 0;    ///< sides of the grid area, m
-  int nu = 0, nv = 0;          ///< grid size before dropping points outside the floor
-  Vec3 origin{0.0};            ///< xy corner of the grid area (z unused)
+  int nu = 0, nv = 0;                   ///< grid size before dropping points outside the floor
+  Vec3 origin{0.0};                     ///< xy corner of the grid area (z unused)
   Vec3 axis_u{1, 0, 0}, axis_v{0, 1, 0};
   std::vector<Sensor> points;
   std::vector<std::array<int, 2>> cells;  ///< (i, j) of each point

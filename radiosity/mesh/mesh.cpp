@@ -9,9 +9,9 @@
 #include <tuple>
 
 #include "beams/check.h"
-#include "util/error.h"
-#include "scene/polygon.h"
 #include "mesh/surface_cuts.h"
+#include "scene/polygon.h"
+#include "util/error.h"
 
 namespace beamrad {
 
@@ -19,12 +19,15 @@ double SceneEpsilon(const Scene& scene) {
   return std::max(1e-9, 1e-6 * scene.Bounds().Diagonal());
 }
 
-double RayEpsilon(const Scene& scene) { return std::max(1e-6, 2e-5 * scene.Bounds().Diagonal()); }
+double RayEpsilon(const Scene& scene) {
+  return std::max(1e-6, 2e-5 * scene.Bounds().Diagonal());
+}
 
 double ListRayMargin(const Scene& scene) {
   const AABB bounds = scene.Bounds();
-  const double largest = std::max({std::fabs(bounds.lo.x), std::fabs(bounds.lo.y), std::fabs(bounds.lo.z),
-                                   std::fabs(bounds.hi.x), std::fabs(bounds.hi.y), std::fabs(bounds.hi.z)});
+  const double largest =
+      std::max({std::fabs(bounds.lo.x), std::fabs(bounds.lo.y), std::fabs(bounds.lo.z),
+                std::fabs(bounds.hi.x), std::fabs(bounds.hi.y), std::fabs(bounds.hi.z)});
   return 2e-6 * (largest + bounds.Diagonal()) + 1e-12;
 }
 
@@ -122,9 +125,12 @@ class MeshBuilder {
       double a0, b0, a1, b1;
       params(cut.a, &a0, &b0);
       params(cut.b, &a1, &b1);
-      if (std::fabs(a1 - a0) <= tol_a) breaks_a.push_back(0.5 * (a0 + a1));
-      else if (std::fabs(b1 - b0) <= tol_b) breaks_b.push_back(0.5 * (b0 + b1));
-      else return false;
+      if (std::fabs(a1 - a0) <= tol_a)
+        breaks_a.push_back(0.5 * (a0 + a1));
+      else if (std::fabs(b1 - b0) <= tol_b)
+        breaks_b.push_back(0.5 * (b0 + b1));
+      else
+        return false;
     }
     const std::vector<double> lines_a = GridLines(breaks_a, Length(a), tol_a);
     const std::vector<double> lines_b = GridLines(breaks_b, Length(b), tol_b);
@@ -176,7 +182,8 @@ class MeshBuilder {
 
   // Element grid lines: each interval between breaks is cut into patches of at
   // most patch_size, each patch into elements of at most mesh_size.
-  std::vector<double> GridLines(const std::vector<double>& breaks, double length, double tol) const {
+  std::vector<double> GridLines(const std::vector<double>& breaks, double length,
+                                double tol) const {
     const std::vector<double> merged = MergeBreaks(breaks, tol);
     std::vector<double> lines = {0.0};
     for (size_t k = 0; k + 1 < merged.size(); ++k) {
@@ -224,7 +231,8 @@ class MeshBuilder {
     }
     double longest = 0;
     for (const auto& t : triangles)
-      for (int k = 0; k < 3; ++k) longest = std::max(longest, Length(points[t[k]] - points[t[(k + 1) % 3]]));
+      for (int k = 0; k < 3; ++k)
+        longest = std::max(longest, Length(points[t[k]] - points[t[(k + 1) % 3]]));
     const int k = Divisions(longest, options_.mesh_size);
     CheckBudget(triangles.size() * size_t(k) * size_t(k));
 
@@ -240,16 +248,25 @@ class MeshBuilder {
         if (va < vb) return std::make_tuple(va, vb, uint32_t(steps_from_a));
         return std::make_tuple(vb, va, uint32_t(k - steps_from_a));
       };
-      if (i == k) key = {t[1], t[1], 0};
-      else if (j == k) key = {t[2], t[2], 0};
-      else if (l == k) key = {t[0], t[0], 0};
-      else if (j == 0) key = on_edge(t[0], t[1], i);
-      else if (i == 0) key = on_edge(t[0], t[2], j);
-      else if (l == 0) key = on_edge(t[1], t[2], j);
-      else key = {kInterior, tri, uint32_t(i * (k + 1) + j)};
+      if (i == k)
+        key = {t[1], t[1], 0};
+      else if (j == k)
+        key = {t[2], t[2], 0};
+      else if (l == k)
+        key = {t[0], t[0], 0};
+      else if (j == 0)
+        key = on_edge(t[0], t[1], i);
+      else if (i == 0)
+        key = on_edge(t[0], t[2], j);
+      else if (l == 0)
+        key = on_edge(t[1], t[2], j);
+      else
+        key = {kInterior, tri, uint32_t(i * (k + 1) + j)};
       auto it = lattice.find(key);
       if (it != lattice.end()) return it->second;
-      const Vec3 p = (double(l) * points[t[0]] + double(i) * points[t[1]] + double(j) * points[t[2]]) / double(k);
+      const Vec3 p =
+          (double(l) * points[t[0]] + double(i) * points[t[1]] + double(j) * points[t[2]]) /
+          double(k);
       const uint32_t id = AddVertex(p, s);
       lattice.emplace(key, id);
       return id;
@@ -405,7 +422,8 @@ Mesh BuildMesh(const Scene& scene, const MeshOptions& options, double ray_epsilo
   const MeshCounts least = MinimumMeshCounts(scene, options);
   for (const auto& [name, size, count] :
        {std::tuple<const char*, double, double>{"--patch-size", options.patch_size, least.patches},
-        std::tuple<const char*, double, double>{"--mesh-size", options.mesh_size, least.elements}}) {
+        std::tuple<const char*, double, double>{"--mesh-size", options.mesh_size,
+                                                least.elements}}) {
     if (count > double(max_elements)) {
       char buf[256];
       std::snprintf(buf, sizeof buf,

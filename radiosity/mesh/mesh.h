@@ -53,8 +53,8 @@ struct Patch {
 };
 
 struct MeshOptions {
-  double patch_size = 1.0;   ///< metres, longest patch edge (about)
-  double mesh_size = 0.25;   ///< metres, longest element edge (about)
+  double patch_size = 1.0;  ///< metres, longest patch edge (about)
+  double mesh_size = 0.25;  ///< metres, longest element edge (about)
 };
 
 struct Mesh {

@@ -23,8 +23,10 @@ bool ClipToConvex(const std::vector<Vec3>& poly, const Vec3& n, Vec3* a, Vec3* b
       continue;
     }
     const double t = -num / den;
-    if (den > 0) t0 = std::max(t0, t);
-    else t1 = std::min(t1, t);
+    if (den > 0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
     if (t0 >= t1) return false;
   }
   const Vec3 start = *a;
@@ -114,7 +116,8 @@ std::vector<std::vector<CutSegment>> ComputeSurfaceCuts(const Scene& scene, doub
       Vec3 a, b;
       if (!TrianglePlaneSegment(p, s.normal, d, eps, &a, &b)) continue;
       for (const auto& stri : s.triangles) {
-        const std::vector<Vec3> piece = {s.polygon[stri[0]], s.polygon[stri[1]], s.polygon[stri[2]]};
+        const std::vector<Vec3> piece = {s.polygon[stri[0]], s.polygon[stri[1]],
+                                         s.polygon[stri[2]]};
         Vec3 ca = a, cb = b;
         if (!ClipToConvex(piece, s.normal, &ca, &cb)) continue;
         if (Length(cb - ca) <= 10 * eps) continue;

@@ -12,11 +12,11 @@
 #include <memory>
 #include <sstream>
 
-#include "util/error.h"
-#include "util/timer.h"
 #include "pipeline/memory_budget.h"
-#include "util/progress.h"
 #include "pipeline/solve_job.h"
+#include "util/error.h"
+#include "util/progress.h"
+#include "util/timer.h"
 #include "util/version.h"
 #include "visibility/visibility.h"
 
@@ -38,7 +38,8 @@ class RecordingVisibility final : public Visibility {
       : inner_(inner), cap_(per_thread_cap) {}
   bool Occluded(const Vec3& from, const Vec3& to, uint32_t target) const override {
     Local& local = local_.local();
-    if ((local.counter++ & 3) == 0 && local.segments.size() < cap_) local.segments.push_back({from, to});
+    if ((local.counter++ & 3) == 0 && local.segments.size() < cap_)
+      local.segments.push_back({from, to});
     return inner_.Occluded(from, to, target);
   }
   std::string Name() const override { return inner_.Name(); }
@@ -97,7 +98,8 @@ BenchResult RunBench(const BenchOptions& options) {
 
   for (const std::string& path : scenes) {
     const Scene scene = LoadScene(path, options.load);
-    if (!scene.HasEmitters()) throw InputError(path, 0, "the scene has no emitters (no material with Ke > 0)");
+    if (!scene.HasEmitters())
+      throw InputError(path, 0, "the scene has no emitters (no material with Ke > 0)");
     MemoryOptions memory;
     memory.cull = CullMode::kNone;
     for (const CullMode m : modes)
@@ -134,7 +136,8 @@ BenchResult RunBench(const BenchOptions& options) {
           cull.grid = grid;
           cull.ray_epsilon = ray_epsilon;
           const auto start = Clock::now();
-          std::unique_ptr<ShotCuller> culler = MakeShotCuller(modes[m], scene, mesh, cull, visibility.get());
+          std::unique_ptr<ShotCuller> culler =
+              MakeShotCuller(modes[m], scene, mesh, cull, visibility.get());
           ProgressiveSolver solver(scene, mesh, *visibility, solver_options);
           solver.SetCuller(culler.get());
           solver.Run([](const ProgressiveSolver&) {});
@@ -177,11 +180,13 @@ BenchResult RunBench(const BenchOptions& options) {
         j["hidden_vertex_shots"] = run.stats.vertex_shots_hidden;
         j["visible_vertex_shots"] = run.stats.vertex_shots_visible;
         j["blocked_vertex_shots"] = run.stats.vertex_shots_blocked;
-        // Times: medians over the repeats, like the wall time (counts are the same in every repeat).
+        // Times: medians over the repeats, like the wall time (counts are the same in every
+        // repeat).
         const double visibility_median = Median(run.visibility_s);
         j["time_visibility_s"] = visibility_median;
         j["time_culling_s"] = run.stats.time_culling_s;
-        j["rays_per_second"] = visibility_median > 0 ? double(run.stats.rays_cast) / visibility_median : 0.0;
+        j["rays_per_second"] =
+            visibility_median > 0 ? double(run.stats.rays_cast) / visibility_median : 0.0;
         j["max_rel_diff_vs_none"] = worst;
         j["agrees"] = agrees;
         j["culler"] = run.culler_stats;
@@ -191,19 +196,22 @@ BenchResult RunBench(const BenchOptions& options) {
 
     if (options.raw_embree) {
       // The solver's own ray distribution, recorded on a none-mode solve.
-      RecordingVisibility recorder(*visibility, RecordingVisibility::kMaxRecordedPerThread / size_t(threads));
+      RecordingVisibility recorder(*visibility,
+                                   RecordingVisibility::kMaxRecordedPerThread / size_t(threads));
       SolverOptions so = solver_options;
       so.max_shots = options.record_shots;
       ProgressiveSolver solver(scene, mesh, recorder, so);
       solver.Run([](const ProgressiveSolver&) {});
       const std::vector<std::pair<Vec3, Vec3>> segments = recorder.Segments();
       const SolverStatistics st = solver.Statistics();
-      const double solver_rate = st.time_visibility_s > 0 ? double(st.rays_cast) / st.time_visibility_s : 0;
+      const double solver_rate =
+          st.time_visibility_s > 0 ? double(st.rays_cast) / st.time_visibility_s : 0;
       // The recording run's rate is slowed by the recording; the none runs' rate above is the
       // solver's figure.
       double none_rate = 0;
       for (const auto& j : scene_report["runs"])
-        if (j["mode"] == "none" && j["grid"] == options.grids.front()) none_rate = j["rays_per_second"];
+        if (j["mode"] == "none" && j["grid"] == options.grids.front())
+          none_rate = j["rays_per_second"];
       const double raw = RawEmbreeOccludedThroughput(scene, segments);
       nlohmann::json e;
       e["segments"] = segments.size();
@@ -224,14 +232,18 @@ BenchResult RunBench(const BenchOptions& options) {
 std::string FormatBenchTable(const nlohmann::json& report) {
   std::ostringstream out;
   char line[512];
-  std::snprintf(line, sizeof line, "%-22s %5s %-8s %10s %8s %12s %12s %9s %9s %10s %s\n", "scene", "grid",
-                "mode", "median_s", "speedup", "rays", "culled", "beams_s", "vis_s", "max_diff", "ok");
+  std::snprintf(line, sizeof line, "%-22s %5s %-8s %10s %8s %12s %12s %9s %9s %10s %s\n", "scene",
+                "grid", "mode", "median_s", "speedup", "rays", "culled", "beams_s", "vis_s",
+                "max_diff", "ok");
   out << line;
   for (const auto& s : report["scenes"]) {
-    const std::string name = std::filesystem::path(s["scene"].get<std::string>()).filename().string();
+    const std::string name =
+        std::filesystem::path(s["scene"].get<std::string>()).filename().string();
     for (const auto& r : s["runs"]) {
-      const double beams_s = r["culler"].contains("time_beams_s") ? r["culler"]["time_beams_s"].get<double>() : 0.0;
-      std::snprintf(line, sizeof line, "%-22s %5d %-8s %10.3f %7.2fx %12llu %12llu %9.3f %9.3f %10.2e %s\n",
+      const double beams_s =
+          r["culler"].contains("time_beams_s") ? r["culler"]["time_beams_s"].get<double>() : 0.0;
+      std::snprintf(line, sizeof line,
+                    "%-22s %5d %-8s %10.3f %7.2fx %12llu %12llu %9.3f %9.3f %10.2e %s\n",
                     name.c_str(), r["grid"].get<int>(), r["mode"].get<std::string>().c_str(),
                     r["median_s"].get<double>(), r["speedup_vs_none"].get<double>(),
                     (unsigned long long)r["rays_cast"].get<uint64_t>(),
@@ -242,13 +254,14 @@ std::string FormatBenchTable(const nlohmann::json& report) {
     }
     if (s.contains("embree")) {
       const auto& e = s["embree"];
-      std::snprintf(line, sizeof line,
-                    "%-22s embree: raw rtcOccluded1 %.3g rays/s on %llu recorded solver rays; solver "
-                    "%.3g rays/s = %.0f%% of raw\n",
-                    name.c_str(), e["raw_rtcOccluded1_rays_per_second"].get<double>(),
-                    (unsigned long long)e["segments"].get<uint64_t>(),
-                    e["solver_rays_per_second"].get<double>(),
-                    100 * e["solver_fraction_of_raw"].get<double>());
+      std::snprintf(
+          line, sizeof line,
+          "%-22s embree: raw rtcOccluded1 %.3g rays/s on %llu recorded solver rays; solver "
+          "%.3g rays/s = %.0f%% of raw\n",
+          name.c_str(), e["raw_rtcOccluded1_rays_per_second"].get<double>(),
+          (unsigned long long)e["segments"].get<uint64_t>(),
+          e["solver_rays_per_second"].get<double>(),
+          100 * e["solver_fraction_of_raw"].get<double>());
       out << line;
     }
   }

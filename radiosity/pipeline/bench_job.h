@@ -20,13 +20,12 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
-
 #include <string>
 #include <vector>
 
 #include "culling/culling.h"
-#include "mesh/mesh.h"
 #include "io/scene_io.h"
+#include "mesh/mesh.h"
 #include "transport/solver.h"
 
 namespace beamrad {
@@ -35,8 +34,8 @@ struct BenchOptions {
   std::vector<std::string> scenes;  ///< empty: the bundled office
   std::vector<CullMode> modes = {CullMode::kNone, CullMode::kBeams};
   int repeat = 3;
-  std::vector<int> grids = {0};     ///< voxel resolutions to sweep (0: automatic)
-  double tolerance = 1e-6;          ///< largest per-vertex relative difference versus none
+  std::vector<int> grids = {0};  ///< voxel resolutions to sweep (0: automatic)
+  double tolerance = 1e-6;       ///< largest per-vertex relative difference versus none
   bool raw_embree = true;
   uint64_t record_shots = 200;
   int threads = 0;

@@ -27,9 +27,9 @@ constexpr double kGatherEntryBytes = sizeof(uint32_t) + sizeof(double);
 constexpr double kSolverVertexBytes = 5 * sizeof(Vec3) + sizeof(double);
 constexpr double kSolverPatchBytes = 3 * sizeof(Vec3);
 constexpr double kBeamItemBytes = 1.5 * (sizeof(uint32_t) + sizeof(AABB));  // with growth slack
-constexpr double kBeamVertexBytes = kBeamItemBytes + 4 + 25 + 8;           // ids, build scratch, stamp
+constexpr double kBeamVertexBytes = kBeamItemBytes + 4 + 25 + 8;  // ids, build scratch, stamp
 constexpr double kMailboxBytes = sizeof(uint32_t);
-constexpr double kVoxelBytes = 2 * sizeof(uint32_t);                        // CSR offsets + fill
+constexpr double kVoxelBytes = 2 * sizeof(uint32_t);  // CSR offsets + fill
 constexpr double kEmbreeTriangleBytes = 256;
 constexpr double kExportVertexBytes = 5 * sizeof(Vec3) + sizeof(float) + 3 + 100;  // + writer copy
 constexpr double kExportElementBytes = 16 + 1 + 4 + 4 + sizeof(Vec3) + 60;
@@ -43,7 +43,8 @@ double SceneBytes(const Scene& scene, double* triangles) {
   *triangles = 0;
   for (const Surface& s : scene.surfaces) {
     bytes += sizeof(Surface) + s.polygon.capacity() * sizeof(Vec3) +
-             s.triangles.capacity() * sizeof(s.triangles[0]) + s.name.capacity() + s.source.capacity();
+             s.triangles.capacity() * sizeof(s.triangles[0]) + s.name.capacity() +
+             s.source.capacity();
     *triangles += double(s.triangles.size());
   }
   return bytes + scene.materials.size() * sizeof(Material);
@@ -61,9 +62,8 @@ void AddSolveTerms(const Scene& scene, const MemoryOptions& options, MemoryEstim
     e->solver += options.bench_modes * sizeof(Vec3) * v +
                  kBenchSegmentBytes * std::min(kBenchMaxSegments, 200 * v);
   if (options.cull == CullMode::kBeams || options.cull == CullMode::kAll) {
-    const double n = options.grid > 0
-                         ? double(options.grid)
-                         : double(VoxelGrid::AutoResolution(size_t(std::min(v, 4e9))));
+    const double n = options.grid > 0 ? double(options.grid)
+                                      : double(VoxelGrid::AutoResolution(size_t(std::min(v, 4e9))));
     e->culling = kBeamVertexBytes * v + kMailboxBytes * v * std::max(1, options.threads) +
                  kVoxelBytes * n * n * n;
   }
@@ -75,7 +75,8 @@ void AddSolveTerms(const Scene& scene, const MemoryOptions& options, MemoryEstim
       pieces += n;
       if (scene.materials[s.material].IsEmitter()) emitter_pieces += n;
     }
-    e->render = 28 * options.render_pixels + 16 * el + 12 * std::min(pieces * emitter_pieces, 4194304.0);
+    e->render =
+        28 * options.render_pixels + 16 * el + 12 * std::min(pieces * emitter_pieces, 4194304.0);
     if (options.render_supersample) e->render += kEmbreeTriangleBytes * triangles;
   }
 }
@@ -107,7 +108,8 @@ uint64_t ParseMemorySize(const std::string& text) {
                       " (expected a size like 8G, 512M, 64K or a number of bytes)");
   };
   size_t end = 0;
-  while (end < text.size() && (std::isdigit(static_cast<unsigned char>(text[end])) || text[end] == '.'))
+  while (end < text.size() &&
+         (std::isdigit(static_cast<unsigned char>(text[end])) || text[end] == '.'))
     ++end;
   const std::string number = text.substr(0, end);
   std::string unit = text.substr(end);
@@ -156,13 +158,16 @@ uint64_t AvailableMemoryLimit() {
   return limit > 0 ? limit : uint64_t(4) << 30;  // unknown: assume a small machine, 4 GiB
 }
 
-uint64_t DefaultMaxMemory() { return uint64_t(0.8 * double(AvailableMemoryLimit())); }
+uint64_t DefaultMaxMemory() {
+  return uint64_t(0.8 * double(AvailableMemoryLimit()));
+}
 
 MemoryEstimate EstimateBeforeMeshing(const Scene& scene, const MeshOptions& mesh_options,
                                      const MemoryOptions& options) {
   MemoryEstimate e;
   e.before_meshing = true;
-  if (!(mesh_options.mesh_size > 0) || !(mesh_options.patch_size > 0)) return e;  // BuildMesh says why
+  if (!(mesh_options.mesh_size > 0) || !(mesh_options.patch_size > 0))
+    return e;  // BuildMesh says why
   const MeshCounts least = MinimumMeshCounts(scene, mesh_options);
   e.elements = least.elements;
   e.patches = least.patches;
@@ -176,20 +181,23 @@ MemoryEstimate EstimateBeforeMeshing(const Scene& scene, const MeshOptions& mesh
   return e;
 }
 
-MemoryEstimate EstimateAfterMeshing(const Scene& scene, const Mesh& mesh, const MemoryOptions& options) {
+MemoryEstimate EstimateAfterMeshing(const Scene& scene, const Mesh& mesh,
+                                    const MemoryOptions& options) {
   MemoryEstimate e;
   e.vertices = double(mesh.vertices.size());
   e.elements = double(mesh.elements.size());
   e.patches = double(mesh.patches.size());
   double patch_heap = 0;
-  for (const Patch& p : mesh.patches) patch_heap += double(p.polygon.capacity() * sizeof(Vec3) + 16);
-  e.mesh = double(mesh.vertices.capacity() * sizeof(MeshVertex) +
-                  mesh.elements.capacity() * sizeof(Element) + mesh.patches.capacity() * sizeof(Patch) +
-                  mesh.patch_gather_offset.capacity() * sizeof(uint32_t) +
-                  mesh.patch_gather_vertex.capacity() * sizeof(uint32_t) +
-                  mesh.patch_gather_weight.capacity() * sizeof(double) +
-                  mesh.surface_first_patch.capacity() * sizeof(uint32_t)) +
-           patch_heap;
+  for (const Patch& p : mesh.patches)
+    patch_heap += double(p.polygon.capacity() * sizeof(Vec3) + 16);
+  e.mesh =
+      double(mesh.vertices.capacity() * sizeof(MeshVertex) +
+             mesh.elements.capacity() * sizeof(Element) + mesh.patches.capacity() * sizeof(Patch) +
+             mesh.patch_gather_offset.capacity() * sizeof(uint32_t) +
+             mesh.patch_gather_vertex.capacity() * sizeof(uint32_t) +
+             mesh.patch_gather_weight.capacity() * sizeof(double) +
+             mesh.surface_first_patch.capacity() * sizeof(uint32_t)) +
+      patch_heap;
   e.patch_bound = e.patches * 2 > e.elements;  // about one element a patch: the patch size decides
   AddSolveTerms(scene, options, &e);
   return e;
@@ -198,18 +206,18 @@ MemoryEstimate EstimateAfterMeshing(const Scene& scene, const Mesh& mesh, const 
 void CheckMemory(const MemoryEstimate& e, uint64_t max_memory, const MeshOptions& mesh_options) {
   if (e.Total() <= double(max_memory)) return;
   char sizes[96];
-  std::snprintf(sizes, sizeof sizes, " at --mesh-size %g m, --patch-size %g m", mesh_options.mesh_size,
-                mesh_options.patch_size);
+  std::snprintf(sizes, sizeof sizes, " at --mesh-size %g m, --patch-size %g m",
+                mesh_options.mesh_size, mesh_options.patch_size);
   const std::string least = e.before_meshing ? "at least " : "";
-  throw ResourceError("this solve needs about " + FormatBytes(e.Total()) + " (" + least +
-                      Count(e.vertices) + " vertices, " + Count(e.elements) + " elements, " +
-                      Count(e.patches) + " patches" + sizes + "), more than --max-memory " +
-                      FormatBytes(double(max_memory)) + "; use a larger " +
-                      (e.patch_bound ? "--patch-size" : "--mesh-size") +
-                      (e.render > 0.5 * e.Total() ? ", a smaller --size (the picture alone needs " +
-                                                        FormatBytes(e.render) + ")"
-                                                  : std::string()) +
-                      " or raise --max-memory");
+  throw ResourceError(
+      "this solve needs about " + FormatBytes(e.Total()) + " (" + least + Count(e.vertices) +
+      " vertices, " + Count(e.elements) + " elements, " + Count(e.patches) + " patches" + sizes +
+      "), more than --max-memory " + FormatBytes(double(max_memory)) + "; use a larger " +
+      (e.patch_bound ? "--patch-size" : "--mesh-size") +
+      (e.render > 0.5 * e.Total()
+           ? ", a smaller --size (the picture alone needs " + FormatBytes(e.render) + ")"
+           : std::string()) +
+      " or raise --max-memory");
 }
 
 uint64_t PeakResidentBytes() {

@@ -1,4 +1,5 @@
-// radiosity/pipeline/memory_budget.h — what a solve will need in memory, checked before it allocates.
+// radiosity/pipeline/memory_budget.h — what a solve will need in memory, checked before it
+// allocates.
 //
 // `--max-memory SIZE` (default: DefaultMaxMemory) turns a solve that cannot fit
 // into one clear error (ResourceError, exit 1) instead of an out-of-memory
@@ -73,7 +74,7 @@ struct MemoryOptions {
 };
 
 struct MemoryEstimate {
-  bool before_meshing = false;                 ///< counts are lower bounds from the surface areas
+  bool before_meshing = false;  ///< counts are lower bounds from the surface areas
   double vertices = 0, elements = 0, patches = 0;
   double mesh = 0, solver = 0, culling = 0, visibility = 0, outputs = 0, base = 0;  ///< bytes
   double render = 0;  ///< bytes of the display pass (--render)
@@ -93,7 +94,8 @@ MemoryEstimate EstimateAfterMeshing(const Scene& scene, const Mesh& mesh,
 ///   "this solve needs about 5.2 TiB (at least 1.2e+10 elements, 6e+09 vertices
 ///    at --mesh-size 0.0001 m), more than --max-memory 18.4 GiB; use a larger
 ///    --mesh-size or raise --max-memory"
-void CheckMemory(const MemoryEstimate& estimate, uint64_t max_memory, const MeshOptions& mesh_options);
+void CheckMemory(const MemoryEstimate& estimate, uint64_t max_memory,
+                 const MeshOptions& mesh_options);
 
 /// Peak resident set size of this process so far (getrusage), bytes.
 uint64_t PeakResidentBytes();

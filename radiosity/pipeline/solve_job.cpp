@@ -2,7 +2,6 @@
 
 #include <tbb/global_control.h>
 #include <tbb/info.h>
-
 #include <unistd.h>
 
 #include <atomic>
@@ -16,21 +15,21 @@
 #include <filesystem>
 #include <memory>
 
-#include "util/atomic_file.h"
-#include "transport/checkpoint.h"
-#include "util/error.h"
-#include "util/timer.h"
-#include "io/export_mesh.h"
-#include "measure/export_builder.h"
-#include "io/image_io.h"
-#include "pipeline/memory_budget.h"
-#include "io/ply_writer.h"
-#include "util/progress.h"
 #include "display/render.h"
-#include "measure/sensors.h"
-#include "util/version.h"
+#include "io/export_mesh.h"
+#include "io/image_io.h"
+#include "io/ply_writer.h"
 #include "io/vtp_writer.h"
+#include "measure/export_builder.h"
+#include "measure/sensors.h"
 #include "measure/workplane.h"
+#include "pipeline/memory_budget.h"
+#include "transport/checkpoint.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+#include "util/progress.h"
+#include "util/timer.h"
+#include "util/version.h"
 
 namespace beamrad {
 namespace {
@@ -41,7 +40,9 @@ std::string Extension(const std::string& path) {
   return ext;
 }
 
-nlohmann::json ToJson(const Vec3& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
+nlohmann::json ToJson(const Vec3& v) {
+  return nlohmann::json::array({v.x, v.y, v.z});
+}
 
 // An output that cannot be written fails now, not after the solve and after the
 // outputs before it were written (they would be left behind).
@@ -68,7 +69,8 @@ void CheckOutputs(const SolveJobOptions& options) {
   for (const std::string& out : options.outputs) {
     const std::string ext = Extension(out);
     if (ext != ".vtp" && ext != ".ply")
-      throw UsageError("-o " + out + ": unknown output format '" + ext + "' (expected .vtp or .ply)");
+      throw UsageError("-o " + out + ": unknown output format '" + ext +
+                       "' (expected .vtp or .ply)");
   }
   if (options.sensors_in.empty() != options.sensors_out.empty())
     throw UsageError("--sensors and --sensors-out must be given together");
@@ -81,7 +83,8 @@ void CheckOutputs(const SolveJobOptions& options) {
   for (const std::string& out : options.renders) {
     const std::string ext = Extension(out);
     if (ext != ".png" && ext != ".pfm" && ext != ".hdr")
-      throw UsageError("--render " + out + ": unknown image format '" + ext + "' (expected .png, .pfm or .hdr)");
+      throw UsageError("--render " + out + ": unknown image format '" + ext +
+                       "' (expected .png, .pfm or .hdr)");
   }
   if (options.render.width <= 0 || options.render.height <= 0 || options.render.width > 16384 ||
       options.render.height > 16384)
@@ -94,8 +97,7 @@ void CheckOutputs(const SolveJobOptions& options) {
   if (!(options.solver.converge > 0) || options.solver.converge >= 1)
     throw UsageError("--converge must be in (0, 1)");
   if (options.threads < 0) throw UsageError("--threads must be ≥ 0");
-  if (!(options.checkpoint_every >= 0))
-    throw UsageError("--checkpoint-every must be ≥ 0 seconds");
+  if (!(options.checkpoint_every >= 0)) throw UsageError("--checkpoint-every must be ≥ 0 seconds");
   if (!(options.solver.sampling.kappa > 0) || !std::isfinite(options.solver.sampling.kappa))
     throw UsageError("--kappa must be a positive number");
   if (!std::isfinite(options.exposure))
@@ -161,7 +163,9 @@ Fingerprint MakeFingerprint(const SolveJobOptions& o, const std::string& scene_p
 // SIGINT/SIGTERM only set this; the solve loop polls it between shots.
 std::atomic<int> g_stop_signal{0};
 static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs a lock-free flag");
-extern "C" void OnStopSignal(int signal) { g_stop_signal.store(signal); }
+extern "C" void OnStopSignal(int signal) {
+  g_stop_signal.store(signal);
+}
 
 // Catches SIGINT and SIGTERM while it lives. SA_RESETHAND: a second signal
 // acts as if there were no handler (kills). A signal the process was started
@@ -204,7 +208,8 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   if (!options.resume_path.empty()) resume = ReadCheckpoint(options.resume_path);
 
   // Load.
-  const std::string scene_path = options.scene_path.empty() ? DefaultScenePath() : options.scene_path;
+  const std::string scene_path =
+      options.scene_path.empty() ? DefaultScenePath() : options.scene_path;
   auto t = Clock::now();
   std::vector<std::string> load_warnings;  // printed once the inputs passed: an error is line 1
   Scene scene = LoadScene(scene_path, options.load, &load_warnings);
@@ -214,7 +219,8 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   if (!options.sensors_in.empty()) sensors = ReadSensors(options.sensors_in);
   std::vector<WorkplaneGrid> workplanes;  // floors found before the solve: bad input fails early
   if (options.workplane)
-    workplanes = BuildWorkplaneGrids(scene, scene_path, options.workplane_height, options.workplane_spacing);
+    workplanes =
+        BuildWorkplaneGrids(scene, scene_path, options.workplane_height, options.workplane_spacing);
   std::vector<uint32_t> falsecolor_floors;
   if (!options.falsecolor_path.empty() && !options.workplane) {
     falsecolor_floors = FindFloors(scene, kDefaultWorkplaneHeight);
@@ -261,11 +267,13 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   t = Clock::now();
   CullOptions cull_options = options.cull_options;
   cull_options.ray_epsilon = ray_epsilon;
-  std::unique_ptr<ShotCuller> culler = MakeShotCuller(options.cull, scene, mesh, cull_options, visibility.get());
+  std::unique_ptr<ShotCuller> culler =
+      MakeShotCuller(options.cull, scene, mesh, cull_options, visibility.get());
   const double time_culler_setup = SecondsSince(t);
   t = Clock::now();
   SolverOptions solver_options = options.solver;
-  solver_options.sampling.edge_inset = 2 * ray_epsilon;  // no light through junctions (form_factor.h)
+  solver_options.sampling.edge_inset =
+      2 * ray_epsilon;  // no light through junctions (form_factor.h)
   ProgressiveSolver solver(scene, mesh, *visibility, solver_options);
   solver.SetCuller(culler.get());
   uint64_t resumed_from_shot = 0;
@@ -326,10 +334,11 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   t = Clock::now();
   std::vector<SensorReading> readings;
   if (!sensors.empty())
-    readings = MeasureSensors(scene, mesh, solver, *visibility, sensors, ray_epsilon,
-                              options.solver.seed);
+    readings =
+        MeasureSensors(scene, mesh, solver, *visibility, sensors, ray_epsilon, options.solver.seed);
   if (!workplanes.empty())
-    MeasureWorkplanes(scene, mesh, solver, *visibility, ray_epsilon, options.solver.seed, &workplanes);
+    MeasureWorkplanes(scene, mesh, solver, *visibility, ray_epsilon, options.solver.seed,
+                      &workplanes);
   const double time_sensors = SecondsSince(t);
 
   // Display pass.
@@ -340,8 +349,9 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
     bool automatic = false;
     if (!options.camera.empty()) {
       camera = ParseCameraSpec(options.camera);
-    } else if (!FindSceneCamera(scene_path, [&](const Vec3& p) { return ToSceneFrame(options.load, p); },
-                                &camera)) {
+    } else if (!FindSceneCamera(
+                   scene_path, [&](const Vec3& p) { return ToSceneFrame(options.load, p); },
+                   &camera)) {
       camera = AutomaticCamera(scene.Bounds());
       automatic = true;
     }
@@ -422,9 +432,9 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
     stats["render_mode"] = RenderModeName(options.render.mode);
     stats["render_size"] = nlohmann::json::array({options.render.width, options.render.height});
     stats["render_aa_depth"] = options.render.aa_depth;
-    stats["render_camera"] = nlohmann::json::array({camera.eye.x, camera.eye.y, camera.eye.z, camera.target.x,
-                                                     camera.target.y, camera.target.z, camera.up.x,
-                                                     camera.up.y, camera.up.z});
+    stats["render_camera"] = nlohmann::json::array(
+        {camera.eye.x, camera.eye.y, camera.eye.z, camera.target.x, camera.target.y,
+         camera.target.z, camera.up.x, camera.up.y, camera.up.z});
     stats["render_fov_deg"] = camera.fov_deg;
   }
   stats["sensors"] = sensors.size();
@@ -438,11 +448,13 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   if (!options.workplane_out.empty()) WriteWorkplaneCsv(options.workplane_out, workplanes);
   if (!options.falsecolor_path.empty()) {
     char title[96];
-    std::snprintf(title, sizeof title, "beamrad: illuminance (lux) on the work plane %g m above the floor",
+    std::snprintf(title, sizeof title,
+                  "beamrad: illuminance (lux) on the work plane %g m above the floor",
                   options.workplane_height);
     const FalsecolorScale scale =
         workplanes.empty()
-            ? WriteFalsecolorPng(options.falsecolor_path, FloorPlan(scene, mesh, solver, falsecolor_floors),
+            ? WriteFalsecolorPng(options.falsecolor_path,
+                                 FloorPlan(scene, mesh, solver, falsecolor_floors),
                                  "beamrad: illuminance (lux) on the floors")
             : WriteFalsecolorPng(options.falsecolor_path, WorkplanePlan(workplanes), title);
     stats["falsecolor_scale_lux"] = scale.max;

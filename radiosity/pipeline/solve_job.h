@@ -19,51 +19,50 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "util/data_paths.h"  // DefaultScenePath
 #include "culling/culling.h"
-#include "mesh/mesh.h"
 #include "display/render.h"
 #include "io/scene_io.h"
+#include "mesh/mesh.h"
 #include "transport/solver.h"
+#include "util/data_paths.h"  // DefaultScenePath
 
 namespace beamrad {
 
 struct SolveJobOptions {
-  std::string scene_path;             ///< empty: the bundled default scene
-  std::vector<std::string> outputs;   ///< .vtp, .ply (several allowed)
-  std::string stats_path;             ///< JSON statistics
+  std::string scene_path;            ///< empty: the bundled default scene
+  std::vector<std::string> outputs;  ///< .vtp, .ply (several allowed)
+  std::string stats_path;            ///< JSON statistics
   LoadOptions load;
   MeshOptions mesh;
   SolverOptions solver;
   CullMode cull = CullMode::kNone;
-  CullOptions cull_options;           ///< --grid, --occluders (ray_epsilon is filled in)
-  int threads = 0;                    ///< 0: all hardware threads
-  double exposure = 0;                ///< ≤ 0: automatic
+  CullOptions cull_options;  ///< --grid, --occluders (ray_epsilon is filled in)
+  int threads = 0;           ///< 0: all hardware threads
+  double exposure = 0;       ///< ≤ 0: automatic
   std::string sensors_in, sensors_out;
-  bool workplane = false;             ///< --workplane: sensor grids over the floors (workplane.h)
-  double workplane_height = 0.8;      ///< m above each floor
-  double workplane_spacing = 0;       ///< m; 0: EN 12464-1 p = 0.2·5^log10(d)
-  std::string workplane_out;          ///< CSV of the work-plane points (needs workplane)
-  std::string falsecolor_path;        ///< plan-view false-colour PNG (falsecolor.h)
+  bool workplane = false;         ///< --workplane: sensor grids over the floors (workplane.h)
+  double workplane_height = 0.8;  ///< m above each floor
+  double workplane_spacing = 0;   ///< m; 0: EN 12464-1 p = 0.2·5^log10(d)
+  std::string workplane_out;      ///< CSV of the work-plane points (needs workplane)
+  std::string falsecolor_path;    ///< plan-view false-colour PNG (falsecolor.h)
   bool quiet = false;
   bool progress = true;               ///< progress bar when stderr is a terminal
   std::string visibility = "embree";  ///< or "brute-force" (tests)
   std::string checkpoint_path;        ///< write the solver state here (checkpoint.h)
   double checkpoint_every = 60;       ///< seconds between checkpoints; 0: after every shot
   std::string resume_path;            ///< continue from this checkpoint
-  uint64_t stop_after_shots = 0;      ///< tests: act as if SIGINT came once this many shots are done
-  uint64_t max_memory = 0;            ///< --max-memory, bytes; 0: DefaultMaxMemory() (memory_budget.h)
+  uint64_t stop_after_shots = 0;  ///< tests: act as if SIGINT came once this many shots are done
+  uint64_t max_memory = 0;        ///< --max-memory, bytes; 0: DefaultMaxMemory() (memory_budget.h)
   // Display pass (render.h): every path gets the same picture (.png, .pfm, .hdr).
   std::vector<std::string> renders;
-  std::string camera;                 ///< --camera spec; empty: the scene's "# camera:" or automatic
-  double fov_deg = 0;                 ///< vertical; ≤ 0: the scene's "# fov:", else 50 (automatic camera: 60)
-  RenderOptions render;               ///< size, aa_depth, mode, background, wireframe
+  std::string camera;    ///< --camera spec; empty: the scene's "# camera:" or automatic
+  double fov_deg = 0;    ///< vertical; ≤ 0: the scene's "# fov:", else 50 (automatic camera: 60)
+  RenderOptions render;  ///< size, aa_depth, mode, background, wireframe
 };
 
 /// Thrown by RunSolveJob when SIGINT or SIGTERM (or stop_after_shots) stopped

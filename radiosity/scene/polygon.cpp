@@ -17,8 +17,8 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Exact_rational.h>
 #include <CGAL/Simple_cartesian.h>
-#include <CGAL/Snap_rounding_traits_2.h>
 #include <CGAL/Snap_rounding_2.h>
+#include <CGAL/Snap_rounding_traits_2.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
@@ -56,8 +56,9 @@ struct FaceInfo {
 using Vb = CGAL::Triangulation_vertex_base_with_info_2<VertexInfo, K>;
 using Fb = CGAL::Constrained_triangulation_face_base_2<
     K, CGAL::Triangulation_face_base_with_info_2<FaceInfo, K>>;
-using Cdt = CGAL::Constrained_Delaunay_triangulation_2<
-    K, CGAL::Triangulation_data_structure_2<Vb, Fb>, Itag>;
+using Cdt =
+    CGAL::Constrained_Delaunay_triangulation_2<K, CGAL::Triangulation_data_structure_2<Vb, Fb>,
+                                               Itag>;
 
 // Refinable CDT for MeshPolygonCDT.
 using MeshVb = CGAL::Triangulation_vertex_base_with_info_2<VertexInfo, K,
@@ -115,8 +116,8 @@ struct CutKernel : public K {
       if (std::fabs(det) > 1e-6 * scale) {
         c = K().construct_circumcenter_2_object()(p, q, r);
       } else {
-        const SrPoint e = CGAL::circumcenter(SrPoint(p.x(), p.y()), SrPoint(q.x(), q.y()),
-                                             SrPoint(r.x(), r.y()));
+        const SrPoint e =
+            CGAL::circumcenter(SrPoint(p.x(), p.y()), SrPoint(q.x(), q.y()), SrPoint(r.x(), r.y()));
         c = Point2(CGAL::to_double(e.x()), CGAL::to_double(e.y()));
       }
       CutMeshGuard::Check(c);
@@ -129,12 +130,14 @@ struct CutKernel : public K {
 
 // Refinable CDT for the cuts of MeshPolygonCDTWithCuts; after snap rounding
 // its constraints meet only at end points, Exact_predicates_tag is a safety net.
-using CutVb = CGAL::Triangulation_vertex_base_with_info_2<
-    VertexInfo, CutKernel, CGAL::Delaunay_mesh_vertex_base_2<CutKernel>>;
+using CutVb =
+    CGAL::Triangulation_vertex_base_with_info_2<VertexInfo, CutKernel,
+                                                CGAL::Delaunay_mesh_vertex_base_2<CutKernel>>;
 using CutFb = CGAL::Delaunay_mesh_face_base_2<
-    CutKernel, CGAL::Constrained_Delaunay_triangulation_face_base_2<
-                   CutKernel, CGAL::Constrained_triangulation_face_base_2<
-                                  CutKernel, CGAL::Triangulation_face_base_with_info_2<FaceInfo, CutKernel>>>>;
+    CutKernel,
+    CGAL::Constrained_Delaunay_triangulation_face_base_2<
+        CutKernel, CGAL::Constrained_triangulation_face_base_2<
+                       CutKernel, CGAL::Triangulation_face_base_with_info_2<FaceInfo, CutKernel>>>>;
 using CutCdt = CGAL::Constrained_Delaunay_triangulation_2<
     CutKernel, CGAL::Triangulation_data_structure_2<CutVb, CutFb>, CGAL::Exact_predicates_tag>;
 using CutCriteria = CGAL::Delaunay_mesh_size_criteria_2<CutCdt>;
@@ -198,7 +201,9 @@ std::vector<typename Tri::Vertex_handle> InsertOutline(Tri* cdt, const std::vect
   return vh;
 }
 
-double Cross2(const Vec2& a, const Vec2& b) { return a.x * b.y - a.y * b.x; }
+double Cross2(const Vec2& a, const Vec2& b) {
+  return a.x * b.y - a.y * b.x;
+}
 
 double Diameter(const std::vector<Vec3>& poly) {
   if (poly.size() > 512) {
@@ -208,7 +213,8 @@ double Diameter(const std::vector<Vec3>& poly) {
   }
   double d2 = 0;
   for (size_t i = 0; i < poly.size(); ++i)
-    for (size_t j = i + 1; j < poly.size(); ++j) d2 = std::max(d2, LengthSquared(poly[i] - poly[j]));
+    for (size_t j = i + 1; j < poly.size(); ++j)
+      d2 = std::max(d2, LengthSquared(poly[i] - poly[j]));
   return std::sqrt(d2);
 }
 
@@ -358,7 +364,8 @@ PolygonReport FinishPolygon(Surface* surface, double scene_epsilon) {
   PlaneFrame(n, &u, &v);
   const size_t count = poly.size();
   std::vector<Vec2> p2(count);
-  for (size_t i = 0; i < count; ++i) p2[i] = Vec2(Dot(poly[i] - poly[0], u), Dot(poly[i] - poly[0], v));
+  for (size_t i = 0; i < count; ++i)
+    p2[i] = Vec2(Dot(poly[i] - poly[0], u), Dot(poly[i] - poly[0], v));
 
   // Convexity: every turn left or straight (within ε of the chord), total turning 2π.
   bool any_reflex = false, any_straight = false;
@@ -388,8 +395,8 @@ PolygonReport FinishPolygon(Surface* surface, double scene_epsilon) {
     MarkDomains(cdt);
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
       if (!f->info().InDomain()) continue;
-      triangles.push_back({f->vertex(0)->info().index, f->vertex(1)->info().index,
-                           f->vertex(2)->info().index});
+      triangles.push_back(
+          {f->vertex(0)->info().index, f->vertex(1)->info().index, f->vertex(2)->info().index});
     }
   }
 
@@ -514,8 +521,9 @@ void BuildCutCdt(const GridSegments& outline, const GridSegments& cuts, double p
     for (int k = 1; k <= pieces; ++k) {
       const double t = double(k) / pieces;
       const CutCdt::Vertex_handle next =
-          k == pieces ? b
-                      : cdt->insert(Point2(pa.x() + t * (pb.x() - pa.x()), pa.y() + t * (pb.y() - pa.y())));
+          k == pieces
+              ? b
+              : cdt->insert(Point2(pa.x() + t * (pb.x() - pa.x()), pa.y() + t * (pb.y() - pa.y())));
       if (next != a) {
         cdt->insert_constraint(a, next);
         if (is_outline) outline_pieces.insert(std::minmax(a, next));
@@ -534,7 +542,8 @@ void BuildCutCdt(const GridSegments& outline, const GridSegments& cuts, double p
     const auto va = f->vertex(CutCdt::cw(i)), vb = f->vertex(CutCdt::ccw(i));
     return outline_pieces.count(std::minmax(va, vb)) > 0;
   };
-  for (auto f = cdt->all_faces_begin(); f != cdt->all_faces_end(); ++f) f->info().nesting_level = -1;
+  for (auto f = cdt->all_faces_begin(); f != cdt->all_faces_end(); ++f)
+    f->info().nesting_level = -1;
   std::list<CutCdt::Face_handle> queue{cdt->infinite_face()};
   cdt->infinite_face()->info().nesting_level = 0;
   std::list<CutCdt::Face_handle> next_level;
@@ -581,7 +590,8 @@ void MeshPolygonCDTWithCuts(const std::vector<Vec3>& polygon, const Vec3& normal
   }
   if (!(max_edge > 0) || !std::isfinite(max_edge))
     throw std::invalid_argument("MeshPolygonCDTWithCuts: max_edge must be positive and finite");
-  if (polygon.size() < 3) throw std::invalid_argument("MeshPolygonCDTWithCuts: fewer than 3 vertices");
+  if (polygon.size() < 3)
+    throw std::invalid_argument("MeshPolygonCDTWithCuts: fewer than 3 vertices");
   Vec3 u, v;
   PlaneFrame(normal, &u, &v);
   const Vec3 origin = polygon[0];
@@ -670,8 +680,10 @@ void MeshPolygonCDTWithCuts(const std::vector<Vec3>& polygon, const Vec3& normal
     if (!f->is_in_domain()) continue;
     // A triangle of (numerically) zero area carries no light and would give a
     // NaN weight; snap rounding leaves none, this is a guard.
-    const double doubled_area = std::fabs(CGAL::to_double(CGAL::area(
-        f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()))) * 2;
+    const double doubled_area =
+        std::fabs(CGAL::to_double(
+            CGAL::area(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point()))) *
+        2;
     if (!(doubled_area > pixel * pixel)) continue;
     triangles->push_back(
         {f->vertex(0)->info().index, f->vertex(1)->info().index, f->vertex(2)->info().index});

@@ -51,10 +51,10 @@ inline constexpr double kPlanarityErrorTolerance = 1e-2;
 struct PolygonReport {
   enum class Outcome { kKept, kTooFewVertices, kZeroArea };
   Outcome outcome = Outcome::kKept;
-  std::string why;             ///< reason when dropped, e.g. "zero-area polygon (width 3e-12 m)"
-  int merged_duplicates = 0;   ///< consecutive duplicate vertices removed
-  double deviation = 0;        ///< δ before any flattening, metres
-  bool flattened = false;      ///< vertices were projected onto the plane
+  std::string why;            ///< reason when dropped, e.g. "zero-area polygon (width 3e-12 m)"
+  int merged_duplicates = 0;  ///< consecutive duplicate vertices removed
+  double deviation = 0;       ///< δ before any flattening, metres
+  bool flattened = false;     ///< vertices were projected onto the plane
 };
 
 /// Cleans surface->polygon in place and fills normal, area, convex and

@@ -73,7 +73,8 @@ void ForEachConvexPiece(const Scene& scene, F&& f) {
       f(s, surface.polygon);
     } else {
       for (const auto& t : surface.triangles)
-        f(s, std::vector<Vec3>{surface.polygon[t[0]], surface.polygon[t[1]], surface.polygon[t[2]]});
+        f(s,
+          std::vector<Vec3>{surface.polygon[t[0]], surface.polygon[t[1]], surface.polygon[t[2]]});
     }
   }
 }

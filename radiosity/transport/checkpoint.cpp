@@ -6,14 +6,15 @@
 #include <fstream>
 #include <sstream>
 
+#include "transport/form_factor.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
-#include "transport/form_factor.h"
 
 namespace beamrad {
 namespace {
 
-constexpr char kMagic[16] = {'B', 'E', 'A', 'M', 'R', 'A', 'D', '-', 'C', 'K', 'P', 'T', '\n', 0, 0, 0};
+constexpr char kMagic[16] = {'B', 'E', 'A', 'M', 'R',  'A', 'D', '-',
+                             'C', 'K', 'P', 'T', '\n', 0,   0,   0};
 constexpr uint32_t kFormatVersion = 1;
 
 uint64_t Fnv1a(const char* data, size_t size, uint64_t h = 0xcbf29ce484222325ull) {
@@ -171,7 +172,8 @@ void WriteCheckpoint(const std::string& path, const Checkpoint& checkpoint) {
 
 Checkpoint ReadCheckpoint(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "cannot read checkpoint: " + std::string(std::strerror(errno)));
+  if (!in)
+    throw InputError(path, 0, "cannot read checkpoint: " + std::string(std::strerror(errno)));
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string bytes = buffer.str();
@@ -181,8 +183,9 @@ Checkpoint ReadCheckpoint(const std::string& path) {
   for (size_t i = 0; i < sizeof kMagic; ++i) header.U8();
   const uint32_t version = header.U32();
   if (version != kFormatVersion)
-    throw InputError(path, 0, "checkpoint format version " + std::to_string(version) +
-                                  ", this beamrad reads version " + std::to_string(kFormatVersion));
+    throw InputError(path, 0,
+                     "checkpoint format version " + std::to_string(version) +
+                         ", this beamrad reads version " + std::to_string(kFormatVersion));
   if (bytes.size() < sizeof kMagic + 4 + 8) header.Corrupt();
   const size_t body = bytes.size() - 8;
   uint64_t stored_hash = 0;

@@ -137,8 +137,9 @@ void Subdivide(SamplerContext& ctx, const SourcePiece& piece, int depth) {
   const Vec3 centre = piece.triangle ? piece.origin + (piece.a + piece.b) / 3.0
                                      : piece.origin + 0.5 * (piece.a + piece.b);
   const double r = Length(centre - ctx.x);
-  const bool split = depth < ctx.options.max_depth &&
-                     (depth < ctx.options.min_depth || std::sqrt(piece.area) > ctx.options.kappa * r);
+  const bool split =
+      depth < ctx.options.max_depth &&
+      (depth < ctx.options.min_depth || std::sqrt(piece.area) > ctx.options.kappa * r);
   if (!split) {
     EmitSample(ctx, piece);
     return;

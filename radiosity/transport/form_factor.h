@@ -37,7 +37,8 @@ struct SourceSample {
 struct SourceSamplingOptions {
   double kappa = 0.25;  ///< near-field rule: split while √ΔA > κ·r (§1.1)
   int min_depth = 1;    ///< at least 4^min_depth samples
-  int max_depth = 4;    ///< at most 4^max_depth samples (F_unoccluded is exact: rays only estimate the visible fraction)
+  int max_depth = 4;    ///< at most 4^max_depth samples (F_unoccluded is exact: rays only estimate
+                        ///< the visible fraction)
   /// Metres: samples keep at least this far from the source's edges (the
   /// source shrunk about its vertex centroid). Where another surface meets the
   /// source along an edge (a wall on a floor, the walls of a closed box), a
@@ -93,8 +94,12 @@ inline uint64_t HashMix(uint64_t x) {
   x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
   return x ^ (x >> 31);
 }
-inline uint64_t HashCombine(uint64_t a, uint64_t b) { return HashMix(a ^ HashMix(b)); }
+inline uint64_t HashCombine(uint64_t a, uint64_t b) {
+  return HashMix(a ^ HashMix(b));
+}
 /// Uniform double in [0, 1) from a hash value.
-inline double HashToUnit(uint64_t h) { return double(h >> 11) * (1.0 / 9007199254740992.0); }
+inline double HashToUnit(uint64_t h) {
+  return double(h >> 11) * (1.0 / 9007199254740992.0);
+}
 
 }  // namespace beamrad

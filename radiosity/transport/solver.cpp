@@ -5,8 +5,8 @@
 #include <tbb/parallel_for.h>
 
 #include <atomic>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -17,7 +17,9 @@
 namespace beamrad {
 namespace {
 
-Vec3 Multiply(const Vec3& a, const Vec3& b) { return a * b; }
+Vec3 Multiply(const Vec3& a, const Vec3& b) {
+  return a * b;
+}
 
 }  // namespace
 
@@ -114,43 +116,45 @@ bool ProgressiveSolver::Shoot() {
   std::atomic<uint64_t> rays{0}, rejected{0}, hidden{0}, visible{0}, blocked{0};
   tbb::enumerable_thread_specific<std::vector<SourceSample>> scratch;
   const size_t vertex_count = mesh_.vertices.size();
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, vertex_count, 256),
-                    [&](const tbb::blocked_range<size_t>& range) {
-    std::vector<SourceSample>& samples = scratch.local();
-    uint64_t local_rays = 0, local_rejected = 0, local_hidden = 0, local_visible = 0, local_blocked = 0;
-    for (size_t v = range.begin(); v != range.end(); ++v) {
-      double f = 0;
-      const MeshVertex& vertex = mesh_.vertices[v];
-      if (vertex.surface == patch.surface ||
-          !SourceFacesReceiver(vertex.ray_origin, vertex_normal_[v], patch.polygon,
-                               patch.centroid, shooter_normal)) {
-        ++local_rejected;  // coplanar with or behind the shooter, or the shooter behind it
-      } else {
-        const Verdict verdict = culler_ ? culler_->Classify(uint32_t(v)) : Verdict::kUnknown;
-        if (verdict == Verdict::kHidden) {
-          ++local_hidden;
-        } else if (verdict == Verdict::kVisible) {
-          ++local_visible;
-          f = PointToPolygonFormFactor(vertex.ray_origin, vertex_normal_[v], patch.polygon);
-        } else {
-          // Evaluated at the nudged point: a vertex exactly on a wall/floor edge
-          // would see the adjacent wall edge-on (F = 0); the nudge gives the
-          // limit from inside the element, which is what the element represents.
-          const uint64_t rays_before = local_rays;
-          const Visibility* rays_with = culler_ ? culler_->RayVisibility(uint32_t(v)) : nullptr;
-          f = FormFactorAt(vertex.ray_origin, vertex.ray_origin, vertex_normal_[v], shooter,
-                           HashCombine(shot_seed, v), &samples, &local_rays, rays_with);
-          if (f == 0 && local_rays > rays_before) ++local_blocked;
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, vertex_count, 256),
+      [&](const tbb::blocked_range<size_t>& range) {
+        std::vector<SourceSample>& samples = scratch.local();
+        uint64_t local_rays = 0, local_rejected = 0, local_hidden = 0, local_visible = 0,
+                 local_blocked = 0;
+        for (size_t v = range.begin(); v != range.end(); ++v) {
+          double f = 0;
+          const MeshVertex& vertex = mesh_.vertices[v];
+          if (vertex.surface == patch.surface ||
+              !SourceFacesReceiver(vertex.ray_origin, vertex_normal_[v], patch.polygon,
+                                   patch.centroid, shooter_normal)) {
+            ++local_rejected;  // coplanar with or behind the shooter, or the shooter behind it
+          } else {
+            const Verdict verdict = culler_ ? culler_->Classify(uint32_t(v)) : Verdict::kUnknown;
+            if (verdict == Verdict::kHidden) {
+              ++local_hidden;
+            } else if (verdict == Verdict::kVisible) {
+              ++local_visible;
+              f = PointToPolygonFormFactor(vertex.ray_origin, vertex_normal_[v], patch.polygon);
+            } else {
+              // Evaluated at the nudged point: a vertex exactly on a wall/floor edge
+              // would see the adjacent wall edge-on (F = 0); the nudge gives the
+              // limit from inside the element, which is what the element represents.
+              const uint64_t rays_before = local_rays;
+              const Visibility* rays_with = culler_ ? culler_->RayVisibility(uint32_t(v)) : nullptr;
+              f = FormFactorAt(vertex.ray_origin, vertex.ray_origin, vertex_normal_[v], shooter,
+                               HashCombine(shot_seed, v), &samples, &local_rays, rays_with);
+              if (f == 0 && local_rays > rays_before) ++local_blocked;
+            }
+          }
+          form_factor_[v] = f;
         }
-      }
-      form_factor_[v] = f;
-    }
-    rays += local_rays;
-    rejected += local_rejected;
-    hidden += local_hidden;
-    visible += local_visible;
-    blocked += local_blocked;
-  });
+        rays += local_rays;
+        rejected += local_rejected;
+        hidden += local_hidden;
+        visible += local_visible;
+        blocked += local_blocked;
+      });
   stats_.time_visibility_s += SecondsSince(start);
   stats_.rays_cast += rays;
   stats_.vertex_shots += vertex_count;
@@ -192,8 +196,9 @@ bool ProgressiveSolver::Shoot() {
   }
   // Energy is never negative: received and absorbed power, per channel.
   for (int c = 0; c < 3; ++c)
-    BEAMRAD_CHECK(received_total[c] >= 0 && absorbed_now[c] >= 0 && std::isfinite(received_total[c]),
-                  "received and absorbed power of a shot are finite and >= 0");
+    BEAMRAD_CHECK(
+        received_total[c] >= 0 && absorbed_now[c] >= 0 && std::isfinite(received_total[c]),
+        "received and absorbed power of a shot are finite and >= 0");
   absorbed_ += absorbed_now;
   escaped_ += shot_radiosity * patch.area - received_total;
   ++stats_.shots;
@@ -240,9 +245,8 @@ void ProgressiveSolver::RestoreState(SolverState state) {
   if (state.unshot_emitted.size() != patches || state.unshot_reflected.size() != patches ||
       state.direct.size() != vertices || state.indirect.size() != vertices ||
       state.form_factor.size() != vertices)
-    throw std::invalid_argument("solver state does not match the mesh (" +
-                                std::to_string(patches) + " patches, " +
-                                std::to_string(vertices) + " vertices)");
+    throw std::invalid_argument("solver state does not match the mesh (" + std::to_string(patches) +
+                                " patches, " + std::to_string(vertices) + " vertices)");
   unshot_emitted_ = std::move(state.unshot_emitted);
   unshot_reflected_ = std::move(state.unshot_reflected);
   direct_ = std::move(state.direct);

@@ -27,16 +27,16 @@
 #include <vector>
 
 #include "culling/culling.h"
-#include "transport/form_factor.h"
 #include "mesh/mesh.h"
 #include "scene/scene.h"
+#include "transport/form_factor.h"
 #include "visibility/visibility.h"
 
 namespace beamrad {
 
 struct SolverOptions {
-  double converge = 0.01;     ///< stop when unshot / emitted power < converge
-  uint64_t max_shots = 0;     ///< 0 = until converged
+  double converge = 0.01;  ///< stop when unshot / emitted power < converge
+  uint64_t max_shots = 0;  ///< 0 = until converged
   uint64_t seed = 1;
   SourceSamplingOptions sampling;
 };
@@ -52,7 +52,8 @@ struct SolverStatistics {
   uint64_t vertex_shots_rejected = 0;  ///< trivially rejected (behind a plane)
   uint64_t vertex_shots_hidden = 0;    ///< culler said kHidden
   uint64_t vertex_shots_visible = 0;   ///< culler said kVisible
-  uint64_t vertex_shots_blocked = 0;   ///< rays cast and every one blocked (what a perfect culler would have culled)
+  uint64_t vertex_shots_blocked =
+      0;  ///< rays cast and every one blocked (what a perfect culler would have culled)
   double time_visibility_s = 0;  ///< wall time of the per-vertex form-factor and ray loop
   double time_culling_s = 0;     ///< wall time in ShotCuller::BeginShot
 };

@@ -48,6 +48,8 @@ std::string BundledScenesDir() {
   throw InputError(message);
 }
 
-std::string DefaultScenePath() { return BundledScenesDir() + "/office.obj"; }
+std::string DefaultScenePath() {
+  return BundledScenesDir() + "/office.obj";
+}
 
 }  // namespace beamrad

@@ -11,7 +11,9 @@ namespace beamrad {
 ProgressBar::ProgressBar(bool enabled, std::string label)
     : enabled_(enabled), label_(std::move(label)), start_(std::chrono::steady_clock::now()) {}
 
-bool ProgressBar::AutoEnabled(bool quiet) { return !quiet && isatty(fileno(stderr)); }
+bool ProgressBar::AutoEnabled(bool quiet) {
+  return !quiet && isatty(fileno(stderr));
+}
 
 namespace {
 
@@ -62,8 +64,8 @@ void ProgressBar::UpdateFraction(double fraction, const std::string& detail) {
   std::string bar;
   char eta[32];
   BarAndEta(progress, std::chrono::duration<double>(now - start_).count(), &bar, eta);
-  std::fprintf(stderr, "\r%s [%s] %5.1f%% | %s | ETA %s   ", label_.c_str(), bar.c_str(), 100 * progress,
-               detail.c_str(), eta);
+  std::fprintf(stderr, "\r%s [%s] %5.1f%% | %s | ETA %s   ", label_.c_str(), bar.c_str(),
+               100 * progress, detail.c_str(), eta);
   std::fflush(stderr);
 }
 

@@ -3,15 +3,14 @@
 // with RTC_SCENE_FLAG_ROBUST so rays through shared edges are not lost, and
 // Debian's Embree has back-face culling off, so back faces block light.
 #include <embree3/rtcore.h>
-
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <atomic>
-#include <cmath>
-#include <limits>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -34,8 +33,10 @@ void IgnoreTargetSurface(const RTCFilterFunctionNArguments* args) {
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
     const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
-    if (prim >= target->ignore_begin && prim < target->ignore_end) args->valid[i] = 0;
-    else target->accepted_prim = prim;
+    if (prim >= target->ignore_begin && prim < target->ignore_end)
+      args->valid[i] = 0;
+    else
+      target->accepted_prim = prim;
   }
 }
 
@@ -46,7 +47,8 @@ void EmbreeError(void* /*user*/, RTCError code, const char* message) {
 // One triangle geometry holding every surface's triangulation (surface s owns
 // triangles [first[s], first[s+1])), robust traversal, high build quality; the
 // occlusion filter, when given, is attached to the geometry.
-RTCScene BuildTriangleScene(RTCDevice device, const Scene& scene, RTCFilterFunctionN occluded_filter,
+RTCScene BuildTriangleScene(RTCDevice device, const Scene& scene,
+                            RTCFilterFunctionN occluded_filter,
                             std::vector<unsigned>* first_triangle) {
   RTCScene rtc_scene = rtcNewScene(device);
   rtcSetSceneFlags(rtc_scene, RTC_SCENE_FLAG_ROBUST);
@@ -61,8 +63,9 @@ RTCScene BuildTriangleScene(RTCDevice device, const Scene& scene, RTCFilterFunct
     RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
     float* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
         geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), vertex_count));
-    unsigned* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), triangle_count));
+    unsigned* indices = static_cast<unsigned*>(
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                3 * sizeof(unsigned), triangle_count));
     size_t v = 0, t = 0;
     for (const Surface& s : scene.surfaces) {
       const size_t base = v;
@@ -102,8 +105,8 @@ class EmbreeVisibility final : public Visibility {
     device_ = NewDevice();
     scene_ = BuildTriangleScene(device_, scene, IgnoreTargetSurface, &first_triangle_);
     for (uint32_t s = 0; s + 1 < first_triangle_.size(); ++s)
-      triangle_surface_.insert(triangle_surface_.end(),
-                               first_triangle_[s + 1] - first_triangle_[s], s);
+      triangle_surface_.insert(triangle_surface_.end(), first_triangle_[s + 1] - first_triangle_[s],
+                               s);
   }
 
   ~EmbreeVisibility() override {
@@ -155,7 +158,7 @@ class EmbreeVisibility final : public Visibility {
   double ray_epsilon_;
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
-  std::vector<unsigned> first_triangle_;  ///< surface s owns [first[s], first[s+1])
+  std::vector<unsigned> first_triangle_;    ///< surface s owns [first[s], first[s+1])
   std::vector<uint32_t> triangle_surface_;  ///< the surface of each triangle
 };
 
@@ -247,15 +250,15 @@ double RawEmbreeOccludedThroughput(const Scene& scene,
     const auto start = std::chrono::steady_clock::now();
     tbb::parallel_for(tbb::blocked_range<size_t>(0, work.size(), 1024),
                       [&](const tbb::blocked_range<size_t>& range) {
-      RTCIntersectContext context;
-      rtcInitIntersectContext(&context);
-      size_t local = 0;
-      for (size_t i = range.begin(); i != range.end(); ++i) {
-        rtcOccluded1(rtc_scene, &context, &work[i]);
-        local += work[i].tfar < 0.0f;
-      }
-      blocked += local;
-    });
+                        RTCIntersectContext context;
+                        rtcInitIntersectContext(&context);
+                        size_t local = 0;
+                        for (size_t i = range.begin(); i != range.end(); ++i) {
+                          rtcOccluded1(rtc_scene, &context, &work[i]);
+                          local += work[i].tfar < 0.0f;
+                        }
+                        blocked += local;
+                      });
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (seconds > 0) best = std::max(best, double(work.size()) / seconds);

@@ -8,10 +8,10 @@
 
 #include "../physics/test_scenes.h"
 #include "culling/culling.h"
-#include "transport/form_factor.h"
-#include "mesh/mesh.h"
 #include "generators/scene_generators.h"
 #include "io/scene_io.h"
+#include "mesh/mesh.h"
+#include "transport/form_factor.h"
 #include "transport/solver.h"
 #include "visibility/visibility.h"
 
@@ -43,7 +43,8 @@ Result SolveWith(const Scene& scene, CullMode mode, double mesh_size, double con
   solver.SetCuller(culler.get());
   solver.Run([](const ProgressiveSolver&) {});
   Result r;
-  for (uint32_t v = 0; v < mesh.vertices.size(); ++v) r.radiosity.push_back(solver.VertexRadiosity(v));
+  for (uint32_t v = 0; v < mesh.vertices.size(); ++v)
+    r.radiosity.push_back(solver.VertexRadiosity(v));
   r.stats = solver.Statistics();
   if (culler) culler->AddStatistics(&r.culler_stats);
   return r;

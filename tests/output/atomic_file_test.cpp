@@ -2,7 +2,6 @@
 #include "util/atomic_file.h"
 
 #include <gtest/gtest.h>
-
 #include <sys/stat.h>
 
 #include <cstdio>
@@ -27,7 +26,7 @@ TEST(AtomicFile, WritesContentAndLeavesNoTemporary) {
     EXPECT_NE(temp, path);
     EXPECT_EQ(std::filesystem::path(temp).parent_path(), dir.path());
     EXPECT_EQ(std::filesystem::path(temp).extension(), ".txt");  // format-by-name writers
-    EXPECT_TRUE(std::filesystem::exists(temp));  // created before the callback
+    EXPECT_TRUE(std::filesystem::exists(temp));                  // created before the callback
     EXPECT_FALSE(std::filesystem::exists(path));
     std::ofstream(temp) << "hello\n";
   });

@@ -14,9 +14,9 @@
 #include <cstring>
 #include <sstream>
 
-#include "util/error.h"
 #include "io/tonemap.h"
 #include "tests/output/output_test_util.h"
+#include "util/error.h"
 
 namespace beamrad {
 namespace {

@@ -8,9 +8,9 @@
 
 #include "beams/shaft.h"
 #include "mesh/mesh.h"
+#include "test_scenes.h"
 #include "transport/form_factor.h"
 #include "visibility/visibility.h"
-#include "test_scenes.h"
 
 namespace beamrad {
 namespace {
@@ -33,8 +33,8 @@ std::unique_ptr<Solved> Solve(Scene scene, double mesh_size, double patch_size, 
   mo.patch_size = patch_size;
   const double eps = RayEpsilon(s->scene);
   s->mesh = BuildMesh(s->scene, mo, eps);
-  s->visibility = brute_force ? MakeBruteForceVisibility(s->scene, eps)
-                              : MakeEmbreeVisibility(s->scene, eps);
+  s->visibility =
+      brute_force ? MakeBruteForceVisibility(s->scene, eps) : MakeEmbreeVisibility(s->scene, eps);
   SolverOptions so;
   so.converge = converge;
   so.seed = seed;
@@ -59,7 +59,8 @@ TEST(Solver, WhiteFurnace) {
   double worst = 0;
   for (uint32_t v = 0; v < s->mesh.vertices.size(); ++v)
     worst = std::max(worst, std::fabs(s->solver->VertexRadiosity(v).y / expected - 1));
-  EXPECT_LT(worst, 0.005) << "largest relative error over " << s->mesh.vertices.size() << " vertices";
+  EXPECT_LT(worst, 0.005) << "largest relative error over " << s->mesh.vertices.size()
+                          << " vertices";
 }
 
 TEST(Solver, EnergyBookkeepingCloses) {
@@ -95,7 +96,8 @@ TEST(Solver, EnergyBookkeepingCloses) {
     EXPECT_NEAR(e.absorbed[c], absorbed[c], 1e-7 * emitted[c]) << "channel " << c;
     EXPECT_NEAR(e.absorbed[c] + e.unshot[c] + e.escaped[c], e.emitted[c], tol) << "channel " << c;
     EXPECT_GE(e.escaped[c], -tol) << "channel " << c;
-    EXPECT_LT(e.unshot[c], 0.02 * e.emitted[c] * 3) << "channel " << c;  // converged to 2 % (luminance)
+    EXPECT_LT(e.unshot[c], 0.02 * e.emitted[c] * 3)
+        << "channel " << c;  // converged to 2 % (luminance)
   }
 }
 
@@ -219,8 +221,8 @@ TEST(Solver, SeedChangesOnlyPenumbraNoise) {
     mean_a += a->solver->VertexRadiosity(v).y;
     mean_b += b->solver->VertexRadiosity(v).y;
   }
-  EXPECT_GT(differing, 0);                                   // the jitter depends on the seed
-  EXPECT_GT(both_decided, int(mesh.vertices.size()) / 2);    // most vertices are not penumbra
+  EXPECT_GT(differing, 0);                                 // the jitter depends on the seed
+  EXPECT_GT(both_decided, int(mesh.vertices.size()) / 2);  // most vertices are not penumbra
   EXPECT_NEAR(mean_b / mean_a, 1.0, 0.01);
 }
 

@@ -23,9 +23,9 @@
 #include <vector>
 
 #include "../physics/test_scenes.h"
-#include "util/error.h"
 #include "io/scene_io.h"
 #include "pipeline/solve_job.h"
+#include "util/error.h"
 
 namespace beamrad {
 namespace {

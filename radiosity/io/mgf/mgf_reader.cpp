@@ -101,8 +101,6 @@
 // MgfOptions::max_statements executed statements or ::max_surfaces faces.
 #include "io/mgf/mgf_reader.h"
 
-#include <glm/gtc/matrix_transform.hpp>
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -110,6 +108,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <glm/gtc/matrix_transform.hpp>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -117,8 +116,8 @@
 #include <type_traits>
 #include <unordered_map>
 
-#include "util/error.h"
 #include "scene/polygon.h"
+#include "util/error.h"
 
 namespace beamrad {
 namespace {
@@ -274,8 +273,8 @@ glm::dmat4 MatrixPower(glm::dmat4 m, long k) {
 
 struct Xform {
   std::vector<XfSegment> segments;
-  std::vector<long> index;         ///< current instance of each array segment
-  std::vector<glm::dmat4> power;   ///< segments[s].m ^ (index[s], or count for -i)
+  std::vector<long> index;        ///< current instance of each array segment
+  std::vector<glm::dmat4> power;  ///< segments[s].m ^ (index[s], or count for -i)
 
   /// Call once the segments are complete.
   void Start() {
@@ -357,7 +356,8 @@ bool SplitAtSeams(const std::vector<Vec3>& poly, double tol,
   PlaneFrame(newell / (2 * area), &u, &v);  // u × v = n: the outline turns counter-clockwise
   const size_t count = poly.size();
   std::vector<Vec2> q(count);
-  for (size_t i = 0; i < count; ++i) q[i] = Vec2(Dot(poly[i] - poly[0], u), Dot(poly[i] - poly[0], v));
+  for (size_t i = 0; i < count; ++i)
+    q[i] = Vec2(Dot(poly[i] - poly[0], u), Dot(poly[i] - poly[0], v));
 
   // Slab boundaries: the vertices' u, merged within tol.
   std::vector<double> us;
@@ -521,8 +521,11 @@ using Statements = std::vector<Statement>;
 class Reader {
  public:
   Reader(const LoadOptions& options, const MgfOptions& mgf, Scene* scene, LoadWarnings* warnings)
-      : options_(options), scene_(scene), warnings_(warnings),
-        segments_(MgfCircleSegments(mgf.chord_tolerance)), mgf_(mgf),
+      : options_(options),
+        scene_(scene),
+        warnings_(warnings),
+        segments_(MgfCircleSegments(mgf.chord_tolerance)),
+        mgf_(mgf),
         first_surface_(scene->surfaces.size()) {
     xf_.emplace_back();
   }
@@ -538,7 +541,9 @@ class Reader {
   };
 
   // --- messages ---
-  std::string Where() const { return files_.back().path + ":" + std::to_string(files_.back().line); }
+  std::string Where() const {
+    return files_.back().path + ":" + std::to_string(files_.back().line);
+  }
 
   [[noreturn]] void Fail(const std::string& message) const {
     std::string chain;
@@ -556,9 +561,9 @@ class Reader {
     const size_t n = s.tok.size() - 1;
     if (n >= lo && n <= hi) return;
     Fail("'" + s.tok[0] + "' takes " +
-         (lo == hi ? std::to_string(lo) : hi == size_t(-1) ? "at least " + std::to_string(lo)
-                                                           : std::to_string(lo) + " to " +
-                                                                 std::to_string(hi)) +
+         (lo == hi           ? std::to_string(lo)
+          : hi == size_t(-1) ? "at least " + std::to_string(lo)
+                             : std::to_string(lo) + " to " + std::to_string(hi)) +
          " argument" + (lo == 1 && hi == 1 ? "" : "s") + " (" + usage + "), got " +
          std::to_string(n));
   }
@@ -726,7 +731,8 @@ class Reader {
   void Transform(const Statements& statements, size_t* k) {
     const Statement& s = statements[*k];
     if (s.tok.size() == 1) {  // end of the innermost xf
-      if (xf_.size() <= files_.back().xf_base) Fail("'xf' ends a transform, but none is open in this file");
+      if (xf_.size() <= files_.back().xf_base)
+        Fail("'xf' ends a transform, but none is open in this file");
       XfFrame& top = xf_.back();
       if (top.xform.Next()) {
         top.world = xf_[xf_.size() - 2].world * top.xform.Instance();
@@ -760,7 +766,8 @@ class Reader {
     if (s.tok.size() == 2) {
       auto it = ctx->named.find(id);
       if (it == ctx->named.end())
-        Fail("undefined " + kind + " '" + id + "' (define it with '" + s.tok[0] + " " + id + " =')");
+        Fail("undefined " + kind + " '" + id + "' (define it with '" + s.tok[0] + " " + id +
+             " =')");
       ctx->current = &it->second;
       ctx->current_name = id;
       return;
@@ -798,8 +805,9 @@ class Reader {
       Fail("chromaticity (" + Num(x) + ", " + Num(y) +
            ") is not a colour (needs x ≥ 0, y ≥ 0, x + y ≤ 1)");
     if (y == 0) {
-      Warn("read {count} chromaticities with y = 0 (legal in MGF, but without luminance) as "
-           "neutral grey (1/3, 1/3)");
+      Warn(
+          "read {count} chromaticities with y = 0 (legal in MGF, but without luminance) as "
+          "neutral grey (1/3, 1/3)");
       return {};
     }
     return {x, y};
@@ -826,8 +834,9 @@ class Reader {
         negative = negative || values.back() < 0;
       }
       if (negative)
-        Warn("integrated {count} cspec spectra with negative samples as given (legal in MGF; "
-             "the colour is clipped to the RGB gamut)");
+        Warn(
+            "integrated {count} cspec spectra with negative samples as given (legal in MGF; "
+            "the colour is clipped to the RGB gamut)");
       auto power = [&](double l) {
         if (l < lo || l > hi) return 0.0;
         const double f = (l - lo) / (hi - lo) * double(values.size() - 1);
@@ -842,7 +851,9 @@ class Reader {
       ExpectArgs(s, 1, 1, "cct temperature");
       const double t = Number(s, 1);
       if (!(t > 0)) Fail("cct temperature must be positive (kelvin), got " + s.tok[1]);
-      auto planck = [t](double l) { return 1.0 / (std::pow(l * 1e-3, 5) * std::expm1(1.4388e7 / (l * t))); };
+      auto planck = [t](double l) {
+        return 1.0 / (std::pow(l * 1e-3, 5) * std::expm1(1.4388e7 / (l * t)));
+      };
       Chromaticity xy;
       if (!ChromaticityOfSpectrum(planck, &xy))
         Fail("cct temperature " + s.tok[1] + " K emits no visible light");
@@ -894,8 +905,9 @@ class Reader {
       ExpectArgs(s, 2, 2, (key + (key == "rs" ? " rho_s alpha_r" : " tau_s alpha_t")).c_str());
       Number(s, 1);
       Number(s, 2);
-      Warn(key == "rs" ? "ignored {count} specular reflectance (rs) entities: beamrad is diffuse-only"
-                       : "ignored {count} specular transmittance (ts) entities: surfaces are opaque");
+      Warn(key == "rs"
+               ? "ignored {count} specular reflectance (rs) entities: beamrad is diffuse-only"
+               : "ignored {count} specular transmittance (ts) entities: surfaces are opaque");
     } else if (key == "ir") {
       ExpectArgs(s, 2, 2, "ir n_real n_imag");
       Number(s, 1);
@@ -904,8 +916,9 @@ class Reader {
     } else {  // sides
       ExpectArgs(s, 1, 1, "sides 1|2");
       if (s.tok[1] != "1" && s.tok[1] != "2") Fail("sides must be 1 or 2, got '" + s.tok[1] + "'");
-      Warn("ignored {count} sides entities: beamrad's surfaces are one-sided (front = "
-           "counter-clockwise side)");
+      Warn(
+          "ignored {count} sides entities: beamrad's surfaces are one-sided (front = "
+          "counter-clockwise side)");
     }
   }
 
@@ -936,8 +949,9 @@ class Reader {
       for (int c = 0; c < 3; ++c)
         if (mat.reflectance[c] > 1) mat.reflectance[c] = 1, clamped = true;
       if (clamped)
-        Warn("clamped the reflectance of {count} materials to 1 in some channel (saturated colour "
-             "with a high rd)");
+        Warn(
+            "clamped the reflectance of {count} materials to 1 in some channel (saturated colour "
+            "with a high rd)");
     }
     if (m.ed > 0) {
       bool clipped_ed = false;
@@ -946,11 +960,12 @@ class Reader {
       clipped = clipped || clipped_ed;
     }
     if (clipped)
-      Warn("clipped {count} material colours outside the RGB gamut (negative channels set to 0, "
-           "luminance kept)");
-    const auto key = std::make_tuple(mat.name, mat.reflectance.x, mat.reflectance.y,
-                                     mat.reflectance.z, mat.emission.x, mat.emission.y,
-                                     mat.emission.z);
+      Warn(
+          "clipped {count} material colours outside the RGB gamut (negative channels set to 0, "
+          "luminance kept)");
+    const auto key =
+        std::make_tuple(mat.name, mat.reflectance.x, mat.reflectance.y, mat.reflectance.z,
+                        mat.emission.x, mat.emission.y, mat.emission.z);
     auto it = engine_materials_.find(key);
     if (it == engine_materials_.end()) {
       it = engine_materials_.emplace(key, uint32_t(scene_->materials.size())).first;
@@ -1045,7 +1060,8 @@ class Reader {
     const Vec3 axis = Normalize(p2 - p1);
     Vec3 u, w;
     PlaneFrame(axis, &u, &w);  // u × w = axis: counter-clockwise about the axis
-    const std::vector<Vec3> c1 = Circle(p1, u, w, std::abs(r1)), c2 = Circle(p2, u, w, std::abs(r2));
+    const std::vector<Vec3> c1 = Circle(p1, u, w, std::abs(r1)),
+                            c2 = Circle(p2, u, w, std::abs(r2));
     for (int i = 0; i < segments_; ++i) {
       const int j = (i + 1) % segments_;
       std::vector<Vec3> quad;  // outward: along the bottom circle, then up
@@ -1069,7 +1085,8 @@ class Reader {
       if (j == 0) return c - Vec3(0, 0, r);
       if (j == bands) return c + Vec3(0, 0, r);
       const double lon = 2 * M_PI * i / segments_, lat = -M_PI / 2 + M_PI * j / bands;
-      return c + r * Vec3(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat));
+      return c +
+             r * Vec3(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat));
     };
     for (int j = 0; j < bands; ++j) {
       for (int i = 0; i < segments_; ++i) {

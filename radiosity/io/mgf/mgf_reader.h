@@ -6,8 +6,8 @@
 #include <string>
 
 #include "beams/math.h"
-#include "scene/scene.h"
 #include "io/scene_io.h"
+#include "scene/scene.h"
 
 namespace beamrad {
 

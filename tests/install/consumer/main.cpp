@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   solver_options.converge = 0.05;
   beamrad::ProgressiveSolver solver(scene, mesh, *visibility, solver_options);
   solver.Run([](const beamrad::ProgressiveSolver&) {});
-  std::printf("consumer: %zu surfaces, unshot %.4f\n", scene.surfaces.size(), solver.UnshotFraction());
+  std::printf("consumer: %zu surfaces, unshot %.4f\n", scene.surfaces.size(),
+              solver.UnshotFraction());
   return solver.Converged() ? 0 : 1;
 }

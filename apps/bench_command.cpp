@@ -10,6 +10,7 @@
 #include "pipeline/memory_budget.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/parse.h"
 
 namespace beamrad::apps {
 namespace {
@@ -86,20 +87,14 @@ class BenchCommand final : public Command {
 
   int Run() override {
     bench_options.modes.clear();
-    for (const std::string& m : SplitList(bench_modes))
+    for (const std::string& m : beamrad::SplitCommas(bench_modes))
       bench_options.modes.push_back(beamrad::ParseCullMode(m));
     bench_options.grids.clear();
-    for (const std::string& g : SplitList(bench_grids)) {
-      size_t used = 0;
-      int n = -1;
-      try {
-        n = std::stoi(g, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != g.size() || n < 0 || n > 512)
+    for (const std::string& g : beamrad::SplitCommas(bench_grids)) {
+      long long n = -1;
+      if (!beamrad::ParseInteger(g, &n) || n < 0 || n > 512)
         throw beamrad::UsageError("--grid: '" + g + "' is not a resolution in [0, 512]");
-      bench_options.grids.push_back(n);
+      bench_options.grids.push_back(int(n));
     }
     if (!bench_max_memory.empty())
       bench_options.max_memory = beamrad::ParseMemorySize(bench_max_memory);

@@ -32,7 +32,4 @@ std::unique_ptr<Command> MakeGenCommand();
 std::unique_ptr<Command> MakeBenchCommand();
 std::unique_ptr<Command> MakeViewCommand();
 
-/// "a,b,c" → {"a", "b", "c"}.
-std::vector<std::string> SplitList(const std::string& text);
-
 }  // namespace beamrad::apps

@@ -16,26 +16,6 @@
 #include "util/error.h"
 #include "util/version.h"
 
-namespace beamrad::apps {
-
-// "a,b,c" → {"a", "b", "c"}.
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> parts;
-  std::string current;
-  for (char c : text) {
-    if (c == ',') {
-      parts.push_back(current);
-      current.clear();
-    } else {
-      current += c;
-    }
-  }
-  parts.push_back(current);
-  return parts;
-}
-
-}  // namespace beamrad::apps
-
 int main(int argc, char** argv) {
   CLI::App app{"beamrad — radiosity for architectural scenes, with occluder-beam culling"};
   app.set_version_flag("--version", std::string("beamrad ") + beamrad::Version());

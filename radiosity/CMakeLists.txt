@@ -30,7 +30,7 @@ function(beamrad_library name)
 endfunction()
 
 beamrad_library(util
-  SOURCES util/atomic_file.cpp util/data_paths.cpp util/progress.cpp util/version.cpp
+  SOURCES util/atomic_file.cpp util/data_paths.cpp util/parse.cpp util/progress.cpp util/version.cpp
   PUBLIC_LINK beamrad_beams)
 target_compile_definitions(beamrad_util PUBLIC BEAMRAD_VERSION="${PROJECT_VERSION}")
 

@@ -60,6 +60,8 @@ beamrad_test_area(render
   render_test.cpp)
 beamrad_test_area(robustness
   robustness_test.cpp)
+beamrad_test_area(util
+  parse_test.cpp)
 beamrad_test_area(validation
   room_direct_test.cpp)
 beamrad_test_area(workplane

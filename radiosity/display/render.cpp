@@ -23,6 +23,7 @@
 #include "beams/view_pyramid.h"
 #include "beams/voxel_grid.h"
 #include "util/error.h"
+#include "util/parse.h"
 
 namespace beamrad {
 namespace {
@@ -944,13 +945,9 @@ namespace {
 std::vector<double> ParseNumberList(const std::string& text, const char* option,
                                     bool non_negative) {
   std::vector<double> v;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    char* end = nullptr;
-    const double d = std::strtod(item.c_str(), &end);
-    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(d) ||
-        (non_negative && d < 0))
+  for (const std::string& item : SplitCommas(text)) {
+    double d = 0;
+    if (!ParseDecimal(item, &d) || (non_negative && d < 0))
       throw UsageError(std::string(option) + " '" + text + "': '" + item +
                        "' is not a finite number" + (non_negative ? " ≥ 0" : ""));
     v.push_back(d);

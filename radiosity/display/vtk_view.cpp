@@ -34,6 +34,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "display/render.h"
 #include "measure/falsecolor.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -43,25 +44,6 @@
 
 namespace beamrad {
 namespace {
-
-std::vector<double> ParseNumbers(const std::string& text, const std::string& option) {
-  std::vector<double> values;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = text.find(',', start);
-    const std::string field =
-        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    const char* begin = field.c_str();
-    char* end = nullptr;
-    const double v = std::strtod(begin, &end);
-    if (field.empty() || end != begin + field.size() || !std::isfinite(v))
-      throw UsageError(option + ": '" + field + "' is not a number (in '" + text + "')");
-    values.push_back(v);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return values;
-}
 
 void OnReaderError(vtkObject*, unsigned long, void* client, void* call) {
   auto* message = static_cast<std::string*>(client);
@@ -168,17 +150,11 @@ void Render(const ViewOptions& options, vtkPolyData* polydata, vtkDataArray* arr
 }  // namespace
 
 void ParseCamera(const std::string& text, ViewOptions* options) {
-  const std::vector<double> v = ParseNumbers(text, "--camera");
-  if (v.size() != 6 && v.size() != 9)
-    throw UsageError("--camera: expected ex,ey,ez,tx,ty,tz[,ux,uy,uz] (6 or 9 numbers), got " +
-                     std::to_string(v.size()) + " in '" + text + "'");
-  options->eye = Vec3(v[0], v[1], v[2]);
-  options->target = Vec3(v[3], v[4], v[5]);
-  options->up = v.size() == 9 ? Vec3(v[6], v[7], v[8]) : Vec3(0, 0, 1);
-  const Vec3 view = options->target - options->eye;
-  if (!(Length(view) > 0)) throw UsageError("--camera: the eye and the target are the same point");
-  if (!(Length(Cross(view, options->up)) > 1e-9 * Length(view) * Length(options->up)))
-    throw UsageError("--camera: the up vector is zero or parallel to the view direction");
+  // One --camera syntax for `solve --render` and `view` (display/render.h).
+  const Camera camera = ParseCameraSpec(text);
+  options->eye = camera.eye;
+  options->target = camera.target;
+  options->up = camera.up;
   options->camera = true;
 }
 

@@ -48,6 +48,7 @@
 #include <sstream>
 
 #include "util/error.h"
+#include "util/parse.h"
 
 namespace beamrad {
 namespace {
@@ -113,27 +114,6 @@ void ForEachLine(const std::string& text, const std::string& file, const char* k
   }
 }
 
-/// Strict decimal number (no hex, inf or nan, which tinyobjloader would misread).
-bool ParseNumber(const std::string& s, double* out) {
-  if (s.empty() || s.find_first_not_of("0123456789+-.eE") != std::string::npos) return false;
-  char* end = nullptr;
-  errno = 0;
-  double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size()) return false;
-  *out = v;
-  return errno != ERANGE && std::isfinite(v);
-}
-
-bool ParseInt(const std::string& s, long* out) {
-  if (s.empty() || s.find_first_not_of("0123456789+-") != std::string::npos) return false;
-  char* end = nullptr;
-  errno = 0;
-  long v = std::strtol(s.c_str(), &end, 10);
-  if (end != s.c_str() + s.size() || errno == ERANGE) return false;
-  *out = v;
-  return true;
-}
-
 struct MtlValues {
   Vec3 kd{0.0}, ke{0.0};
   bool has_kd = false, has_ke = false;
@@ -168,7 +148,7 @@ void ScanMtl(const std::string& path, std::map<std::string, MtlValues>* out) {
                            "supported)");
     double c[3];
     for (size_t i = 1; i < tok.size(); ++i)
-      if (!ParseNumber(tok[i], &c[i - 1]))
+      if (!ParseDecimal(tok[i], &c[i - 1]))
         throw InputError(path, line_no, key + " value '" + tok[i] + "' is not a finite number");
     if (tok.size() == 2) c[1] = c[2] = c[0];
     const Vec3 value(c[0], c[1], c[2]);
@@ -208,8 +188,8 @@ void CheckIndex(const std::string& file, int line_no, const std::string& token,
       throw InputError(file, line_no, "face vertex '" + token + "' has no vertex index");
     return;
   }
-  long idx;
-  if (!ParseInt(part, &idx)) {
+  long long idx;
+  if (!ParseInteger(part, &idx)) {
     // All digits but beyond long: a huge index, not a non-numeric one.
     if (part.find_first_not_of("0123456789+-") == std::string::npos &&
         part.find_first_of("0123456789") != std::string::npos)
@@ -251,7 +231,7 @@ ObjScan ScanObj(const std::string& path, const std::string& text) {
             "vertex has " + std::to_string(tok.size() - 1) + " coordinates (3 needed)");
       for (size_t i = 1; i < tok.size(); ++i) {
         double x;
-        if (!ParseNumber(tok[i], &x))
+        if (!ParseDecimal(tok[i], &x))
           throw InputError(path, line_no,
                            "vertex coordinate '" + tok[i] + "' is not a finite number");
       }

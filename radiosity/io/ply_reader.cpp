@@ -54,6 +54,7 @@
 #include <tuple>
 
 #include "util/error.h"
+#include "util/parse.h"
 
 namespace beamrad {
 namespace {
@@ -229,25 +230,6 @@ std::vector<std::string> SplitWhite(const std::string& line) {
   std::string t;
   while (ss >> t) out.push_back(t);
   return out;
-}
-
-bool ParseFinite(const std::string& s, double* out) {
-  if (s.empty() || s.find_first_not_of("0123456789+-.eE") != std::string::npos) return false;
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size() || !std::isfinite(v)) return false;
-  *out = v;
-  return true;
-}
-
-bool ParseInteger(const std::string& s, long long* out) {
-  if (s.empty() || s.find_first_not_of("0123456789+-") != std::string::npos) return false;
-  char* end = nullptr;
-  errno = 0;
-  const long long v = std::strtoll(s.c_str(), &end, 10);
-  if (end != s.c_str() + s.size() || errno == ERANGE) return false;
-  *out = v;
-  return true;
 }
 
 /// "'nan' is not a finite number", or "binary data ..." for unprintable bytes.
@@ -468,7 +450,7 @@ void PrecheckPly(const std::string& path) {
         double x;
         if (!p.list) {
           const std::string& s = next();
-          if (!ParseFinite(s, &x))
+          if (!ParseDecimal(s, &x))
             throw InputError(path, line_no, what + ": " + NotANumber(s, "PLY"));
           continue;
         }
@@ -486,7 +468,7 @@ void PrecheckPly(const std::string& path) {
           const std::string& v = next();
           long long index;
           if (!indices) {
-            if (!ParseFinite(v, &x))
+            if (!ParseDecimal(v, &x))
               throw InputError(path, line_no, what + ": " + NotANumber(v, "PLY"));
           } else if (!ParseInteger(v, &index)) {
             throw InputError(path, line_no,
@@ -593,7 +575,7 @@ bool ReadAsciiOff(const std::string& path, CollectingImporter* importer) {
                            " values (" + std::to_string(dims + normal + texcoords) + " needed)");
     for (size_t k = 0; k < tok.size(); ++k) {
       double v;
-      if (!ParseFinite(tok[k], &v))
+      if (!ParseDecimal(tok[k], &v))
         throw InputError(path, line_no,
                          "vertex " + std::to_string(i) + ": " + NotANumber(tok[k], "OFF"));
       if (k < 3) x[k] = v;
@@ -627,7 +609,7 @@ bool ReadAsciiOff(const std::string& path, CollectingImporter* importer) {
       long long index;
       if (static_cast<long long>(k) > n) {
         double v;
-        if (!ParseFinite(tok[k], &v))
+        if (!ParseDecimal(tok[k], &v))
           throw InputError(path, line_no, what + ": " + NotANumber(tok[k], "OFF"));
       } else if (!ParseInteger(tok[k], &index)) {
         throw InputError(path, line_no,

@@ -23,6 +23,7 @@
 #include "io/ply_reader.h"
 #include "scene/polygon.h"
 #include "util/error.h"
+#include "util/parse.h"
 
 namespace beamrad {
 namespace {
@@ -37,17 +38,6 @@ std::string Trim(const std::string& s) {
   if (b == std::string::npos) return "";
   size_t e = s.find_last_not_of(" \t\r\n");
   return s.substr(b, e - b + 1);
-}
-
-bool ParseDouble(const std::string& s, double* out) {
-  if (s.empty()) return false;
-  const char* begin = s.c_str();
-  char* end = nullptr;
-  errno = 0;
-  double v = std::strtod(begin, &end);
-  if (end != begin + s.size() || errno == ERANGE) return false;
-  *out = v;
-  return true;
 }
 
 std::string Extension(const std::string& path) {
@@ -142,7 +132,7 @@ EmitterRule ParseEmitterRule(const std::string& text_in) {
     std::string part =
         Trim(value.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
     double x;
-    if (!ParseDouble(part, &x)) throw fail("radiance '" + part + "' is not a number");
+    if (!ParseDecimal(part, &x)) throw fail("radiance '" + part + "' is not a number");
     if (!std::isfinite(x) || x < 0) throw fail("radiance must be finite and non-negative");
     ke.push_back(x);
     if (comma == std::string::npos) break;
@@ -183,7 +173,7 @@ EmitterRule ParseEmitterRule(const std::string& text_in) {
     throw fail("selector '" + selector + "' needs one of > >= < <=");
   }
   const std::string threshold = Trim(selector.substr(num));
-  if (!ParseDouble(threshold, &rule.threshold) || !std::isfinite(rule.threshold))
+  if (!ParseDecimal(threshold, &rule.threshold) || !std::isfinite(rule.threshold))
     throw fail("threshold '" + threshold + "' is not a number");
   return rule;
 }

@@ -11,6 +11,7 @@
 #include "transport/form_factor.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/parse.h"
 
 namespace beamrad {
 namespace {
@@ -65,15 +66,10 @@ std::vector<Sensor> ReadSensors(const std::string& path) {
           "expected 6 comma-separated numbers, found " + std::to_string(fields.size()));
     double values[6];
     for (int i = 0; i < 6; ++i) {
-      const char* begin = fields[i].c_str();
-      char* end = nullptr;
-      values[i] = std::strtod(begin, &end);
-      if (fields[i].empty() || end != begin + fields[i].size())
-        throw InputError(
-            path, line_number,
-            "field " + std::to_string(i + 1) + " ('" + fields[i] + "') is not a number");
-      if (!std::isfinite(values[i]))
-        throw InputError(path, line_number, "field " + std::to_string(i + 1) + " is not finite");
+      if (!ParseDecimal(fields[i], &values[i]))
+        throw InputError(path, line_number,
+                         "field " + std::to_string(i + 1) + " ('" + fields[i] +
+                             "') is not a finite decimal number");
     }
     const Vec3 normal(values[3], values[4], values[5]);
     const double len = Length(normal);

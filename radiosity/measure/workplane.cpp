@@ -10,6 +10,7 @@
 
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/parse.h"
 
 namespace beamrad {
 namespace {
@@ -68,10 +69,8 @@ std::string SurfaceName(const Scene& scene, uint32_t s) {
 }
 
 double ParseNumber(const std::string& text, const std::string& what) {
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  const double value = std::strtod(begin, &end);
-  if (text.empty() || end != begin + text.size() || !std::isfinite(value))
+  double value = 0;
+  if (!ParseDecimal(text, &value))
     throw UsageError("--workplane: " + what + " '" + text + "' is not a number");
   return value;
 }

@@ -14,6 +14,7 @@
 
 #include "beams/voxel_grid.h"
 #include "util/error.h"
+#include "util/parse.h"
 
 namespace beamrad {
 namespace {
@@ -129,7 +130,9 @@ uint64_t ParseMemorySize(const std::string& text) {
     }
     if (!unit.empty()) throw bad("unknown unit");
   }
-  const double bytes = std::strtod(number.c_str(), nullptr) * scale;
+  double value = 0;
+  if (!ParseDecimal(number, &value)) throw bad("not a size");
+  const double bytes = value * scale;
   if (!(bytes >= 1)) throw bad("must be at least 1 byte");
   if (!(bytes < 9.2e18)) throw bad("too large");
   return uint64_t(bytes);

@@ -118,6 +118,7 @@
 
 #include "scene/polygon.h"
 #include "util/error.h"
+#include "util/parse.h"
 
 namespace beamrad {
 namespace {
@@ -181,27 +182,6 @@ const glm::dmat3& XyzToRgb() {
 }
 
 // --- small parsing helpers ----------------------------------------------------
-
-/// Strict decimal number (no hex, inf or nan).
-bool ParseNumber(const std::string& s, double* out) {
-  if (s.empty() || s.find_first_not_of("0123456789+-.eE") != std::string::npos) return false;
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(v)) return false;
-  *out = v;
-  return true;
-}
-
-bool ParseInteger(const std::string& s, long* out) {
-  if (s.empty() || s.find_first_not_of("0123456789+-") != std::string::npos) return false;
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(s.c_str(), &end, 10);
-  if (end != s.c_str() + s.size() || errno == ERANGE) return false;
-  *out = v;
-  return true;
-}
 
 std::string Directory(const std::string& path) {
   const size_t slash = path.find_last_of('/');
@@ -569,7 +549,7 @@ class Reader {
   }
   double Number(const Statement& s, size_t i) const {
     double v;
-    if (!ParseNumber(s.tok[i], &v))
+    if (!ParseDecimal(s.tok[i], &v))
       Fail("'" + s.tok[0] + "' argument '" + s.tok[i] + "' is not a finite number");
     return v;
   }
@@ -708,7 +688,7 @@ class Reader {
         a[opt[2] - 'x'][opt[2] - 'x'] = -1;
       } else if (opt == "-i" || opt == "-a") {
         need(1);
-        long count;
+        long long count;
         if (!ParseInteger(s.tok[i], &count) || count < (opt == "-a" ? 1 : 0))
           Fail("transform option '" + opt + "' needs a count " + (opt == "-a" ? "≥ 1" : "≥ 0") +
                ", got '" + s.tok[i] + "'");

@@ -116,7 +116,8 @@ BenchResult RunBench(const BenchOptions& options) {
     CheckMemory(EstimateAfterMeshing(scene, mesh, memory), max_memory, options.mesh);
     const std::unique_ptr<Visibility> visibility = MakeEmbreeVisibility(scene, ray_epsilon);
     SolverOptions solver_options = options.solver;
-    solver_options.sampling.edge_inset = 2 * ray_epsilon;  // as RunSolveJob does (form_factor.h)
+    solver_options.sampling.edge_inset =
+        EdgeInset(ray_epsilon);  // as RunSolveJob does (form_factor.h)
 
     nlohmann::json scene_report;
     scene_report["scene"] = path;
@@ -137,6 +138,7 @@ BenchResult RunBench(const BenchOptions& options) {
           CullOptions cull = options.cull;
           cull.grid = grid;
           cull.ray_epsilon = ray_epsilon;
+          cull.edge_inset = EdgeInset(ray_epsilon);
           const auto start = Clock::now();
           std::unique_ptr<ShotCuller> culler = MakeShotCuller(modes[m], scene, mesh, cull, visibility.get());
           ProgressiveSolver solver(scene, mesh, *visibility, solver_options);

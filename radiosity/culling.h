@@ -14,9 +14,10 @@
 
 #include <cstdint>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include "beams/epsilon.h"
 
 namespace beamrad {
 
@@ -31,7 +32,16 @@ struct CullOptions {
   int occluders = 16;    ///< occluders (umbra beams) per shot, best first (--occluders K)
   int pyramid_max_candidates = 32;  ///< PYSHA N_max: longer candidate lists use full-scene rays
   int pyramid_min_rays = 0;         ///< PYSHA R_min: receivers needing fewer rays use full-scene rays
-  double ray_epsilon = 0;  ///< the solver's ray offset (RayEpsilon), metres
+  /// The solver's ray offset ε (RayEpsilon, beams/epsilon.h), metres: the cullers must be given
+  /// the ε of the rays they stand in for.
+  double ray_epsilon = kDefaultRayEpsilon;
+  /// The solver's SourceSamplingOptions::edge_inset (EdgeInset(ray_epsilon) in RunSolveJob):
+  /// the contact tests (docs/VISIBILITY.md) rely on source samples keeping this far from the
+  /// source's edges. It must not exceed the solver's; 0 is always safe.
+  double edge_inset = EdgeInset(kDefaultRayEpsilon);
+  /// The payoff models (the beams' adaptive umbra count, the pyramids' rests and probes); false:
+  /// every stage at full strength on every shot (tests of the verdicts).
+  bool adaptive = true;
 };
 
 class Visibility;

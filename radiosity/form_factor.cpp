@@ -112,6 +112,19 @@ double InsetShrink(const std::vector<Vec3>& polygon, double inset, Vec3* centre)
   return std::min(0.5, inset / nearest);
 }
 
+}  // namespace
+
+std::vector<Vec3> SampledRegion(const std::vector<Vec3>& polygon, double edge_inset) {
+  Vec3 centre;
+  const double shrink = InsetShrink(polygon, edge_inset, &centre);
+  std::vector<Vec3> out = polygon;
+  if (shrink > 0)
+    for (Vec3& v : out) v = centre + (1.0 - shrink) * (v - centre);
+  return out;
+}
+
+namespace {
+
 void EmitSample(SamplerContext& ctx, const SourcePiece& piece) {
   const uint64_t h = HashCombine(ctx.seed, ctx.counter++);
   double s = HashToUnit(HashMix(h));

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "beams/epsilon.h"
 #include "beams/math.h"
 
 namespace beamrad {
@@ -43,8 +44,9 @@ struct SourceSamplingOptions {
   /// source along an edge (a wall on a floor, the walls of a closed box), a
   /// sample closer to it than the shadow ray's shortening (ray_epsilon) lets
   /// the shortened ray end on the far side of that surface: light through the
-  /// junction. RunSolveJob, RunBench and the sensors use 2 × RayEpsilon.
-  double edge_inset = 0;
+  /// junction. RunSolveJob, RunBench and the sensors use EdgeInset(RayEpsilon)
+  /// (beams/epsilon.h); the default is that of the default ray epsilon.
+  double edge_inset = EdgeInset(kDefaultRayEpsilon);
 };
 
 /// Adaptive samples on a convex source (triangle or parallelogram, `polygon` of
@@ -60,6 +62,11 @@ struct SourceSamplingOptions {
 void SampleSource(const std::vector<Vec3>& polygon, const Vec3& source_normal, const Vec3& x,
                   const Vec3& n, const SourceSamplingOptions& options, uint64_t seed,
                   std::vector<SourceSample>* samples);
+
+/// The polygon SampleSource's positions all lie in for `edge_inset`: `polygon` shrunk about its
+/// vertex centroid c by the same k, v ← c + (1 − k)(v − c) (every sample is such an image of a
+/// point of the polygon). The contact tests of the cullers (docs/VISIBILITY.md) use its vertices.
+std::vector<Vec3> SampledRegion(const std::vector<Vec3>& polygon, double edge_inset);
 
 /// Wallace's disk-approximation estimate Σ_k cosθ_v cosθ_s ΔA_k/(π r_k² + ΔA_k)
 /// over the adaptive samples, all visible (tests compare it with §6).

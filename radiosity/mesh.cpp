@@ -18,7 +18,9 @@ double SceneEpsilon(const Scene& scene) {
   return std::max(1e-9, 1e-6 * scene.Bounds().Diagonal());
 }
 
-double RayEpsilon(const Scene& scene) { return std::max(1e-6, 2e-5 * scene.Bounds().Diagonal()); }
+double RayEpsilon(const Scene& scene) {
+  return RayEpsilonForDiagonal(scene.Bounds().Diagonal());
+}
 
 double ListRayMargin(const Scene& scene) {
   const AABB bounds = scene.Bounds();

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "beams/epsilon.h"
 #include "beams/math.h"
 #include "radiosity/scene.h"
 
@@ -94,9 +95,9 @@ Mesh BuildMesh(const Scene& scene, const MeshOptions& options, double ray_epsilo
 /// 1e-6 × the scene's bounding-box diagonal, at least 1e-9 m.
 double SceneEpsilon(const Scene& scene);
 
-/// The shadow-ray offset (origin nudge and shortening at the source end):
-/// 2e-5 × the scene diagonal, at least 1e-6 m — 0.2 mm for a 10 m building,
-/// well above Embree's float precision and well below any wall thickness.
+/// The shadow-ray offset ε of docs/VISIBILITY.md (origin nudge and shortening at
+/// the source end): RayEpsilonForDiagonal of the scene's diagonal (beams/epsilon.h,
+/// 2e-5 × the diagonal, at least 1e-6 m: 0.2 mm for a 10 m building).
 double RayEpsilon(const Scene& scene);
 
 /// The margin of the list ray test (beams/shaft.h SegmentHitsPiece) for this scene: about 30

@@ -95,7 +95,8 @@ std::vector<SensorReading> MeasureSensors(const Scene& scene, const Mesh& mesh,
   indirect_sampling.kappa = 0.25;
   indirect_sampling.min_depth = 0;
   indirect_sampling.max_depth = 4;
-  direct_sampling.edge_inset = indirect_sampling.edge_inset = 2 * ray_epsilon;  // form_factor.h
+  direct_sampling.edge_inset = indirect_sampling.edge_inset =
+      EdgeInset(ray_epsilon);  // form_factor.h
 
   // Reflected radiosity per element: the mean of its vertices (exact area
   // average for linear triangles and bilinear parallelograms, §1).

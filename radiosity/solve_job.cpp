@@ -266,11 +266,13 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   t = Clock::now();
   CullOptions cull_options = options.cull_options;
   cull_options.ray_epsilon = ray_epsilon;
+  cull_options.edge_inset = EdgeInset(ray_epsilon);  // the solver's, below
   std::unique_ptr<ShotCuller> culler = MakeShotCuller(options.cull, scene, mesh, cull_options, visibility.get());
   const double time_culler_setup = Seconds(t);
   t = Clock::now();
   SolverOptions solver_options = options.solver;
-  solver_options.sampling.edge_inset = 2 * ray_epsilon;  // no light through junctions (form_factor.h)
+  solver_options.sampling.edge_inset =
+      EdgeInset(ray_epsilon);  // no light through junctions (form_factor.h)
   ProgressiveSolver solver(scene, mesh, *visibility, solver_options);
   solver.SetCuller(culler.get());
   uint64_t resumed_from_shot = 0;

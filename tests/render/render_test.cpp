@@ -52,7 +52,7 @@ std::unique_ptr<Solved> Solve(Scene scene, uint64_t max_shots, double mesh_size 
   s->visibility = MakeEmbreeVisibility(s->scene, s->ray_epsilon);
   SolverOptions so;
   so.max_shots = max_shots;
-  so.sampling.edge_inset = 2 * s->ray_epsilon;
+  so.sampling.edge_inset = EdgeInset(s->ray_epsilon);
   s->solver = std::make_unique<ProgressiveSolver>(s->scene, s->mesh, *s->visibility, so);
   s->solver->Run([](const ProgressiveSolver&) {});
   return s;
@@ -61,7 +61,7 @@ std::unique_ptr<Solved> Solve(Scene scene, uint64_t max_shots, double mesh_size 
 ImageRGB Render(const Solved& s, const Camera& camera, RenderOptions options,
                 RenderStatistics* stats = nullptr, std::vector<uint8_t>* mask = nullptr) {
   options.ray_epsilon = s.ray_epsilon;
-  options.sampling.edge_inset = 2 * s.ray_epsilon;
+  options.sampling.edge_inset = EdgeInset(s.ray_epsilon);
   return RenderImage(s.scene, s.mesh, *s.solver, *s.visibility, camera, options, stats, mask);
 }
 

@@ -52,7 +52,7 @@ Solved Solve(const Scene& scene, CullMode mode, double mesh_size, double patch_s
   SolverOptions so;
   so.converge = converge;
   so.max_shots = max_shots;
-  so.sampling.edge_inset = 2 * eps;  // as RunSolveJob sets it (form_factor.h)
+  so.sampling.edge_inset = EdgeInset(eps);  // as RunSolveJob sets it (form_factor.h)
   ProgressiveSolver solver(scene, s.mesh, *visibility, so);
   solver.SetCuller(culler.get());
   solver.Run([](const ProgressiveSolver&) {});

@@ -168,7 +168,7 @@ class BeamCuller final : public ShotCuller {
     const double saved = kSavedNsPerCulledVertex * double(useful.load());
     const double cost = kNsPerVoxel * double(voxels.load()) + kNsPerPointTest * double(partial_items.load()) +
                         kNsPerUmbra * double(used);
-    if (used > 0) {
+    if (used > 0 && options_.adaptive) {
       payoff_saved_ = 0.8 * payoff_saved_ + 0.2 * saved;
       payoff_cost_ = 0.8 * payoff_cost_ + 0.2 * cost;
       if (payoff_saved_ < payoff_cost_) active_occluders_ = std::max(1, budget / 2);

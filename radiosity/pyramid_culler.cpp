@@ -17,6 +17,7 @@
 #include "beams/shaft.h"
 #include "beams/umbra.h"
 #include "beams/voxel_grid.h"
+#include "radiosity/candidate_list.h"
 
 namespace beamrad {
 namespace {
@@ -59,202 +60,6 @@ enum class GroupState : uint8_t {
   kVisible,     ///< empty candidate list
   kHidden,      ///< inside one candidate's umbra
   kList,        ///< rays against the candidate list
-};
-
-// The scene's convex pieces: convex surfaces whole, concave ones as their triangles.
-struct Piece {
-  ListPiece test;
-  std::vector<Vec3> vertices;
-  Vec3 centroid{0.0};
-  Vec3 normal{0.0};
-  double area = 0;
-  uint32_t surface = 0;
-};
-
-// The rays of one thread: candidate list of the current vertex, then the
-// scene's back end for what the list cannot decide.
-class ListVisibility final : public Visibility {
- public:
-  ListVisibility() {
-    recent_.fill(kNone);
-    sample_cache_.fill(kNone);
-  }
-
-  void Configure(const std::vector<Piece>* pieces, const std::vector<uint32_t>* surface_first_piece,
-                 const Visibility* exact, double ray_epsilon, double margin, uint64_t shot) {
-    pieces_ = pieces;
-    surface_first_piece_ = surface_first_piece;
-    exact_ = exact;
-    ray_epsilon_ = ray_epsilon;
-    margin_ = margin;
-    if (shot != shot_) {
-      shot_ = shot;
-      recent_.fill(kNone);  // last blockers are only valid for the shot they were found in
-      sample_cache_.fill(kNone);
-    }
-  }
-  /// The rays of a new vertex follow, one per source sample in the sampler's order.
-  void BeginVertex(const std::vector<uint32_t>* list) {
-    list_ = list;
-    sample_ = 0;
-  }
-
-  int verify_state_ = -1;  // debug: group state to check against the exact back end
-  bool Occluded(const Vec3& from, const Vec3& to, uint32_t target_surface) const override {
-    if (verify_state_ >= 0) {
-      const bool exact = exact_->Occluded(from, to, target_surface);
-      if (verify_state_ == 1 && exact) fprintf(stderr, "VERIFY visible-but-occluded from %.9g %.9g %.9g to %.9g %.9g %.9g\n", from.x, from.y, from.z, to.x, to.y, to.z);
-      if (verify_state_ == 2 && !exact) fprintf(stderr, "VERIFY hidden-but-visible\n");
-      if (verify_state_ == 3) {
-        const bool mine = OccludedList(from, to, target_surface);
-        if (mine != exact) fprintf(stderr, "VERIFY list mismatch mine=%d exact=%d from %.9g %.9g %.9g to %.9g %.9g %.9g\n", mine, exact, from.x, from.y, from.z, to.x, to.y, to.z);
-      }
-      return exact;
-    }
-    return OccludedList(from, to, target_surface);
-  }
-  bool OccludedList(const Vec3& from, const Vec3& to, uint32_t target_surface) const {
-    const Vec3 d = to - from;
-    const double len = Length(d);
-    if (!(len > ray_epsilon_)) {
-      if (list_) ++list_rays_;
-      return false;  // what the exact back end answers for such a segment
-    }
-    const Vec3 end = from + (1.0 - ray_epsilon_ / len) * d;
-    const ListSegment segment(from, end, len - ray_epsilon_);
-    bool ambiguous = false;
-    // Choi's last-occluder caches: the piece that blocked this source sample's ray from the
-    // previous vertex, then the thread's last blockers (the sub-list). A piece that clearly
-    // blocks the segment blocks it whether it is listed or not (and none is of the shooter's
-    // surface: Embree ignores those, and the lists never hold them), so a hit is final.
-    const size_t sample = sample_++ % kSampleSlots;
-    const uint32_t last = sample_cache_[sample];
-    if (last != kNone) {
-      const SegmentHit hit = SegmentHitsPiece(segment, (*pieces_)[last].test, margin_);
-      if (hit == SegmentHit::kHit) {
-        ++(list_ ? list_rays_ : cache_hits_);
-        return true;
-      }
-      ambiguous |= hit == SegmentHit::kAmbiguous;
-    }
-    for (uint32_t id : recent_) {
-      if (id == kNone || id == last) continue;
-      const SegmentHit hit = SegmentHitsPiece(segment, (*pieces_)[id].test, margin_);
-      if (hit == SegmentHit::kHit) {
-        sample_cache_[sample] = id;
-        ++(list_ ? list_rays_ : cache_hits_);
-        return true;
-      }
-      ambiguous |= hit == SegmentHit::kAmbiguous;
-    }
-    if (!list_) return ExactAndRemember(sample, segment, to, target_surface);
-    for (uint32_t id : *list_) {
-      if (id == last || std::find(recent_.begin(), recent_.end(), id) != recent_.end()) continue;
-      const SegmentHit hit = SegmentHitsPiece(segment, (*pieces_)[id].test, margin_);
-      if (hit == SegmentHit::kHit) {
-        Remember(sample, id);
-        ++list_rays_;
-        return true;
-      }
-      ambiguous |= hit == SegmentHit::kAmbiguous;
-    }
-    if (ambiguous) {
-      ++ambiguous_rays_;
-      return ExactAndRemember(sample, segment, to, target_surface);
-    }
-    ++list_rays_;
-    return false;
-  }
-  /// Does one cached blocker hide the whole `shooter` from `origin`? The source points whose
-  /// segment from `origin` crosses a convex piece form a convex set (origin + t·(p − origin),
-  /// p in the piece, t ≥ 1), so the shooter's vertices decide, with the list test's margin kept
-  /// for every ray to a point of the shooter: the crossing points of those rays lie in the hull
-  /// of the vertices' crossings, so their in-plane distance e to the piece's edges is at least
-  /// the vertices' smallest, and sin θ (ray to plane) is at least the vertices' smallest too
-  /// (a positive affine function over a convex one is quasi-concave); the test asks
-  /// min e · min sin θ > margin, as SegmentHitsPiece asks e · sin θ > margin of one ray. Every
-  /// vertex must also lie beyond the piece's plane by more than ray_epsilon + margin, so the
-  /// solver's shortened rays cross it too. Then every ray of the vertex is blocked: F = 0, what
-  /// the rays would find, without sampling the shooter.
-  bool HidesShooter(const Vec3& origin, const std::vector<Vec3>& shooter) const {
-    // The first sample's last blocker and the newest of the sub-list (trying more costs more in
-    // the vertices they do not hide than it saves in those they do, on the random cubes).
-    const uint32_t newest = recent_[(next_slot_ + recent_.size() - 1) % recent_.size()];
-    for (const uint32_t id : {sample_cache_[0], newest}) {
-      if (id != kNone && PieceHidesShooter((*pieces_)[id].test, origin, shooter)) return true;
-      if (newest == sample_cache_[0]) break;
-    }
-    return false;
-  }
-
-  std::string Name() const override { return "candidate-list"; }
-
-  mutable uint64_t list_rays_ = 0, embree_rays_ = 0, ambiguous_rays_ = 0, cache_hits_ = 0;
-  mutable uint64_t embree_blocked_ = 0, cache_hidden_ = 0;
-
- private:
-  static constexpr uint32_t kNone = 0xFFFFFFFFu;
-
-  static constexpr size_t kSampleSlots = 16;
-
-  bool PieceHidesShooter(const ListPiece& piece, const Vec3& origin,
-                         const std::vector<Vec3>& shooter) const {
-    const double side = piece.plane.Eval(origin);
-    if (!(std::fabs(side) > margin_)) return false;
-    double smallest_e = INFINITY, smallest_sine = INFINITY;
-    for (const Vec3& v : shooter) {
-      const double dv = piece.plane.Eval(v);
-      const double beyond = side > 0 ? -dv : dv;
-      if (!(beyond > ray_epsilon_ + margin_)) return false;
-      const Vec3 d = v - origin;
-      const double t = side / (side - dv);
-      const Vec3 p = origin + t * d;
-      for (const Plane& edge : piece.edges) {
-        smallest_e = std::min(smallest_e, edge.Eval(p));
-        if (!(smallest_e > 0)) return false;
-      }
-      smallest_sine = std::min(smallest_sine, std::fabs(side - dv) / Length(d));
-    }
-    return smallest_e * smallest_sine > margin_;
-  }
-  static constexpr size_t kSubListSize = 4;
-
-  // A new blocker of source sample `sample`: its last occluder, and into the sub-list by true
-  // round robin.
-  void Remember(size_t sample, uint32_t id) const {
-    sample_cache_[sample] = id;
-    recent_[next_slot_] = id;
-    next_slot_ = (next_slot_ + 1) % recent_.size();
-  }
-  // The exact back end's answer; the piece that blocked it (one of the blocker surface's pieces
-  // that clearly crosses [from, end]) goes into the cache.
-  bool ExactAndRemember(size_t sample, const ListSegment& segment, const Vec3& to,
-                        uint32_t target_surface) const {
-    const Vec3& from = segment.a;
-    ++embree_rays_;
-    uint32_t blocker = Visibility::kNoSurface;
-    const bool occluded = exact_->OccludedBy(from, to, target_surface, &blocker);
-    embree_blocked_ += occluded;
-    const std::vector<uint32_t>& first = *surface_first_piece_;
-    if (occluded && size_t(blocker) + 1 < first.size()) {  // kNoSurface is never below it
-      for (uint32_t id = first[blocker]; id < first[blocker + 1]; ++id)
-        if (SegmentHitsPiece(segment, (*pieces_)[id].test, margin_) == SegmentHit::kHit) {
-          Remember(sample, id);
-          break;
-        }
-    }
-    return occluded;
-  }
-  const std::vector<Piece>* pieces_ = nullptr;
-  const std::vector<uint32_t>* surface_first_piece_ = nullptr;  ///< see PyramidCuller's
-  const Visibility* exact_ = nullptr;
-  const std::vector<uint32_t>* list_ = nullptr;
-  double ray_epsilon_ = 0, margin_ = 0;
-  uint64_t shot_ = ~uint64_t(0);
-  mutable std::array<uint32_t, kSubListSize> recent_;
-  mutable std::array<uint32_t, kSampleSlots> sample_cache_;
-  mutable size_t sample_ = 0;  ///< index of the vertex's next ray (its source sample)
-  mutable size_t next_slot_ = 0;
 };
 
 struct ThreadScratch {
@@ -321,31 +126,9 @@ class PyramidCuller final : public ShotCuller {
     const AABB bounds = scene.Bounds();
     margin_ = ListRayMargin(scene);
 
-    surface_first_piece_.assign(scene.surfaces.size() + 1, 0);
-    ForEachConvexPiece(scene, [&](uint32_t s, const std::vector<Vec3>& vertices) {
-      Piece p;
-      if (!MakeListPiece(vertices, &p.test)) return;
-      p.area = PolygonArea(vertices);
-      p.centroid = PolygonCentroidOfVertices(vertices);
-      p.normal = scene.surfaces[s].normal;
-      p.surface = s;
-      p.vertices = vertices;
-      pieces_.push_back(std::move(p));
-      surface_first_piece_[s + 1] = uint32_t(pieces_.size());
-    });
-    // Surfaces without pieces own empty ranges (ForEachConvexPiece visits them in order).
-    for (size_t s = 1; s < surface_first_piece_.size(); ++s)
-      surface_first_piece_[s] = std::max(surface_first_piece_[s], surface_first_piece_[s - 1]);
-    for (const Piece& p : pieces_) {
-      sphere_center_.push_back(p.test.bounds.Center());
-      sphere_radius_.push_back(0.5 * p.test.bounds.Diagonal());
-    }
     AABB box = bounds;
     for (const MeshVertex& v : mesh.vertices) box.Extend(v.ray_origin);
-    const Vec3 pad(std::max(1e-6, 1e-6 * box.Diagonal()));
-    grid_ = VoxelGrid(AABB{box.lo - pad, box.hi + pad});
-    for (uint32_t i = 0; i < pieces_.size(); ++i) grid_.Add(i, pieces_[i].test.bounds);
-    grid_.Build(options.grid);
+    pieces_.Build(scene, box, options.grid, margin_);
 
     // Each vertex belongs to the first patch (in element order) that uses it.
     vertex_group_.assign(mesh.vertices.size(), UINT32_MAX);
@@ -376,7 +159,6 @@ class PyramidCuller final : public ShotCuller {
     surface_list_ok_.assign(scene.surfaces.size(), 0);
     group_state_.assign(mesh.patches.size(), GroupState::kEmbree);
     group_list_.resize(mesh.patches.size());
-    umbrae_.resize(pieces_.size());
   }
 
   void BeginShot(uint32_t shooter_patch, uint64_t shot) override {
@@ -393,24 +175,19 @@ class PyramidCuller final : public ShotCuller {
       --rest_shots_;
       ++shots_resting_;
       std::fill(group_state_.begin(), group_state_.end(), GroupState::kEmbree);
-      for (ListVisibility& lv : lists_)
-        lv.Configure(&pieces_, &surface_first_piece_, &exact_, options_.ray_epsilon, margin_, shot);
+      for (ListRays& lv : lists_) lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot);
       time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       return;
     }
     // A measuring shot after a rest (and the first shot) is a probe: only the surfaces with
     // index ≡ shot (mod kProbeStride) and their patches get shafts, the rest go to Embree.
     const bool probe = probe_;
-    // Umbrae of this shot are built on demand, once each (the mutexes are per shot).
-    for (uint32_t id : umbra_ids_) {
-      umbrae_[id].reset();
-    }
-    umbra_ids_.clear();
-    umbra_flags_ = std::make_unique<std::once_flag[]>(pieces_.size());
+    // Umbrae of this shot are built on demand, once each.
+    umbrae_.Start(pieces_.size());
     // Which pieces may be listed this shot.
     listable_.assign(pieces_.size(), 1);
     for (uint32_t i = 0; i < pieces_.size(); ++i) {
-      const Piece& p = pieces_[i];
+      const CandidatePiece& p = pieces_[i];
       if (p.surface == shooter.surface) {
         listable_[i] = 0;
         continue;
@@ -481,7 +258,7 @@ class PyramidCuller final : public ShotCuller {
     payoff_saved_ = shots_measured_ ? 0.8 * payoff_saved_ + 0.2 * saved : saved;
     payoff_cost_ = shots_measured_ ? 0.8 * payoff_cost_ + 0.2 * cost : cost;
     ++shots_measured_;
-    if (payoff_saved_ < payoff_cost_) {
+    if (payoff_saved_ < payoff_cost_ && options_.adaptive) {
       rest_shots_ = rest_length_;
       rest_length_ = std::min(rest_length_ * 2, kMaxRestShots);  // back off while it keeps losing
       probe_ = true;  // and measure on a sample of the surfaces when the rest ends
@@ -493,8 +270,7 @@ class PyramidCuller final : public ShotCuller {
     receivers_hidden_ += hidden;
     shafts_ += shafts;
     candidates_ += candidates;
-    for (ListVisibility& lv : lists_)
-      lv.Configure(&pieces_, &surface_first_piece_, &exact_, options_.ray_epsilon, margin_, shot);
+    for (ListRays& lv : lists_) lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot);
     time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
 
@@ -507,8 +283,8 @@ class PyramidCuller final : public ShotCuller {
       if (group_state_[g] == GroupState::kHidden) return Verdict::kHidden;
     }
     // One of the thread's last blockers may hide the whole shooter from this vertex.
-    ListVisibility& lv = LocalList();
-    lv.Configure(&pieces_, &surface_first_piece_, &exact_, options_.ray_epsilon, margin_, shot_);
+    ListRays& lv = LocalList();
+    lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot_);
     if (lv.HidesShooter(mesh_.vertices[vertex].ray_origin, mesh_.patches[shooter_].polygon)) {
       ++lv.cache_hidden_;
       return Verdict::kHidden;
@@ -516,14 +292,14 @@ class PyramidCuller final : public ShotCuller {
     return Verdict::kUnknown;
   }
 
-  // Every ray of the shot goes through the thread's ListVisibility: the patch's candidate list
+  // Every ray of the shot goes through the thread's ListRays: the patch's candidate list
   // when it has one, and Choi's last-occluder cache before Embree for all of them.
   const Visibility* RayVisibility(uint32_t vertex) const override {
-    ListVisibility& lv = LocalList();
-    lv.Configure(&pieces_, &surface_first_piece_, &exact_, options_.ray_epsilon, margin_, shot_);
+    ListRays& lv = LocalList();
+    lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot_);
     const uint32_t g = vertex_group_[vertex];
     const bool listed = g != UINT32_MAX && group_state_[g] == GroupState::kList;
-    lv.BeginVertex(listed ? &group_list_[g] : nullptr);
+    lv.BeginReceiver(listed ? &group_list_[g] : nullptr);
     if (verify_) lv.verify_state_ = g == UINT32_MAX ? 0 : int(group_state_[g]);
     return &lv;
   }
@@ -532,7 +308,7 @@ class PyramidCuller final : public ShotCuller {
     if (first_) first_->AddStatistics(stats);
     uint64_t list_rays = 0, embree_rays = 0, ambiguous = 0, cache_hits = 0, embree_blocked = 0,
              cache_hidden = 0;
-    for (const ListVisibility& lv : lists_) {
+    for (const ListRays& lv : lists_) {
       cache_hits += lv.cache_hits_;
       embree_blocked += lv.embree_blocked_;
       cache_hidden += lv.cache_hidden_;
@@ -558,7 +334,7 @@ class PyramidCuller final : public ShotCuller {
     (*stats)["pyramid_pieces"] = pieces_.size();
     (*stats)["pyramid_max_candidates"] = options_.pyramid_max_candidates;
     (*stats)["pyramid_min_rays"] = options_.pyramid_min_rays;
-    const auto& r = grid_.resolution();
+    const auto& r = pieces_.grid().resolution();
     (*stats)["pyramid_grid_resolution"] = nlohmann::json::array({r[0], r[1], r[2]});
   }
 
@@ -568,12 +344,12 @@ class PyramidCuller final : public ShotCuller {
     return !probe || s % kProbeStride == shot % kProbeStride;
   }
 
-  // The calling thread's ListVisibility. tbb's local() hashes the thread id; two lookups a
+  // The calling thread's ListRays. tbb's local() hashes the thread id; two lookups a
   // vertex-shot cost a few percent of a shadow-heavy solve, so each thread keeps its pointer,
   // keyed by this culler's serial number (never reused, unlike an address).
-  ListVisibility& LocalList() const {
+  ListRays& LocalList() const {
     thread_local uint64_t owner = 0;
-    thread_local ListVisibility* list = nullptr;
+    thread_local ListRays* list = nullptr;
     if (owner != serial_) {
       list = &lists_.local();
       owner = serial_;
@@ -606,40 +382,22 @@ class PyramidCuller final : public ShotCuller {
     return shooter_in_front;
   }
 
-  // Piece `id` not proven outside `shaft`: box, bounding sphere (one dot product
-  // a plane, early exit), then the vertices.
-  bool MayTouch(uint32_t id, const Shaft& shaft) const {
-    const Piece& p = pieces_[id];
-    return MayTouchShaft(shaft, p.test.bounds, sphere_center_[id], sphere_radius_[id], p.vertices);
-  }
+  bool MayTouch(uint32_t id, const Shaft& shaft) const { return pieces_.MayTouch(id, shaft); }
 
   // Pieces of the grid not proven outside `shaft` (voxels first), appended to
   // `out`; false when more than `limit` were found (the list is then useless).
   bool GridCandidates(const Shaft& shaft, bool list_coplanar, size_t limit, ThreadScratch* scratch,
                       std::vector<uint32_t>* out) const {
-    scratch->mailbox.NextBeam();
-    bool too_many = false;
-    grid_.ForEachVoxelInBoundedPolytope(shaft.polytope, shaft.bounds, 0, [&](uint32_t voxel, bool) {
-      if (too_many) return;
-      for (uint32_t id : grid_.Items(voxel)) {
-        if (!scratch->mailbox.FirstVisit(id) || !listable_[id]) continue;
-        if (listable_[id] == kCoplanar && !list_coplanar) continue;
-        ++scratch->items;
-        if (!MayTouch(id, shaft)) continue;
-        out->push_back(id);
-        if (out->size() > limit) {
-          too_many = true;
-          return;
-        }
-      }
-    });
-    return !too_many;
+    return pieces_.Collect(
+        shaft, limit, &scratch->mailbox, &scratch->items,
+        [&](uint32_t id) { return listable_[id] && (listable_[id] != kCoplanar || list_coplanar); },
+        out);
   }
 
   // Sort key of Choi's shadow form factor f = (A/d)|N·P| (negated: ascending
   // order puts the largest f first).
   double ShadowFormFactorKey(uint32_t id, const Patch& shooter, const Shaft& shaft) const {
-    const Piece& p = pieces_[id];
+    const CandidatePiece& p = pieces_[id];
     const double d = std::max(Length(p.centroid - shooter.centroid), 1e-12);
     return -ChoiShadowFactor(p.area, d, p.normal, shaft.axis);
   }
@@ -783,16 +541,13 @@ class PyramidCuller final : public ShotCuller {
   // when degenerate or when the piece is too close to the shooter's plane for
   // the rays' shortened ends, as in the beam culler).
   const ConvexPolytope* Umbra(uint32_t id, const Patch& shooter) {
-    std::call_once(umbra_flags_[id], [&] {
-      const Piece& p = pieces_[id];
+    return umbrae_.Get(id, [&]() -> std::optional<ConvexPolytope> {
+      const CandidatePiece& p = pieces_[id];
       const Plane plane{p.normal, -Dot(p.normal, p.vertices[0])};
       for (const Vec3& y : shooter.polygon)
-        if (std::fabs(plane.Eval(y)) <= 4 * options_.ray_epsilon) return;
-      umbrae_[id] = BuildUmbra(shooter.polygon, p.vertices, plane_epsilon_);
-      std::lock_guard<std::mutex> lock(umbra_ids_mutex_);
-      umbra_ids_.push_back(id);
+        if (std::fabs(plane.Eval(y)) <= 4 * options_.ray_epsilon) return std::nullopt;
+      return BuildUmbra(shooter.polygon, p.vertices, plane_epsilon_);
     });
-    return umbrae_[id] ? &*umbrae_[id] : nullptr;
   }
 
   const Scene& scene_;
@@ -801,11 +556,7 @@ class PyramidCuller final : public ShotCuller {
   CullOptions options_;
   std::unique_ptr<ShotCuller> first_;
   double plane_epsilon_ = 0, inside_epsilon_ = 0, margin_ = 0;
-  std::vector<Piece> pieces_;
-  std::vector<uint32_t> surface_first_piece_;  ///< surface s owns pieces [first[s], first[s+1])
-  std::vector<Vec3> sphere_center_;     ///< bounding sphere of each piece (its box's)
-  std::vector<double> sphere_radius_;
-  VoxelGrid grid_;
+  CandidatePieces pieces_;  ///< the scene's convex pieces and their voxel grid
   std::vector<uint32_t> vertex_group_;
   std::vector<std::vector<uint32_t>> group_vertices_;
   std::vector<GroupState> group_state_;
@@ -815,12 +566,9 @@ class PyramidCuller final : public ShotCuller {
   std::vector<std::vector<uint32_t>> surface_top_;            ///< their largest-f few, best first
   std::vector<uint8_t> surface_list_ok_;
   std::vector<uint8_t> listable_;
-  std::vector<std::optional<ConvexPolytope>> umbrae_;
-  std::unique_ptr<std::once_flag[]> umbra_flags_;
-  std::vector<uint32_t> umbra_ids_;
-  std::mutex umbra_ids_mutex_;
+  UmbraCache umbrae_;  ///< this shot's umbrae, by piece
   tbb::enumerable_thread_specific<ThreadScratch> scratch_;
-  mutable tbb::enumerable_thread_specific<ListVisibility> lists_;
+  mutable tbb::enumerable_thread_specific<ListRays> lists_{ListRays(/*occluder_cache=*/true)};
   const uint64_t serial_ = NextSerial();
   uint64_t shot_ = 0;
   uint32_t shooter_ = 0;
@@ -829,7 +577,7 @@ class PyramidCuller final : public ShotCuller {
   uint64_t surface_shafts_this_shot_ = 0, shots_measured_ = 0, shots_resting_ = 0;
   double payoff_saved_ = 0, payoff_cost_ = 0;
   int rest_shots_ = 0, rest_length_ = kRestShots;
-  bool probe_ = true;
+  bool probe_ = options_.adaptive;
   double time_s_ = 0;
 };
 

@@ -22,6 +22,7 @@
 #include "beams/umbra.h"
 #include "beams/view_pyramid.h"
 #include "beams/voxel_grid.h"
+#include "radiosity/candidate_list.h"
 #include "radiosity/error.h"
 
 namespace beamrad {
@@ -34,15 +35,6 @@ constexpr size_t kShadowListLimit = 64;
 constexpr size_t kUmbraCandidates = 2;
 // Largest (emitter, piece) table of cached umbrae.
 constexpr size_t kUmbraCacheLimit = size_t(1) << 22;
-
-// The scene's convex pieces: convex surfaces whole, concave ones as their triangles.
-struct Piece {
-  ListPiece test;
-  std::vector<Vec3> vertices;
-  Vec3 centroid{0.0}, sphere_center{0.0};
-  double sphere_radius = 0, area = 0;
-  uint32_t surface = 0;
-};
 
 struct Emitter {
   uint32_t piece = 0, surface = 0;
@@ -65,48 +57,6 @@ struct EmitterState {
   std::vector<uint32_t> list;  ///< candidates, largest Choi f first
 };
 using ShadowStates = std::vector<EmitterState>;
-
-// Shadow rays of one thread: the candidate list of the current (region, emitter), then the
-// scene's back end for what the list cannot decide with its margin (as the pyramid culler does).
-class ListRays final : public Visibility {
- public:
-  void Configure(const std::vector<Piece>* pieces, const Visibility* exact, double ray_epsilon,
-                 double margin) {
-    pieces_ = pieces;
-    exact_ = exact;
-    ray_epsilon_ = ray_epsilon;
-    margin_ = margin;
-  }
-  void Use(const std::vector<uint32_t>* list) { list_ = list; }
-  bool Occluded(const Vec3& from, const Vec3& to, uint32_t target_surface) const override {
-    ++rays_;
-    if (!list_) {
-      ++embree_;
-      return exact_->Occluded(from, to, target_surface);
-    }
-    const Vec3 d = to - from;
-    const double len = Length(d);
-    if (!(len > ray_epsilon_)) return false;
-    const Vec3 end = from + (1.0 - ray_epsilon_ / len) * d;
-    bool ambiguous = false;
-    for (uint32_t id : *list_) {
-      const SegmentHit hit = SegmentHitsPiece(from, end, (*pieces_)[id].test, margin_);
-      if (hit == SegmentHit::kHit) return true;
-      ambiguous |= hit == SegmentHit::kAmbiguous;
-    }
-    if (!ambiguous) return false;
-    ++embree_;
-    return exact_->Occluded(from, to, target_surface);
-  }
-  std::string Name() const override { return "render-list"; }
-  mutable uint64_t rays_ = 0, embree_ = 0;
-
- private:
-  const std::vector<Piece>* pieces_ = nullptr;
-  const Visibility* exact_ = nullptr;
-  const std::vector<uint32_t>* list_ = nullptr;
-  double ray_epsilon_ = 0, margin_ = 0;
-};
 
 // Point location of a visible point in its surface's elements, for the interpolated indirect
 // irradiance: per surface a 2-D bin grid in the surface's plane.
@@ -320,40 +270,25 @@ class Renderer {
     half_h_ = std::tan(0.5 * camera.fov_deg * M_PI / 180.0);
     half_w_ = half_h_ * double(options.width) / double(options.height);
 
-    ForEachConvexPiece(scene, [&](uint32_t s, const std::vector<Vec3>& vertices) {
-      Piece p;
-      if (!MakeListPiece(vertices, &p.test)) return;
-      p.area = PolygonArea(vertices);
-      p.centroid = PolygonCentroidOfVertices(vertices);
-      p.sphere_center = p.test.bounds.Center();
-      p.sphere_radius = 0.5 * p.test.bounds.Diagonal();
-      p.surface = s;
-      p.vertices = vertices;
-      const Material& m = scene.materials[scene.surfaces[s].material];
-      if (m.IsEmitter()) {
-        Emitter e;
-        e.piece = uint32_t(pieces_.size());
-        e.surface = s;
-        e.polygon = p.vertices;
-        e.centroid = p.centroid;
-        e.normal = scene.surfaces[s].normal;
-        Plane::FromPointNormal(e.centroid, e.normal, &e.plane);
-        e.exitance = m.Exitance();
-        emitters_.push_back(std::move(e));
-      }
-      pieces_.push_back(std::move(p));
-    });
-    AABB box = bounds;
-    const Vec3 pad(std::max(1e-6, 1e-6 * box.Diagonal()));
-    grid_ = VoxelGrid(AABB{box.lo - pad, box.hi + pad});
-    for (uint32_t i = 0; i < pieces_.size(); ++i) grid_.Add(i, pieces_[i].test.bounds);
-    grid_.Build(options.grid);
+    pieces_.Build(scene, bounds, options.grid, margin_);
+    for (uint32_t i = 0; i < pieces_.size(); ++i) {
+      const CandidatePiece& p = pieces_[i];
+      const Material& m = scene.materials[scene.surfaces[p.surface].material];
+      if (!m.IsEmitter()) continue;
+      Emitter e;
+      e.piece = i;
+      e.surface = p.surface;
+      e.polygon = p.vertices;
+      e.centroid = p.centroid;
+      e.normal = scene.surfaces[p.surface].normal;
+      Plane::FromPointNormal(e.centroid, e.normal, &e.plane);
+      e.exitance = m.Exitance();
+      emitters_.push_back(std::move(e));
+    }
     // Umbrae are cached per (emitter, piece) pair when that table is small enough (4 M pairs,
     // about 50 MB); beyond it each is built when needed.
-    if (emitters_.size() * pieces_.size() <= kUmbraCacheLimit) {
-      umbra_once_ = std::make_unique<std::once_flag[]>(emitters_.size() * pieces_.size());
-      umbrae_.resize(emitters_.size() * pieces_.size());
-    }
+    if (emitters_.size() * pieces_.size() <= kUmbraCacheLimit)
+      umbrae_.Start(emitters_.size() * pieces_.size());
     if (options.mode == RenderMode::kSupersample) intersector_ = MakeEmbreeIntersector(scene);
     penumbra_sampling_ = options.sampling;
     if (options.mode == RenderMode::kBeams && options.penumbra_refine > 0) {
@@ -384,7 +319,7 @@ class Renderer {
                       [&](const tbb::blocked_range<int>& range) {
                         ThreadScratch& local = scratch.local();
                         local.mailbox.Resize(pieces_.size());
-                        local.rays.Configure(&pieces_, &visibility_, ray_epsilon_, margin_);
+                        local.rays.Configure(&pieces_, &visibility_, ray_epsilon_);
                         for (int tile = range.begin(); tile != range.end(); ++tile) {
                           const int px0 = cx0 + (tile % tiles_x) * kTilePixels,
                                     py0 = cy0 + (tile / tiles_x) * kTilePixels;
@@ -409,7 +344,7 @@ class Renderer {
       total.candidates_total += local.stats.candidates_total;
       total.tiles += local.stats.tiles;
       total.shadow_rays += local.rays.rays_;
-      total.shadow_rays_embree += local.rays.embree_;
+      total.shadow_rays_embree += local.rays.embree_rays_;
     }
     total.pixels = uint64_t(cx1 - cx0) * uint64_t(cy1 - cy0);
     for (uint8_t u : uniform_) total.pixels_uniform += u;
@@ -455,10 +390,10 @@ class Renderer {
       } else {
         const Visibility* vis = &visibility_;
         if (states) {
-          local->rays.Use((*states)[k].embree ? nullptr : &(*states)[k].list);
+          local->rays.BeginReceiver((*states)[k].embree ? nullptr : &(*states)[k].list);
           vis = &local->rays;
         } else {
-          local->rays.Use(nullptr);
+          local->rays.BeginReceiver(nullptr);
           vis = &local->rays;  // counts the rays; forwards every one to the scene's back end
         }
         uint64_t rays = 0;
@@ -491,7 +426,7 @@ class Renderer {
   bool InUmbra(size_t emitter, uint32_t piece, const std::vector<Vec3>& quad) {
     std::optional<ConvexPolytope> built;
     const ConvexPolytope* umbra = nullptr;
-    if (umbra_once_) {
+    if (umbrae_.slots()) {
       umbra = Umbra(emitter, piece);
     } else {
       built = BuildUmbra(emitters_[emitter].polygon, pieces_[piece].vertices, plane_eps_);
@@ -504,17 +439,9 @@ class Renderer {
   }
 
   const ConvexPolytope* Umbra(size_t emitter, uint32_t piece) {
-    const size_t slot = emitter * pieces_.size() + piece;
-    std::call_once(umbra_once_[slot], [&] {
-      auto u = BuildUmbra(emitters_[emitter].polygon, pieces_[piece].vertices, plane_eps_);
-      if (u) umbrae_[slot] = std::make_unique<ConvexPolytope>(std::move(*u));
+    return umbrae_.Get(emitter * pieces_.size() + piece, [&] {
+      return BuildUmbra(emitters_[emitter].polygon, pieces_[piece].vertices, plane_eps_);
     });
-    return umbrae_[slot].get();
-  }
-
-  bool MayTouch(uint32_t id, const Shaft& shaft) const {
-    const Piece& p = pieces_[id];
-    return MayTouchShaft(shaft, p.test.bounds, p.sphere_center, p.sphere_radius, p.vertices);
   }
 
   // Every emitter against the section `section` (the shading points' quadrilateral on visible
@@ -555,30 +482,20 @@ class Renderer {
       // (the emitter's and the visible surface's own, pieces behind the emitter or below the
       // rays' origins).
       std::vector<uint32_t>& list = state.list;
-      bool too_many = false;
-      local->mailbox.NextBeam();
-      grid_.ForEachVoxelInBoundedPolytope(shaft.polytope, shaft.bounds, 0,
-                                          [&](uint32_t voxel, bool) {
-                                            if (too_many) return;
-                                            for (uint32_t id : grid_.Items(voxel)) {
-                                              if (!local->mailbox.FirstVisit(id)) continue;
-                                              const Piece& p = pieces_[id];
-                                              if (p.surface == s || p.surface == e.surface)
-                                                continue;
-                                              double front = -INFINITY, above = -INFINITY;
-                                              for (const Vec3& v : p.vertices) {
-                                                front = std::max(front, e.plane.Eval(v));
-                                                above = std::max(above, own.Eval(v));
-                                              }
-                                              if (front < -margin_ || above < -margin_) continue;
-                                              if (!MayTouch(id, shaft)) continue;
-                                              list.push_back(id);
-                                              if (list.size() > kShadowListLimit) {
-                                                too_many = true;
-                                                return;
-                                              }
-                                            }
-                                          });
+      uint64_t items = 0;
+      const bool too_many = !pieces_.Collect(
+          shaft, kShadowListLimit, &local->mailbox, &items,
+          [&](uint32_t id) {
+            const CandidatePiece& p = pieces_[id];
+            if (p.surface == s || p.surface == e.surface) return false;
+            double front = -INFINITY, above = -INFINITY;
+            for (const Vec3& v : p.vertices) {
+              front = std::max(front, e.plane.Eval(v));
+              above = std::max(above, own.Eval(v));
+            }
+            return !(front < -margin_ || above < -margin_);
+          },
+          &list);
       if (too_many) {
         state.light = Light::kRays;
         state.embree = true;
@@ -593,7 +510,7 @@ class Renderer {
       std::vector<std::pair<double, uint32_t>> ranked;
       ranked.reserve(list.size());
       for (uint32_t id : list) {
-        const Piece& p = pieces_[id];
+        const CandidatePiece& p = pieces_[id];
         const double d = std::max(Length(p.centroid - e.centroid), 1e-12);
         ranked.push_back({-ChoiShadowFactor(p.area, d, p.test.plane.n, shaft.axis), id});
       }
@@ -655,8 +572,9 @@ class Renderer {
       ConvexPolytope cone;
       for (const Plane& p : pyramid.side) cone.Add(p);
       local->mailbox.NextBeam();
-      grid_.ForEachVoxelInBoundedPolytope(cone, grid_.bounds(), 0, [&](uint32_t voxel, bool) {
-        for (uint32_t id : grid_.Items(voxel))
+      const VoxelGrid& grid = pieces_.grid();
+      grid.ForEachVoxelInBoundedPolytope(cone, grid.bounds(), 0, [&](uint32_t voxel, bool) {
+        for (uint32_t id : grid.Items(voxel))
           if (local->mailbox.FirstVisit(id)) candidates.push_back(id);
       });
       std::sort(candidates.begin(), candidates.end());
@@ -921,11 +839,9 @@ class Renderer {
   RenderOptions options_;
   ElementLocator locator_;
   std::unique_ptr<SurfaceIntersector> intersector_;
-  std::vector<Piece> pieces_;
+  CandidatePieces pieces_;  ///< the scene's convex pieces and their voxel grid
   std::vector<Emitter> emitters_;
-  VoxelGrid grid_;
-  std::unique_ptr<std::once_flag[]> umbra_once_;
-  std::vector<std::unique_ptr<ConvexPolytope>> umbrae_;
+  UmbraCache umbrae_;  ///< per (emitter, piece) when the table is small enough (no slots otherwise)
   SourceSamplingOptions penumbra_sampling_;
   int leaves_ = 8;
   double plane_eps_ = 0, ray_epsilon_ = 0, inside_eps_ = 0, margin_ = 0;

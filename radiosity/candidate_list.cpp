@@ -49,6 +49,52 @@ bool CandidatePieces::Separated(uint32_t id, const std::vector<Vec3>& a,
   return side != 0;
 }
 
+bool CandidatePieces::Separated(uint32_t id, const std::vector<Vec3>& a, const Vec3& b) const {
+  const CandidatePiece& p = pieces_[id];
+  const double gap = margin_ + p.flatness;
+  const double sb = p.test.plane.Eval(b);
+  const int side = sb > gap ? 1 : sb < -gap ? -1 : 0;
+  if (side == 0) return false;
+  for (const Vec3& x : a) {
+    const double s = p.test.plane.Eval(x);
+    if (side > 0 ? !(s > gap) : !(s < -gap)) return false;
+  }
+  return true;
+}
+
+void SourcePlaneRule::Start(const std::vector<Vec3>& polygon, const Plane& plane,
+                            const std::vector<Vec3>& region, double ray_epsilon, double margin) {
+  ray_epsilon_ = ray_epsilon;
+  margin_ = margin;
+  edge_point_.clear();
+  edge_inward_.clear();
+  inset_ = INFINITY;
+  const Vec3 c = PolygonCentroidOfVertices(polygon);
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    const Vec3& a = polygon[i];
+    const Vec3 m = Cross(plane.n, polygon[(i + 1) % polygon.size()] - a);
+    if (!(Length(m) > 0)) continue;
+    const Vec3 inward = Dot(m, c - a) > 0 ? Normalize(m) : -Normalize(m);
+    edge_point_.push_back(a);
+    edge_inward_.push_back(inward);
+    for (const Vec3& y : region) inset_ = std::min(inset_, Dot(inward, y - a));
+  }
+  if (edge_point_.size() < 3 || !std::isfinite(inset_)) inset_ = 0;
+}
+
+bool SourcePlaneRule::Beside(const CandidatePiece& p) const {
+  for (size_t i = 0; i < edge_point_.size(); ++i) {
+    bool beyond = true;
+    for (const Vec3& v : p.vertices)
+      if (!(Dot(edge_inward_[i], v - edge_point_[i]) <= margin_)) {
+        beyond = false;
+        break;
+      }
+    if (beyond) return true;
+  }
+  return false;
+}
+
 bool ListRays::Occluded(const Vec3& from, const Vec3& to, uint32_t target_surface) const {
   if (verify_state_ >= 0) {
     const bool exact = exact_->Occluded(from, to, target_surface);

@@ -21,10 +21,10 @@
 // keep a piece that cannot block such a segment, never drop one that can: the rays that a
 // verdict replaces would have found what the verdict says.
 //
-// Contact (docs/VISIBILITY.md §"Contact"). Surfaces in architectural models touch: a wall stands
-// on the floor, a partition meets a wall, a luminaire is set flush into a cut ceiling. A piece
-// touching a shaft only along its boundary is no blocker, but the strict outside test of a shaft
-// (every vertex beyond one plane by more than 0) keeps it. Two exact rules drop it:
+// Contact (docs/VISIBILITY.md). Surfaces in architectural models touch: a wall stands on the
+// floor, a partition meets a wall, a luminaire is set flush into a cut ceiling. A piece touching
+// a shaft only along its boundary is no blocker, but the strict outside test of a shaft (every
+// vertex beyond one plane by more than 0) keeps it. Three exact rules drop it:
 //   (1) Separation by the piece's own plane. Every segment the solver casts for a (receiver,
 //       source) pair runs from a ray origin o to a point y' on [o, y], y a source sample, so it
 //       lies in the convex hull of the ray origins and of the polygon the samples come from
@@ -37,21 +37,31 @@
 //       off the wall's plane), coplanar neighbours of the receiver, a wall that shares an edge
 //       with the source (the samples keep 2ε from that edge), and a piece lying in the plane
 //       through a receiver edge and a source edge.
-//   (2) The source's plane, closed. A piece with every vertex within the scene epsilon τ in front
-//       of the source's plane, or behind it: every cast segment ends ε·cosθ in front of that
-//       plane (θ at the source, cosθ ≥ the bound h_min / r_max over the receiver points), and
-//       starts farther, so it stays ε·cosθ − τ off the piece; the callers drop such pieces when
-//       that exceeds 16 margins (the ceiling around a flush luminaire, the floor around a
-//       shooting floor patch) and keep them otherwise (grazing rays).
+//   (2) The source's plane, closed. A piece with every vertex at most `front` in front of the
+//       source's plane, or behind it: every cast segment ends ε·cosθ in front of that plane (θ at
+//       the source; cosθ ≥ the bound h_min / r_max over the receiver points, SourceCosineBound)
+//       and starts farther, so it stays ε·cosθ − front off the piece; the piece is dropped when
+//       that exceeds the list margin. Where the rays graze the plane more steeply, a piece lying
+//       in it beside the source (beyond one of its edge lines) is still out of reach while
+//       tanθ < (inset − 2·margin) / (front⁺ + margin): the ray's end is `inset` inside the
+//       source's edges in the plane and climbs away from the plane as it leaves the source
+//       (SourcePlaneRule). This drops the ceiling around a flush luminaire and the floor around
+//       a shooting floor patch, except for the steepest rays (they go to the list and Embree).
+//   (3) Shafts on the segments' end points. The shafts are built on the polygon the samples lie
+//       in and on the tightest polygon with the receiver patch's edge directions that holds its
+//       ray origins (their nudge keeps it off the patch's edges), so a piece that touches the
+//       receiver or the source only along an edge lies strictly outside it.
 // Why not the closed rule on every face of the shaft: the shaft is built on the ray origins, so
 // its faces through the receiver pass through origins, and a segment from such an origin runs
 // within τ of that face for a length of up to τ / sin of its angle to it: a piece lying in that
 // face near the origin can be crossed. The closed half-space test is exact only where the rays
-// cannot reach the face, which is the source's plane (2); elsewhere (1) proves the separation
-// with the points the rays actually start from and end at.
+// cannot reach the face, which is the source's plane (2); elsewhere (1) and (3) prove the
+// separation with the points the rays actually start from and end at.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <memory>
@@ -63,6 +73,7 @@
 #include "beams/polytope.h"
 #include "beams/shaft.h"
 #include "beams/voxel_grid.h"
+#include "radiosity/form_factor.h"
 #include "radiosity/scene.h"
 #include "radiosity/visibility.h"
 
@@ -106,6 +117,8 @@ class CandidatePieces {
   /// side of piece `id`'s plane by more than margin + flatness (then no segment between points of
   /// their hull can cross the piece, even within the exact back end's rounding).
   bool Separated(uint32_t id, const std::vector<Vec3>& a, const std::vector<Vec3>& b) const;
+  /// Separated() with `b` one point.
+  bool Separated(uint32_t id, const std::vector<Vec3>& a, const Vec3& b) const;
 
   /// The pieces of the voxels the shaft's bounded polytope touches, each once (`mailbox`, sized
   /// for size()), that `keep(id)` accepts, MayTouch does not reject and `contact(id)` does not
@@ -144,6 +157,49 @@ class CandidatePieces {
   std::vector<uint32_t> surface_first_piece_;
   VoxelGrid grid_;
   double margin_ = 0;
+};
+
+/// Contact rule (2) of the file comment: a lower bound of cosθ at the source over the rays from
+/// the points of `receivers` (the hull of the ray origins) to `source`: min height over the
+/// source's plane / max distance to the source (height is linear and distance convex, so the
+/// vertices suffice).
+inline double SourceCosineBound(const std::vector<Vec3>& receivers, const std::vector<Vec3>& source,
+                                const Plane& source_plane) {
+  double h = INFINITY, r = 0;
+  for (const Vec3& o : receivers) {
+    h = std::min(h, source_plane.Eval(o));
+    for (const Vec3& y : source) r = std::max(r, LengthSquared(y - o));
+  }
+  return std::max(h, 0.0) / std::max(std::sqrt(r), 1e-300);
+}
+/// Rule (2) of the file comment, and its refinement for pieces in the source's plane beside the source (the ceiling around a
+/// flush luminaire): a ray ends at y − ε·d, y a sample at least `inset` (in the plane) inside
+/// every edge of the source. A point q = y − s·d (s ≥ ε) of the segment is s·cosθ above the
+/// plane and s·sinθ from y in the plane. To come within the margin of a piece whose vertices lie
+/// at most `front` above the plane and beyond one edge line of the source (within the margin),
+/// q needs s·cosθ ≤ front⁺ + margin and s·sinθ ≥ inset − 2·margin, so tanθ ≥ (inset − 2·margin) /
+/// (front⁺ + margin). Rays less steep than that cannot reach the piece, however close to the
+/// plane their end lies.
+class SourcePlaneRule {
+ public:
+  /// The source polygon (convex), its plane (unit normal towards the receivers) and the region
+  /// its samples lie in (SampledRegion).
+  void Start(const std::vector<Vec3>& polygon, const Plane& plane, const std::vector<Vec3>& region,
+             double ray_epsilon, double margin);
+  /// Does piece `p` lie beyond one edge line of the source (within the margin)? Its front is its
+  /// vertices' largest plane value.
+  bool Beside(const CandidatePiece& p) const;
+  /// Can no ray from receivers with cosθ ≥ cos_bound reach a piece with this front (and Beside)?
+  bool Unreachable(double front, bool beside, double cos_bound) const {
+    if (front < ray_epsilon_ * cos_bound - margin_) return true;  // rule (2)
+    if (!beside || !(cos_bound > 0) || !(inset_ > 2 * margin_)) return false;
+    const double tan_max = std::sqrt(std::max(0.0, 1 - cos_bound * cos_bound)) / cos_bound;
+    return tan_max * (std::max(front, 0.0) + margin_) < inset_ - 2 * margin_;
+  }
+
+ private:
+  std::vector<Vec3> edge_point_, edge_inward_;  ///< per edge: a point and the unit inward normal
+  double inset_ = 0, ray_epsilon_ = 0, margin_ = 0;
 };
 
 /// The rays of one thread: the candidate list of the current receiver, then the scene's exact
@@ -198,6 +254,7 @@ class ListRays final : public Visibility {
   mutable uint64_t embree_blocked_ = 0;  ///< exact rays that were blocked
   mutable uint64_t cache_hidden_ = 0;    ///< receivers HidesShooter hid (counted by the caller)
   mutable uint64_t first_hidden_ = 0;    ///< receivers an earlier stage hid (counted by the caller)
+  mutable uint64_t vertex_visible_ = 0;  ///< receivers of a list seen clear (counted by the caller)
 
  private:
   static constexpr uint32_t kNone = 0xFFFFFFFFu;

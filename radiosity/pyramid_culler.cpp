@@ -69,11 +69,14 @@ struct ThreadScratch {
   uint64_t items = 0;  ///< pieces tested against a shaft (for the payoff model)
 };
 
-// The patch's polygon with each edge line pushed out just enough that every
-// ray origin is inside (origins are nudged off the patch, some into the next
-// patch), at the origins' height over the patch: a convex polygon of as few
-// vertices as the patch, where the hull of the origins would have a dozen
-// (and cost as many supporting planes). Falls back to the hull.
+// The patch's polygon with each edge line moved to the outermost ray origin
+// (origins are nudged off the patch's edges into their elements, some into the
+// next patch), at the origins' height over the patch: the tightest polygon with
+// the patch's edge directions that holds every origin, of as few vertices as the
+// patch, where the hull of the origins would have a dozen (and cost as many
+// supporting planes). Its edges keep the origins' nudge off the patch's edges, so
+// a wall standing on the patch's edge lies outside the shaft built on it (contact,
+// candidate_list.h). Falls back to the hull.
 std::vector<Vec3> EnclosingPolygon(const std::vector<Vec3>& polygon, const Vec3& n,
                                    const std::vector<Vec3>& origins) {
   if (origins.empty()) return {};
@@ -90,7 +93,7 @@ std::vector<Vec3> EnclosingPolygon(const std::vector<Vec3>& polygon, const Vec3&
     const Vec3 inward = Cross(n, edge);
     if (!(Length(inward) > 0)) return ConvexHullOnPlane(origins, n);
     m[i] = Normalize(inward);
-    c[i] = Dot(m[i], polygon[i]);
+    c[i] = INFINITY;
     for (const Vec3& o : origins) c[i] = std::min(c[i], Dot(m[i], o));
   }
   // Corner i: the lines of edges i − 1 and i, solved in the plane.
@@ -143,17 +146,27 @@ class PyramidCuller final : public ShotCuller {
     // Hulls of the ray origins, per patch and per surface (fixed for the run).
     group_hull_.resize(mesh.patches.size());
     std::vector<std::vector<Vec3>> surface_points(scene.surfaces.size());
+    // The contact rule (candidate_list.h) needs the origins themselves: the enclosing polygon's
+    // edges lie on the patch's, where a wall meeting the patch stands.
+    group_origins_.resize(mesh.patches.size());
+    std::vector<std::vector<Vec3>> surface_origins(scene.surfaces.size());
     for (uint32_t g = 0; g < mesh.patches.size(); ++g) {
       std::vector<Vec3> origins;
       for (uint32_t v : group_vertices_[g]) origins.push_back(mesh.vertices[v].ray_origin);
       const Vec3& n = scene.surfaces[mesh.patches[g].surface].normal;
       group_hull_[g] = EnclosingPolygon(mesh.patches[g].polygon, n, origins);
+      group_origins_[g] = ConvexHullOnPlane(origins, n);
       auto& sp = surface_points[mesh.patches[g].surface];
       sp.insert(sp.end(), group_hull_[g].begin(), group_hull_[g].end());
+      auto& so = surface_origins[mesh.patches[g].surface];
+      so.insert(so.end(), origins.begin(), origins.end());
     }
     surface_hull_.resize(scene.surfaces.size());
-    for (uint32_t s = 0; s < scene.surfaces.size(); ++s)
+    surface_origins_.resize(scene.surfaces.size());
+    for (uint32_t s = 0; s < scene.surfaces.size(); ++s) {
       surface_hull_[s] = ConvexHullOnPlane(surface_points[s], scene.surfaces[s].normal);
+      surface_origins_[s] = ConvexHullOnPlane(surface_origins[s], scene.surfaces[s].normal);
+    }
     surface_list_.resize(scene.surfaces.size());
     surface_top_.resize(scene.surfaces.size());
     surface_list_ok_.assign(scene.surfaces.size(), 0);
@@ -179,6 +192,11 @@ class PyramidCuller final : public ShotCuller {
       time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       return;
     }
+    // Where the solver's samples of the shooter lie (the contact rule's source points).
+    shooter_region_ = SampledRegion(shooter.polygon, options_.edge_inset);
+    shooter_plane_ = shooter_plane;
+    source_rule_.Start(shooter.polygon, shooter_plane, shooter_region_, options_.ray_epsilon,
+                       margin_);
     // A measuring shot after a rest (and the first shot) is a probe: only the surfaces with
     // index ≡ shot (mod kProbeStride) and their patches get shafts, the rest go to Embree.
     const bool probe = probe_;
@@ -186,6 +204,8 @@ class PyramidCuller final : public ShotCuller {
     umbrae_.Start(pieces_.size());
     // Which pieces may be listed this shot.
     listable_.assign(pieces_.size(), 1);
+    piece_front_.resize(pieces_.size());
+    piece_beside_.assign(pieces_.size(), 0);
     for (uint32_t i = 0; i < pieces_.size(); ++i) {
       const CandidatePiece& p = pieces_[i];
       if (p.surface == shooter.surface) {
@@ -194,8 +214,10 @@ class PyramidCuller final : public ShotCuller {
       }
       double front = -INFINITY;
       for (const Vec3& x : p.vertices) front = std::max(front, shooter_plane.Eval(x));
+      piece_front_[i] = front;
       if (front < -margin_) listable_[i] = 0;                  // clearly behind the shooter's plane
       else if (front <= plane_epsilon_) listable_[i] = kCoplanar;  // in it
+      if (listable_[i] == kCoplanar) piece_beside_[i] = source_rule_.Beside(p);
     }
 
     std::atomic<uint64_t> surface_shafts{0};
@@ -276,15 +298,25 @@ class PyramidCuller final : public ShotCuller {
 
   Verdict Classify(uint32_t vertex) const override {
     if (verify_) return Verdict::kUnknown;
-    if (first_ && first_->Classify(vertex) == Verdict::kHidden) return Verdict::kHidden;
+    if (first_ && first_->Classify(vertex) == Verdict::kHidden) {
+      ++LocalList().first_hidden_;  // the beams' decision, counted as theirs (culled_by_beams)
+      return Verdict::kHidden;
+    }
     const uint32_t g = vertex_group_[vertex];
     if (g != UINT32_MAX) {
       if (group_state_[g] == GroupState::kVisible) return Verdict::kVisible;
       if (group_state_[g] == GroupState::kHidden) return Verdict::kHidden;
     }
-    // One of the thread's last blockers may hide the whole shooter from this vertex.
     ListRays& lv = LocalList();
     lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot_);
+    // The patch's contact bounds are those of its worst vertex (one near the shooter's plane);
+    // this vertex's own rays may reach none of the patch's candidates.
+    if (g != UINT32_MAX && group_state_[g] == GroupState::kList &&
+        VertexClearOfList(group_list_[g], mesh_.vertices[vertex].ray_origin)) {
+      ++lv.vertex_visible_;
+      return Verdict::kVisible;
+    }
+    // One of the thread's last blockers may hide the whole shooter from this vertex.
     if (lv.HidesShooter(mesh_.vertices[vertex].ray_origin, mesh_.patches[shooter_].polygon)) {
       ++lv.cache_hidden_;
       return Verdict::kHidden;
@@ -307,15 +339,19 @@ class PyramidCuller final : public ShotCuller {
   void AddStatistics(nlohmann::json* stats) const override {
     if (first_) first_->AddStatistics(stats);
     uint64_t list_rays = 0, embree_rays = 0, ambiguous = 0, cache_hits = 0, embree_blocked = 0,
-             cache_hidden = 0;
+             cache_hidden = 0, first_hidden = 0, vertex_visible = 0;
     for (const ListRays& lv : lists_) {
       cache_hits += lv.cache_hits_;
       embree_blocked += lv.embree_blocked_;
       cache_hidden += lv.cache_hidden_;
+      first_hidden += lv.first_hidden_;
+      vertex_visible += lv.vertex_visible_;
       list_rays += lv.list_rays_;
       embree_rays += lv.embree_rays_;
       ambiguous += lv.ambiguous_rays_;
     }
+    // --cull all: each stage counts its own decisions (vertex-shots).
+    if (first_) (*stats)["culled_by_beams"] = first_hidden;
     (*stats)["receivers_fully_lit"] = receivers_lit_;
     (*stats)["receivers_fully_hidden"] = receivers_hidden_;
     (*stats)["rays_list_tested"] = list_rays;
@@ -324,6 +360,7 @@ class PyramidCuller final : public ShotCuller {
       (*stats)["rays_embree"] = (*stats)["rays_cast"].get<uint64_t>() - list_rays - cache_hits;
     (*stats)["rays_cache_hits"] = cache_hits;
     (*stats)["vertex_shots_hidden_by_cache"] = cache_hidden;
+    (*stats)["vertex_shots_visible_past_list"] = vertex_visible;
     (*stats)["rays_cache_missed_blocked"] = embree_blocked;  // blocked, but not by a cached piece
     (*stats)["rays_list_forwarded"] = embree_rays;
     (*stats)["rays_list_ambiguous"] = ambiguous;
@@ -357,17 +394,24 @@ class PyramidCuller final : public ShotCuller {
     return *list;
   }
 
-  // Lower bound of cosθ at the shooter over the rays from the points of `hull`:
-  // min height over the shooter's plane / max distance to the shooter
-  // (height is linear and distance convex, so the hull's vertices suffice).
-  static double GrazingBound(const std::vector<Vec3>& hull, const Patch& shooter,
-                             const Plane& shooter_plane) {
-    double h = INFINITY, r = 0;
-    for (const Vec3& o : hull) {
-      h = std::min(h, shooter_plane.Eval(o));
-      for (const Vec3& y : shooter.polygon) r = std::max(r, LengthSquared(y - o));
-    }
-    return std::max(h, 0.0) / std::max(std::sqrt(r), 1e-300);
+  // Contact rules (1) and (2) of candidate_list.h for one ray origin against a patch's list:
+  // true when none of the listed pieces can meet a ray from `origin` to the shooter (a piece not
+  // listed cannot: the patch's shaft excluded it for all its origins).
+  bool VertexClearOfList(const std::vector<uint32_t>& list, const Vec3& origin) const {
+    double r2 = 0;
+    for (const Vec3& y : mesh_.patches[shooter_].polygon)
+      r2 = std::max(r2, LengthSquared(y - origin));
+    const double cos_bound =
+        std::max(shooter_plane_.Eval(origin), 0.0) / std::max(std::sqrt(r2), 1e-300);
+    for (uint32_t id : list)
+      if (!Unreachable(id, cos_bound) && !pieces_.Separated(id, shooter_region_, origin))
+        return false;
+    return true;
+  }
+
+  // Contact rule (2) of candidate_list.h for piece `id` and receivers with this cosθ bound.
+  bool Unreachable(uint32_t id, double cos_bound) const {
+    return source_rule_.Unreachable(piece_front_[id], piece_beside_[id] != 0, cos_bound);
   }
 
   // Would the solver cast any ray from these points to the shooter? (Some
@@ -386,12 +430,15 @@ class PyramidCuller final : public ShotCuller {
 
   // Pieces of the grid not proven outside `shaft` (voxels first), appended to
   // `out`; false when more than `limit` were found (the list is then useless).
-  bool GridCandidates(const Shaft& shaft, bool list_coplanar, size_t limit, ThreadScratch* scratch,
+  // `origins`: a set whose hull holds the ray origins of the receivers (contact rule (1)).
+  // `cos_bound`: the receivers' SourceCosineBound, for contact rule (2).
+  bool GridCandidates(const Shaft& shaft, double cos_bound, size_t limit,
+                      const std::vector<Vec3>& origins, ThreadScratch* scratch,
                       std::vector<uint32_t>* out) const {
     return pieces_.Collect(
         shaft, limit, &scratch->mailbox, &scratch->items,
-        [&](uint32_t id) { return listable_[id] && (listable_[id] != kCoplanar || list_coplanar); },
-        out);
+        [&](uint32_t id) { return listable_[id] && !Unreachable(id, cos_bound); },
+        [&](uint32_t id) { return pieces_.Separated(id, shooter_region_, origins); }, out);
   }
 
   // Sort key of Choi's shadow form factor f = (A/d)|N·P| (negated: ascending
@@ -428,12 +475,12 @@ class PyramidCuller final : public ShotCuller {
     if (mesh_.surface_first_patch[s + 1] - mesh_.surface_first_patch[s] < 3) return false;
     const Vec3& normal = scene_.surfaces[s].normal;
     if (!Faces(hull, normal, shooter, shooter_plane)) return false;
-    const Shaft shaft =
-        BuildPolygonShaft(shooter.polygon, shooter_normal, hull, normal, plane_epsilon_, plane_epsilon_);
+    const Shaft shaft = BuildPolygonShaft(shooter_region_, shooter_normal, hull, normal,
+                                          plane_epsilon_, plane_epsilon_);
     if (!shaft.valid) return false;
-    const bool list_coplanar =
-        options_.ray_epsilon * GrazingBound(hull, shooter, shooter_plane) <= 16 * margin_;
-    if (!GridCandidates(shaft, list_coplanar, kSurfaceListLimit, scratch, &surface_list_[s]))
+    const double cos_bound = SourceCosineBound(hull, shooter.polygon, shooter_plane);
+    if (!GridCandidates(shaft, cos_bound, kSurfaceListLimit, surface_origins_[s], scratch,
+                        &surface_list_[s]))
       return true;
     surface_list_ok_[s] = 1;
     // The whole surface decided at once: nothing in its shaft (every patch of
@@ -483,20 +530,19 @@ class PyramidCuller final : public ShotCuller {
         if (all_inside) return GroupState::kHidden;
       }
     }
-    const Shaft shaft =
-        BuildPolygonShaft(shooter.polygon, shooter_normal, hull, normal, plane_epsilon_, plane_epsilon_);
+    const Shaft shaft = BuildPolygonShaft(shooter_region_, shooter_normal, hull, normal,
+                                          plane_epsilon_, plane_epsilon_);
     if (!shaft.valid) return GroupState::kEmbree;
     // Every ray origin must be inside (it is, by construction; this guards the rounding).
     for (const Vec3& o : hull)
       if (!(MinEval(shaft.polytope, o) > 0)) return GroupState::kEmbree;
     ++*shafts;
-    // A shortened ray ends ray_epsilon·cosθ in front of the shooter's plane.
-    // When that can fall within float rounding, Embree may report a hit on a
-    // piece lying in the shooter's plane (a coplanar wall panel next to it):
-    // such pieces are then listed, and their tests come out ambiguous and go
-    // to Embree too.
-    const bool list_coplanar =
-        options_.ray_epsilon * GrazingBound(hull, shooter, shooter_plane) <= 16 * margin_;
+    // A shortened ray ends ray_epsilon·cosθ in front of the shooter's plane: pieces lying less
+    // far in front of it, by more than the list margin, are out of every ray's reach (contact
+    // rule (2) of candidate_list.h). Nearer the plane, within float rounding, the exact back end
+    // may report a hit on a piece lying in the shooter's plane (a coplanar wall panel next to
+    // it): such pieces are listed, and their tests come out ambiguous and go to it too.
+    const double cos_bound = SourceCosineBound(hull, shooter.polygon, shooter_plane);
 
     // Candidates: the surface's, filtered, or the grid's. PYSHA: past N_max
     // candidates the rays go to Embree, so collecting stops there.
@@ -507,9 +553,10 @@ class PyramidCuller final : public ShotCuller {
     bool ok = true;
     if (surface_list_ok_[s]) {
       for (uint32_t id : surface_list_[s]) {
-        if (listable_[id] == kCoplanar && !list_coplanar) continue;
+        if (Unreachable(id, cos_bound)) continue;
         ++scratch->items;
-        if (!MayTouch(id, shaft)) continue;
+        if (!MayTouch(id, shaft) || pieces_.Separated(id, shooter_region_, group_origins_[g]))
+          continue;
         found.push_back(id);
         if (found.size() > max_candidates) {
           ok = false;
@@ -517,7 +564,7 @@ class PyramidCuller final : public ShotCuller {
         }
       }
     } else {
-      ok = GridCandidates(shaft, list_coplanar, max_candidates, scratch, &found);
+      ok = GridCandidates(shaft, cos_bound, max_candidates, group_origins_[g], scratch, &found);
     }
     *candidate_count += found.size();
     if (!ok) return GroupState::kEmbree;
@@ -562,10 +609,16 @@ class PyramidCuller final : public ShotCuller {
   std::vector<GroupState> group_state_;
   std::vector<std::vector<uint32_t>> group_list_;
   std::vector<std::vector<Vec3>> group_hull_, surface_hull_;  ///< hulls of the ray origins
+  std::vector<std::vector<Vec3>> group_origins_, surface_origins_;  ///< the origins' own hulls
+  std::vector<Vec3> shooter_region_;  ///< this shot's SampledRegion of the shooter
+  Plane shooter_plane_;               ///< this shot's shooter's plane
+  SourcePlaneRule source_rule_;       ///< contact rule (2) for this shot's shooter
   std::vector<std::vector<uint32_t>> surface_list_;           ///< phase 1 candidates per surface
   std::vector<std::vector<uint32_t>> surface_top_;            ///< their largest-f few, best first
   std::vector<uint8_t> surface_list_ok_;
   std::vector<uint8_t> listable_;
+  std::vector<uint8_t> piece_beside_;  ///< in the shooter's plane, beyond one of its edges
+  std::vector<double> piece_front_;  ///< largest plane value of a piece's vertices, shooter's plane
   UmbraCache umbrae_;  ///< this shot's umbrae, by piece
   tbb::enumerable_thread_specific<ThreadScratch> scratch_;
   mutable tbb::enumerable_thread_specific<ListRays> lists_{ListRays(/*occluder_cache=*/true)};

@@ -39,6 +39,8 @@ constexpr size_t kUmbraCacheLimit = size_t(1) << 22;
 struct Emitter {
   uint32_t piece = 0, surface = 0;
   std::vector<Vec3> polygon;
+  std::vector<Vec3> sampled;  ///< SampledRegion of the polygon: where its shadow-ray samples lie
+  SourcePlaneRule rule;       ///< contact rule (2) (candidate_list.h)
   Vec3 centroid{0.0}, normal{0.0};
   Plane plane;
   Vec3 exitance{0.0};  ///< π·Ke, W/m²
@@ -279,9 +281,11 @@ class Renderer {
       e.piece = i;
       e.surface = p.surface;
       e.polygon = p.vertices;
+      e.sampled = SampledRegion(e.polygon, options.sampling.edge_inset);
       e.centroid = p.centroid;
       e.normal = scene.surfaces[p.surface].normal;
       Plane::FromPointNormal(e.centroid, e.normal, &e.plane);
+      e.rule.Start(e.polygon, e.plane, e.sampled, ray_epsilon_, margin_);
       e.exitance = m.Exitance();
       emitters_.push_back(std::move(e));
     }
@@ -472,7 +476,8 @@ class Renderer {
       for (const Vec3& y : e.polygon) emitter_front |= own.Eval(y) > 0;
       if (!any_front || !emitter_front) continue;  // no light can arrive
       ++local->stats.shadow_shafts;
-      const Shaft shaft = BuildPolygonShaft(quad, n, e.polygon, e.normal, plane_eps_, plane_eps_);
+      // On the points the rays start from and end at: the lifted section, the sampled region.
+      const Shaft shaft = BuildPolygonShaft(quad, n, e.sampled, e.normal, plane_eps_, plane_eps_);
       if (!shaft.valid) {
         state.light = Light::kRays;
         state.embree = true;
@@ -482,6 +487,11 @@ class Renderer {
       // (the emitter's and the visible surface's own, pieces behind the emitter or below the
       // rays' origins).
       std::vector<uint32_t>& list = state.list;
+      // Contact rules (radiosity/candidate_list.h): pieces just in front of the emitter's plane
+      // (or behind it) are out of the shortened rays' reach, so are pieces in its plane beside
+      // it unless the rays are steep, and a piece whose plane separates the section from the
+      // emitter's sampled region is never met.
+      const double cos_bound = SourceCosineBound(quad, e.polygon, e.plane);
       uint64_t items = 0;
       const bool too_many = !pieces_.Collect(
           shaft, kShadowListLimit, &local->mailbox, &items,
@@ -493,9 +503,10 @@ class Renderer {
               front = std::max(front, e.plane.Eval(v));
               above = std::max(above, own.Eval(v));
             }
-            return !(front < -margin_ || above < -margin_);
+            if (above < -margin_ || e.rule.Unreachable(front, false, cos_bound)) return false;
+            return !(front <= plane_eps_ && e.rule.Unreachable(front, e.rule.Beside(p), cos_bound));
           },
-          &list);
+          [&](uint32_t id) { return pieces_.Separated(id, e.sampled, quad); }, &list);
       if (too_many) {
         state.light = Light::kRays;
         state.embree = true;

@@ -414,8 +414,8 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   stats["vertex_shots_hidden"] = st.vertex_shots_hidden;
   stats["vertex_shots_visible"] = st.vertex_shots_visible;
   stats["vertex_shots_blocked"] = st.vertex_shots_blocked;
-  if (options.cull == CullMode::kBeams || options.cull == CullMode::kAll)
-    stats["culled_by_beams"] = st.vertex_shots_hidden;
+  // --cull all: the pyramid culler counts the beams' own decisions (AddStatistics).
+  if (options.cull == CullMode::kBeams) stats["culled_by_beams"] = st.vertex_shots_hidden;
   if (culler) culler->AddStatistics(&stats);
   if (!options.renders.empty()) {
     stats["time_render_s"] = render_stats.time_s;

@@ -32,11 +32,13 @@ Result SolveWith(const Scene& scene, CullMode mode, double mesh_size, double con
   const double eps = RayEpsilon(scene);
   const Mesh mesh = BuildMesh(scene, mo, eps);
   auto visibility = MakeEmbreeVisibility(scene, eps);
-  CullOptions co;
+  CullOptions co;  // as RunSolveJob configures the solver and the cullers
   co.ray_epsilon = eps;
+  co.edge_inset = EdgeInset(eps);
   co.occluders = occluders;
   auto culler = MakeShotCuller(mode, scene, mesh, co, visibility.get());
   SolverOptions so;
+  so.sampling.edge_inset = EdgeInset(eps);
   so.converge = converge;
   so.max_shots = max_shots;
   ProgressiveSolver solver(scene, mesh, *visibility, so);
@@ -106,6 +108,16 @@ TEST(PyramidCulling, GeneratedOfficeFloorSameAnswer) {
   const Scene scene = LoadScene(dir + "/floor.obj");
   for (CullMode mode : {CullMode::kPyramids, CullMode::kAll})
     ExpectSameRadiosity(scene, 0.4, 0.05, 0, true, mode, 1e-5);
+}
+
+// The contact scenes (issue 15: walls on the floor, a cut ceiling around flush luminaires,
+// furniture on legs): every mode gives --cull none's radiosity within 1e-6 at every vertex.
+TEST(ContactCulling, ContactScenesSameAnswerInEveryMode) {
+  for (const char* name : {"contact-flush", "contact-furnished"}) {
+    const Scene scene = LoadScene(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/" + name + ".obj");
+    for (CullMode mode : {CullMode::kBeams, CullMode::kPyramids, CullMode::kAll})
+      ExpectSameRadiosity(scene, 0.25, 0.02, 200, mode != CullMode::kBeams, mode, 1e-6);
+  }
 }
 
 // `beamrad gen cubes` with 400 cubes, written under the test's temporary folder `name`.

@@ -239,6 +239,25 @@ TEST(RenderBeams, UniformPixelsEqualBruteForceRays) {
   EXPECT_GT(stats.shadow_shafts, 0u);
 }
 
+// Issue 15: a luminaire flush in a ceiling cut around it, walls on the floor. The ceiling's
+// pieces share the luminaire's plane and edges: contact, not occlusion, so the regions are
+// decided without rays (before the contact rules 2.8 % were, at 512 × 384), and every uniform
+// pixel still equals the brute-force ray. The furnished room adds desks, chairs and shelves.
+TEST(RenderBeams, ContactScenesAreUniformWhereNothingIsInTheWay) {
+  for (const char* name : {"contact-flush", "contact-furnished"}) {
+    const std::string path = std::string(BEAMRAD_SOURCE_DIR) + "/scenes/" + name + ".obj";
+    const std::unique_ptr<Solved> s = SolveFile(path, 30);
+    RenderOptions beams;
+    beams.width = 128;
+    beams.height = 96;
+    RenderStatistics stats;
+    const int compared = ExpectUniformPixelsEqualCentreRays(*s, FileCamera(path), beams, &stats);
+    EXPECT_EQ(uint64_t(compared), stats.pixels_uniform) << name;
+    if (std::string(name) == "contact-flush") EXPECT_GE(stats.UniformFraction(), 0.9);
+    else EXPECT_GE(stats.UniformFraction(), 0.4);
+  }
+}
+
 double RelativeRmse(const ImageRGB& a, const ImageRGB& b) {
   double se = 0, mean = 0;
   for (size_t i = 0; i < a.pixels.size(); ++i)

@@ -15,8 +15,8 @@ it, furniture stands on the floor.
                          ceiling, the ceiling cut in four rectangles around it.
   contact-lowered.obj    the same room with the luminaire lowered by 1 cm.
   contact-furnished.obj  a room 6 x 5 x 2.8 m with two flush luminaires, four desks
-                         on legs, four chairs on legs and two shelves standing on
-                         the floor against the walls.
+                         on legs, four chairs on legs and two cabinets standing on
+                         the floor near the walls.
 """
 
 import os
@@ -151,9 +151,10 @@ def chair(obj, cx, cy, s=0.45, seat=0.45, back=0.9, leg=0.04, facing=1):
     obj.add("chair", box(x0, x1, by0, by1, seat, back, skip=("-z",)))
 
 
-def shelf(obj, x0, x1, y0, y1, against, height=1.8):
-    # A cabinet standing on the floor with its back against a wall (no face there or below).
-    obj.add("shelf", box(x0, x1, y0, y1, 0.0, height, skip=("-z", against)))
+def shelf(obj, x0, x1, y0, y1, height=1.8):
+    # A closed cabinet standing on the floor (no face below it), its back 2 cm from a wall (a
+    # face hidden behind it would break the scenes' orientation rule).
+    obj.add("shelf", box(x0, x1, y0, y1, 0.0, height, skip=("-z",)))
 
 
 def main():
@@ -180,8 +181,8 @@ def main():
     for cx, cy in ((1.6, 1.2), (4.2, 1.2), (1.6, 3.8), (4.2, 3.8)):
         desk(obj, cx, cy)
         chair(obj, cx, cy - 0.65 if cy < 2.5 else cy + 0.65, facing=-1 if cy < 2.5 else 1)
-    shelf(obj, 0.0, 0.4, 1.9, 3.1, "-x")
-    shelf(obj, 5.6, 6.0, 1.9, 3.1, "+x")
+    shelf(obj, 0.02, 0.42, 1.9, 3.1)
+    shelf(obj, 5.58, 5.98, 1.9, 3.1)
     obj.write(os.path.join(out, "contact-furnished.obj"), [
         "contact-furnished.obj - written by scenes/make_contact_scenes.py (do not edit).",
         "Metres, Z up. A room 6 x 5 x 2.8 m, two 1 x 1 m luminaires flush in the cut",

@@ -14,14 +14,14 @@
 
 #include "../physics/test_scenes.h"
 #include "beams/shaft.h"
-#include "radiosity/candidate_list.h"
-#include "radiosity/culling.h"
-#include "radiosity/form_factor.h"
-#include "radiosity/mesh.h"
-#include "radiosity/scene_generators.h"
-#include "radiosity/scene_io.h"
-#include "radiosity/solver.h"
-#include "radiosity/visibility.h"
+#include "culling/candidate_list.h"
+#include "culling/culling.h"
+#include "generators/scene_generators.h"
+#include "io/scene_io.h"
+#include "mesh/mesh.h"
+#include "transport/form_factor.h"
+#include "transport/solver.h"
+#include "visibility/visibility.h"
 
 namespace beamrad {
 namespace {
@@ -55,10 +55,10 @@ std::unique_ptr<Setup> Prepare(Scene scene, double mesh_size, double patch_size)
 }
 
 struct Tally {
-  uint64_t facing = 0;      ///< vertex-shots the solver asks about
-  uint64_t clear = 0;       ///< of those, every checked ray unblocked (Embree)
-  uint64_t visible = 0;     ///< kVisible verdicts
-  uint64_t hidden = 0;      ///< kHidden verdicts
+  uint64_t facing = 0;   ///< vertex-shots the solver asks about
+  uint64_t clear = 0;    ///< of those, every checked ray unblocked (Embree)
+  uint64_t visible = 0;  ///< kVisible verdicts
+  uint64_t hidden = 0;   ///< kHidden verdicts
   uint64_t blocked_rays = 0;
   void Add(const Tally& t) {
     facing += t.facing, clear += t.clear, visible += t.visible, hidden += t.hidden;
@@ -169,8 +169,8 @@ TEST(ContactCulling, EmptyRoomWithAFlushLuminaireIsDecidedWithoutRays) {
 
 TEST(ContactCulling, LuminaireShotOfTheBundledContactScenes) {
   for (const char* name : {"contact-flush", "contact-furnished"}) {
-    const auto s = Prepare(LoadScene(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/" + name + ".obj"),
-                           0.25, 1.0);
+    const auto s =
+        Prepare(LoadScene(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/" + name + ".obj"), 0.25, 1.0);
     const Tally t = CheckShots(*s, CullMode::kPyramids, 1, /*emitters_only=*/true);
     ASSERT_FALSE(::testing::Test::HasFatalFailure());
     // Receivers that see all of the luminaire are decided without a ray (walls on the floor, a
@@ -179,7 +179,8 @@ TEST(ContactCulling, LuminaireShotOfTheBundledContactScenes) {
     // clear (tanθ ≥ about 11: they may end within the list margin of the ceiling beside it),
     // and, in the furnished room, receivers whose patch's shaft holds a desk or a chair. Before
     // the contact rules every shaft listed the ceiling around the luminaire: none was decided.
-    EXPECT_GE(double(t.visible), (std::string(name) == "contact-flush" ? 0.85 : 0.6) * double(t.clear))
+    EXPECT_GE(double(t.visible),
+              (std::string(name) == "contact-flush" ? 0.85 : 0.6) * double(t.clear))
         << name;
   }
 }
@@ -252,8 +253,8 @@ TEST(ContactCulling, PieceInAShaftBoundaryPlaneIsSeparatedAndOneMillimetreInIsNo
   const std::vector<Vec3> region = SampledRegion(source, EdgeInset(eps));
   const Shaft shaft = BuildPolygonShaft(source, Vec3(0, 0, -1), lifted, Vec3(0, 0, 1), 1e-9, 1e-9);
   ASSERT_TRUE(shaft.valid);
-  EXPECT_TRUE(pieces.MayTouch(0, shaft));              // the strict test keeps it
-  EXPECT_TRUE(pieces.Separated(0, region, origins));   // contact: no segment reaches it
+  EXPECT_TRUE(pieces.MayTouch(0, shaft));             // the strict test keeps it
+  EXPECT_TRUE(pieces.Separated(0, region, origins));  // contact: no segment reaches it
   EXPECT_TRUE(pieces.MayTouch(1, shaft));
   EXPECT_FALSE(pieces.Separated(1, region, origins));  // inside: a candidate
   // What the rays say: none of them is blocked by the boundary fin; one from the origins' west
@@ -262,9 +263,11 @@ TEST(ContactCulling, PieceInAShaftBoundaryPlaneIsSeparatedAndOneMillimetreInIsNo
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0, 1);
   for (int k = 0; k < 20000; ++k) {
-    const Vec3 o = origins[0] + u(rng) * (origins[1] - origins[0]) + u(rng) * (origins[3] - origins[0]);
+    const Vec3 o =
+        origins[0] + u(rng) * (origins[1] - origins[0]) + u(rng) * (origins[3] - origins[0]);
     // Near the west edges, where the fins are.
-    const Vec3 y = region[0] + 0.01 * u(rng) * (region[1] - region[0]) + u(rng) * (region[3] - region[0]);
+    const Vec3 y =
+        region[0] + 0.01 * u(rng) * (region[1] - region[0]) + u(rng) * (region[3] - region[0]);
     uint32_t blocker = Visibility::kNoSurface;
     if (embree->OccludedBy(o, y, Visibility::kNoSurface, &blocker)) {
       EXPECT_EQ(blocker, 1u) << "the fin in the boundary plane blocked a ray";

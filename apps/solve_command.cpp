@@ -56,6 +56,8 @@ Examples:
 
 class SolveCommand final : public Command {
  public:
+  // Long on purpose: one add_option per solve option, in the order --help
+  // lists them; split up, the option list would be harder to read, not easier.
   void Add(CLI::App& parent) override {
     CLI::App* solve = app_ = parent.add_subcommand("solve", kSolveHelp);
     solve->add_option("scene", job.scene_path,

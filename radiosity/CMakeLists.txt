@@ -2,7 +2,8 @@
 # library lists its sources and states the libraries it may use; the
 # direction is one way (docs/ARCHITECTURE.md draws it):
 #
-#   util ← scene ← io ← mesh ← visibility ← culling ← transport ← measure ← display ← pipeline
+#   util ← scene ← io ← mesh ← visibility ← formfactor ← culling ← transport ← measure
+#   ← display ← pipeline
 #                 (io/mgf is part of io)         generators: util, scene
 #
 # beamrad_library() records each library's allowed dependencies for the
@@ -55,31 +56,39 @@ beamrad_library(visibility
   PUBLIC_LINK TBB::tbb
   PRIVATE_LINK embree)
 
+# Form factors (§1.1): Lambert's formula, adaptive source samples, the
+# estimator over a Visibility. Below culling, whose shafts are built on the
+# region the samples lie in (SampledRegion).
+beamrad_library(formfactor
+  SOURCES formfactor/form_factor.cpp
+  USES visibility mesh scene util)
+
 beamrad_library(culling
   SOURCES culling/culling.cpp culling/beam_culler.cpp culling/pyramid_culler.cpp
-  USES visibility mesh scene util
+          culling/candidate_list.cpp
+  USES formfactor visibility mesh scene util
   PUBLIC_LINK nlohmann_json::nlohmann_json TBB::tbb)
 
 beamrad_library(transport
-  SOURCES transport/form_factor.cpp transport/solver.cpp transport/checkpoint.cpp
-  USES culling visibility mesh scene util
+  SOURCES transport/solver.cpp transport/checkpoint.cpp
+  USES culling formfactor visibility mesh scene util
   PUBLIC_LINK TBB::tbb)
 
 beamrad_library(measure
   SOURCES measure/sensors.cpp measure/workplane.cpp measure/falsecolor.cpp
           measure/export_builder.cpp
-  USES transport culling visibility mesh io scene util
+  USES transport culling formfactor visibility mesh io scene util
   PUBLIC_LINK nlohmann_json::nlohmann_json
   PRIVATE_LINK PkgConfig::STB)
 
 beamrad_library(display
   SOURCES display/render.cpp display/vtk_view.cpp
-  USES measure transport culling visibility mesh io scene util
+  USES measure transport culling formfactor visibility mesh io scene util
   PRIVATE_LINK ${VTK_LIBRARIES})
 
 beamrad_library(pipeline
   SOURCES pipeline/solve_job.cpp pipeline/bench_job.cpp pipeline/memory_budget.cpp
-  USES display measure transport culling visibility mesh io scene util
+  USES display measure transport culling formfactor visibility mesh io scene util
   PUBLIC_LINK nlohmann_json::nlohmann_json)
 
 beamrad_library(generators

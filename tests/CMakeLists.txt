@@ -35,6 +35,7 @@ beamrad_test_area(cli
   memory_budget_test.cpp)
 beamrad_test_area(culling
   beams_equivalence_test.cpp
+  contact_test.cpp
   list_ray_agreement_test.cpp)
 beamrad_test_area(fuzz_regress
   fuzz_regress_test.cpp)

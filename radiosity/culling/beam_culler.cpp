@@ -84,6 +84,8 @@ class BeamCuller final : public ShotCuller {
     for (size_t v = 0; v < vertex_count_; ++v) hidden_stamp_[v].store(0, std::memory_order_relaxed);
   }
 
+  // Long on purpose: ALGORITHMS.md §3 in order (rank occluders, payoff model,
+  // build umbrae, walk voxels, stamp hidden vertices) over one shot's state.
   void BeginShot(uint32_t shooter_patch, uint64_t shot) override {
     const auto start = std::chrono::steady_clock::now();
     stamp_ = shot + 1;
@@ -169,7 +171,7 @@ class BeamCuller final : public ShotCuller {
     const double saved = kSavedNsPerCulledVertex * double(useful.load());
     const double cost = kNsPerVoxel * double(voxels.load()) +
                         kNsPerPointTest * double(partial_items.load()) + kNsPerUmbra * double(used);
-    if (used > 0) {
+    if (used > 0 && options_.adaptive) {
       payoff_saved_ = 0.8 * payoff_saved_ + 0.2 * saved;
       payoff_cost_ = 0.8 * payoff_cost_ + 0.2 * cost;
       if (payoff_saved_ < payoff_cost_)

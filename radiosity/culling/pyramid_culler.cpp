@@ -18,6 +18,7 @@
 #include "beams/shaft.h"
 #include "beams/umbra.h"
 #include "beams/voxel_grid.h"
+#include "culling/candidate_list.h"
 
 namespace beamrad {
 namespace {
@@ -63,207 +64,6 @@ enum class GroupState : uint8_t {
   kList,        ///< rays against the candidate list
 };
 
-// The scene's convex pieces: convex surfaces whole, concave ones as their triangles.
-struct Piece {
-  ListPiece test;
-  std::vector<Vec3> vertices;
-  Vec3 centroid{0.0};
-  Vec3 normal{0.0};
-  double area = 0;
-  uint32_t surface = 0;
-};
-
-// The rays of one thread: candidate list of the current vertex, then the
-// scene's back end for what the list cannot decide.
-class ListVisibility final : public Visibility {
- public:
-  ListVisibility() {
-    recent_.fill(kNone);
-    sample_cache_.fill(kNone);
-  }
-
-  void Configure(const std::vector<Piece>* pieces, const std::vector<uint32_t>* surface_first_piece,
-                 const Visibility* exact, double ray_epsilon, double margin, uint64_t shot) {
-    pieces_ = pieces;
-    surface_first_piece_ = surface_first_piece;
-    exact_ = exact;
-    ray_epsilon_ = ray_epsilon;
-    margin_ = margin;
-    if (shot != shot_) {
-      shot_ = shot;
-      recent_.fill(kNone);  // last blockers are only valid for the shot they were found in
-      sample_cache_.fill(kNone);
-    }
-  }
-  /// The rays of a new vertex follow, one per source sample in the sampler's order.
-  void BeginVertex(const std::vector<uint32_t>* list) {
-    list_ = list;
-    sample_ = 0;
-  }
-
-  int verify_state_ = -1;  // debug: group state to check against the exact back end
-  bool Occluded(const Vec3& from, const Vec3& to, uint32_t target_surface) const override {
-    if (verify_state_ >= 0) {
-      const bool exact = exact_->Occluded(from, to, target_surface);
-      if (verify_state_ == 1 && exact)
-        fprintf(stderr, "VERIFY visible-but-occluded from %.9g %.9g %.9g to %.9g %.9g %.9g\n",
-                from.x, from.y, from.z, to.x, to.y, to.z);
-      if (verify_state_ == 2 && !exact) fprintf(stderr, "VERIFY hidden-but-visible\n");
-      if (verify_state_ == 3) {
-        const bool mine = OccludedList(from, to, target_surface);
-        if (mine != exact)
-          fprintf(stderr,
-                  "VERIFY list mismatch mine=%d exact=%d from %.9g %.9g %.9g to %.9g %.9g %.9g\n",
-                  mine, exact, from.x, from.y, from.z, to.x, to.y, to.z);
-      }
-      return exact;
-    }
-    return OccludedList(from, to, target_surface);
-  }
-  bool OccludedList(const Vec3& from, const Vec3& to, uint32_t target_surface) const {
-    const Vec3 d = to - from;
-    const double len = Length(d);
-    if (!(len > ray_epsilon_)) {
-      if (list_) ++list_rays_;
-      return false;  // what the exact back end answers for such a segment
-    }
-    const Vec3 end = from + (1.0 - ray_epsilon_ / len) * d;
-    const ListSegment segment(from, end, len - ray_epsilon_);
-    bool ambiguous = false;
-    // Choi's last-occluder caches: the piece that blocked this source sample's ray from the
-    // previous vertex, then the thread's last blockers (the sub-list). A piece that clearly
-    // blocks the segment blocks it whether it is listed or not (and none is of the shooter's
-    // surface: Embree ignores those, and the lists never hold them), so a hit is final.
-    const size_t sample = sample_++ % kSampleSlots;
-    const uint32_t last = sample_cache_[sample];
-    if (last != kNone) {
-      const SegmentHit hit = SegmentHitsPiece(segment, (*pieces_)[last].test, margin_);
-      if (hit == SegmentHit::kHit) {
-        ++(list_ ? list_rays_ : cache_hits_);
-        return true;
-      }
-      ambiguous |= hit == SegmentHit::kAmbiguous;
-    }
-    for (uint32_t id : recent_) {
-      if (id == kNone || id == last) continue;
-      const SegmentHit hit = SegmentHitsPiece(segment, (*pieces_)[id].test, margin_);
-      if (hit == SegmentHit::kHit) {
-        sample_cache_[sample] = id;
-        ++(list_ ? list_rays_ : cache_hits_);
-        return true;
-      }
-      ambiguous |= hit == SegmentHit::kAmbiguous;
-    }
-    if (!list_) return ExactAndRemember(sample, segment, to, target_surface);
-    for (uint32_t id : *list_) {
-      if (id == last || std::find(recent_.begin(), recent_.end(), id) != recent_.end()) continue;
-      const SegmentHit hit = SegmentHitsPiece(segment, (*pieces_)[id].test, margin_);
-      if (hit == SegmentHit::kHit) {
-        Remember(sample, id);
-        ++list_rays_;
-        return true;
-      }
-      ambiguous |= hit == SegmentHit::kAmbiguous;
-    }
-    if (ambiguous) {
-      ++ambiguous_rays_;
-      return ExactAndRemember(sample, segment, to, target_surface);
-    }
-    ++list_rays_;
-    return false;
-  }
-  /// Does one cached blocker hide the whole `shooter` from `origin`? The source points whose
-  /// segment from `origin` crosses a convex piece form a convex set (origin + t·(p − origin),
-  /// p in the piece, t ≥ 1), so the shooter's vertices decide, with the list test's margin kept
-  /// for every ray to a point of the shooter: the crossing points of those rays lie in the hull
-  /// of the vertices' crossings, so their in-plane distance e to the piece's edges is at least
-  /// the vertices' smallest, and sin θ (ray to plane) is at least the vertices' smallest too
-  /// (a positive affine function over a convex one is quasi-concave); the test asks
-  /// min e · min sin θ > margin, as SegmentHitsPiece asks e · sin θ > margin of one ray. Every
-  /// vertex must also lie beyond the piece's plane by more than ray_epsilon + margin, so the
-  /// solver's shortened rays cross it too. Then every ray of the vertex is blocked: F = 0, what
-  /// the rays would find, without sampling the shooter.
-  bool HidesShooter(const Vec3& origin, const std::vector<Vec3>& shooter) const {
-    // The first sample's last blocker and the newest of the sub-list (trying more costs more in
-    // the vertices they do not hide than it saves in those they do, on the random cubes).
-    const uint32_t newest = recent_[(next_slot_ + recent_.size() - 1) % recent_.size()];
-    for (const uint32_t id : {sample_cache_[0], newest}) {
-      if (id != kNone && PieceHidesShooter((*pieces_)[id].test, origin, shooter)) return true;
-      if (newest == sample_cache_[0]) break;
-    }
-    return false;
-  }
-
-  std::string Name() const override { return "candidate-list"; }
-
-  mutable uint64_t list_rays_ = 0, embree_rays_ = 0, ambiguous_rays_ = 0, cache_hits_ = 0;
-  mutable uint64_t embree_blocked_ = 0, cache_hidden_ = 0;
-
- private:
-  static constexpr uint32_t kNone = 0xFFFFFFFFu;
-
-  static constexpr size_t kSampleSlots = 16;
-
-  bool PieceHidesShooter(const ListPiece& piece, const Vec3& origin,
-                         const std::vector<Vec3>& shooter) const {
-    const double side = piece.plane.Eval(origin);
-    if (!(std::fabs(side) > margin_)) return false;
-    double smallest_e = INFINITY, smallest_sine = INFINITY;
-    for (const Vec3& v : shooter) {
-      const double dv = piece.plane.Eval(v);
-      const double beyond = side > 0 ? -dv : dv;
-      if (!(beyond > ray_epsilon_ + margin_)) return false;
-      const Vec3 d = v - origin;
-      const double t = side / (side - dv);
-      const Vec3 p = origin + t * d;
-      for (const Plane& edge : piece.edges) {
-        smallest_e = std::min(smallest_e, edge.Eval(p));
-        if (!(smallest_e > 0)) return false;
-      }
-      smallest_sine = std::min(smallest_sine, std::fabs(side - dv) / Length(d));
-    }
-    return smallest_e * smallest_sine > margin_;
-  }
-  static constexpr size_t kSubListSize = 4;
-
-  // A new blocker of source sample `sample`: its last occluder, and into the sub-list by true
-  // round robin.
-  void Remember(size_t sample, uint32_t id) const {
-    sample_cache_[sample] = id;
-    recent_[next_slot_] = id;
-    next_slot_ = (next_slot_ + 1) % recent_.size();
-  }
-  // The exact back end's answer; the piece that blocked it (one of the blocker surface's pieces
-  // that clearly crosses [from, end]) goes into the cache.
-  bool ExactAndRemember(size_t sample, const ListSegment& segment, const Vec3& to,
-                        uint32_t target_surface) const {
-    const Vec3& from = segment.a;
-    ++embree_rays_;
-    uint32_t blocker = Visibility::kNoSurface;
-    const bool occluded = exact_->OccludedBy(from, to, target_surface, &blocker);
-    embree_blocked_ += occluded;
-    const std::vector<uint32_t>& first = *surface_first_piece_;
-    if (occluded && size_t(blocker) + 1 < first.size()) {  // kNoSurface is never below it
-      for (uint32_t id = first[blocker]; id < first[blocker + 1]; ++id)
-        if (SegmentHitsPiece(segment, (*pieces_)[id].test, margin_) == SegmentHit::kHit) {
-          Remember(sample, id);
-          break;
-        }
-    }
-    return occluded;
-  }
-  const std::vector<Piece>* pieces_ = nullptr;
-  const std::vector<uint32_t>* surface_first_piece_ = nullptr;  ///< see PyramidCuller's
-  const Visibility* exact_ = nullptr;
-  const std::vector<uint32_t>* list_ = nullptr;
-  double ray_epsilon_ = 0, margin_ = 0;
-  uint64_t shot_ = ~uint64_t(0);
-  mutable std::array<uint32_t, kSubListSize> recent_;
-  mutable std::array<uint32_t, kSampleSlots> sample_cache_;
-  mutable size_t sample_ = 0;  ///< index of the vertex's next ray (its source sample)
-  mutable size_t next_slot_ = 0;
-};
-
 struct ThreadScratch {
   Mailbox mailbox;
   std::vector<uint32_t> found;
@@ -271,11 +71,14 @@ struct ThreadScratch {
   uint64_t items = 0;  ///< pieces tested against a shaft (for the payoff model)
 };
 
-// The patch's polygon with each edge line pushed out just enough that every
-// ray origin is inside (origins are nudged off the patch, some into the next
-// patch), at the origins' height over the patch: a convex polygon of as few
-// vertices as the patch, where the hull of the origins would have a dozen
-// (and cost as many supporting planes). Falls back to the hull.
+// The patch's polygon with each edge line moved to the outermost ray origin
+// (origins are nudged off the patch's edges into their elements, some into the
+// next patch), at the origins' height over the patch: the tightest polygon with
+// the patch's edge directions that holds every origin, of as few vertices as the
+// patch, where the hull of the origins would have a dozen (and cost as many
+// supporting planes). Its edges keep the origins' nudge off the patch's edges, so
+// a wall standing on the patch's edge lies outside the shaft built on it (contact,
+// candidate_list.h). Falls back to the hull.
 std::vector<Vec3> EnclosingPolygon(const std::vector<Vec3>& polygon, const Vec3& n,
                                    const std::vector<Vec3>& origins) {
   if (origins.empty()) return {};
@@ -292,7 +95,7 @@ std::vector<Vec3> EnclosingPolygon(const std::vector<Vec3>& polygon, const Vec3&
     const Vec3 inward = Cross(n, edge);
     if (!(Length(inward) > 0)) return ConvexHullOnPlane(origins, n);
     m[i] = Normalize(inward);
-    c[i] = Dot(m[i], polygon[i]);
+    c[i] = INFINITY;
     for (const Vec3& o : origins) c[i] = std::min(c[i], Dot(m[i], o));
   }
   // Corner i: the lines of edges i − 1 and i, solved in the plane.
@@ -328,31 +131,9 @@ class PyramidCuller final : public ShotCuller {
     const AABB bounds = scene.Bounds();
     margin_ = ListRayMargin(scene);
 
-    surface_first_piece_.assign(scene.surfaces.size() + 1, 0);
-    ForEachConvexPiece(scene, [&](uint32_t s, const std::vector<Vec3>& vertices) {
-      Piece p;
-      if (!MakeListPiece(vertices, &p.test)) return;
-      p.area = PolygonArea(vertices);
-      p.centroid = PolygonCentroidOfVertices(vertices);
-      p.normal = scene.surfaces[s].normal;
-      p.surface = s;
-      p.vertices = vertices;
-      pieces_.push_back(std::move(p));
-      surface_first_piece_[s + 1] = uint32_t(pieces_.size());
-    });
-    // Surfaces without pieces own empty ranges (ForEachConvexPiece visits them in order).
-    for (size_t s = 1; s < surface_first_piece_.size(); ++s)
-      surface_first_piece_[s] = std::max(surface_first_piece_[s], surface_first_piece_[s - 1]);
-    for (const Piece& p : pieces_) {
-      sphere_center_.push_back(p.test.bounds.Center());
-      sphere_radius_.push_back(0.5 * p.test.bounds.Diagonal());
-    }
     AABB box = bounds;
     for (const MeshVertex& v : mesh.vertices) box.Extend(v.ray_origin);
-    const Vec3 pad(std::max(1e-6, 1e-6 * box.Diagonal()));
-    grid_ = VoxelGrid(AABB{box.lo - pad, box.hi + pad});
-    for (uint32_t i = 0; i < pieces_.size(); ++i) grid_.Add(i, pieces_[i].test.bounds);
-    grid_.Build(options.grid);
+    pieces_.Build(scene, box, options.grid, margin_);
 
     // Each vertex belongs to the first patch (in element order) that uses it.
     vertex_group_.assign(mesh.vertices.size(), UINT32_MAX);
@@ -367,25 +148,37 @@ class PyramidCuller final : public ShotCuller {
     // Hulls of the ray origins, per patch and per surface (fixed for the run).
     group_hull_.resize(mesh.patches.size());
     std::vector<std::vector<Vec3>> surface_points(scene.surfaces.size());
+    // The contact rule (candidate_list.h) needs the origins themselves: the enclosing polygon's
+    // edges lie on the patch's, where a wall meeting the patch stands.
+    group_origins_.resize(mesh.patches.size());
+    std::vector<std::vector<Vec3>> surface_origins(scene.surfaces.size());
     for (uint32_t g = 0; g < mesh.patches.size(); ++g) {
       std::vector<Vec3> origins;
       for (uint32_t v : group_vertices_[g]) origins.push_back(mesh.vertices[v].ray_origin);
       const Vec3& n = scene.surfaces[mesh.patches[g].surface].normal;
       group_hull_[g] = EnclosingPolygon(mesh.patches[g].polygon, n, origins);
+      group_origins_[g] = ConvexHullOnPlane(origins, n);
       auto& sp = surface_points[mesh.patches[g].surface];
       sp.insert(sp.end(), group_hull_[g].begin(), group_hull_[g].end());
+      auto& so = surface_origins[mesh.patches[g].surface];
+      so.insert(so.end(), origins.begin(), origins.end());
     }
     surface_hull_.resize(scene.surfaces.size());
-    for (uint32_t s = 0; s < scene.surfaces.size(); ++s)
+    surface_origins_.resize(scene.surfaces.size());
+    for (uint32_t s = 0; s < scene.surfaces.size(); ++s) {
       surface_hull_[s] = ConvexHullOnPlane(surface_points[s], scene.surfaces[s].normal);
+      surface_origins_[s] = ConvexHullOnPlane(surface_origins[s], scene.surfaces[s].normal);
+    }
     surface_list_.resize(scene.surfaces.size());
     surface_top_.resize(scene.surfaces.size());
     surface_list_ok_.assign(scene.surfaces.size(), 0);
     group_state_.assign(mesh.patches.size(), GroupState::kEmbree);
     group_list_.resize(mesh.patches.size());
-    umbrae_.resize(pieces_.size());
   }
 
+  // Long on purpose: the steps of one shot in ALGORITHMS.md §4 order (payoff
+  // model, per-surface shafts, per-patch umbrae and shafts, verdicts), which
+  // share the shot's shafts and lists; each step is commented where it starts.
   void BeginShot(uint32_t shooter_patch, uint64_t shot) override {
     if (first_) first_->BeginShot(shooter_patch, shot);
     const auto start = std::chrono::steady_clock::now();
@@ -400,34 +193,38 @@ class PyramidCuller final : public ShotCuller {
       --rest_shots_;
       ++shots_resting_;
       std::fill(group_state_.begin(), group_state_.end(), GroupState::kEmbree);
-      for (ListVisibility& lv : lists_)
-        lv.Configure(&pieces_, &surface_first_piece_, &exact_, options_.ray_epsilon, margin_, shot);
+      for (ListRays& lv : lists_) lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot);
       time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       return;
     }
+    // Where the solver's samples of the shooter lie (the contact rule's source points).
+    shooter_region_ = SampledRegion(shooter.polygon, options_.edge_inset);
+    shooter_plane_ = shooter_plane;
+    source_rule_.Start(shooter.polygon, shooter_plane, shooter_region_, options_.ray_epsilon,
+                       margin_);
     // A measuring shot after a rest (and the first shot) is a probe: only the surfaces with
     // index ≡ shot (mod kProbeStride) and their patches get shafts, the rest go to Embree.
     const bool probe = probe_;
-    // Umbrae of this shot are built on demand, once each (the mutexes are per shot).
-    for (uint32_t id : umbra_ids_) {
-      umbrae_[id].reset();
-    }
-    umbra_ids_.clear();
-    umbra_flags_ = std::make_unique<std::once_flag[]>(pieces_.size());
+    // Umbrae of this shot are built on demand, once each.
+    umbrae_.Start(pieces_.size());
     // Which pieces may be listed this shot.
     listable_.assign(pieces_.size(), 1);
+    piece_front_.resize(pieces_.size());
+    piece_beside_.assign(pieces_.size(), 0);
     for (uint32_t i = 0; i < pieces_.size(); ++i) {
-      const Piece& p = pieces_[i];
+      const CandidatePiece& p = pieces_[i];
       if (p.surface == shooter.surface) {
         listable_[i] = 0;
         continue;
       }
       double front = -INFINITY;
       for (const Vec3& x : p.vertices) front = std::max(front, shooter_plane.Eval(x));
+      piece_front_[i] = front;
       if (front < -margin_)
         listable_[i] = 0;  // clearly behind the shooter's plane
       else if (front <= plane_epsilon_)
         listable_[i] = kCoplanar;  // in it
+      if (listable_[i] == kCoplanar) piece_beside_[i] = source_rule_.Beside(p);
     }
 
     std::atomic<uint64_t> surface_shafts{0};
@@ -494,7 +291,7 @@ class PyramidCuller final : public ShotCuller {
     payoff_saved_ = shots_measured_ ? 0.8 * payoff_saved_ + 0.2 * saved : saved;
     payoff_cost_ = shots_measured_ ? 0.8 * payoff_cost_ + 0.2 * cost : cost;
     ++shots_measured_;
-    if (payoff_saved_ < payoff_cost_) {
+    if (payoff_saved_ < payoff_cost_ && options_.adaptive) {
       rest_shots_ = rest_length_;
       rest_length_ = std::min(rest_length_ * 2, kMaxRestShots);  // back off while it keeps losing
       probe_ = true;  // and measure on a sample of the surfaces when the rest ends
@@ -506,22 +303,31 @@ class PyramidCuller final : public ShotCuller {
     receivers_hidden_ += hidden;
     shafts_ += shafts;
     candidates_ += candidates;
-    for (ListVisibility& lv : lists_)
-      lv.Configure(&pieces_, &surface_first_piece_, &exact_, options_.ray_epsilon, margin_, shot);
+    for (ListRays& lv : lists_) lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot);
     time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
 
   Verdict Classify(uint32_t vertex) const override {
     if (verify_) return Verdict::kUnknown;
-    if (first_ && first_->Classify(vertex) == Verdict::kHidden) return Verdict::kHidden;
+    if (first_ && first_->Classify(vertex) == Verdict::kHidden) {
+      ++LocalList().first_hidden_;  // the beams' decision, counted as theirs (culled_by_beams)
+      return Verdict::kHidden;
+    }
     const uint32_t g = vertex_group_[vertex];
     if (g != UINT32_MAX) {
       if (group_state_[g] == GroupState::kVisible) return Verdict::kVisible;
       if (group_state_[g] == GroupState::kHidden) return Verdict::kHidden;
     }
+    ListRays& lv = LocalList();
+    lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot_);
+    // The patch's contact bounds are those of its worst vertex (one near the shooter's plane);
+    // this vertex's own rays may reach none of the patch's candidates.
+    if (g != UINT32_MAX && group_state_[g] == GroupState::kList &&
+        VertexClearOfList(group_list_[g], mesh_.vertices[vertex].ray_origin)) {
+      ++lv.vertex_visible_;
+      return Verdict::kVisible;
+    }
     // One of the thread's last blockers may hide the whole shooter from this vertex.
-    ListVisibility& lv = LocalList();
-    lv.Configure(&pieces_, &surface_first_piece_, &exact_, options_.ray_epsilon, margin_, shot_);
     if (lv.HidesShooter(mesh_.vertices[vertex].ray_origin, mesh_.patches[shooter_].polygon)) {
       ++lv.cache_hidden_;
       return Verdict::kHidden;
@@ -529,14 +335,14 @@ class PyramidCuller final : public ShotCuller {
     return Verdict::kUnknown;
   }
 
-  // Every ray of the shot goes through the thread's ListVisibility: the patch's candidate list
+  // Every ray of the shot goes through the thread's ListRays: the patch's candidate list
   // when it has one, and Choi's last-occluder cache before Embree for all of them.
   const Visibility* RayVisibility(uint32_t vertex) const override {
-    ListVisibility& lv = LocalList();
-    lv.Configure(&pieces_, &surface_first_piece_, &exact_, options_.ray_epsilon, margin_, shot_);
+    ListRays& lv = LocalList();
+    lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot_);
     const uint32_t g = vertex_group_[vertex];
     const bool listed = g != UINT32_MAX && group_state_[g] == GroupState::kList;
-    lv.BeginVertex(listed ? &group_list_[g] : nullptr);
+    lv.BeginReceiver(listed ? &group_list_[g] : nullptr);
     if (verify_) lv.verify_state_ = g == UINT32_MAX ? 0 : int(group_state_[g]);
     return &lv;
   }
@@ -544,15 +350,19 @@ class PyramidCuller final : public ShotCuller {
   void AddStatistics(nlohmann::json* stats) const override {
     if (first_) first_->AddStatistics(stats);
     uint64_t list_rays = 0, embree_rays = 0, ambiguous = 0, cache_hits = 0, embree_blocked = 0,
-             cache_hidden = 0;
-    for (const ListVisibility& lv : lists_) {
+             cache_hidden = 0, first_hidden = 0, vertex_visible = 0;
+    for (const ListRays& lv : lists_) {
       cache_hits += lv.cache_hits_;
       embree_blocked += lv.embree_blocked_;
       cache_hidden += lv.cache_hidden_;
+      first_hidden += lv.first_hidden_;
+      vertex_visible += lv.vertex_visible_;
       list_rays += lv.list_rays_;
       embree_rays += lv.embree_rays_;
       ambiguous += lv.ambiguous_rays_;
     }
+    // --cull all: each stage counts its own decisions (vertex-shots).
+    if (first_) (*stats)["culled_by_beams"] = first_hidden;
     (*stats)["receivers_fully_lit"] = receivers_lit_;
     (*stats)["receivers_fully_hidden"] = receivers_hidden_;
     (*stats)["rays_list_tested"] = list_rays;
@@ -561,6 +371,7 @@ class PyramidCuller final : public ShotCuller {
       (*stats)["rays_embree"] = (*stats)["rays_cast"].get<uint64_t>() - list_rays - cache_hits;
     (*stats)["rays_cache_hits"] = cache_hits;
     (*stats)["vertex_shots_hidden_by_cache"] = cache_hidden;
+    (*stats)["vertex_shots_visible_past_list"] = vertex_visible;
     (*stats)["rays_cache_missed_blocked"] = embree_blocked;  // blocked, but not by a cached piece
     (*stats)["rays_list_forwarded"] = embree_rays;
     (*stats)["rays_list_ambiguous"] = ambiguous;
@@ -571,7 +382,7 @@ class PyramidCuller final : public ShotCuller {
     (*stats)["pyramid_pieces"] = pieces_.size();
     (*stats)["pyramid_max_candidates"] = options_.pyramid_max_candidates;
     (*stats)["pyramid_min_rays"] = options_.pyramid_min_rays;
-    const auto& r = grid_.resolution();
+    const auto& r = pieces_.grid().resolution();
     (*stats)["pyramid_grid_resolution"] = nlohmann::json::array({r[0], r[1], r[2]});
   }
 
@@ -581,12 +392,12 @@ class PyramidCuller final : public ShotCuller {
     return !probe || s % kProbeStride == shot % kProbeStride;
   }
 
-  // The calling thread's ListVisibility. tbb's local() hashes the thread id; two lookups a
+  // The calling thread's ListRays. tbb's local() hashes the thread id; two lookups a
   // vertex-shot cost a few percent of a shadow-heavy solve, so each thread keeps its pointer,
   // keyed by this culler's serial number (never reused, unlike an address).
-  ListVisibility& LocalList() const {
+  ListRays& LocalList() const {
     thread_local uint64_t owner = 0;
-    thread_local ListVisibility* list = nullptr;
+    thread_local ListRays* list = nullptr;
     if (owner != serial_) {
       list = &lists_.local();
       owner = serial_;
@@ -594,17 +405,24 @@ class PyramidCuller final : public ShotCuller {
     return *list;
   }
 
-  // Lower bound of cosθ at the shooter over the rays from the points of `hull`:
-  // min height over the shooter's plane / max distance to the shooter
-  // (height is linear and distance convex, so the hull's vertices suffice).
-  static double GrazingBound(const std::vector<Vec3>& hull, const Patch& shooter,
-                             const Plane& shooter_plane) {
-    double h = INFINITY, r = 0;
-    for (const Vec3& o : hull) {
-      h = std::min(h, shooter_plane.Eval(o));
-      for (const Vec3& y : shooter.polygon) r = std::max(r, LengthSquared(y - o));
-    }
-    return std::max(h, 0.0) / std::max(std::sqrt(r), 1e-300);
+  // Contact rules (1) and (2) of candidate_list.h for one ray origin against a patch's list:
+  // true when none of the listed pieces can meet a ray from `origin` to the shooter (a piece not
+  // listed cannot: the patch's shaft excluded it for all its origins).
+  bool VertexClearOfList(const std::vector<uint32_t>& list, const Vec3& origin) const {
+    double r2 = 0;
+    for (const Vec3& y : mesh_.patches[shooter_].polygon)
+      r2 = std::max(r2, LengthSquared(y - origin));
+    const double cos_bound =
+        std::max(shooter_plane_.Eval(origin), 0.0) / std::max(std::sqrt(r2), 1e-300);
+    for (uint32_t id : list)
+      if (!Unreachable(id, cos_bound) && !pieces_.Separated(id, shooter_region_, origin))
+        return false;
+    return true;
+  }
+
+  // Contact rule (2) of candidate_list.h for piece `id` and receivers with this cosθ bound.
+  bool Unreachable(uint32_t id, double cos_bound) const {
+    return source_rule_.Unreachable(piece_front_[id], piece_beside_[id] != 0, cos_bound);
   }
 
   // Would the solver cast any ray from these points to the shooter? (Some
@@ -619,40 +437,25 @@ class PyramidCuller final : public ShotCuller {
     return shooter_in_front;
   }
 
-  // Piece `id` not proven outside `shaft`: box, bounding sphere (one dot product
-  // a plane, early exit), then the vertices.
-  bool MayTouch(uint32_t id, const Shaft& shaft) const {
-    const Piece& p = pieces_[id];
-    return MayTouchShaft(shaft, p.test.bounds, sphere_center_[id], sphere_radius_[id], p.vertices);
-  }
+  bool MayTouch(uint32_t id, const Shaft& shaft) const { return pieces_.MayTouch(id, shaft); }
 
   // Pieces of the grid not proven outside `shaft` (voxels first), appended to
   // `out`; false when more than `limit` were found (the list is then useless).
-  bool GridCandidates(const Shaft& shaft, bool list_coplanar, size_t limit, ThreadScratch* scratch,
+  // `origins`: a set whose hull holds the ray origins of the receivers (contact rule (1)).
+  // `cos_bound`: the receivers' SourceCosineBound, for contact rule (2).
+  bool GridCandidates(const Shaft& shaft, double cos_bound, size_t limit,
+                      const std::vector<Vec3>& origins, ThreadScratch* scratch,
                       std::vector<uint32_t>* out) const {
-    scratch->mailbox.NextBeam();
-    bool too_many = false;
-    grid_.ForEachVoxelInBoundedPolytope(shaft.polytope, shaft.bounds, 0, [&](uint32_t voxel, bool) {
-      if (too_many) return;
-      for (uint32_t id : grid_.Items(voxel)) {
-        if (!scratch->mailbox.FirstVisit(id) || !listable_[id]) continue;
-        if (listable_[id] == kCoplanar && !list_coplanar) continue;
-        ++scratch->items;
-        if (!MayTouch(id, shaft)) continue;
-        out->push_back(id);
-        if (out->size() > limit) {
-          too_many = true;
-          return;
-        }
-      }
-    });
-    return !too_many;
+    return pieces_.Collect(
+        shaft, limit, &scratch->mailbox, &scratch->items,
+        [&](uint32_t id) { return listable_[id] && !Unreachable(id, cos_bound); },
+        [&](uint32_t id) { return pieces_.Separated(id, shooter_region_, origins); }, out);
   }
 
   // Sort key of Choi's shadow form factor f = (A/d)|N·P| (negated: ascending
   // order puts the largest f first).
   double ShadowFormFactorKey(uint32_t id, const Patch& shooter, const Shaft& shaft) const {
-    const Piece& p = pieces_[id];
+    const CandidatePiece& p = pieces_[id];
     const double d = std::max(Length(p.centroid - shooter.centroid), 1e-12);
     return -ChoiShadowFactor(p.area, d, p.normal, shaft.axis);
   }
@@ -684,12 +487,12 @@ class PyramidCuller final : public ShotCuller {
     if (mesh_.surface_first_patch[s + 1] - mesh_.surface_first_patch[s] < 3) return false;
     const Vec3& normal = scene_.surfaces[s].normal;
     if (!Faces(hull, normal, shooter, shooter_plane)) return false;
-    const Shaft shaft = BuildPolygonShaft(shooter.polygon, shooter_normal, hull, normal,
+    const Shaft shaft = BuildPolygonShaft(shooter_region_, shooter_normal, hull, normal,
                                           plane_epsilon_, plane_epsilon_);
     if (!shaft.valid) return false;
-    const bool list_coplanar =
-        options_.ray_epsilon * GrazingBound(hull, shooter, shooter_plane) <= 16 * margin_;
-    if (!GridCandidates(shaft, list_coplanar, kSurfaceListLimit, scratch, &surface_list_[s]))
+    const double cos_bound = SourceCosineBound(hull, shooter.polygon, shooter_plane);
+    if (!GridCandidates(shaft, cos_bound, kSurfaceListLimit, surface_origins_[s], scratch,
+                        &surface_list_[s]))
       return true;
     surface_list_ok_[s] = 1;
     // The whole surface decided at once: nothing in its shaft (every patch of
@@ -741,20 +544,19 @@ class PyramidCuller final : public ShotCuller {
         if (all_inside) return GroupState::kHidden;
       }
     }
-    const Shaft shaft = BuildPolygonShaft(shooter.polygon, shooter_normal, hull, normal,
+    const Shaft shaft = BuildPolygonShaft(shooter_region_, shooter_normal, hull, normal,
                                           plane_epsilon_, plane_epsilon_);
     if (!shaft.valid) return GroupState::kEmbree;
     // Every ray origin must be inside (it is, by construction; this guards the rounding).
     for (const Vec3& o : hull)
       if (!(MinEval(shaft.polytope, o) > 0)) return GroupState::kEmbree;
     ++*shafts;
-    // A shortened ray ends ray_epsilon·cosθ in front of the shooter's plane.
-    // When that can fall within float rounding, Embree may report a hit on a
-    // piece lying in the shooter's plane (a coplanar wall panel next to it):
-    // such pieces are then listed, and their tests come out ambiguous and go
-    // to Embree too.
-    const bool list_coplanar =
-        options_.ray_epsilon * GrazingBound(hull, shooter, shooter_plane) <= 16 * margin_;
+    // A shortened ray ends ray_epsilon·cosθ in front of the shooter's plane: pieces lying less
+    // far in front of it, by more than the list margin, are out of every ray's reach (contact
+    // rule (2) of candidate_list.h). Nearer the plane, within float rounding, the exact back end
+    // may report a hit on a piece lying in the shooter's plane (a coplanar wall panel next to
+    // it): such pieces are listed, and their tests come out ambiguous and go to it too.
+    const double cos_bound = SourceCosineBound(hull, shooter.polygon, shooter_plane);
 
     // Candidates: the surface's, filtered, or the grid's. PYSHA: past N_max
     // candidates the rays go to Embree, so collecting stops there.
@@ -765,9 +567,10 @@ class PyramidCuller final : public ShotCuller {
     bool ok = true;
     if (surface_list_ok_[s]) {
       for (uint32_t id : surface_list_[s]) {
-        if (listable_[id] == kCoplanar && !list_coplanar) continue;
+        if (Unreachable(id, cos_bound)) continue;
         ++scratch->items;
-        if (!MayTouch(id, shaft)) continue;
+        if (!MayTouch(id, shaft) || pieces_.Separated(id, shooter_region_, group_origins_[g]))
+          continue;
         found.push_back(id);
         if (found.size() > max_candidates) {
           ok = false;
@@ -775,7 +578,7 @@ class PyramidCuller final : public ShotCuller {
         }
       }
     } else {
-      ok = GridCandidates(shaft, list_coplanar, max_candidates, scratch, &found);
+      ok = GridCandidates(shaft, cos_bound, max_candidates, group_origins_[g], scratch, &found);
     }
     *candidate_count += found.size();
     if (!ok) return GroupState::kEmbree;
@@ -799,16 +602,13 @@ class PyramidCuller final : public ShotCuller {
   // when degenerate or when the piece is too close to the shooter's plane for
   // the rays' shortened ends, as in the beam culler).
   const ConvexPolytope* Umbra(uint32_t id, const Patch& shooter) {
-    std::call_once(umbra_flags_[id], [&] {
-      const Piece& p = pieces_[id];
+    return umbrae_.Get(id, [&]() -> std::optional<ConvexPolytope> {
+      const CandidatePiece& p = pieces_[id];
       const Plane plane{p.normal, -Dot(p.normal, p.vertices[0])};
       for (const Vec3& y : shooter.polygon)
-        if (std::fabs(plane.Eval(y)) <= 4 * options_.ray_epsilon) return;
-      umbrae_[id] = BuildUmbra(shooter.polygon, p.vertices, plane_epsilon_);
-      std::lock_guard<std::mutex> lock(umbra_ids_mutex_);
-      umbra_ids_.push_back(id);
+        if (std::fabs(plane.Eval(y)) <= 4 * options_.ray_epsilon) return std::nullopt;
+      return BuildUmbra(shooter.polygon, p.vertices, plane_epsilon_);
     });
-    return umbrae_[id] ? &*umbrae_[id] : nullptr;
   }
 
   const Scene& scene_;
@@ -817,26 +617,25 @@ class PyramidCuller final : public ShotCuller {
   CullOptions options_;
   std::unique_ptr<ShotCuller> first_;
   double plane_epsilon_ = 0, inside_epsilon_ = 0, margin_ = 0;
-  std::vector<Piece> pieces_;
-  std::vector<uint32_t> surface_first_piece_;  ///< surface s owns pieces [first[s], first[s+1])
-  std::vector<Vec3> sphere_center_;            ///< bounding sphere of each piece (its box's)
-  std::vector<double> sphere_radius_;
-  VoxelGrid grid_;
+  CandidatePieces pieces_;  ///< the scene's convex pieces and their voxel grid
   std::vector<uint32_t> vertex_group_;
   std::vector<std::vector<uint32_t>> group_vertices_;
   std::vector<GroupState> group_state_;
   std::vector<std::vector<uint32_t>> group_list_;
-  std::vector<std::vector<Vec3>> group_hull_, surface_hull_;  ///< hulls of the ray origins
-  std::vector<std::vector<uint32_t>> surface_list_;           ///< phase 1 candidates per surface
-  std::vector<std::vector<uint32_t>> surface_top_;            ///< their largest-f few, best first
+  std::vector<std::vector<Vec3>> group_hull_, surface_hull_;        ///< hulls of the ray origins
+  std::vector<std::vector<Vec3>> group_origins_, surface_origins_;  ///< the origins' own hulls
+  std::vector<Vec3> shooter_region_;                 ///< this shot's SampledRegion of the shooter
+  Plane shooter_plane_;                              ///< this shot's shooter's plane
+  SourcePlaneRule source_rule_;                      ///< contact rule (2) for this shot's shooter
+  std::vector<std::vector<uint32_t>> surface_list_;  ///< phase 1 candidates per surface
+  std::vector<std::vector<uint32_t>> surface_top_;   ///< their largest-f few, best first
   std::vector<uint8_t> surface_list_ok_;
   std::vector<uint8_t> listable_;
-  std::vector<std::optional<ConvexPolytope>> umbrae_;
-  std::unique_ptr<std::once_flag[]> umbra_flags_;
-  std::vector<uint32_t> umbra_ids_;
-  std::mutex umbra_ids_mutex_;
+  std::vector<uint8_t> piece_beside_;  ///< in the shooter's plane, beyond one of its edges
+  std::vector<double> piece_front_;  ///< largest plane value of a piece's vertices, shooter's plane
+  UmbraCache umbrae_;                ///< this shot's umbrae, by piece
   tbb::enumerable_thread_specific<ThreadScratch> scratch_;
-  mutable tbb::enumerable_thread_specific<ListVisibility> lists_;
+  mutable tbb::enumerable_thread_specific<ListRays> lists_{ListRays(/*occluder_cache=*/true)};
   const uint64_t serial_ = NextSerial();
   uint64_t shot_ = 0;
   uint32_t shooter_ = 0;
@@ -845,7 +644,7 @@ class PyramidCuller final : public ShotCuller {
   uint64_t surface_shafts_this_shot_ = 0, shots_measured_ = 0, shots_resting_ = 0;
   double payoff_saved_ = 0, payoff_cost_ = 0;
   int rest_shots_ = 0, rest_length_ = kRestShots;
-  bool probe_ = true;
+  bool probe_ = options_.adaptive;
   double time_s_ = 0;
 };
 

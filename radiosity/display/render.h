@@ -42,7 +42,7 @@
 #include "io/image_io.h"
 #include "mesh/mesh.h"
 #include "scene/scene.h"
-#include "transport/form_factor.h"
+#include "formfactor/form_factor.h"
 #include "transport/solver.h"
 #include "visibility/visibility.h"
 

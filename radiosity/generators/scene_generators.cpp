@@ -269,6 +269,9 @@ bool PlaceFootprint(Random& rng, const AABB& room, double sx, double sy,
 
 }  // namespace
 
+// Long on purpose: the floor plan is one deterministic sequence of random
+// draws (rooms, doors, furniture, lights, the sealed room); splitting it would
+// make the order of the draws, which fixes every generated file, harder to see.
 OfficeFloorPlan PlanOfficeFloor(const GeneratorOptions& options) {
   ValidateOfficeOptions(options);
   const int nx = options.rooms_x, ny = options.rooms_y, n = nx * ny;

@@ -282,34 +282,36 @@ std::string Counted(long long n, const std::string& element) {
   return s + "'" + element + "' element" + (n == 1 ? "" : "s");
 }
 
-void PrecheckPly(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
-  int line_no = 0;
-  if (!std::getline(in, line)) throw InputError(path, 0, "empty file, not a PLY file");
-  ++line_no;
-  if (line != "ply" && line != "ply\r")
-    throw InputError(path, 1, "not a PLY file (the first line is not 'ply')");
-  // OpenMesh reads the header as a stream of words, not lines: it takes the
-  // three words after "ply" as format, type and version, skips words it does
-  // not know one at a time (so a keyword later in such a line counts), and
-  // loops forever on a word it cannot extract (a version or a count that is no
-  // number) or crashes on a property before any element. So every header line
-  // must be exactly what both parsers read the same way.
-  {  // Junk after the magic is a missing end_header, not a bad header line.
-    std::ifstream scan(path, std::ios::binary);
-    std::string l;
-    bool found = false;
-    while (!found && std::getline(scan, l)) {
-      const std::vector<std::string> t = SplitWhite(l);
-      found = !t.empty() && t[0] == "end_header";
-    }
-    if (!found)
-      throw InputError(path, 0, "no end_header line (truncated header, or not a PLY file)");
-  }
+/// The header as PrecheckPly reads it.
+struct PlyHeader {
   std::string format;
   int format_line = 0;
   std::vector<PlyElement> elements;
+};
+
+/// Junk after the magic is a missing end_header, not a bad header line.
+void RequireEndHeader(const std::string& path) {
+  std::ifstream scan(path, std::ios::binary);
+  std::string l;
+  bool found = false;
+  while (!found && std::getline(scan, l)) {
+    const std::vector<std::string> t = SplitWhite(l);
+    found = !t.empty() && t[0] == "end_header";
+  }
+  if (!found) throw InputError(path, 0, "no end_header line (truncated header, or not a PLY file)");
+}
+
+/// Reads the header lines after "ply" from `in` (line_no counts them) and
+/// checks each as both parsers must read it.
+// Long on purpose: one branch per header keyword, each with the checks that
+// keep OpenMesh's word-by-word header reader from looping or crashing.
+PlyHeader ReadPlyHeader(std::istream& in, const std::string& path, int* line_no_out) {
+  int& line_no = *line_no_out;
+  std::string line;
+  PlyHeader h;
+  std::string& format = h.format;
+  int& format_line = h.format_line;
+  std::vector<PlyElement>& elements = h.elements;
   bool ended = false;
   auto is_keyword = [](const std::string& w) {
     return w == "format" || w == "element" || w == "property" || w == "comment" ||
@@ -398,35 +400,35 @@ void PrecheckPly(const std::string& path) {
                        "element '" + e.name.substr(0, 40) + "' declares " +
                            Counted(e.count, e.name) + " but no properties");
 
-  if (format == "binary_little_endian" || format == "binary_big_endian") {
-    // Every element takes at least its scalar values and its list lengths.
-    long double needed = 0;
-    std::string declared;
-    for (const PlyElement& e : elements) {
-      long long bytes = 0;
-      for (const PlyProperty& p : e.properties) bytes += p.list ? p.count_bytes : p.value_bytes;
-      needed += static_cast<long double>(e.count) * bytes;
-      declared += (declared.empty() ? "" : ", ") + Counted(e.count, e.name);
-    }
-    const std::streamoff header_end = in.tellg();
-    std::error_code error;
-    const uintmax_t size = std::filesystem::file_size(path, error);
-    if (!error && header_end >= 0 &&
-        needed > static_cast<long double>(size - uintmax_t(header_end)))
-      throw InputError(path, 0,
-                       "truncated PLY file or absurd element counts: the header declares " +
-                           declared + ", more than the " +
-                           std::to_string(size - uintmax_t(header_end)) +
-                           " bytes after it can hold");
-    return;
-  }
-  if (format != "ascii")
-    throw InputError(path, format_line,
-                     format.empty()
-                         ? std::string("no format line in the PLY header")
-                         : "unknown PLY format '" + format.substr(0, 40) +
-                               "' (expected ascii, binary_little_endian or binary_big_endian)");
+  return h;
+}
 
+/// A binary body must have room for what the header declares.
+void CheckBinaryPlySize(std::istream& in, const std::string& path,
+                        const std::vector<PlyElement>& elements) {
+  // Every element takes at least its scalar values and its list lengths.
+  long double needed = 0;
+  std::string declared;
+  for (const PlyElement& e : elements) {
+    long long bytes = 0;
+    for (const PlyProperty& p : e.properties) bytes += p.list ? p.count_bytes : p.value_bytes;
+    needed += static_cast<long double>(e.count) * bytes;
+    declared += (declared.empty() ? "" : ", ") + Counted(e.count, e.name);
+  }
+  const std::streamoff header_end = in.tellg();
+  std::error_code error;
+  const uintmax_t size = std::filesystem::file_size(path, error);
+  if (!error && header_end >= 0 && needed > static_cast<long double>(size - uintmax_t(header_end)))
+    throw InputError(path, 0,
+                     "truncated PLY file or absurd element counts: the header declares " +
+                         declared + ", more than the " +
+                         std::to_string(size - uintmax_t(header_end)) + " bytes after it can hold");
+}
+
+/// Every value of an ASCII body: numbers, list lengths, vertex indices in
+/// range, and one entry per line.
+void CheckAsciiPlyBody(std::istream& in, const std::string& path, int line_no,
+                       const std::vector<PlyElement>& elements) {
   long long vertices = 0;
   for (const PlyElement& e : elements)
     if (e.name == "vertex") vertices = e.count;
@@ -493,6 +495,38 @@ void PrecheckPly(const std::string& path) {
   if (!extra.empty()) throw InputError(path, extra_line, extra);
 }
 
+void PrecheckPly(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  int line_no = 0;
+  if (!std::getline(in, line)) throw InputError(path, 0, "empty file, not a PLY file");
+  ++line_no;
+  if (line != "ply" && line != "ply\r")
+    throw InputError(path, 1, "not a PLY file (the first line is not 'ply')");
+  // OpenMesh reads the header as a stream of words, not lines: it takes the
+  // three words after "ply" as format, type and version, skips words it does
+  // not know one at a time (so a keyword later in such a line counts), and
+  // loops forever on a word it cannot extract (a version or a count that is no
+  // number) or crashes on a property before any element. So every header line
+  // must be exactly what both parsers read the same way.
+  RequireEndHeader(path);
+  const PlyHeader header = ReadPlyHeader(in, path, &line_no);
+  const std::string& format = header.format;
+  const int format_line = header.format_line;
+  if (format == "binary_little_endian" || format == "binary_big_endian") {
+    CheckBinaryPlySize(in, path, header.elements);
+    return;
+  }
+  if (format != "ascii")
+    throw InputError(path, format_line,
+                     format.empty()
+                         ? std::string("no format line in the PLY header")
+                         : "unknown PLY format '" + format.substr(0, 40) +
+                               "' (expected ascii, binary_little_endian or binary_big_endian)");
+
+  CheckAsciiPlyBody(in, path, line_no, header.elements);
+}
+
 /// A colour given as 3 or 4 values after a vertex's coordinates or a face's
 /// indices (OFF): 8-bit integers, or floats in [0, 1] when the first value has
 /// a '.' (OpenMesh's rule). Other value counts (a colour-map index) mean none.
@@ -514,6 +548,9 @@ std::optional<Colour8> OffColour(const std::vector<std::string>& tok, size_t fir
 /// by line could misalign it onto a negative number read as an unsigned
 /// vertex count (four billion indices: out of memory). Binary OFF goes to
 /// OpenMesh after CheckBinaryOff. Returns false for a binary file.
+// Long on purpose: one pass over the OFF file's lines (header, counts,
+// vertices, faces) with every value checked where it is read, so each error
+// names its line.
 bool ReadAsciiOff(const std::string& path, CollectingImporter* importer) {
   std::ifstream in(path, std::ios::binary);
   int line_no = 0;

@@ -20,7 +20,7 @@ double SceneEpsilon(const Scene& scene) {
 }
 
 double RayEpsilon(const Scene& scene) {
-  return std::max(1e-6, 2e-5 * scene.Bounds().Diagonal());
+  return RayEpsilonForDiagonal(scene.Bounds().Diagonal());
 }
 
 double ListRayMargin(const Scene& scene) {

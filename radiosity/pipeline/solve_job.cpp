@@ -267,13 +267,14 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   t = Clock::now();
   CullOptions cull_options = options.cull_options;
   cull_options.ray_epsilon = ray_epsilon;
+  cull_options.edge_inset = EdgeInset(ray_epsilon);  // the solver's, below
   std::unique_ptr<ShotCuller> culler =
       MakeShotCuller(options.cull, scene, mesh, cull_options, visibility.get());
   const double time_culler_setup = SecondsSince(t);
   t = Clock::now();
   SolverOptions solver_options = options.solver;
   solver_options.sampling.edge_inset =
-      2 * ray_epsilon;  // no light through junctions (form_factor.h)
+      EdgeInset(ray_epsilon);  // no light through junctions (form_factor.h)
   ProgressiveSolver solver(scene, mesh, *visibility, solver_options);
   solver.SetCuller(culler.get());
   uint64_t resumed_from_shot = 0;
@@ -417,8 +418,8 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   stats["vertex_shots_hidden"] = st.vertex_shots_hidden;
   stats["vertex_shots_visible"] = st.vertex_shots_visible;
   stats["vertex_shots_blocked"] = st.vertex_shots_blocked;
-  if (options.cull == CullMode::kBeams || options.cull == CullMode::kAll)
-    stats["culled_by_beams"] = st.vertex_shots_hidden;
+  // --cull all: the pyramid culler counts the beams' own decisions (AddStatistics).
+  if (options.cull == CullMode::kBeams) stats["culled_by_beams"] = st.vertex_shots_hidden;
   if (culler) culler->AddStatistics(&stats);
   if (!options.renders.empty()) {
     stats["time_render_s"] = render_stats.time_s;

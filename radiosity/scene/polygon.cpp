@@ -298,6 +298,9 @@ void PlaneFrame(const Vec3& normal, Vec3* u, Vec3* v) {
   *v = Cross(normal, *u);
 }
 
+// Long on purpose: the checks run in a fixed order (duplicate points,
+// planarity, the 2-D frame, convexity, triangulation of a concave outline),
+// each reported in the PolygonReport the readers turn into counted warnings.
 PolygonReport FinishPolygon(Surface* surface, double scene_epsilon) {
   const double eps = scene_epsilon;
   if (!(eps > 0) || !std::isfinite(eps))

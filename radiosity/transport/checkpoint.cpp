@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "transport/form_factor.h"
+#include "formfactor/form_factor.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 

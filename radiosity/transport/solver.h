@@ -29,7 +29,7 @@
 #include "culling/culling.h"
 #include "mesh/mesh.h"
 #include "scene/scene.h"
-#include "transport/form_factor.h"
+#include "formfactor/form_factor.h"
 #include "visibility/visibility.h"
 
 namespace beamrad {

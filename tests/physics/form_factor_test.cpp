@@ -1,5 +1,5 @@
 // Form factors against the closed forms of ALGORITHMS.md §6 a–f.
-#include "transport/form_factor.h"
+#include "formfactor/form_factor.h"
 
 #include <gtest/gtest.h>
 

@@ -9,7 +9,7 @@
 #include "beams/shaft.h"
 #include "mesh/mesh.h"
 #include "test_scenes.h"
-#include "transport/form_factor.h"
+#include "formfactor/form_factor.h"
 #include "visibility/visibility.h"
 
 namespace beamrad {

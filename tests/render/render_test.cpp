@@ -52,7 +52,7 @@ std::unique_ptr<Solved> Solve(Scene scene, uint64_t max_shots, double mesh_size 
   s->visibility = MakeEmbreeVisibility(s->scene, s->ray_epsilon);
   SolverOptions so;
   so.max_shots = max_shots;
-  so.sampling.edge_inset = 2 * s->ray_epsilon;
+  so.sampling.edge_inset = EdgeInset(s->ray_epsilon);
   s->solver = std::make_unique<ProgressiveSolver>(s->scene, s->mesh, *s->visibility, so);
   s->solver->Run([](const ProgressiveSolver&) {});
   return s;
@@ -61,7 +61,7 @@ std::unique_ptr<Solved> Solve(Scene scene, uint64_t max_shots, double mesh_size 
 ImageRGB Render(const Solved& s, const Camera& camera, RenderOptions options,
                 RenderStatistics* stats = nullptr, std::vector<uint8_t>* mask = nullptr) {
   options.ray_epsilon = s.ray_epsilon;
-  options.sampling.edge_inset = 2 * s.ray_epsilon;
+  options.sampling.edge_inset = EdgeInset(s.ray_epsilon);
   return RenderImage(s.scene, s.mesh, *s.solver, *s.visibility, camera, options, stats, mask);
 }
 
@@ -237,6 +237,27 @@ TEST(RenderBeams, UniformPixelsEqualBruteForceRays) {
   EXPECT_EQ(uint64_t(compared), stats.pixels_uniform);
   EXPECT_GT(stats.UniformFraction(), 0.7);
   EXPECT_GT(stats.shadow_shafts, 0u);
+}
+
+// Issue 15: a luminaire flush in a ceiling cut around it, walls on the floor. The ceiling's
+// pieces share the luminaire's plane and edges: contact, not occlusion, so the regions are
+// decided without rays (before the contact rules 2.8 % were, at 512 × 384), and every uniform
+// pixel still equals the brute-force ray. The furnished room adds desks, chairs and shelves.
+TEST(RenderBeams, ContactScenesAreUniformWhereNothingIsInTheWay) {
+  for (const char* name : {"contact-flush", "contact-furnished"}) {
+    const std::string path = std::string(BEAMRAD_SOURCE_DIR) + "/scenes/" + name + ".obj";
+    const std::unique_ptr<Solved> s = SolveFile(path, 30);
+    RenderOptions beams;
+    beams.width = 128;
+    beams.height = 96;
+    RenderStatistics stats;
+    const int compared = ExpectUniformPixelsEqualCentreRays(*s, FileCamera(path), beams, &stats);
+    EXPECT_EQ(uint64_t(compared), stats.pixels_uniform) << name;
+    if (std::string(name) == "contact-flush")
+      EXPECT_GE(stats.UniformFraction(), 0.9);
+    else
+      EXPECT_GE(stats.UniformFraction(), 0.4);
+  }
 }
 
 double RelativeRmse(const ImageRGB& a, const ImageRGB& b) {

@@ -1,4 +1,4 @@
-#include "transport/form_factor.h"
+#include "formfactor/form_factor.h"
 
 #include <algorithm>
 #include <cmath>
@@ -111,6 +111,19 @@ double InsetShrink(const std::vector<Vec3>& polygon, double inset, Vec3* centre)
   if (!(nearest > 0) || !std::isfinite(nearest)) return 0.0;
   return std::min(0.5, inset / nearest);
 }
+
+}  // namespace
+
+std::vector<Vec3> SampledRegion(const std::vector<Vec3>& polygon, double edge_inset) {
+  Vec3 centre;
+  const double shrink = InsetShrink(polygon, edge_inset, &centre);
+  std::vector<Vec3> out = polygon;
+  if (shrink > 0)
+    for (Vec3& v : out) v = centre + (1.0 - shrink) * (v - centre);
+  return out;
+}
+
+namespace {
 
 void EmitSample(SamplerContext& ctx, const SourcePiece& piece) {
   const uint64_t h = HashCombine(ctx.seed, ctx.counter++);

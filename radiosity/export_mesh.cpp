@@ -9,7 +9,7 @@
 namespace beamrad {
 
 ExportMesh BuildExportMesh(const Scene& scene, const Mesh& mesh, const ProgressiveSolver& solver,
-                           double exposure, bool ambient_in_colors) {
+                           double exposure, bool include_unshot) {
   ExportMesh out;
   const size_t n = mesh.vertices.size();
   out.positions.resize(n);
@@ -18,8 +18,18 @@ ExportMesh BuildExportMesh(const Scene& scene, const Mesh& mesh, const Progressi
   out.irradiance.resize(n);
   out.direct_irradiance.resize(n);
   out.illuminance_lux.resize(n);
+  out.radiosity_shot.resize(n);
+  out.irradiance_shot.resize(n);
+  out.illuminance_lux_shot.resize(n);
+  out.unshot_irradiance.resize(n);
   out.colors.resize(n);
-  const Vec3 ambient = ambient_in_colors ? solver.Ambient() : Vec3(0.0);
+  UnshotEstimate unshot;
+  if (include_unshot) {
+    unshot = solver.EstimateUnshot();
+  } else {
+    unshot.irradiance.assign(n, Vec3(0.0));
+    unshot.method = "none";
+  }
   std::vector<Vec3> display_radiance(n);
   std::vector<double> weights(n, 0.0);
   for (size_t v = 0; v < n; ++v) {
@@ -27,11 +37,16 @@ ExportMesh BuildExportMesh(const Scene& scene, const Mesh& mesh, const Progressi
     const Material& material = scene.materials[surface.material];
     out.positions[v] = mesh.vertices[v].position;
     out.normals[v] = surface.normal;
-    out.radiosity[v] = solver.VertexRadiosity(uint32_t(v));
+    const Vec3& x = unshot.irradiance[v];
+    out.radiosity_shot[v] = solver.VertexRadiosity(uint32_t(v));
     out.direct_irradiance[v] = solver.DirectIrradiance()[v];
-    out.irradiance[v] = solver.DirectIrradiance()[v] + solver.IndirectIrradiance()[v];
+    out.irradiance_shot[v] = solver.DirectIrradiance()[v] + solver.IndirectIrradiance()[v];
+    out.illuminance_lux_shot[v] = float(IlluminanceLux(out.irradiance_shot[v]));
+    out.unshot_irradiance[v] = x;
+    out.radiosity[v] = out.radiosity_shot[v] + material.reflectance * x;
+    out.irradiance[v] = out.irradiance_shot[v] + x;
     out.illuminance_lux[v] = float(IlluminanceLux(out.irradiance[v]));
-    display_radiance[v] = (out.radiosity[v] + material.reflectance * ambient) / M_PI;
+    display_radiance[v] = out.radiosity[v] / M_PI;
   }
   // Auto exposure over non-emitters, weighted by the area each vertex represents.
   for (const Element& e : mesh.elements) {
@@ -52,15 +67,31 @@ ExportMesh BuildExportMesh(const Scene& scene, const Mesh& mesh, const Progressi
 
   char buffer[128];
   out.field_data["units_length"] = "m";
-  out.field_data["units_radiosity"] = "W/m^2 (exitance, per RGB channel; no ambient term)";
-  out.field_data["units_irradiance"] = "W/m^2 (per RGB channel)";
+  out.field_data["units_radiosity"] =
+      "W/m^2 (exitance, per RGB channel; radiosity = radiosity_shot + rho*unshot_irradiance)";
+  out.field_data["units_irradiance"] =
+      "W/m^2 (per RGB channel; irradiance = irradiance_shot + unshot_irradiance)";
   out.field_data["units_illuminance"] = "lux = 179*(0.265 R + 0.670 G + 0.065 B) of irradiance";
-  out.field_data["colors"] =
-      "sRGB of display radiance (B + rho*ambient)/pi times exposure, clamped";
+  out.field_data["unshot_estimate"] =
+      include_unshot
+          ? "radiosity, irradiance, illuminance_lux and Colors include unshot_irradiance X, the "
+            "light still unshot carried through the bounces to come (unshot_method), scaled so "
+            "that the surfaces absorb unshot_power_added_w; the *_shot arrays are what the shots "
+            "delivered (beamrad README, The light still unshot)"
+          : "none added (the light arrays equal the *_shot arrays)";
+  out.field_data["unshot_method"] = unshot.method;
+  out.field_data["colors"] = "sRGB of display radiance radiosity/pi times exposure, clamped";
   std::snprintf(buffer, sizeof buffer, "%.9g", used_exposure);
   out.field_data["tonemap_exposure"] = buffer;
-  std::snprintf(buffer, sizeof buffer, "%.9g %.9g %.9g", ambient.x, ambient.y, ambient.z);
-  out.field_data["ambient_w_m2"] = buffer;
+  std::snprintf(buffer, sizeof buffer, "%.9g %.9g %.9g", unshot.ambient.x, unshot.ambient.y,
+                unshot.ambient.z);
+  out.field_data["unshot_ambient_w_m2"] = buffer;
+  std::snprintf(buffer, sizeof buffer, "%.9g %.9g %.9g", unshot.scale.x, unshot.scale.y,
+                unshot.scale.z);
+  out.field_data["unshot_scale"] = buffer;
+  std::snprintf(buffer, sizeof buffer, "%.9g %.9g %.9g", unshot.power.x, unshot.power.y,
+                unshot.power.z);
+  out.field_data["unshot_power_added_w"] = buffer;
   const SolverOptions& o = solver.Options();
   std::snprintf(buffer, sizeof buffer, "converge=%g max_shots=%llu seed=%llu kappa=%g", o.converge,
                 (unsigned long long)o.max_shots, (unsigned long long)o.seed, o.sampling.kappa);

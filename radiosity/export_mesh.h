@@ -19,11 +19,17 @@ struct ExportMesh {
   // Points.
   std::vector<Vec3> positions;
   std::vector<Vec3> normals;
-  std::vector<Vec3> radiosity;          ///< converged B = E + ρH (no ambient term), W/m²
-  std::vector<Vec3> irradiance;         ///< total incident H, W/m²
-  std::vector<Vec3> direct_irradiance;  ///< first bounce from emitters, W/m²
-  std::vector<float> illuminance_lux;   ///< 179·(0.265,0.670,0.065)·H
-  std::vector<std::array<uint8_t, 3>> colors;  ///< display: tone-mapped sRGB of (B + ρ·ambient)/π
+  // The light arrays include the estimate of the light still unshot X_v
+  // (solver.h UnshotEstimate); the *_shot arrays are what the shots delivered.
+  std::vector<Vec3> radiosity;          ///< B = E + ρ(H + X), W/m²
+  std::vector<Vec3> irradiance;         ///< H + X, W/m²
+  std::vector<Vec3> direct_irradiance;  ///< first bounce from emitters (shot), W/m²
+  std::vector<float> illuminance_lux;   ///< 179·(0.265,0.670,0.065)·(H + X)
+  std::vector<Vec3> radiosity_shot;     ///< E + ρH, W/m²
+  std::vector<Vec3> irradiance_shot;    ///< H, W/m²
+  std::vector<float> illuminance_lux_shot;
+  std::vector<Vec3> unshot_irradiance;         ///< X, W/m²
+  std::vector<std::array<uint8_t, 3>> colors;  ///< display: tone-mapped sRGB of B/π (B with X)
   // Cells: triangles or quads (count 3 or 4, unused index ignored).
   std::vector<std::array<uint32_t, 4>> cells;
   std::vector<uint8_t> cell_sizes;
@@ -40,8 +46,9 @@ struct Scene;
 
 /// Flattens the solved mesh for the writers. `exposure` ≤ 0 means automatic
 /// (tonemap.h AutoExposure over the display radiance of non-emitting vertices).
-/// Records units, the exposure used and the ambient term in field_data.
+/// Records units, the exposure used and the unshot estimate in field_data.
+/// `include_unshot` false: the light arrays and colours equal the *_shot ones.
 ExportMesh BuildExportMesh(const Scene& scene, const Mesh& mesh, const ProgressiveSolver& solver,
-                           double exposure, bool ambient_in_colors = true);
+                           double exposure, bool include_unshot = true);
 
 }  // namespace beamrad

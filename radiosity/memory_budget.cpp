@@ -14,6 +14,7 @@
 
 #include "beams/voxel_grid.h"
 #include "radiosity/error.h"
+#include "radiosity/solver.h"
 
 namespace beamrad {
 namespace {
@@ -56,6 +57,9 @@ void AddSolveTerms(const Scene& scene, const MemoryOptions& options, MemoryEstim
   e->base = kBaseBytes + SceneBytes(scene, &triangles);
   e->visibility = kEmbreeTriangleBytes * triangles;
   e->solver = kSolverVertexBytes * v + kSolverPatchBytes * p;
+  // The unshot estimate (solver.h): the patch matrix and the per-vertex estimate.
+  if (p <= double(kUnshotTransportMaxPatches)) e->solver += sizeof(float) * p * p;
+  e->solver += (sizeof(Vec3) + sizeof(double)) * v + 3 * sizeof(Vec3) * p;
   if (options.checkpoint) e->solver += kCheckpointVertexBytes * v + kCheckpointPatchBytes * p;
   if (options.bench_modes > 0)
     e->solver += options.bench_modes * sizeof(Vec3) * v +

@@ -303,7 +303,7 @@ class Renderer {
     inside_eps_ = std::max(ray_epsilon_, plane_eps_);
     const AABB bounds = scene.Bounds();
     margin_ = ListRayMargin(scene);
-    ambient_ = solver.Ambient();
+    unshot_ = solver.EstimateUnshot().irradiance;  // the light still unshot (solver.h)
 
     // Camera frame.
     eye_ = camera.eye;
@@ -473,10 +473,10 @@ class Renderer {
     Vec3 indirect(0.0);
     if (locator_.Locate(s, x, &element, w)) {
       const Element& el = mesh_.elements[element];
-      for (int k = 0; k < el.count; ++k) indirect += w[k] * solver_.IndirectIrradiance()[el.v[k]];
+      for (int k = 0; k < el.count; ++k)
+        indirect += w[k] * (solver_.IndirectIrradiance()[el.v[k]] + unshot_[el.v[k]]);
     }
-    Vec3 radiance =
-        material.emission + material.reflectance * (direct + indirect + ambient_) / M_PI;
+    Vec3 radiance = material.emission + material.reflectance * (direct + indirect) / M_PI;
     if (options_.wireframe && locator_.Locate(s, x, &element, w)) {
       // About one pixel at x's distance.
       const double footprint = Length(x - eye_) * 2.0 * half_h_ / options_.height;
@@ -929,7 +929,7 @@ class Renderer {
   SourceSamplingOptions penumbra_sampling_;
   int leaves_ = 8;
   double plane_eps_ = 0, ray_epsilon_ = 0, inside_eps_ = 0, margin_ = 0;
-  Vec3 ambient_{0.0};
+  std::vector<Vec3> unshot_;  ///< per vertex, the estimate of the light still unshot
   Vec3 eye_{0.0}, forward_{0.0}, right_{0.0}, up_{0.0};
   double half_w_ = 1, half_h_ = 1;
   ImageRGB image_;

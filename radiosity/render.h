@@ -20,7 +20,7 @@
 //                2^D × 2^D grid, closest hit by Embree, shadow rays by Embree for every emitter.
 //
 // Shading at a visible point x of surface s (ρ reflectance, Ke emitted radiance):
-//     L = Ke + (ρ/π) · (H_direct(x) + H_indirect(x) + ambient)          [W·sr⁻¹·m⁻²]
+//     L = Ke + (ρ/π) · (H_direct(x) + H_indirect(x) + X(x))             [W·sr⁻¹·m⁻²]
 //   H_direct = Σ over the emitter pieces E of π Ke_E · F_unoccluded(x → E) · V_E, recomputed
 //              exactly (form_factor.h: Lambert's formula clipped to x's front half-space). V_E is
 //              1 (lit), 0 (shadowed) or, where the beams cannot decide, V̂ = Σ w_k δ_k / Σ w_k over
@@ -28,7 +28,8 @@
 //              the picture is deterministic whatever the thread count).
 //   H_indirect = the solver's per-vertex indirect irradiance, interpolated inside the element that
 //              contains x (barycentric in triangles, bilinear in parallelograms).
-//   ambient    = Cohen's ambient term (solver.h), as in the exported mesh colours.
+//   X          = the estimate of the light still unshot (solver.h UnshotEstimate), per vertex,
+//              interpolated like H_indirect; the same as in the exported mesh colours.
 // Back faces (the eye behind a surface's plane) are shown as black, as single-sided surfaces are.
 #pragma once
 

@@ -96,6 +96,8 @@ void CheckOutputs(const SolveJobOptions& options) {
     throw UsageError("--fov must be in (0, 179) degrees");
   if (!(options.solver.converge > 0) || options.solver.converge >= 1)
     throw UsageError("--converge must be in (0, 1)");
+  if (!(options.tolerance >= 0) || options.tolerance >= 1)
+    throw UsageError("--tolerance must be in [0, 1) (0: --converge only)");
   if (options.threads < 0) throw UsageError("--threads must be ≥ 0");
   if (!(options.checkpoint_every >= 0))
     throw UsageError("--checkpoint-every must be ≥ 0 seconds");
@@ -141,6 +143,7 @@ Fingerprint MakeFingerprint(const SolveJobOptions& o, const std::string& scene_p
       {"patch_size_m", Exact(o.mesh.patch_size)},
       {"seed", std::to_string(o.solver.seed)},
       {"converge", Exact(o.solver.converge)},
+      {"tolerance", Exact(o.tolerance)},
       {"max_shots", std::to_string(o.solver.max_shots)},
       {"kappa", Exact(sampling.kappa)},
       {"min_depth", std::to_string(sampling.min_depth)},
@@ -289,6 +292,37 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   };
   ProgressBar bar(options.progress && ProgressBar::AutoEnabled(options.quiet));
   int stop_signal = 0;
+  // The tolerance rule (solve_job.h): checked whenever the unshot fraction
+  // crosses a power of 0.9 below 0.2 — a rule of the state alone, so a resumed
+  // solve checks after the same shots. The points' geometry (SensorField) is
+  // gathered at the first check and read again at each (a dot product a point),
+  // and measures the sensors at the end.
+  std::unique_ptr<SensorField> sensor_field, workplane_field;
+  std::vector<Sensor> workplane_points;
+  for (const WorkplaneGrid& g : workplanes)
+    workplane_points.insert(workplane_points.end(), g.points.begin(), g.points.end());
+  ToleranceCheck tolerance_state;
+  std::string stopped_by = "converge";
+  uint64_t tolerance_checks = 0;
+  const auto fields = [&] {
+    if (!sensors.empty() && !sensor_field)
+      sensor_field = std::make_unique<SensorField>(scene, mesh, *visibility, sensors, ray_epsilon,
+                                                   options.solver.seed);
+    if (!workplane_points.empty() && !workplane_field)
+      workplane_field =
+          std::make_unique<SensorField>(scene, mesh, *visibility, workplane_points, ray_epsilon,
+                                        options.solver.seed ^ 0x3091a7eull);
+  };
+  const auto bucket = [](double fraction) {
+    return fraction > 0 ? int(std::floor(std::log(fraction) / std::log(0.9))) : INT32_MAX;
+  };
+  const auto tolerance_met = [&] {
+    ++tolerance_checks;
+    fields();
+    tolerance_state =
+        CheckTolerance(scene, mesh, solver, sensor_field.get(), workplane_field.get());
+    return tolerance_state.Largest() < options.tolerance;
+  };
   {
     // Not solver.Run(): the loop must be able to stop between two shots.
     StopSignals signals;
@@ -298,7 +332,16 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
       if (stop_signal == 0 && options.stop_after_shots > 0 &&
           solver.Shots() >= options.stop_after_shots)
         stop_signal = SIGINT;
-      if (stop_signal != 0 || !solver.Shoot()) break;
+      if (stop_signal != 0) break;
+      const double before = solver.UnshotFraction();
+      if (!solver.Shoot()) break;
+      const double after = solver.UnshotFraction();
+      if (options.tolerance > 0 && after < 0.2 && bucket(after) != bucket(before) &&
+          tolerance_met()) {
+        stopped_by = "tolerance";
+        bar.Update(after, options.solver.converge, solver.Shots());
+        break;
+      }
       bar.Update(solver.UnshotFraction(), options.solver.converge, solver.Shots());
       if (!options.checkpoint_path.empty() &&
           Seconds(last_checkpoint) >= options.checkpoint_every) {
@@ -330,11 +373,19 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   // Measure.
   t = Clock::now();
   std::vector<SensorReading> readings;
-  if (!sensors.empty())
-    readings = MeasureSensors(scene, mesh, solver, *visibility, sensors, ray_epsilon,
-                              options.solver.seed);
-  if (!workplanes.empty())
-    MeasureWorkplanes(scene, mesh, solver, *visibility, ray_epsilon, options.solver.seed, &workplanes);
+  fields();  // the same gather as MeasureSensors / MeasureWorkplanes, kept from the checks
+  if (sensor_field) readings = sensor_field->Read(scene, mesh, solver);
+  if (workplane_field) {
+    const std::vector<SensorReading> all = workplane_field->Read(scene, mesh, solver);
+    size_t next = 0;
+    for (WorkplaneGrid& g : workplanes) {
+      g.readings.assign(all.begin() + next, all.begin() + next + g.points.size());
+      next += g.points.size();
+    }
+  }
+  if (options.tolerance > 0)
+    tolerance_state =
+        CheckTolerance(scene, mesh, solver, sensor_field.get(), workplane_field.get());
   const double time_sensors = Seconds(t);
 
   // Display pass.
@@ -386,12 +437,57 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   if (!options.resume_path.empty()) stats["resumed_from_shot"] = resumed_from_shot;
   stats["unshot_fraction"] = solver.UnshotFraction();
   stats["converge"] = options.solver.converge;
-  stats["converged"] = solver.Converged();
+  // The stop rule was met: --converge, or --tolerance before it.
+  stats["converged"] = solver.Converged() || stopped_by == "tolerance";
+  stats["tolerance"] = options.tolerance;
+  stats["stopped_by"] =
+      stop_signal != 0 ? "signal"
+      : (options.solver.max_shots > 0 && solver.Shots() >= options.solver.max_shots &&
+         stopped_by == "converge" && !solver.Converged())
+          ? "max_shots"
+          : stopped_by;
+  stats["tolerance_checks"] = tolerance_checks;
+  if (options.tolerance > 0) {
+    stats["error_estimate_mesh"] = tolerance_state.mesh;
+    stats["error_estimate_points_max"] = tolerance_state.points;
+  }
   stats["emitted_power_w"] = ToJson(energy.emitted);
   stats["absorbed_power_w"] = ToJson(energy.absorbed);
   stats["unshot_power_w"] = ToJson(energy.unshot);
   stats["escaped_power_w"] = ToJson(energy.escaped);
+  stats["shots_closed"] = st.shots_closed;
+  stats["closure_rays"] = st.closure_rays;
+  stats["closure_scale"] = nlohmann::json::array({st.closure_scale_min, st.closure_scale_max});
   stats["ambient_w_m2"] = ToJson(solver.Ambient());
+  {
+    // What every light output (sensors, work planes, .vtp/.ply, renders) adds for
+    // the light still unshot (solver.h UnshotEstimate); the *_shot values omit it.
+    const UnshotEstimate& unshot = solver.EstimateUnshot();
+    nlohmann::json u;
+    u["method"] = unshot.method;
+    u["generations"] = unshot.generations;
+    u["scale"] = ToJson(unshot.scale);
+    u["ambient_w_m2"] = ToJson(unshot.ambient);
+    u["power_added_w"] = ToJson(unshot.power);
+    u["escaped_fraction"] = unshot.escaped_fraction;
+    double sensor_unshot = 0, sensor_bound = 0, sensor_relative = 0, sensor_estimate = 0;
+    auto account = [&](const SensorReading& r) {
+      sensor_unshot = std::max(sensor_unshot, r.unshot_lux);
+      sensor_estimate = std::max(sensor_estimate, r.error_estimate_lux);
+      sensor_bound = std::max(sensor_bound, r.error_bound_lux);
+      if (r.lux > 0) sensor_relative = std::max(sensor_relative, r.unshot_lux / r.lux);
+    };
+    for (const SensorReading& r : readings) account(r);
+    for (const WorkplaneGrid& g : workplanes)
+      for (const SensorReading& r : g.readings) account(r);
+    if (!readings.empty() || !workplanes.empty()) {
+      u["points_unshot_lux_max"] = sensor_unshot;
+      u["points_unshot_relative_max"] = sensor_relative;
+      u["points_error_estimate_lux_max"] = sensor_estimate;
+      u["points_error_bound_lux_max"] = sensor_bound;
+    }
+    stats["unshot_estimate"] = u;
+  }
   stats["rays_cast"] = st.rays_cast;
   stats["vertex_shots"] = st.vertex_shots;
   stats["vertex_shots_rejected"] = st.vertex_shots_rejected;

@@ -40,6 +40,11 @@ struct SolveJobOptions {
   LoadOptions load;
   MeshOptions mesh;
   SolverOptions solver;
+  /// --tolerance: besides --converge, stop once the estimated error of the
+  /// illuminance (kErrorEstimateFactor × the unshot light still to come, sensors.h)
+  /// is below this share of the reading at every sensor and work-plane point and,
+  /// area-weighted, on the mesh; 0: --converge only.
+  double tolerance = 0.01;
   CullMode cull = CullMode::kNone;
   CullOptions cull_options;           ///< --grid, --occluders (ray_epsilon is filled in)
   int threads = 0;                    ///< 0: all hardware threads

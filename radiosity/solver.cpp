@@ -4,11 +4,14 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <stdexcept>
 #include <string>
 #include <utility>
+
+#include "radiosity/polygon.h"
 
 namespace beamrad {
 namespace {
@@ -35,6 +38,9 @@ ProgressiveSolver::ProgressiveSolver(const Scene& scene, const Mesh& mesh,
     vertex_emission_[v] = m.Exitance();
     vertex_normal_[v] = s.normal;
   }
+  vertex_area_.assign(vertex_count, 0.0);
+  for (const Element& e : mesh.elements)
+    for (int k = 0; k < e.count; ++k) vertex_area_[e.v[k]] += e.area / e.count;
   direct_.assign(vertex_count, Vec3(0.0));
   indirect_.assign(vertex_count, Vec3(0.0));
   form_factor_.assign(vertex_count, 0.0);
@@ -50,6 +56,50 @@ ProgressiveSolver::ProgressiveSolver(const Scene& scene, const Mesh& mesh,
     emitted_power_ += m.Exitance() * mesh.patches[p].area;
   }
   emitted_luminance_ = Luminance709(emitted_power_);
+  gathered_.assign(patch_count, 0.0);
+  probe_offset_ = RayEpsilon(scene);
+  probe_length_ = 4 * scene.Bounds().Diagonal() + 1;
+}
+
+bool ProgressiveSolver::ShooterEnclosed(uint32_t shooter, uint64_t shot_seed,
+                                        uint64_t* rays) const {
+  const Patch& patch = mesh_.patches[shooter];
+  const Vec3 n = scene_.surfaces[patch.surface].normal;
+  Vec3 u, w;
+  PlaneFrame(n, &u, &w);
+  const std::vector<Vec3>& poly = patch.polygon;
+  const size_t triangles = poly.size() - 2;  // a fan (patches are convex)
+  std::vector<double> cumulative(triangles);
+  double total = 0;
+  for (size_t t = 0; t < triangles; ++t) {
+    total += 0.5 * Length(Cross(poly[t + 1] - poly[0], poly[t + 2] - poly[0]));
+    cumulative[t] = total;
+  }
+  if (!(total > 0)) return false;
+  const uint64_t seed = HashCombine(shot_seed, 0xc105edull);
+  for (int k = 0; k < kClosureProbes; ++k) {
+    const uint64_t h = HashCombine(seed, uint64_t(k));
+    // A stratified point on the shooter (pulled 1e-3 towards its centroid, so
+    // it never starts on a neighbour's edge) and a cosine-distributed direction.
+    const double pick = HashToUnit(HashMix(h ^ 1)) * total;
+    size_t t = 0;
+    while (t + 1 < triangles && cumulative[t] < pick) ++t;
+    double a = HashToUnit(HashMix(h ^ 2)), b = HashToUnit(HashMix(h ^ 3));
+    if (a + b > 1) {
+      a = 1 - a;
+      b = 1 - b;
+    }
+    Vec3 y = poly[0] + a * (poly[t + 1] - poly[0]) + b * (poly[t + 2] - poly[0]);
+    y = patch.centroid + (1 - 1e-3) * (y - patch.centroid);
+    const double u1 = (k + HashToUnit(HashMix(h ^ 4))) / kClosureProbes;  // stratified in cos²θ
+    const double phi = 2 * M_PI * HashToUnit(HashMix(h ^ 5));
+    const double sin_theta = std::sqrt(u1), cos_theta = std::sqrt(std::max(0.0, 1 - u1));
+    const Vec3 dir = sin_theta * (std::cos(phi) * u + std::sin(phi) * w) + cos_theta * n;
+    const Vec3 from = y + probe_offset_ * n;
+    ++*rays;
+    if (!visibility_.Occluded(from, from + probe_length_ * dir)) return false;
+  }
+  return true;
 }
 
 double ProgressiveSolver::UnshotFraction() const {
@@ -177,11 +227,30 @@ bool ProgressiveSolver::Shoot() {
 
   // Patch gather in a fixed order (ALGORITHMS.md §1): received irradiance
   // power R_p = A_p ΔB_s Σ_k w_pk F_k; ρ R_p becomes unshot, (1 − ρ) R_p is absorbed.
-  Vec3 received_total(0.0), absorbed_now(0.0);
+  double booked_area = 0;  // Σ_p A_p F̄_p: A_s when the booking closes
   for (size_t p = 0; p < mesh_.patches.size(); ++p) {
     double gathered = 0;
     for (uint32_t k = mesh_.patch_gather_offset[p]; k < mesh_.patch_gather_offset[p + 1]; ++k)
       gathered += mesh_.patch_gather_weight[k] * form_factor_[mesh_.patch_gather_vertex[k]];
+    gathered_[p] = gathered;
+    booked_area += gathered * mesh_.patches[p].area;
+  }
+  // Closure (header comment): an enclosed shooter delivers all its power.
+  double scale = 1;
+  if (booked_area > 0 && std::fabs(booked_area / patch.area - 1) < kClosureTolerance) {
+    uint64_t probe_rays = 0;
+    const bool enclosed = ShooterEnclosed(shooter, shot_seed, &probe_rays);
+    stats_.closure_rays += probe_rays;
+    if (enclosed) {
+      scale = patch.area / booked_area;
+      ++stats_.shots_closed;
+      stats_.closure_scale_min = std::min(stats_.closure_scale_min, scale);
+      stats_.closure_scale_max = std::max(stats_.closure_scale_max, scale);
+    }
+  }
+  Vec3 received_total(0.0), absorbed_now(0.0);
+  for (size_t p = 0; p < mesh_.patches.size(); ++p) {
+    const double gathered = gathered_[p] * scale;
     if (gathered == 0) continue;
     const Vec3 irradiance = shot_radiosity * gathered;
     const Vec3 received = irradiance * mesh_.patches[p].area;
@@ -190,7 +259,7 @@ bool ProgressiveSolver::Shoot() {
     absorbed_now += Multiply(Vec3(1.0) - patch_reflectance_[p], received);
   }
   absorbed_ += absorbed_now;
-  escaped_ += shot_radiosity * patch.area - received_total;
+  escaped_ += shot_radiosity * patch.area - received_total;  // closed shots: rounding only
   ++stats_.shots;
   return true;
 }
@@ -246,6 +315,7 @@ void ProgressiveSolver::RestoreState(SolverState state) {
   absorbed_ = state.absorbed;
   escaped_ = state.escaped;
   stats_ = state.stats;
+  estimate_shot_ = UINT64_MAX;  // the estimate of the restored state is made afresh
 }
 
 EnergyBalance ProgressiveSolver::Energy() const {

@@ -42,6 +42,15 @@ void CheckMesh(const ExportMesh& mesh) {
   CheckSize(mesh.direct_irradiance.size(), points, "direct_irradiance", "points");
   CheckSize(mesh.illuminance_lux.size(), points, "illuminance_lux", "points");
   CheckSize(mesh.colors.size(), points, "colors", "points");
+  // The *_shot arrays are optional (empty: left out).
+  if (!mesh.radiosity_shot.empty())
+    CheckSize(mesh.radiosity_shot.size(), points, "radiosity_shot", "points");
+  if (!mesh.irradiance_shot.empty())
+    CheckSize(mesh.irradiance_shot.size(), points, "irradiance_shot", "points");
+  if (!mesh.illuminance_lux_shot.empty())
+    CheckSize(mesh.illuminance_lux_shot.size(), points, "illuminance_lux_shot", "points");
+  if (!mesh.unshot_irradiance.empty())
+    CheckSize(mesh.unshot_irradiance.size(), points, "unshot_irradiance", "points");
   if (mesh.cell_sizes.size() != cells) {
     throw std::invalid_argument("WriteVtp: " + std::to_string(mesh.cell_sizes.size()) +
                                 " cell sizes for " + std::to_string(cells) + " cells");
@@ -129,16 +138,23 @@ vtkNew<vtkPolyData> BuildPolyData(const ExportMesh& mesh) {
   if (!mesh.direct_irradiance.empty()) {
     point_data->AddArray(MakeVec3Array("direct_irradiance", mesh.direct_irradiance));
   }
-  if (!mesh.illuminance_lux.empty()) {
+  auto add_scalar = [&](const char* name, const std::vector<float>& values) {
+    if (values.empty()) return;
     vtkNew<vtkFloatArray> lux;
-    lux->SetName("illuminance_lux");
+    lux->SetName(name);
     lux->SetNumberOfComponents(1);
-    lux->SetNumberOfTuples(static_cast<vtkIdType>(mesh.illuminance_lux.size()));
-    for (size_t i = 0; i < mesh.illuminance_lux.size(); ++i) {
-      lux->SetValue(static_cast<vtkIdType>(i), mesh.illuminance_lux[i]);
-    }
+    lux->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
+    for (size_t i = 0; i < values.size(); ++i) lux->SetValue(static_cast<vtkIdType>(i), values[i]);
     point_data->AddArray(lux);
-  }
+  };
+  add_scalar("illuminance_lux", mesh.illuminance_lux);
+  if (!mesh.radiosity_shot.empty())
+    point_data->AddArray(MakeVec3Array("radiosity_shot", mesh.radiosity_shot));
+  if (!mesh.irradiance_shot.empty())
+    point_data->AddArray(MakeVec3Array("irradiance_shot", mesh.irradiance_shot));
+  add_scalar("illuminance_lux_shot", mesh.illuminance_lux_shot);
+  if (!mesh.unshot_irradiance.empty())
+    point_data->AddArray(MakeVec3Array("unshot_irradiance", mesh.unshot_irradiance));
 
   vtkCellData* cell_data = poly->GetCellData();
   if (!mesh.cell_surface_id.empty()) {

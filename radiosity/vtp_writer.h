@@ -13,10 +13,14 @@
 //     Colors           unsigned char ×3, tone-mapped sRGB (tonemap.h); the ACTIVE
 //                      scalars, so ParaView shows the solution with "Map Scalars" off
 //     Normals          float ×3, unit (the active normals)
-//     radiosity        float ×3, W/m² (displayed B' = B + ρ·ambient)
-//     irradiance       float ×3, W/m² (total incident)
+//     radiosity        float ×3, W/m², B = radiosity_shot + ρ·unshot_irradiance
+//     irradiance       float ×3, W/m² (total incident, irradiance_shot + unshot_irradiance)
 //     direct_irradiance float ×3, W/m² (first bounce from the emitters)
 //     illuminance_lux  float ×1, lx (179·(0.265, 0.670, 0.065)·irradiance)
+//     radiosity_shot, irradiance_shot, illuminance_lux_shot: the same, as
+//                      delivered by the shots so far (no unshot estimate)
+//     unshot_irradiance float ×3, W/m²: the estimate of the light still unshot
+//                      (solver.h UnshotEstimate; field data says how it was made)
 //   Cell data
 //     surface_id, material_id  int ×1
 //     reflectance      float ×3, diffuse ρ in [0, 1]

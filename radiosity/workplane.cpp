@@ -211,7 +211,11 @@ nlohmann::json WorkplaneStatistics(const std::vector<WorkplaneGrid>& grids) {
   nlohmann::json out = nlohmann::json::array();
   for (const WorkplaneGrid& g : grids) {
     double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    double unshot_max = 0, bound_max = 0, estimate_max = 0;
     for (const SensorReading& r : g.readings) {
+      unshot_max = std::max(unshot_max, r.unshot_lux);
+      estimate_max = std::max(estimate_max, r.error_estimate_lux);
+      bound_max = std::max(bound_max, r.error_bound_lux);
       sum += r.lux;
       lo = std::min(lo, r.lux);
       hi = std::max(hi, r.lux);
@@ -232,21 +236,28 @@ nlohmann::json WorkplaneStatistics(const std::vector<WorkplaneGrid>& grids) {
     j["E_min_lux"] = lo;
     j["E_max_lux"] = hi;
     j["U0"] = avg > 0 ? lo / avg : 0.0;
+    j["unshot_lux_max"] = unshot_max;
+    j["error_estimate_lux_max"] = estimate_max;
+    j["error_bound_lux_max"] = bound_max;
     out.push_back(j);
   }
   return out;
 }
 
 void WriteWorkplaneCsv(const std::string& path, const std::vector<WorkplaneGrid>& grids) {
-  std::string out = "grid,x,y,z,nx,ny,nz,E_r,E_g,E_b,illuminance_lux\n";
+  std::string out =
+      "grid,x,y,z,nx,ny,nz,E_r,E_g,E_b,illuminance_lux,illuminance_lux_shot,unshot_lux,"
+      "error_estimate_lux,error_bound_lux\n";
   char line[512];
   for (size_t g = 0; g < grids.size(); ++g) {
     for (size_t i = 0; i < grids[g].points.size(); ++i) {
       const Sensor& s = grids[g].points[i];
       const SensorReading& r = grids[g].readings.at(i);
-      std::snprintf(line, sizeof line, "%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", g,
-                    s.position.x, s.position.y, s.position.z, s.normal.x, s.normal.y, s.normal.z,
-                    r.irradiance.x, r.irradiance.y, r.irradiance.z, r.lux);
+      std::snprintf(line, sizeof line,
+                    "%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
+                    g, s.position.x, s.position.y, s.position.z, s.normal.x, s.normal.y, s.normal.z,
+                    r.irradiance.x, r.irradiance.y, r.irradiance.z, r.lux, r.lux_shot, r.unshot_lux,
+                    r.error_estimate_lux, r.error_bound_lux);
       out += line;
     }
   }
@@ -287,7 +298,8 @@ std::vector<PlanTriangle> FloorPlan(const Scene& scene, const Mesh& mesh,
   });
   const std::vector<Vec3>& direct = solver.DirectIrradiance();
   const std::vector<Vec3>& indirect = solver.IndirectIrradiance();
-  auto lux = [&](uint32_t v) { return IlluminanceLux(direct[v] + indirect[v]); };
+  const std::vector<Vec3>& unshot = solver.EstimateUnshot().irradiance;  // as the .vtp's
+  auto lux = [&](uint32_t v) { return IlluminanceLux(direct[v] + indirect[v] + unshot[v]); };
   std::vector<PlanTriangle> plan;
   for (uint32_t s : order) {
     for (uint32_t p = mesh.surface_first_patch[s]; p < mesh.surface_first_patch[s + 1]; ++p) {

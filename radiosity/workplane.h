@@ -90,11 +90,12 @@ void MeasureWorkplanes(const Scene& scene, const Mesh& mesh, const ProgressiveSo
 
 /// The statistics JSON "workplanes" array: per grid surface, surface_index,
 /// height_m, spacing_m, spacing_u_m, spacing_v_m, grid [nu, nv], points,
-/// E_avg_lux, E_min_lux, E_max_lux, U0.
+/// E_avg_lux, E_min_lux, E_max_lux, U0, unshot_lux_max, error_estimate_lux_max,
+/// error_bound_lux_max.
 nlohmann::json WorkplaneStatistics(const std::vector<WorkplaneGrid>& grids);
 
 /// Writes the points atomically, header
-///   grid,x,y,z,nx,ny,nz,E_r,E_g,E_b,illuminance_lux
+///   grid,x,y,z,nx,ny,nz,E_r,E_g,E_b,illuminance_lux,illuminance_lux_shot,unshot_lux,error_estimate_lux,error_bound_lux
 /// (grid = index into the statistics' "workplanes" array; the rest as the sensors CSV).
 void WriteWorkplaneCsv(const std::string& path, const std::vector<WorkplaneGrid>& grids);
 

@@ -439,7 +439,9 @@ TEST_F(Recoverable, UnknownMgfEntityIsACountedWarning) {
 TEST_F(Recoverable, HeaderOnlySensorsFileGivesAHeaderOnlyCsv) {
   Solve(kCorpus / "box.obj", "--sensors " + (kCorpus / "csv_header_only.csv").string() +
                                  " --sensors-out " + (dir_ / "out.csv").string());
-  EXPECT_EQ(Slurp(dir_ / "out.csv"), "x,y,z,nx,ny,nz,E_r,E_g,E_b,illuminance_lux\n");
+  EXPECT_EQ(Slurp(dir_ / "out.csv"),
+            "x,y,z,nx,ny,nz,E_r,E_g,E_b,illuminance_lux,illuminance_lux_shot,unshot_lux,error_"
+            "estimate_lux,error_bound_lux\n");
   EXPECT_EQ(Stats()["sensors"], 0);
 }
 

@@ -154,8 +154,11 @@ std::vector<V3> Solve(const ScratchDir& dir) {
   const int status = std::system(command.c_str());
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << command << " -> status " << status;
   std::vector<V3> e;
-  for (const auto& v : beamrad::testing::ReadNumericCsv(dir.File("out.csv"),
-                                                        "x,y,z,nx,ny,nz,E_r,E_g,E_b,illuminance_lux", 10))
+  for (const auto& v :
+       beamrad::testing::ReadNumericCsv(dir.File("out.csv"),
+                                        "x,y,z,nx,ny,nz,E_r,E_g,E_b,illuminance_lux,illuminance_"
+                                        "lux_shot,unshot_lux,error_estimate_lux,error_bound_lux",
+                                        14))
     e.push_back({v[6], v[7], v[8]});
   return e;
 }

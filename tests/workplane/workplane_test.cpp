@@ -147,7 +147,10 @@ struct GridPoint {
 std::vector<GridPoint> ReadWorkplaneCsv(const std::string& path) {
   std::vector<GridPoint> points;
   for (const auto& v : beamrad::testing::ReadNumericCsv(
-           path, "grid,x,y,z,nx,ny,nz,E_r,E_g,E_b,illuminance_lux", 11)) {
+           path,
+           "grid,x,y,z,nx,ny,nz,E_r,E_g,E_b,illuminance_lux,illuminance_lux_shot,unshot_lux,error_"
+           "estimate_lux,error_bound_lux",
+           15)) {
     EXPECT_EQ(v[4], 0);
     EXPECT_EQ(v[5], 0);
     EXPECT_EQ(v[6], 1);

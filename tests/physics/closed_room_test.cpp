@@ -1,0 +1,178 @@
+// Closed rooms lose no light (issue 18): escaped power < 1e-5 of the emitted at
+// any mesh size, for a closed box, a luminaire flush in the ceiling (the cut
+// around it), full-height partitions (T-junctions with the floor, the ceiling
+// and a wall), and an open box, where light must escape. And the estimate of
+// the light still unshot (solver.h UnshotEstimate) is energy-consistent and
+// brings an early-stopped solve towards the converged one.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "radiosity/mesh.h"
+#include "radiosity/solver.h"
+#include "radiosity/visibility.h"
+#include "test_scenes.h"
+
+namespace beamrad {
+namespace {
+
+using testing::SceneBuilder;
+
+struct Solved {
+  Scene scene;
+  Mesh mesh;
+  std::unique_ptr<Visibility> visibility;
+  std::unique_ptr<ProgressiveSolver> solver;
+};
+
+std::unique_ptr<Solved> Solve(Scene scene, double mesh_size, double patch_size, double converge,
+                              uint64_t max_shots = 0) {
+  auto s = std::make_unique<Solved>();
+  s->scene = std::move(scene);
+  MeshOptions mo;
+  mo.mesh_size = mesh_size;
+  mo.patch_size = patch_size;
+  const double eps = RayEpsilon(s->scene);
+  s->mesh = BuildMesh(s->scene, mo, eps);
+  s->visibility = MakeEmbreeVisibility(s->scene, eps);
+  SolverOptions so;
+  so.converge = converge;
+  so.max_shots = max_shots;
+  so.sampling.edge_inset = 2 * eps;  // as RunSolveJob
+  s->solver = std::make_unique<ProgressiveSolver>(s->scene, s->mesh, *s->visibility, so);
+  s->solver->Run([](const ProgressiveSolver&) {});
+  return s;
+}
+
+// The 1990 comparison room, scaled down (5 × 3 × 1.5 m keeps the test fast): floor ρ 0.3,
+// walls 0.5, ceiling 0.7, a luminaire flush in the ceiling (coplanar, overlapping it: the
+// mesher cuts it out), optionally two 0.1 m thick full-height partitions from the wall y = 0.
+Scene ComparisonRoom(bool partitions, bool open_top = false) {
+  SceneBuilder b;
+  const double lx = 5, ly = 3, h = 1.5;
+  const uint32_t floor = b.AddMaterial("floor", Vec3(0.3));
+  const uint32_t wall = b.AddMaterial("wall", Vec3(0.5));
+  const uint32_t ceiling = b.AddMaterial("ceiling", Vec3(0.7));
+  const uint32_t lamp = b.AddMaterial("lamp", Vec3(0.0), Vec3(30.0));
+  b.AddRect(2, 0, Vec3(0, 0, 0), Vec3(lx, ly, 0), +1, floor, "floor");
+  if (!open_top) b.AddRect(2, h, Vec3(0, 0, h), Vec3(lx, ly, h), -1, ceiling, "ceiling");
+  b.AddRect(0, 0, Vec3(0, 0, 0), Vec3(0, ly, h), +1, wall, "x0");
+  b.AddRect(0, lx, Vec3(lx, 0, 0), Vec3(lx, ly, h), -1, wall, "x1");
+  b.AddRect(1, 0, Vec3(0, 0, 0), Vec3(lx, 0, h), +1, wall, "y0");
+  b.AddRect(1, ly, Vec3(0, ly, 0), Vec3(lx, ly, h), -1, wall, "y1");
+  b.AddRect(2, h, Vec3(2.35, 1.35, h), Vec3(2.65, 1.65, h), -1, lamp, "luminaire");
+  if (partitions) {
+    for (double x0 : {1.65, 3.3}) {
+      const double x1 = x0 + 0.1, y1 = 2.0;
+      b.AddRect(0, x0, Vec3(x0, 0, 0), Vec3(x0, y1, h), -1, wall, "partition -x");
+      b.AddRect(0, x1, Vec3(x1, 0, 0), Vec3(x1, y1, h), +1, wall, "partition +x");
+      b.AddRect(1, y1, Vec3(x0, y1, 0), Vec3(x1, y1, h), +1, wall, "partition end");
+    }
+  }
+  return b.scene();
+}
+
+double EscapedFraction(const ProgressiveSolver& solver) {
+  const EnergyBalance e = solver.Energy();
+  return std::fabs(e.escaped.y) / e.emitted.y;
+}
+
+void ExpectBalanceCloses(const ProgressiveSolver& solver) {
+  const EnergyBalance e = solver.Energy();
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR((e.absorbed[c] + e.unshot[c] + e.escaped[c]) / e.emitted[c], 1.0, 1e-9) << c;
+}
+
+TEST(ClosedRoom, ClosedBoxLosesNothingAtAnyMeshSize) {
+  for (double mesh_size : {0.5, 0.25, 0.125}) {
+    SceneBuilder b;
+    const uint32_t white = b.AddMaterial("white", Vec3(0.5));
+    const uint32_t lamp = b.AddMaterial("lamp", Vec3(0.5), Vec3(1.0));
+    b.AddBox(Vec3(0.0), Vec3(2, 1.5, 1), /*inward=*/true, white);
+    b.AddBox(Vec3(0.8, 0.6, 0.2), Vec3(1.2, 0.9, 0.5), /*inward=*/false, lamp);  // floating
+    auto s = Solve(b.scene(), mesh_size, 2 * mesh_size, 0.01);
+    EXPECT_LT(EscapedFraction(*s->solver), 1e-5) << "mesh " << mesh_size;
+    EXPECT_EQ(s->solver->Statistics().shots_closed, s->solver->Shots()) << "mesh " << mesh_size;
+    ExpectBalanceCloses(*s->solver);
+  }
+}
+
+TEST(ClosedRoom, FlushLuminaireAndPartitionsLoseNothing) {
+  for (bool partitions : {false, true}) {
+    for (double mesh_size : {0.5, 0.25}) {
+      auto s = Solve(ComparisonRoom(partitions), mesh_size, 1.0, 0.01);
+      const SolverStatistics& st = s->solver->Statistics();
+      EXPECT_LT(EscapedFraction(*s->solver), 1e-5)
+          << (partitions ? "partitions" : "open room") << ", mesh " << mesh_size;
+      EXPECT_EQ(st.shots_closed, s->solver->Shots());
+      // The booking error the closure corrects: the quadrature's, largest on the
+      // 0.1 m sliver patches of the partitions' ends at the coarse mesh, not a hole.
+      EXPECT_GT(st.closure_scale_min, 0.85);
+      EXPECT_LT(st.closure_scale_max, 1.15);
+      ExpectBalanceCloses(*s->solver);
+    }
+  }
+}
+
+TEST(ClosedRoom, OpenBoxStillEscapes) {
+  // Without the ceiling, the light that reaches the opening leaves: the
+  // closure must not give it back (the probes find the hole).
+  SceneBuilder b;
+  const uint32_t white = b.AddMaterial("white", Vec3(0.5));
+  const uint32_t lamp = b.AddMaterial("lamp", Vec3(0.0), Vec3(10.0));
+  b.AddRect(2, 0, Vec3(0, 0, 0), Vec3(2, 2, 0), +1, white, "floor");
+  b.AddRect(0, 0, Vec3(0, 0, 0), Vec3(0, 2, 1), +1, white);
+  b.AddRect(0, 2, Vec3(2, 0, 0), Vec3(2, 2, 1), -1, white);
+  b.AddRect(1, 0, Vec3(0, 0, 0), Vec3(2, 0, 1), +1, white);
+  b.AddRect(1, 2, Vec3(0, 2, 0), Vec3(2, 2, 1), -1, white);
+  b.AddRect(2, 0.5, Vec3(0.8, 0.8, 0.5), Vec3(1.2, 1.2, 0.5), +1, lamp, "up-light");
+  auto s = Solve(b.scene(), 0.25, 0.5, 0.01);
+  // Exact for the lamp's first shot: a 0.4 m square 0.5 m below a 2 m square opening sees
+  // it with F ≈ 0.64 (Howell C-11 for parallel squares); the rest reaches the walls.
+  EXPECT_GT(EscapedFraction(*s->solver), 0.5);
+  EXPECT_LT(s->solver->Statistics().shots_closed, s->solver->Shots());
+  ExpectBalanceCloses(*s->solver);
+}
+
+TEST(UnshotEstimate, EnergyConsistentAndCloserToConverged) {
+  // Stop early (many shots still to come), then compare with a converged solve
+  // of the same room and mesh: the estimate must add exactly the unshot power
+  // the surfaces will absorb, and bring the area-weighted irradiance and the
+  // partitions' shadowed floor closer to the converged values.
+  const Scene scene = ComparisonRoom(true);
+  auto early = Solve(scene, 0.25, 1.0, 0.05);
+  auto converged = Solve(scene, 0.25, 1.0, 1e-4);
+  const UnshotEstimate u = early->solver->EstimateUnshot();
+  const EnergyBalance e = early->solver->Energy();
+  ASSERT_GT(e.unshot.y, 0.01 * e.emitted.y);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(u.power[c] / e.unshot[c], 1.0, 1e-9) << c;
+  EXPECT_LT(u.escaped_fraction, 1e-12);  // closed: the closure books nothing as escaped
+
+  const std::vector<Vec3>& area_direct = early->solver->DirectIrradiance();
+  double shot_err = 0, est_err = 0, norm = 0, shadow_shot = 0, shadow_est = 0, shadow_ref = 0;
+  for (uint32_t v = 0; v < early->mesh.vertices.size(); ++v) {
+    const double a = early->solver->VertexArea()[v];
+    const double shot = area_direct[v].y + early->solver->IndirectIrradiance()[v].y;
+    const double ref =
+        converged->solver->DirectIrradiance()[v].y + converged->solver->IndirectIrradiance()[v].y;
+    shot_err += a * std::fabs(shot - ref);
+    est_err += a * std::fabs(shot + u.irradiance[v].y - ref);
+    norm += a * ref;
+    // The floor between the partitions and the wall y = 0 sees no luminaire.
+    const Vec3& p = early->mesh.vertices[v].position;
+    if (p.z == 0 && p.x > 0.2 && p.x < 1.5 && p.y < 1.8) {
+      shadow_shot += a * shot;
+      shadow_est += a * (shot + u.irradiance[v].y);
+      shadow_ref += a * ref;
+    }
+  }
+  ASSERT_GT(shadow_ref, 0);
+  EXPECT_LT(est_err, 0.5 * shot_err) << "area-weighted |error|: shot " << shot_err / norm
+                                     << ", with the estimate " << est_err / norm;
+  EXPECT_LT(std::fabs(shadow_est / shadow_ref - 1), 0.5 * std::fabs(shadow_shot / shadow_ref - 1))
+      << "shadowed floor: shot " << shadow_shot / shadow_ref - 1 << ", with the estimate "
+      << shadow_est / shadow_ref - 1;
+}
+
+}  // namespace
+}  // namespace beamrad

@@ -160,12 +160,10 @@ int main(int argc, char** argv) {
   solve->add_option("--converge", job.solver.converge,
                     "Stop when unshot power / emitted power falls below this")
       ->capture_default_str();
-  solve
-      ->add_option("--tolerance", job.tolerance,
-                   "Also stop once the estimated error of the illuminance is below this share of "
-                   "the reading at every sensor and work-plane point and, area-weighted, on the "
-                   "mesh (0: --converge only)")
-      ->capture_default_str();
+  solve->add_option("--tolerance", job.tolerance,
+                    "Also stop once the estimated error of the illuminance is below this share of "
+                    "the reading at every sensor and work-plane point and, area-weighted, on the "
+                    "mesh (default: the value of --converge; 0: --converge only)");
   solve->add_option("--max-shots", job.solver.max_shots, "Stop after this many shots (0: no limit)")
       ->check([](const std::string& v) {  // else "-1" wraps to 2^64 - 1
         return v.find('-') == std::string::npos ? std::string() : "must be ≥ 0, got " + v;

@@ -96,8 +96,9 @@ void CheckOutputs(const SolveJobOptions& options) {
     throw UsageError("--fov must be in (0, 179) degrees");
   if (!(options.solver.converge > 0) || options.solver.converge >= 1)
     throw UsageError("--converge must be in (0, 1)");
-  if (!(options.tolerance >= 0) || options.tolerance >= 1)
-    throw UsageError("--tolerance must be in [0, 1) (0: --converge only)");
+  if (!(options.tolerance >= 0 || options.tolerance == kToleranceFromConverge) ||
+      options.tolerance >= 1)
+    throw UsageError("--tolerance must be in [0, 1) (0: --converge only; default: --converge)");
   if (options.threads < 0) throw UsageError("--threads must be ≥ 0");
   if (!(options.checkpoint_every >= 0))
     throw UsageError("--checkpoint-every must be ≥ 0 seconds");
@@ -143,7 +144,7 @@ Fingerprint MakeFingerprint(const SolveJobOptions& o, const std::string& scene_p
       {"patch_size_m", Exact(o.mesh.patch_size)},
       {"seed", std::to_string(o.solver.seed)},
       {"converge", Exact(o.solver.converge)},
-      {"tolerance", Exact(o.tolerance)},
+      {"tolerance", Exact(ToleranceOf(o))},
       {"max_shots", std::to_string(o.solver.max_shots)},
       {"kappa", Exact(sampling.kappa)},
       {"min_depth", std::to_string(sampling.min_depth)},
@@ -204,6 +205,7 @@ std::string DefaultScenePath() { return std::string(BEAMRAD_SCENES_DIR) + "/offi
 nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   const auto job_start = Clock::now();
   CheckOutputs(options);
+  const double tolerance = ToleranceOf(options);
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   tbb::global_control thread_limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
 
@@ -321,7 +323,7 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
     fields();
     tolerance_state =
         CheckTolerance(scene, mesh, solver, sensor_field.get(), workplane_field.get());
-    return tolerance_state.Largest() < options.tolerance;
+    return tolerance_state.Largest() < tolerance;
   };
   {
     // Not solver.Run(): the loop must be able to stop between two shots.
@@ -336,8 +338,7 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
       const double before = solver.UnshotFraction();
       if (!solver.Shoot()) break;
       const double after = solver.UnshotFraction();
-      if (options.tolerance > 0 && after < 0.2 && bucket(after) != bucket(before) &&
-          tolerance_met()) {
+      if (tolerance > 0 && after < 0.2 && bucket(after) != bucket(before) && tolerance_met()) {
         stopped_by = "tolerance";
         bar.Update(after, options.solver.converge, solver.Shots());
         break;
@@ -383,7 +384,7 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
       next += g.points.size();
     }
   }
-  if (options.tolerance > 0)
+  if (tolerance > 0)
     tolerance_state =
         CheckTolerance(scene, mesh, solver, sensor_field.get(), workplane_field.get());
   const double time_sensors = Seconds(t);
@@ -439,7 +440,7 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   stats["converge"] = options.solver.converge;
   // The stop rule was met: --converge, or --tolerance before it.
   stats["converged"] = solver.Converged() || stopped_by == "tolerance";
-  stats["tolerance"] = options.tolerance;
+  stats["tolerance"] = tolerance;
   stats["stopped_by"] =
       stop_signal != 0 ? "signal"
       : (options.solver.max_shots > 0 && solver.Shots() >= options.solver.max_shots &&
@@ -447,7 +448,7 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
           ? "max_shots"
           : stopped_by;
   stats["tolerance_checks"] = tolerance_checks;
-  if (options.tolerance > 0) {
+  if (tolerance > 0) {
     stats["error_estimate_mesh"] = tolerance_state.mesh;
     stats["error_estimate_points_max"] = tolerance_state.points;
   }

@@ -43,8 +43,9 @@ struct SolveJobOptions {
   /// --tolerance: besides --converge, stop once the estimated error of the
   /// illuminance (kErrorEstimateFactor × the unshot light still to come, sensors.h)
   /// is below this share of the reading at every sensor and work-plane point and,
-  /// area-weighted, on the mesh; 0: --converge only.
-  double tolerance = 0.01;
+  /// area-weighted, on the mesh; 0: --converge only; kToleranceFromConverge (the
+  /// default): the value of --converge, so a smaller --converge tightens both.
+  double tolerance = -1;
   CullMode cull = CullMode::kNone;
   CullOptions cull_options;           ///< --grid, --occluders (ray_epsilon is filled in)
   int threads = 0;                    ///< 0: all hardware threads
@@ -69,6 +70,12 @@ struct SolveJobOptions {
   double fov_deg = 0;                 ///< vertical; ≤ 0: the scene's "# fov:", else 50 (automatic camera: 60)
   RenderOptions render;               ///< size, aa_depth, mode, background, wireframe
 };
+
+constexpr double kToleranceFromConverge = -1;
+/// The tolerance a job uses: options.tolerance, or --converge by default.
+inline double ToleranceOf(const SolveJobOptions& o) {
+  return o.tolerance == kToleranceFromConverge ? o.solver.converge : o.tolerance;
+}
 
 /// Thrown by RunSolveJob when SIGINT or SIGTERM (or stop_after_shots) stopped
 /// the solve between two shots. The checkpoint, if one was asked for, has been

@@ -34,7 +34,9 @@ def read_sensor_output(path):
     rows = []
     with open(path) as f:
         header = f.readline().strip().split(",")
-        assert header == ["x", "y", "z", "nx", "ny", "nz", "E_r", "E_g", "E_b", "illuminance_lux"], header
+        # The first ten columns; later ones (illuminance_lux_shot, unshot_lux,
+        # error_estimate_lux, error_bound_lux) are read where needed.
+        assert header[:10] == ["x", "y", "z", "nx", "ny", "nz", "E_r", "E_g", "E_b", "illuminance_lux"], header
         for line in f:
             if line.strip():
                 rows.append([float(v) for v in line.split(",")])

@@ -8,10 +8,10 @@
 
 #include <cmath>
 
-#include "radiosity/mesh.h"
-#include "radiosity/solver.h"
-#include "radiosity/visibility.h"
+#include "mesh/mesh.h"
 #include "test_scenes.h"
+#include "transport/solver.h"
+#include "visibility/visibility.h"
 
 namespace beamrad {
 namespace {

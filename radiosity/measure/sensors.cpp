@@ -1,0 +1,265 @@
+#include "measure/sensors.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "formfactor/form_factor.h"
+#include "util/atomic_file.h"
+#include "util/error.h"
+
+namespace beamrad {
+namespace {
+
+std::string Trim(const std::string& s) {
+  const size_t a = s.find_first_not_of(" \t\r\n");
+  if (a == std::string::npos) return "";
+  const size_t b = s.find_last_not_of(" \t\r\n");
+  return s.substr(a, b - a + 1);
+}
+
+std::vector<std::string> SplitCommas(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream ss(line);
+  std::string field;
+  while (std::getline(ss, field, ',')) fields.push_back(Trim(field));
+  if (!line.empty() && line.back() == ',') fields.push_back("");
+  return fields;
+}
+
+}  // namespace
+
+std::vector<Sensor> ReadSensors(const std::string& path) {
+  std::error_code error;  // a directory opens as an empty file
+  if (std::filesystem::is_directory(path, error))
+    throw InputError(path, 0, "is a directory, not a sensors file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "cannot open sensors file");
+  std::string line;
+  int line_number = 0;
+  bool header_seen = false;
+  std::vector<Sensor> sensors;
+  while (std::getline(in, line)) {
+    ++line_number;
+    for (unsigned char c : line)
+      if ((c < 0x20 && c != '\t' && c != '\r') || c == 0x7f)
+        throw InputError(path, line_number, "binary data (control bytes) in a text CSV file");
+    const std::string text = Trim(line);
+    if (text.empty() || text[0] == '#') continue;
+    const std::vector<std::string> fields = SplitCommas(text);
+    if (!header_seen) {
+      const std::vector<std::string> expected = {"x", "y", "z", "nx", "ny", "nz"};
+      if (fields != expected)
+        throw InputError(path, line_number,
+                         "expected the header 'x,y,z,nx,ny,nz', found '" + text + "'");
+      header_seen = true;
+      continue;
+    }
+    if (fields.size() != 6)
+      throw InputError(
+          path, line_number,
+          "expected 6 comma-separated numbers, found " + std::to_string(fields.size()));
+    double values[6];
+    for (int i = 0; i < 6; ++i) {
+      const char* begin = fields[i].c_str();
+      char* end = nullptr;
+      values[i] = std::strtod(begin, &end);
+      if (fields[i].empty() || end != begin + fields[i].size())
+        throw InputError(
+            path, line_number,
+            "field " + std::to_string(i + 1) + " ('" + fields[i] + "') is not a number");
+      if (!std::isfinite(values[i]))
+        throw InputError(path, line_number, "field " + std::to_string(i + 1) + " is not finite");
+    }
+    const Vec3 normal(values[3], values[4], values[5]);
+    const double len = Length(normal);
+    if (!(len > 0)) throw InputError(path, line_number, "sensor normal is zero");
+    sensors.push_back({Vec3(values[0], values[1], values[2]), normal / len});
+  }
+  if (!header_seen)
+    throw InputError(path, 0, "empty sensors file (expected the header 'x,y,z,nx,ny,nz')");
+  return sensors;
+}
+
+Vec3 SensorGrowthBound(const Scene& scene, const Mesh& mesh, const ProgressiveSolver& solver) {
+  Vec3 rho_max(0.0), unshot_max(0.0);
+  for (const Surface& s : scene.surfaces)
+    rho_max = glm::max(rho_max, scene.materials[s.material].reflectance);
+  for (uint32_t p = 0; p < mesh.patches.size(); ++p)
+    unshot_max = glm::max(unshot_max, solver.PatchUnshot(p));
+  Vec3 bound(0.0);
+  for (int c = 0; c < 3; ++c) {
+    if (!(unshot_max[c] > 0) || !(rho_max[c] > 0)) continue;
+    bound[c] = rho_max[c] < 1 ? rho_max[c] * unshot_max[c] / (1 - rho_max[c])
+                              : std::numeric_limits<double>::infinity();
+  }
+  return bound;
+}
+
+void FinishReading(const Vec3& growth_bound, SensorReading* r) {
+  r->lux = IlluminanceLux(r->irradiance);
+  r->lux_shot = IlluminanceLux(r->irradiance_shot);
+  r->unshot_lux = r->lux - r->lux_shot;
+  const double bound = IlluminanceLux(growth_bound);
+  r->error_bound_lux = std::max(bound - r->unshot_lux, r->unshot_lux);
+  r->error_estimate_lux = kErrorEstimateFactor * r->unshot_lux;
+}
+
+ToleranceCheck CheckTolerance(const Scene& scene, const Mesh& mesh, const ProgressiveSolver& solver,
+                              const SensorField* sensors, const SensorField* workplanes) {
+  ToleranceCheck out;
+  const UnshotEstimate& unshot = solver.EstimateUnshot();
+  double added = 0, total = 0;
+  for (size_t v = 0; v < mesh.vertices.size(); ++v) {
+    const Material& m = scene.materials[scene.surfaces[mesh.vertices[v].surface].material];
+    if (m.IsEmitter()) continue;
+    const double a = solver.VertexArea()[v];
+    const double x = Luminance709(unshot.irradiance[v]);
+    added += a * x;
+    total += a * (x + Luminance709(solver.DirectIrradiance()[v] + solver.IndirectIrradiance()[v]));
+  }
+  out.mesh = total > 0 ? kErrorEstimateFactor * added / total : 0.0;
+  for (const SensorField* field : {sensors, workplanes}) {
+    if (!field) continue;
+    for (const SensorReading& r : field->Read(scene, mesh, solver))
+      if (r.lux > 0) out.points = std::max(out.points, r.error_estimate_lux / r.lux);
+  }
+  return out;
+}
+
+SensorField::SensorField(const Scene& scene, const Mesh& mesh, const Visibility& visibility,
+                         const std::vector<Sensor>& sensors, double ray_epsilon, uint64_t seed) {
+  SourceSamplingOptions direct_sampling;
+  direct_sampling.kappa = 0.125;
+  direct_sampling.min_depth = 3;
+  direct_sampling.max_depth = 7;
+  SourceSamplingOptions indirect_sampling;
+  indirect_sampling.kappa = 0.25;
+  indirect_sampling.min_depth = 0;
+  indirect_sampling.max_depth = 4;
+  direct_sampling.edge_inset = indirect_sampling.edge_inset = 2 * ray_epsilon;  // form_factor.h
+
+  std::vector<std::vector<Vec3>> element_polygon(mesh.elements.size());
+  std::vector<Vec3> element_centre(mesh.elements.size());
+  for (size_t e = 0; e < mesh.elements.size(); ++e) {
+    const Element& el = mesh.elements[e];
+    for (int k = 0; k < el.count; ++k)
+      element_polygon[e].push_back(mesh.vertices[el.v[k]].position);
+    element_centre[e] = PolygonCentroidOfVertices(element_polygon[e]);
+  }
+
+  direct_.assign(sensors.size(), Vec3(0.0));
+  std::vector<std::vector<std::pair<uint32_t, double>>> lists(sensors.size());
+  tbb::parallel_for(size_t(0), sensors.size(), [&](size_t i) {
+    const Sensor& sensor = sensors[i];
+    const Vec3 origin = sensor.position + ray_epsilon * sensor.normal;
+    std::vector<SourceSample> samples;
+    uint64_t rays = 0;
+    const uint64_t sensor_seed = HashCombine(seed ^ 0x5e4507ull, i);
+    Vec3 direct(0.0);
+    for (uint32_t p = 0; p < mesh.patches.size(); ++p) {
+      const Patch& patch = mesh.patches[p];
+      const Surface& surface = scene.surfaces[patch.surface];
+      const Material& material = scene.materials[surface.material];
+      if (!material.IsEmitter()) continue;
+      const double f = EstimateFormFactor(
+          origin, origin, sensor.normal, patch.polygon, patch.centroid, surface.normal,
+          direct_sampling, HashCombine(sensor_seed, p), visibility, patch.surface, &samples, &rays);
+      direct += material.Exitance() * f;
+    }
+    direct_[i] = direct;
+    // Indirect light: every element of a reflecting surface. (A patch-level
+    // shortcut — the patch's own rays first, its elements' rays only where some
+    // but not all got through — was tried: 4 rays a patch misjudge patches
+    // behind a partition's edge, 2.9 % errors in the partitioned validation
+    // room; it needs an exact shaft classification.)
+    for (size_t e = 0; e < mesh.elements.size(); ++e) {
+      const Element& el = mesh.elements[e];
+      const Surface& surface = scene.surfaces[el.surface];
+      const Vec3& rho = scene.materials[surface.material].reflectance;
+      if (!(rho.x > 0 || rho.y > 0 || rho.z > 0)) continue;
+      const double f = EstimateFormFactor(origin, origin, sensor.normal, element_polygon[e],
+                                          element_centre[e], surface.normal, indirect_sampling,
+                                          HashCombine(sensor_seed, ~uint64_t(e)), visibility,
+                                          el.surface, &samples, &rays);
+      if (f > 0) lists[i].push_back({uint32_t(e), f});
+    }
+  });
+  offset_.assign(sensors.size() + 1, 0);
+  for (size_t i = 0; i < sensors.size(); ++i) offset_[i + 1] = offset_[i] + lists[i].size();
+  element_.resize(offset_.back());
+  factor_.resize(offset_.back());
+  for (size_t i = 0; i < sensors.size(); ++i)
+    for (size_t k = 0; k < lists[i].size(); ++k) {
+      element_[offset_[i] + k] = lists[i][k].first;
+      factor_[offset_[i] + k] = lists[i][k].second;
+    }
+}
+
+std::vector<SensorReading> SensorField::Read(const Scene& scene, const Mesh& mesh,
+                                             const ProgressiveSolver& solver) const {
+  // Reflected radiosity per element: the mean of its vertices (exact area
+  // average for linear triangles and bilinear parallelograms, §1), and what the
+  // light still unshot adds to it, ρ_v X_v (solver.h UnshotEstimate).
+  const UnshotEstimate& unshot = solver.EstimateUnshot();
+  std::vector<Vec3> element_radiosity(mesh.elements.size(), Vec3(0.0));
+  std::vector<Vec3> element_unshot(mesh.elements.size(), Vec3(0.0));
+  for (size_t e = 0; e < mesh.elements.size(); ++e) {
+    const Element& el = mesh.elements[e];
+    for (int k = 0; k < el.count; ++k) {
+      element_radiosity[e] += solver.VertexReflected(el.v[k]);
+      element_unshot[e] += solver.VertexReflectance(el.v[k]) * unshot.irradiance[el.v[k]];
+    }
+    element_radiosity[e] /= double(el.count);
+    element_unshot[e] /= double(el.count);
+  }
+  const Vec3 growth_bound = SensorGrowthBound(scene, mesh, solver);
+  std::vector<SensorReading> readings(direct_.size());
+  tbb::parallel_for(size_t(0), direct_.size(), [&](size_t i) {
+    Vec3 indirect(0.0), future(0.0);
+    for (size_t k = offset_[i]; k < offset_[i + 1]; ++k) {
+      indirect += element_radiosity[element_[k]] * factor_[k];
+      future += element_unshot[element_[k]] * factor_[k];
+    }
+    readings[i].direct_irradiance = direct_[i];
+    readings[i].irradiance_shot = direct_[i] + indirect;
+    readings[i].irradiance = direct_[i] + indirect + future;
+    FinishReading(growth_bound, &readings[i]);
+  });
+  return readings;
+}
+
+std::vector<SensorReading> MeasureSensors(const Scene& scene, const Mesh& mesh,
+                                          const ProgressiveSolver& solver,
+                                          const Visibility& visibility,
+                                          const std::vector<Sensor>& sensors, double ray_epsilon,
+                                          uint64_t seed) {
+  return SensorField(scene, mesh, visibility, sensors, ray_epsilon, seed).Read(scene, mesh, solver);
+}
+
+void WriteSensors(const std::string& path, const std::vector<Sensor>& sensors,
+                  const std::vector<SensorReading>& readings) {
+  std::string out =
+      "x,y,z,nx,ny,nz,E_r,E_g,E_b,illuminance_lux,illuminance_lux_shot,unshot_lux,"
+      "error_estimate_lux,error_bound_lux\n";
+  char line[512];
+  for (size_t i = 0; i < sensors.size(); ++i) {
+    const Sensor& s = sensors[i];
+    const SensorReading& r = readings[i];
+    std::snprintf(line, sizeof line,
+                  "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
+                  s.position.x, s.position.y, s.position.z, s.normal.x, s.normal.y, s.normal.z,
+                  r.irradiance.x, r.irradiance.y, r.irradiance.z, r.lux, r.lux_shot, r.unshot_lux,
+                  r.error_estimate_lux, r.error_bound_lux);
+    out += line;
+  }
+  WriteStringAtomically(path, out);
+}
+
+}  // namespace beamrad

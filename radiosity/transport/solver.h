@@ -1,0 +1,212 @@
+// radiosity/transport/solver.h — Wallace-style progressive refinement radiosity.
+//
+// ALGORITHMS.md §1 (Wallace, Elmquist & Haines 1989; Cohen et al. 1988).
+// Each shot takes the patch with the largest unshot power (Rec.709 luminance
+// of ΔB·A), computes for every element vertex the vertex-to-source form factor
+// F_v = F_unoccluded · V̂ (form_factor.h), and distributes
+//     ΔH_v = ΔB_s F_v            (irradiance, W/m²; B_v = E_v + ρ_v H_v)
+//     ΔB_p += ρ_p Σ_k w_pk ΔH_k  (patch gather, mesh.h)
+// Trivial rejection (receiver behind the shooter's plane, or the shooter wholly
+// behind the receiver's plane) is part of the plain solver. Everything else
+// that avoids rays lives behind ShotCuller (culling.h) and must be exact.
+//
+// State per vertex: direct irradiance (first bounce from emitters) and indirect
+// irradiance, RGB double: 48 bytes, plus the mesh (~100 bytes/vertex) and one
+// double of per-shot form factor. No N² form-factor storage.
+//
+// Determinism: every vertex's samples come from a counter hash of (seed, shot,
+// vertex), the per-vertex loop writes only its own slot and the patch gather
+// runs in a fixed order, so results are bitwise identical for any thread count.
+//
+// Energy bookkeeping (double, per channel, watts): emitted = absorbed + unshot
+// + escaped holds at every step by construction. The patch gather books a shot's
+// power with the vertex form factors averaged over each element (the trapezoid
+// rule of the element's corners): in a closed room Σ_p A_p F̄_p falls short of
+// A_s by the quadrature error, O(h²) in the element size (0.1–0.3 % of the shot
+// at 0.25 m elements, every shot, mostly where F bends most: under the source
+// and along the junctions next to it) — it is not light crossing any surface.
+// So before booking, each shot probes its own hemisphere with kClosureProbes
+// cosine-distributed rays from points on the shooter: when every ray hits a
+// surface (the shooter is enclosed) and the booked sum is within
+// kClosureTolerance of A_s, the patch receipts are scaled to deliver exactly the
+// shot power (`shots_closed`), and nothing escapes. (Measured shortfalls: 0.5–2 %
+// on 1 m patches, up to 11 % on 0.1 m sliver patches meeting a floor at a coarse
+// mesh. A hole covering a share f of the hemisphere escapes all the probes with
+// probability (1 − f)^256: what a closed shot can wrongly keep is at most about
+// 0.15 % of that shot's power, at f ≈ 0.4 %.) Otherwise (a ray got out:
+// an open scene) the receipts are booked as estimated and `escaped` is what
+// they did not deliver. The vertex irradiances are point values and are never
+// scaled.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "culling/culling.h"
+#include "formfactor/form_factor.h"
+#include "mesh/mesh.h"
+#include "scene/scene.h"
+#include "visibility/visibility.h"
+
+namespace beamrad {
+
+struct SolverOptions {
+  double converge = 0.01;  ///< stop when unshot / emitted power < converge
+  uint64_t max_shots = 0;  ///< 0 = until converged
+  uint64_t seed = 1;
+  SourceSamplingOptions sampling;
+};
+
+/// The light still unshot, spread over the vertices (ALGORITHMS.md §8.2;
+/// radiosity/unshot_estimate.cpp): X_v, the irradiance each vertex is estimated
+/// to receive from every shot still to come. The unshot radiosity ΔB_q of every
+/// patch is carried through the bounces still to come at patch level,
+///     G = Σ_k (F ρ)^k F ΔB,   F_pq ≈ F(centroid_p → patch q) · V̂_pq
+/// (Lambert's exact point-to-polygon factor times the visible fraction of four
+/// rays, computed once per solver and kept, P² floats), until less than 1e-6 of
+/// the unshot power is left in flight; G_p is the future irradiance of patch p.
+/// A vertex gets the mean G of the patches it belongs to, shaped inside them like
+/// the indirect light already received (X_v = G_p · H_ind,v / mean_p H_ind). The
+/// total is then scaled so that the surfaces absorb exactly the unshot power that
+/// will not escape, Σ_v a_v (1 − ρ_v) X_v = (1 − f_escaped) U: energy-consistent
+/// by construction. Scenes with more than kUnshotTransportMaxPatches patches (the
+/// matrix would pass 64 MB) fall back to Cohen's ambient shaped by the indirect
+/// light: X_v = α H_ind,v + β (method "indirect-shaped ambient").
+struct UnshotEstimate {
+  std::vector<Vec3> irradiance;  ///< X_v, per vertex, W/m²
+  std::string method;            ///< "patch transport" or "indirect-shaped ambient"
+  Vec3 scale{0.0};               ///< the energy scale applied to the shape (transport: ≈ 1)
+  Vec3 ambient{0.0};             ///< a uniform part (only when no shape carries light), W/m²
+  Vec3 power{0.0};               ///< Σ_v a_v (1 − ρ_v) X_v, W per channel
+  double escaped_fraction = 0;   ///< f_escaped: escaped / (absorbed + escaped) so far
+  int generations = 0;           ///< bounces carried (transport)
+};
+constexpr size_t kUnshotTransportMaxPatches = 4096;
+
+struct EnergyBalance {
+  Vec3 emitted{0.0}, absorbed{0.0}, unshot{0.0}, escaped{0.0};  ///< watts per channel
+};
+
+struct SolverStatistics {
+  uint64_t shots = 0;
+  uint64_t rays_cast = 0;
+  uint64_t vertex_shots = 0;           ///< (vertex, shot) pairs considered
+  uint64_t vertex_shots_rejected = 0;  ///< trivially rejected (behind a plane)
+  uint64_t vertex_shots_hidden = 0;    ///< culler said kHidden
+  uint64_t vertex_shots_visible = 0;   ///< culler said kVisible
+  uint64_t vertex_shots_blocked =
+      0;  ///< rays cast and every one blocked (what a perfect culler would have culled)
+  double time_visibility_s = 0;  ///< wall time of the per-vertex form-factor and ray loop
+  double time_culling_s = 0;     ///< wall time in ShotCuller::BeginShot
+  // Closure counters (informational; a checkpoint does not keep them, a resumed
+  // solve counts from its resume).
+  uint64_t shots_closed = 0;  ///< shots whose hemisphere probes all hit (receipts scaled to close)
+  uint64_t closure_rays = 0;  ///< hemisphere probe rays
+  double closure_scale_min = 1, closure_scale_max = 1;  ///< A_s / Σ A_p F̄_p over the closed shots
+};
+
+/// Hemisphere probe rays per shot and the largest relative booking error the
+/// closure corrects (solver.h header comment).
+constexpr int kClosureProbes = 256;
+constexpr double kClosureTolerance = 0.25;
+
+/// Everything a shot changes (checkpoint.h saves it). Restoring it into a
+/// solver built from the same scene, mesh and options continues the solve
+/// bitwise: a shot depends only on this state and its index (stats.shots).
+struct SolverState {
+  std::vector<Vec3> unshot_emitted, unshot_reflected;  ///< per patch, W/m²
+  std::vector<Vec3> direct, indirect;                  ///< per vertex, W/m²
+  std::vector<double> form_factor;                     ///< per vertex, last shot
+  Vec3 absorbed{0.0}, escaped{0.0};                    ///< watts per channel
+  SolverStatistics stats;
+};
+
+class ProgressiveSolver {
+ public:
+  ProgressiveSolver(const Scene& scene, const Mesh& mesh, const Visibility& visibility,
+                    const SolverOptions& options);
+
+  /// Optional; not owned. Must outlive the solver's use.
+  void SetCuller(ShotCuller* culler) { culler_ = culler; }
+
+  /// Shoots once. Returns false (and shoots nothing) when converged, when the
+  /// shot limit is reached, or when no patch has unshot power.
+  bool Shoot();
+  /// Shoots until Shoot() returns false; `progress` is called after each shot.
+  template <typename Progress>
+  void Run(Progress&& progress) {
+    while (Shoot()) progress(*this);
+  }
+
+  double UnshotFraction() const;
+  bool Converged() const { return UnshotFraction() < options_.converge; }
+  uint64_t Shots() const { return stats_.shots; }
+  const SolverOptions& Options() const { return options_; }
+
+  const std::vector<Vec3>& DirectIrradiance() const { return direct_; }
+  const std::vector<Vec3>& IndirectIrradiance() const { return indirect_; }
+  /// B_v = E_v + ρ_v (H_direct + H_indirect), W/m² (no ambient term).
+  Vec3 VertexRadiosity(uint32_t v) const;
+  /// Reflected part ρ_v (H_direct + H_indirect): what a vertex re-emits.
+  Vec3 VertexReflected(uint32_t v) const;
+  /// Cohen's ambient radiosity (§1.3), W/m² per channel.
+  Vec3 Ambient() const;
+  /// The per-vertex estimate of the light still unshot (UnshotEstimate above).
+  /// Cached until the next shot; the first call builds the patch matrix.
+  const UnshotEstimate& EstimateUnshot() const;
+  /// The area each vertex stands for (Σ over its elements of A_e / n_e), m².
+  const std::vector<double>& VertexArea() const { return vertex_area_; }
+  const Vec3& VertexReflectance(uint32_t v) const { return vertex_reflectance_[v]; }
+  /// Unshot radiosity per patch (emitted part + reflected part), W/m².
+  Vec3 PatchUnshot(uint32_t p) const { return unshot_emitted_[p] + unshot_reflected_[p]; }
+
+  EnergyBalance Energy() const;
+  const SolverStatistics& Statistics() const { return stats_; }
+
+  /// A copy of the state after the last shot (checkpoints).
+  SolverState State() const;
+  /// Replaces the state; throws std::invalid_argument when its sizes do not
+  /// match this solver's mesh.
+  void RestoreState(SolverState state);
+
+  /// The per-vertex form factors of the most recent shot (tests).
+  const std::vector<double>& LastFormFactors() const { return form_factor_; }
+  /// Computes F(dA_v → patch) for one vertex with the solver's estimator (tests, sensors).
+  double VertexFormFactor(uint32_t vertex, uint32_t patch, uint64_t sample_seed) const;
+
+ private:
+  double FormFactorAt(const Vec3& position, const Vec3& ray_origin, const Vec3& normal,
+                      uint32_t patch, uint64_t sample_seed, std::vector<SourceSample>* samples,
+                      uint64_t* rays, const Visibility* visibility = nullptr) const;
+  uint32_t SelectShooter() const;
+  /// True when every hemisphere probe ray from the shooter hits a surface.
+  bool ShooterEnclosed(uint32_t shooter, uint64_t shot_seed, uint64_t* rays) const;
+
+  const Scene& scene_;
+  const Mesh& mesh_;
+  const Visibility& visibility_;
+  SolverOptions options_;
+  ShotCuller* culler_ = nullptr;
+
+  std::vector<Vec3> vertex_reflectance_, vertex_emission_, vertex_normal_;
+  std::vector<double> vertex_area_;
+  std::vector<Vec3> patch_reflectance_;
+  std::vector<Vec3> unshot_emitted_, unshot_reflected_;  ///< per patch, W/m²
+  std::vector<Vec3> direct_, indirect_;                  ///< per vertex, W/m²
+  std::vector<double> form_factor_;                      ///< per vertex, last shot
+  std::vector<double> gathered_;                         ///< per patch, scratch of a shot
+  // Unshot estimate caches (unshot_estimate.cpp): the patch matrix (geometry
+  // only) and the estimate of shot `estimate_shot_`.
+  mutable std::vector<float> patch_factor_;  ///< P × P, row p = receiver
+  mutable bool patch_factor_built_ = false;
+  mutable UnshotEstimate estimate_;
+  mutable uint64_t estimate_shot_ = UINT64_MAX;
+  void BuildPatchFactors() const;
+  double probe_offset_ = 0, probe_length_ = 0;  ///< metres
+  Vec3 emitted_power_{0.0}, absorbed_{0.0}, escaped_{0.0};
+  double emitted_luminance_ = 0;
+  SolverStatistics stats_;
+};
+
+}  // namespace beamrad

@@ -72,6 +72,11 @@ class SolveCommand final : public Command {
         ->add_option("--converge", job.solver.converge,
                      "Stop when unshot power / emitted power falls below this")
         ->capture_default_str();
+    solve->add_option(
+        "--tolerance", job.tolerance,
+        "Also stop once the estimated error of the illuminance is below this share of "
+        "the reading at every sensor and work-plane point and, area-weighted, on the "
+        "mesh (default: the value of --converge; 0: --converge only)");
     solve
         ->add_option("--max-shots", job.solver.max_shots,
                      "Stop after this many shots (0: no limit)")

@@ -70,7 +70,7 @@ beamrad_library(culling
   PUBLIC_LINK nlohmann_json::nlohmann_json TBB::tbb)
 
 beamrad_library(transport
-  SOURCES transport/solver.cpp transport/checkpoint.cpp
+  SOURCES transport/solver.cpp transport/unshot_estimate.cpp transport/checkpoint.cpp
   USES culling formfactor visibility mesh scene util
   PUBLIC_LINK TBB::tbb)
 

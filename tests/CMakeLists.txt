@@ -55,6 +55,7 @@ beamrad_test_area(output
   scenes_test.cpp
   tonemap_test.cpp)
 beamrad_test_area(physics
+  closed_room_test.cpp
   form_factor_test.cpp
   solver_test.cpp)
 beamrad_test_area(render

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "beams/voxel_grid.h"
+#include "transport/solver.h"
 #include "util/error.h"
 #include "util/parse.h"
 
@@ -58,6 +59,9 @@ void AddSolveTerms(const Scene& scene, const MemoryOptions& options, MemoryEstim
   e->base = kBaseBytes + SceneBytes(scene, &triangles);
   e->visibility = kEmbreeTriangleBytes * triangles;
   e->solver = kSolverVertexBytes * v + kSolverPatchBytes * p;
+  // The unshot estimate (solver.h): the patch matrix and the per-vertex estimate.
+  if (p <= double(kUnshotTransportMaxPatches)) e->solver += sizeof(float) * p * p;
+  e->solver += (sizeof(Vec3) + sizeof(double)) * v + 3 * sizeof(Vec3) * p;
   if (options.checkpoint) e->solver += kCheckpointVertexBytes * v + kCheckpointPatchBytes * p;
   if (options.bench_modes > 0)
     e->solver += options.bench_modes * sizeof(Vec3) * v +

@@ -16,10 +16,10 @@
 #include "beams/shaft.h"
 #include "culling/candidate_list.h"
 #include "culling/culling.h"
+#include "formfactor/form_factor.h"
 #include "generators/scene_generators.h"
 #include "io/scene_io.h"
 #include "mesh/mesh.h"
-#include "formfactor/form_factor.h"
 #include "transport/solver.h"
 #include "visibility/visibility.h"
 
@@ -94,13 +94,16 @@ void CheckShot(const Setup& s, ShotCuller* culler, uint32_t p, uint64_t shot, Ta
         const bool exact = s.embree->Occluded(vertex.ray_origin, y.position, shooter.surface);
         ++rays;
         blocked += exact;
-        if (verdict == Verdict::kVisible)
+        if (verdict == Verdict::kVisible) {
           ASSERT_FALSE(exact) << "kVisible, but a ray is blocked: vertex " << v << " patch " << p;
-        if (verdict == Verdict::kHidden)
+        }
+        if (verdict == Verdict::kHidden) {
           ASSERT_TRUE(exact) << "kHidden, but a ray passes: vertex " << v << " patch " << p;
-        if (list && set == &samples)
+        }
+        if (list && set == &samples) {
           ASSERT_EQ(list->Occluded(vertex.ray_origin, y.position, shooter.surface), exact)
               << "list ray: vertex " << v << " patch " << p;
+        }
       }
     t.blocked_rays += blocked;
     t.clear += blocked == 0 && rays > 0;
@@ -224,7 +227,9 @@ TEST(ContactCulling, VerdictsOfEveryStageAgreeWithEmbreeOnRandomCubes) {
     const Tally t = CheckShots(*s, mode, 41);
     ASSERT_FALSE(::testing::Test::HasFatalFailure()) << CullModeName(mode);
     EXPECT_GT(t.hidden, 0u) << CullModeName(mode);
-    if (mode != CullMode::kBeams) EXPECT_GT(t.visible, 0u) << CullModeName(mode);
+    if (mode != CullMode::kBeams) {
+      EXPECT_GT(t.visible, 0u) << CullModeName(mode);
+    }
   }
 }
 

@@ -24,6 +24,7 @@
 
 #include "radiosity/error.h"
 #include "radiosity/mgf_reader.h"
+#include "radiosity/photometry.h"
 #include "radiosity/polygon.h"
 #include "radiosity/scene_io.h"
 #include "radiosity/sensors.h"
@@ -183,6 +184,32 @@ inline void FuzzSensors(const uint8_t* data, size_t size) {
     ReadSensors(dir.Write("sensors.csv", data, size));
   } catch (const InputError&) {
   }
+}
+
+/// Photometric files (radiosity/ies_reader.cpp as lum.ies, eulumdat_reader.cpp as lum.ldt):
+/// ReadPhotometry, then what the solver asks of a good file — I(ω) in a few directions and
+/// the flux — so the lookup and the symmetry expansion run on whatever the reader accepted.
+/// The IES input sits next to a fixed valid TILT file `tilt.dat`, so `TILT=tilt.dat` reads it.
+inline void FuzzPhotometry(const char* name, const uint8_t* data, size_t size) {
+  static const ScratchDir dir = [] {
+    ScratchDir d("photometry");
+    d.Write("tilt.dat", "1\n3\n0 45 90\n1 0.9 0.8\n");
+    return d;
+  }();
+  try {
+    const Photometry p = ReadPhotometry(dir.Write(name, data, size));
+    double sum = p.Flux();
+    for (const Vec3& w : {Vec3(0, 0, -1), Vec3(0, 0, 1), Vec3(1, 0, 0), Vec3(0.6, -0.48, -0.64)})
+      sum += p.Intensity(w);
+    if (!(sum >= 0)) std::abort();  // a NaN or negative intensity from an accepted file is a bug
+  } catch (const InputError&) {
+  }
+}
+inline void FuzzIes(const uint8_t* data, size_t size) {
+  FuzzPhotometry("lum.ies", data, size);
+}
+inline void FuzzLdt(const uint8_t* data, size_t size) {
+  FuzzPhotometry("lum.ldt", data, size);
 }
 
 }  // namespace beamrad::fuzz

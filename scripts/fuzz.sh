@@ -4,7 +4,7 @@
 #
 #   scripts/fuzz.sh [TARGET...] [--time SECONDS] [--keep-going] [--no-build]
 #
-# TARGET: obj mtl ply off mgf sensors (default: all). --time: seconds per
+# TARGET: obj mtl ply off mgf sensors ies ldt (default: all). --time: seconds per
 # target (default 600). --keep-going: libFuzzer's -fork=1 with
 # -ignore_crashes/-ignore_timeouts/-ignore_ooms, so a run goes on after a
 # finding (still one fuzzing process at a time); without it a target stops at
@@ -19,7 +19,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 
-all_targets=(obj mtl ply off mgf sensors)
+all_targets=(obj mtl ply off mgf sensors ies ldt)
 time_s=600
 keep_going=0
 build=1
@@ -82,10 +82,10 @@ fi
 # --- per target: seeds, limits, run
 extension() {
   case "$1" in obj) echo obj ;; mtl) echo mtl ;; ply) echo ply ;; off) echo off ;;
-    mgf) echo mgf ;; sensors) echo csv ;; esac
+    mgf) echo mgf ;; sensors) echo csv ;; ies) echo ies ;; ldt) echo ldt ;; esac
 }
 max_len() {  # the seeds' sizes, with room to grow; longer inputs only slow the search
-  case "$1" in obj|ply|mgf) echo 8192 ;; mtl|off) echo 4096 ;; sensors) echo 2048 ;; esac
+  case "$1" in obj|ply|mgf|ies|ldt) echo 8192 ;; mtl|off) echo 4096 ;; sensors) echo 2048 ;; esac
 }
 
 stamp=$(date -u +%Y%m%dT%H%M%SZ)

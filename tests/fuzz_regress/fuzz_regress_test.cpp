@@ -36,7 +36,7 @@ void PrintTo(const Input& in, std::ostream* os) {
 
 std::vector<Input> Inputs() {
   std::vector<Input> inputs;
-  for (const char* target : {"obj", "mtl", "ply", "off", "mgf", "sensors"})
+  for (const char* target : {"obj", "mtl", "ply", "off", "mgf", "sensors", "ies", "ldt"})
     for (const char* kind : {"regressions", "corpus"}) {
       const fs::path dir = fs::path(BEAMRAD_SOURCE_DIR) / "fuzz" / kind / target;
       std::error_code ec;
@@ -64,6 +64,10 @@ void Replay(const std::string& target, const std::string& bytes) {
     bf::FuzzMgf(data, bytes.size());
   else if (target == "sensors")
     bf::FuzzSensors(data, bytes.size());
+  else if (target == "ies")
+    bf::FuzzIes(data, bytes.size());
+  else if (target == "ldt")
+    bf::FuzzLdt(data, bytes.size());
   else
     FAIL() << "unknown target " << target;
 }

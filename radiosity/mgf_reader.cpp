@@ -15,7 +15,14 @@
 //   i              includes, relative to the including file, with a transform.
 // Ignored, one counted warning per kind: rs, ts (specular), td (diffuse
 // transmission: surfaces are opaque), ir, sides (surfaces are one-sided here,
-// README "Units and conventions"), ies (IES luminaires), unknown entities.
+// README "Units and conventions"), unknown entities.
+//   ies file [-m f] [xform]   a photometric luminaire (luminaires.h): the file
+//                  relative to this one, -m its multiplier (≥ 0), the
+//                  transform (arrays give one luminaire per instance) places
+//                  the luminaire frame of the MGF IES notes (photometric centre
+//                  at the origin, X along 0–180°, Y along 90–270°, Z up) into
+//                  the scene: Scene::luminaires. The photometric file is read
+//                  when the solve starts; its MGF geometry (GEOM=) is not.
 //
 // Lengths ("Other Details"): metres, Z up; LoadOptions::scale and ::up apply
 // after the file's own transforms, as for the other readers.
@@ -669,6 +676,39 @@ class Reader {
     } while (xform.Next());
   }
 
+  // `ies file [-m f] [xform]`: one LuminairePlacement per transform instance.
+  void Luminaire(const Statement& s) {
+    ExpectArgs(s, 1, size_t(-1), "ies file [-m f] [transform]");
+    const std::string& name = s.tok[1];
+    const std::string path = name[0] == '/' ? name : Directory(files_.back().path) + name;
+    if (!std::ifstream(path)) Fail("cannot open IES file '" + name + "' (looked for " + path + ")");
+    size_t first = 2;
+    double multiplier = 1;
+    if (s.tok.size() > 2 && s.tok[2] == "-m") {
+      if (s.tok.size() < 4) Fail("'ies' option -m needs a multiplier");
+      multiplier = Number(s, 3);
+      if (!(multiplier >= 0)) Fail("'ies' multiplier " + s.tok[3] + " is negative");
+      first = 4;
+    }
+    Xform xform = ParseXform(s, first);
+    do {
+      const glm::dmat4 world = xf_.back().world * xform.Instance();
+      LuminairePlacement placement;
+      placement.file = path;
+      placement.multiplier = multiplier;
+      placement.source = Where();
+      placement.position = ToSceneFrame(options_, Vec3(world * glm::dvec4(0, 0, 0, 1)));
+      for (int a = 0; a < 3; ++a) {
+        glm::dvec4 e(0, 0, 0, 1);
+        e[a] = 1;
+        const Vec3 d = ToSceneFrame(options_, Vec3(world * e)) - placement.position;
+        if (!(Length(d) > 0)) Fail("'ies' transform collapses the luminaire frame (scale 0)");
+        placement.axes[size_t(a)] = Normalize(d);
+      }
+      scene_->luminaires.push_back(placement);
+    } while (xform.Next());
+  }
+
   // --- transforms ---
   Xform ParseXform(const Statement& s, size_t first) const {
     Xform xf;
@@ -1150,8 +1190,7 @@ class Reader {
     } else if (key == "i") {
       Include(s);
     } else if (key == "ies") {
-      ExpectArgs(s, 1, size_t(-1), "ies file [-m f] [transform]");
-      Warn("ignored {count} IES luminaires (ies entities are not supported)");
+      Luminaire(s);
     } else if (key == "f") {
       Face(s);
     } else if (key == "sph") {

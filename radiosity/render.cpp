@@ -23,6 +23,7 @@
 #include "beams/view_pyramid.h"
 #include "beams/voxel_grid.h"
 #include "radiosity/error.h"
+#include "radiosity/luminaires.h"
 
 namespace beamrad {
 namespace {
@@ -468,6 +469,13 @@ class Renderer {
       }
       direct += f * e.exitance;
     }
+    if (const std::vector<PlacedLuminaire>* luminaires = solver_.Luminaires())
+      for (const PlacedLuminaire& l : *luminaires) {  // exact per pixel, plain shadow rays
+        uint64_t rays = 0;
+        direct += Vec3(
+            LuminaireIlluminance(l, x, origin, n, options_.sampling.kappa, &visibility_, &rays) /
+            kLumensPerWatt);
+      }
     uint32_t element = 0;
     double w[4];
     Vec3 indirect(0.0);

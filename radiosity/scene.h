@@ -43,9 +43,22 @@ struct Surface {
   std::string source;  ///< "file:line" of the face, for messages
 };
 
+/// A photometric luminaire placed by the scene file (MGF `ies`) or a placement
+/// file (luminaires.h): where, how aimed and how scaled; the photometric file
+/// is read when the solve starts (photometry.h).
+struct LuminairePlacement {
+  std::string file;    ///< photometric file (IES or .ldt), as resolved against its referrer
+  Vec3 position{0.0};  ///< photometric centre, scene metres
+  /// Where the luminaire's X, Y, Z axes point in the scene (unit vectors).
+  std::array<Vec3, 3> axes{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+  double multiplier = 1;  ///< on top of the file's own factors
+  std::string source;     ///< "file:line" of the placement
+};
+
 struct Scene {
   std::vector<Material> materials;
   std::vector<Surface> surfaces;
+  std::vector<LuminairePlacement> luminaires;  ///< MGF `ies` entities
   std::string name;  ///< scene name, e.g. file stem: used for default output names
   int warnings = 0;  ///< number of recoverable oddities dropped while loading
 

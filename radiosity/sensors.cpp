@@ -11,6 +11,7 @@
 #include "radiosity/atomic_file.h"
 #include "radiosity/error.h"
 #include "radiosity/form_factor.h"
+#include "radiosity/luminaires.h"
 
 namespace beamrad {
 namespace {
@@ -128,6 +129,11 @@ std::vector<SensorReading> MeasureSensors(const Scene& scene, const Mesh& mesh,
                                           &samples, &rays);
       direct += material.Exitance() * f;
     }
+    if (const std::vector<PlacedLuminaire>* luminaires = solver.Luminaires())
+      for (const PlacedLuminaire& l : *luminaires)
+        direct += Vec3(LuminaireIlluminance(l, sensor.position, origin, sensor.normal,
+                                            direct_sampling.kappa, &visibility, &rays) /
+                       kLumensPerWatt);
     for (size_t e = 0; e < mesh.elements.size(); ++e) {
       const Vec3& b = element_radiosity[e];
       if (!(b.x > 0 || b.y > 0 || b.z > 0)) continue;

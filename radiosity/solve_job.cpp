@@ -21,6 +21,7 @@
 #include "radiosity/error.h"
 #include "radiosity/export_mesh.h"
 #include "radiosity/image_io.h"
+#include "radiosity/luminaires.h"
 #include "radiosity/memory_budget.h"
 #include "radiosity/ply_writer.h"
 #include "radiosity/progress.h"
@@ -129,7 +130,13 @@ std::string Exact(double d) {
 // are recorded for messages only: a moved file, or another culling mode
 // (culling.h: never changes the answer), resumes to the same result.
 Fingerprint MakeFingerprint(const SolveJobOptions& o, const std::string& scene_path,
-                            const Scene& scene, const Mesh& mesh) {
+                            const Scene& scene, const Mesh& mesh, const LuminaireSet& luminaires) {
+  std::string lum;  // every placed luminaire: where, how aimed, how bright
+  for (const PlacedLuminaire& l : luminaires.Luminaires()) {
+    lum += (lum.empty() ? "" : "; ") + l.photometry->file + " flux " + Exact(l.Flux()) + " at";
+    for (const Vec3& v : {l.position, l.axes[0], l.axes[1], l.axes[2]})
+      lum += " " + Exact(v.x) + "," + Exact(v.y) + "," + Exact(v.z);
+  }
   std::error_code error;
   const uintmax_t file_bytes = std::filesystem::file_size(scene_path, error);
   std::string emit;
@@ -148,6 +155,7 @@ Fingerprint MakeFingerprint(const SolveJobOptions& o, const std::string& scene_p
       {"scale", Exact(o.load.scale)},
       {"up", o.load.up},
       {"emit", emit},
+      {"luminaires", lum},
       {"visibility", o.visibility},
       {"scene_file_bytes", error ? "?" : std::to_string(file_bytes)},
       {"scene_file_hash", HashFileHex(scene_path)},
@@ -213,8 +221,19 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   auto t = Clock::now();
   std::vector<std::string> load_warnings;  // printed once the inputs passed: an error is line 1
   Scene scene = LoadScene(scene_path, options.load, &load_warnings);
-  if (!scene.HasEmitters())
-    throw InputError(scene_path, 0, "the scene has no emitters (no material with Ke > 0)");
+  // Photometric luminaires (luminaires.h): the scene's own (MGF ies), then the placement files
+  // and statements; every photometric file is read here, so a bad one fails before any output.
+  std::vector<LuminairePlacement> placements = scene.luminaires;
+  for (const std::string& file : options.luminaire_files)
+    ReadLuminairePlacements(file, &placements);
+  for (size_t i = 0; i < options.luminaire_statements.size(); ++i)
+    ParseLuminaireStatement(options.luminaire_statements[i], "--luminaire " + std::to_string(i + 1),
+                            "", &placements);
+  LuminaireSet luminaires;
+  luminaires.Add(placements);
+  if (!scene.HasEmitters() && luminaires.Empty())
+    throw InputError(scene_path, 0,
+                     "the scene has no emitters (no material with Ke > 0) and no luminaires");
   std::vector<Sensor> sensors;
   if (!options.sensors_in.empty()) sensors = ReadSensors(options.sensors_in);
   std::vector<WorkplaneGrid> workplanes;  // floors found before the solve: bad input fails early
@@ -252,7 +271,7 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   CheckMemory(memory_estimate, max_memory, options.mesh);
   Fingerprint fingerprint;
   if (!options.checkpoint_path.empty() || !options.resume_path.empty()) {
-    fingerprint = MakeFingerprint(options, scene_path, scene, mesh);
+    fingerprint = MakeFingerprint(options, scene_path, scene, mesh, luminaires);
     if (!options.resume_path.empty())
       CheckFingerprint(options.resume_path, resume.fingerprint, fingerprint);
   }
@@ -273,6 +292,7 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   solver_options.sampling.edge_inset = 2 * ray_epsilon;  // no light through junctions (form_factor.h)
   ProgressiveSolver solver(scene, mesh, *visibility, solver_options);
   solver.SetCuller(culler.get());
+  if (!luminaires.Empty()) solver.SetLuminaires(&luminaires.Luminaires());
   uint64_t resumed_from_shot = 0;
   if (!options.resume_path.empty()) {
     resumed_from_shot = resume.state.stats.shots;
@@ -387,6 +407,9 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   stats["unshot_fraction"] = solver.UnshotFraction();
   stats["converge"] = options.solver.converge;
   stats["converged"] = solver.Converged();
+  stats["luminaires"] = luminaires.Luminaires().size();
+  stats["luminaire_flux_lm"] = luminaires.TotalFlux();
+  stats["luminaire_input_watts"] = luminaires.TotalInputWatts();
   stats["emitted_power_w"] = ToJson(energy.emitted);
   stats["absorbed_power_w"] = ToJson(energy.absorbed);
   stats["unshot_power_w"] = ToJson(energy.unshot);

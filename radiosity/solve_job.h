@@ -45,6 +45,8 @@ struct SolveJobOptions {
   int threads = 0;                    ///< 0: all hardware threads
   double exposure = 0;                ///< ≤ 0: automatic
   std::string sensors_in, sensors_out;
+  std::vector<std::string> luminaire_files;       ///< --luminaires FILE (luminaires.h), repeatable
+  std::vector<std::string> luminaire_statements;  ///< --luminaire 'FILE at X Y Z …', repeatable
   bool workplane = false;             ///< --workplane: sensor grids over the floors (workplane.h)
   double workplane_height = 0.8;      ///< m above each floor
   double workplane_spacing = 0;       ///< m; 0: EN 12464-1 p = 0.2·5^log10(d)

@@ -10,6 +10,8 @@
 #include <string>
 #include <utility>
 
+#include "radiosity/luminaires.h"
+
 namespace beamrad {
 namespace {
 
@@ -52,9 +54,27 @@ ProgressiveSolver::ProgressiveSolver(const Scene& scene, const Mesh& mesh,
   emitted_luminance_ = Luminance709(emitted_power_);
 }
 
+void ProgressiveSolver::SetLuminaires(const std::vector<PlacedLuminaire>* luminaires) {
+  if (stats_.shots > 0) throw std::logic_error("SetLuminaires after the first shot");
+  if (luminaires_)
+    for (const PlacedLuminaire& l : *luminaires_) emitted_power_ -= l.Power();
+  luminaires_ = luminaires;
+  if (luminaires_)
+    for (const PlacedLuminaire& l : *luminaires_) emitted_power_ += l.Power();
+  emitted_luminance_ = Luminance709(emitted_power_);
+}
+
+Vec3 ProgressiveSolver::LuminairesUnshot() const {
+  Vec3 unshot(0.0);
+  if (luminaires_)
+    for (size_t k = size_t(stats_.shots); k < luminaires_->size(); ++k)
+      unshot += (*luminaires_)[k].Power();
+  return unshot;
+}
+
 double ProgressiveSolver::UnshotFraction() const {
   if (!(emitted_luminance_ > 0)) return 0.0;
-  double unshot = 0;
+  double unshot = Luminance709(LuminairesUnshot());
   for (size_t p = 0; p < mesh_.patches.size(); ++p)
     unshot += Luminance709(PatchUnshot(uint32_t(p))) * mesh_.patches[p].area;
   return unshot / emitted_luminance_;
@@ -96,6 +116,10 @@ double ProgressiveSolver::VertexFormFactor(uint32_t vertex, uint32_t patch,
 bool ProgressiveSolver::Shoot() {
   if (Converged()) return false;
   if (options_.max_shots > 0 && stats_.shots >= options_.max_shots) return false;
+  if (luminaires_ && stats_.shots < luminaires_->size()) {
+    ShootLuminaire(size_t(stats_.shots));
+    return true;
+  }
   const uint32_t shooter = SelectShooter();
   if (shooter == UINT32_MAX) return false;
   const uint64_t shot = stats_.shots;
@@ -195,6 +219,53 @@ bool ProgressiveSolver::Shoot() {
   return true;
 }
 
+void ProgressiveSolver::ShootLuminaire(size_t k) {
+  // ALGORITHMS.md §8.4: ΔE_v = Σ_k (I(ω_k)/n) cosθ_v,k / r_k² · V(v, y_k), white light of
+  // I / kLumensPerWatt W/sr per channel; form_factor_ holds ΔE_v (W/m² per channel).
+  const PlacedLuminaire& luminaire = (*luminaires_)[k];
+  const auto start = std::chrono::steady_clock::now();
+  std::atomic<uint64_t> rays{0}, rejected{0};
+  const size_t vertex_count = mesh_.vertices.size();
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, vertex_count, 256),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      uint64_t local_rays = 0, local_rejected = 0;
+                      for (size_t v = range.begin(); v != range.end(); ++v) {
+                        const Vec3& x = mesh_.vertices[v].ray_origin;
+                        const uint64_t before = local_rays;
+                        const double lux = LuminaireIlluminance(luminaire, x, x, vertex_normal_[v],
+                                                                options_.sampling.kappa,
+                                                                &visibility_, &local_rays);
+                        if (local_rays == before) ++local_rejected;
+                        form_factor_[v] = lux / kLumensPerWatt;
+                      }
+                      rays += local_rays;
+                      rejected += local_rejected;
+                    });
+  stats_.time_visibility_s += Seconds(start);
+  stats_.rays_cast += rays;
+  stats_.vertex_shots += vertex_count;
+  stats_.vertex_shots_rejected += rejected;
+  for (size_t v = 0; v < vertex_count; ++v)
+    if (form_factor_[v] != 0) direct_[v] += Vec3(form_factor_[v]);
+
+  // Patch gather as in Shoot(), with the irradiance itself in form_factor_.
+  Vec3 received_total(0.0), absorbed_now(0.0);
+  for (size_t p = 0; p < mesh_.patches.size(); ++p) {
+    double gathered = 0;
+    for (uint32_t i = mesh_.patch_gather_offset[p]; i < mesh_.patch_gather_offset[p + 1]; ++i)
+      gathered += mesh_.patch_gather_weight[i] * form_factor_[mesh_.patch_gather_vertex[i]];
+    if (gathered == 0) continue;
+    const Vec3 irradiance(gathered);
+    const Vec3 received = irradiance * mesh_.patches[p].area;
+    unshot_reflected_[p] += Multiply(patch_reflectance_[p], irradiance);
+    received_total += received;
+    absorbed_now += Multiply(Vec3(1.0) - patch_reflectance_[p], received);
+  }
+  absorbed_ += absorbed_now;
+  escaped_ += luminaire.Power() - received_total;
+  ++stats_.shots;
+}
+
 Vec3 ProgressiveSolver::VertexReflected(uint32_t v) const {
   return Multiply(vertex_reflectance_[v], direct_[v] + indirect_[v]);
 }
@@ -211,6 +282,7 @@ Vec3 ProgressiveSolver::Ambient() const {
     unshot_power += PatchUnshot(uint32_t(p)) * area;
     absorbing_area += (Vec3(1.0) - patch_reflectance_[p]) * area;
   }
+  unshot_power += LuminairesUnshot();
   Vec3 ambient(0.0);
   for (int c = 0; c < 3; ++c)
     ambient[c] = absorbing_area[c] > 0 ? unshot_power[c] / absorbing_area[c] : 0.0;
@@ -255,6 +327,7 @@ EnergyBalance ProgressiveSolver::Energy() const {
   e.escaped = escaped_;
   for (size_t p = 0; p < mesh_.patches.size(); ++p)
     e.unshot += PatchUnshot(uint32_t(p)) * mesh_.patches[p].area;
+  e.unshot += LuminairesUnshot();
   return e;
 }
 

@@ -29,6 +29,7 @@
 #include "radiosity/culling.h"
 #include "radiosity/form_factor.h"
 #include "radiosity/mesh.h"
+#include "radiosity/photometry.h"
 #include "radiosity/scene.h"
 #include "radiosity/visibility.h"
 
@@ -75,6 +76,14 @@ class ProgressiveSolver {
 
   /// Optional; not owned. Must outlive the solver's use.
   void SetCuller(ShotCuller* culler) { culler_ = culler; }
+  /// Photometric luminaires (luminaires.h, ALGORITHMS.md §8.4); optional, not
+  /// owned, set before the first shot. They have no area: shot k < count
+  /// shoots luminaire k, once, before any patch (so a checkpoint's shot count
+  /// says which are done), with plain shadow rays (no culler). The vertex
+  /// irradiance is LuminaireIlluminance / kLumensPerWatt per channel; their
+  /// power ∮ I dΩ / kLumensPerWatt counts as emitted, and until shot as unshot.
+  void SetLuminaires(const std::vector<PlacedLuminaire>* luminaires);
+  const std::vector<PlacedLuminaire>* Luminaires() const { return luminaires_; }
 
   /// Shoots once. Returns false (and shoots nothing) when converged, when the
   /// shot limit is reached, or when no patch has unshot power.
@@ -120,12 +129,15 @@ class ProgressiveSolver {
                       uint32_t patch, uint64_t sample_seed, std::vector<SourceSample>* samples,
                       uint64_t* rays, const Visibility* visibility = nullptr) const;
   uint32_t SelectShooter() const;
+  void ShootLuminaire(size_t k);
+  Vec3 LuminairesUnshot() const;  ///< W per channel of the luminaires not yet shot
 
   const Scene& scene_;
   const Mesh& mesh_;
   const Visibility& visibility_;
   SolverOptions options_;
   ShotCuller* culler_ = nullptr;
+  const std::vector<PlacedLuminaire>* luminaires_ = nullptr;
 
   std::vector<Vec3> vertex_reflectance_, vertex_emission_, vertex_normal_;
   std::vector<Vec3> patch_reflectance_;

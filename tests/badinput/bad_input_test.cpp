@@ -51,6 +51,7 @@ std::ostream& operator<<(std::ostream& os, const Case& c) {
 std::vector<Case> Cases() {
   const std::string box = "solve @C/box.obj";
   const std::string sensors = box + " --sensors-out @T/out.csv --sensors ";
+  const std::string lum = box + " --luminaire '";
   return {
     // --- OBJ
     {"obj_truncated", "solve @C/obj_truncated.obj", 1, {"obj_truncated.obj:4:", "vertex has 2 coordinates"}},
@@ -128,6 +129,24 @@ std::vector<Case> Cases() {
     {"mgf_unclosed_xf", "solve @C/mgf_unclosed_xf.mgf", 1, {"mgf_unclosed_xf.mgf:30:", "xf not ended in this file"}},
     {"mgf_no_emitters", "solve @C/mgf_no_emitters.mgf", 1, {"mgf_no_emitters.mgf:", "no emitters"}},
     {"mgf_directory", "solve @I/dir.mgf", 1, {"dir.mgf:", "is a directory"}},
+    // --- photometric files (radiosity/ies_reader.cpp, eulumdat_reader.cpp) and placements (luminaires.h)
+    {"ies_truncated", lum + "@C/ies_truncated.ies at 1 1 1'", 1, {"ies_truncated.ies:11:", "file ends where candela value 3 of 5"}},
+    {"ies_wrong_counts", lum + "@C/ies_wrong_counts.ies at 1 1 1'", 1, {"ies_wrong_counts.ies:10:", "numbers after the candela table"}},
+    {"ies_negative_candela", lum + "@C/ies_negative_candela.ies at 1 1 1'", 1, {"ies_negative_candela.ies:10:", "negative candela value -3"}},
+    {"ies_unknown_type", lum + "@C/ies_unknown_type.ies at 1 1 1'", 1, {"ies_unknown_type.ies:5:", "unknown photometric type 4"}},
+    {"ies_type_a", lum + "@C/ies_type_a.ies at 1 1 1'", 1, {"ies_type_a.ies:5:", "photometric type 3 (type A, automotive) is not supported"}},
+    {"ies_no_tilt", lum + "@C/ies_no_tilt.ies at 1 1 1'", 1, {"ies_no_tilt.ies:10:", "no TILT= line"}},
+    {"ies_bad_horizontal", lum + "@C/ies_bad_horizontal.ies at 1 1 1'", 1, {"ies_bad_horizontal.ies:8:", "horizontal angles from 0 to 120 match no type C symmetry"}},
+    {"ies_not_ascending", lum + "@C/ies_not_ascending.ies at 1 1 1'", 1, {"ies_not_ascending.ies:7:", "vertical angles not ascending (22.5 after 45)"}},
+    {"ies_missing_tilt_file", lum + "@C/ies_missing_tilt_file.ies at 1 1 1'", 1, {"ies_missing_tilt_file.ies:4:", "cannot open TILT file"}},
+    {"ies_bad_units", lum + "@C/ies_bad_units.ies at 1 1 1'", 1, {"ies_bad_units.ies:5:", "unknown units type 3"}},
+    {"ies_missing", lum + "@C/no_such_file.ies at 1 1 1'", 1, {"--luminaire 1:", "cannot open photometric file"}},
+    {"ldt_truncated", lum + "@C/ldt_truncated.ldt at 1 1 1'", 1, {"ldt_truncated.ldt:48:", "file ends where intensity 3 of 3"}},
+    {"ldt_bad_isym", lum + "@C/ldt_bad_isym.ldt at 1 1 1'", 1, {"ldt_bad_isym.ldt:3:", "symmetry indicator Isym 7 (must be 0 to 4)"}},
+    {"ldt_negative_intensity", lum + "@C/ldt_negative_intensity.ldt at 1 1 1'", 1, {"ldt_negative_intensity.ldt:49:", "negative intensity -5"}},
+    {"ldt_short_header", lum + "@C/ldt_short_header.ldt at 1 1 1'", 1, {"ldt_short_header.ldt:12:", "file ends before line 16"}},
+    {"ldt_wrong_counts", lum + "@C/ldt_wrong_counts.ldt at 1 1 1'", 1, {"ldt_wrong_counts.ldt:47:", "γ-angle 300 outside [0, 180]"}},
+    {"luminaires_missing_z", box + " --luminaires @C/luminaires_missing_z.txt", 1, {"luminaires_missing_z.txt:2:", "missing z"}},
     // --- sensors CSV
     {"csv_bad_header", sensors + "@C/csv_bad_header.csv", 1, {"csv_bad_header.csv:1:", "expected the header 'x,y,z,nx,ny,nz'"}},
     {"csv_wrong_field_count", sensors + "@C/csv_wrong_field_count.csv", 1, {"csv_wrong_field_count.csv:3:", "found 5"}},
@@ -333,7 +352,7 @@ TEST(BadInputCorpus, CoversEveryFormatAndUsesEveryFile) {
   std::string all_args;
   for (const Case& c : Cases()) all_args += c.args + " ";
   for (const char* odd : {"odd_zero_area_face", "odd_duplicate_face", "odd_sliver_face", "csv_header_only",
-                          "mgf_box", "mgf_unknown_entity", "mgf_include_cycle_b"})
+                          "mgf_box", "mgf_unknown_entity", "mgf_include_cycle_b", "ldt_ok"})
     all_args += odd;
   for (const auto& entry : fs::directory_iterator(kCorpus)) {
     const std::string stem = entry.path().stem().string();

@@ -572,7 +572,6 @@ TEST(MgfReader, NonDiffuseEntitiesAreCountedWarnings) {
                                            "m grey\n"
                                            "  rs 0.04 0.02\n  rs 0.05 0\n"
                                            "  ts 0.5 0\n  td 0.1\n  ir 1.5 0\n  sides 1\n"
-                                           "ies lamp.ies -m 2\n"
                                            "fh a b c d\n"
                                            "f a b c d\n");
   ASSERT_EQ(l.scene.surfaces.size(), 1u);
@@ -582,10 +581,9 @@ TEST(MgfReader, NonDiffuseEntitiesAreCountedWarnings) {
   EXPECT_CONTAINS(Warning(l, "(td)"), "ignored 1 diffuse transmittance (td)");
   EXPECT_CONTAINS(Warning(l, "(ir)"), "ignored 1 index of refraction (ir)");
   EXPECT_CONTAINS(Warning(l, "sides"), "ignored 1 sides entities");
-  EXPECT_CONTAINS(Warning(l, "IES"), "ignored 1 IES luminaires");
   EXPECT_CONTAINS(Warning(l, "unknown"), "ignored 1 unknown MGF entities (first at " + Dir() +
-                                             "ignored.mgf:19)");
-  EXPECT_EQ(l.scene.warnings, 8);
+                                             "ignored.mgf:18)");
+  EXPECT_EQ(l.scene.warnings, 7);  // ies places a luminaire (tests/photometry)
   ExpectVec(l.scene.materials[0].reflectance, Vec3(0.5), 1e-4);  // rs not folded in
 }
 

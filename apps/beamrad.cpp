@@ -186,12 +186,16 @@ int main(int argc, char** argv) {
   solve->add_option("--kappa", job.solver.sampling.kappa,
                     "Source subdivision: split a source piece while sqrt(area) > kappa * distance")
       ->capture_default_str();
-  solve->add_option(
-      "--luminaires", job.luminaire_files,
-      "Luminaire placement file (IES/EULUMDAT luminaires; README, Luminaires); repeatable");
-  solve->add_option("--luminaire", job.luminaire_statements,
-                    "One luminaire or grid, e.g. 'lamp.ies at 2 3 2.7 pitch 30' or "
-                    "'grid lamp.ldt 3x4 over 0 0 6 8 at 2.7'; repeatable");
+  solve
+      ->add_option(
+          "--luminaires", job.luminaire_files,
+          "Luminaire placement file (IES/EULUMDAT luminaires; README, Luminaires); repeatable")
+      ->allow_extra_args(false);  // one value per occurrence: a scene path after it stays the scene
+  solve
+      ->add_option("--luminaire", job.luminaire_statements,
+                   "One luminaire or grid, e.g. 'lamp.ies at 2 3 2.7 pitch 30' or "
+                   "'grid lamp.ldt 3x4 over 0 0 6 8 at 2.7'; repeatable")
+      ->allow_extra_args(false);
   solve->add_option("--sensors", job.sensors_in, "Sensor points CSV (header x,y,z,nx,ny,nz)");
   solve->add_option("--sensors-out", job.sensors_out,
                     "Write irradiance (W/m^2) and illuminance (lux) at the sensors to this CSV");

@@ -22,6 +22,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -606,6 +607,27 @@ TEST(PhotometryJob, WorkedExampleOfTheReadme) {
   const double g = std::atan(2.0 / 3) / kDeg, t = (g - 30) / 5;
   const double i = 628.6234 + t * (597.9219 - 628.6234);
   EXPECT_NEAR(lux[1], i * (3 / std::sqrt(13.0)) / 13, 1e-3);
+  fs::remove_all(dir);
+}
+
+TEST(PhotometryJob, CommandLineOptionsTakeOneValueEach) {
+  // `--luminaire SPEC SCENE`: the scene after the option stays the scene.
+  const fs::path dir = fs::temp_directory_path() / "beamrad-photometry-cli";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "plan.txt") << "grid " << Path("asymmetric.ldt")
+                                  << " 2x1 over -1 -1 1 1 at 3\n";
+  const std::string cmd = std::string("\"") + BEAMRAD_BINARY + "\" solve --luminaire '" +
+                          Path("examp1.ies") + " at 0 0 3' --luminaires " +
+                          (dir / "plan.txt").string() + " " + Path("black_floor.obj") +
+                          " --max-shots 3 --quiet -o " + (dir / "out.ply").string() + " --stats " +
+                          (dir / "stats.json").string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream in(dir / "stats.json");
+  const nlohmann::json stats = nlohmann::json::parse(in);
+  EXPECT_EQ(stats["luminaires"], 3);
+  EXPECT_EQ(stats["shots"], 3);
+  EXPECT_EQ(stats["scene"], Path("black_floor.obj"));
   fs::remove_all(dir);
 }
 

@@ -16,6 +16,10 @@ below, so a test can check the readers against known values:
                   (fine numerical integration here), so the file's stated
                   photometric lumens are the continuous function's, not the
                   table's.
+  flood_typeb.ies IES LM-63-2002, type B (a floodlight), laterally symmetric
+                  (horizontal angles H 0..90 by 10, vertical V -90..90 by 10), one
+                  20000 lm lamp, 400 W, a 0.4 m x 0.3 m opening (metres):
+                  I(H, V) = 3000 cos(H)^3 cos(V)^2 (1 + 0.3 sin(V)) cd.
 Run: python3 scenes/luminaires/make_luminaires.py (writes beside itself).
 """
 import math
@@ -105,6 +109,32 @@ def write_ldt():
         f.write("\n".join(lines) + "\n")
 
 
+def flood(h, v):
+    hr, vr = math.radians(h), math.radians(v)
+    return 3000 * math.cos(hr) ** 3 * math.cos(vr) ** 2 * (1 + 0.3 * math.sin(vr))
+
+
+def write_typeb():
+    v = [10 * i - 90 for i in range(19)]  # -90..90
+    h = [10 * i for i in range(10)]       # 0..90, laterally symmetric
+    lines = [
+        "IESNA:LM-63-2002",
+        "[TEST] beamrad synthetic 3",
+        "[MANUFAC] beamrad test data (scenes/luminaires/make_luminaires.py)",
+        "[LUMINAIRE] Type B floodlight, analytic",
+        "TILT=NONE",
+        "1 20000 1.0 %d %d 2 2 0.3 0.4 0" % (len(v), len(h)),
+        "1.0 1.0 400",
+        " ".join("%g" % a for a in v),
+        " ".join("%g" % a for a in h),
+    ]
+    for hh in h:
+        lines.append(" ".join("%.4f" % max(0.0, flood(hh, vv)) for vv in v))
+    with open(os.path.join(HERE, "flood_typeb.ies"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
 if __name__ == "__main__":
+    write_typeb()
     write_ies()
     write_ldt()

@@ -56,6 +56,7 @@ struct RawTable {
   std::vector<double> v, h;
   std::vector<std::vector<double>> cd;  ///< [h][v], × multiplier × ballast factor
   double lamp_lumens = 0;
+  int type = 1;  ///< 1 = C, 2 = B
 };
 
 RawTable RawIes(const std::string& path) {
@@ -76,6 +77,7 @@ RawTable RawIes(const std::string& path) {
   const double lamps = n[k], lumens = n[k + 1], mult = n[k + 2];
   const size_t nv = size_t(n[k + 3]), nh = size_t(n[k + 4]);
   const double ballast = n[k + 10];
+  t.type = int(n[k + 5]);
   t.lamp_lumens = lamps * lumens;
   k += 13;
   t.v.assign(n.begin() + long(k), n.begin() + long(k + nv));
@@ -94,6 +96,22 @@ RawTable RawIes(const std::string& path) {
 /// to its neighbours, each horizontal plane the sector halfway to its neighbours (type C:
 /// a table over 0–90 or 0–180 stands for the whole circle by symmetry).
 double ZonalLumens(const RawTable& t) {
+  if (t.type == 2) {
+    // Type B: dΩ = cos H dH dV; a horizontal range from 0 stands for ±H.
+    const double mirror = t.h.front() == 0 ? 2 : 1;
+    double flux = 0;
+    for (size_t i = 0; i < t.h.size(); ++i) {
+      const double lo = i == 0 ? t.h[0] : 0.5 * (t.h[i - 1] + t.h[i]);
+      const double hi = i + 1 == t.h.size() ? t.h[i] : 0.5 * (t.h[i] + t.h[i + 1]);
+      for (size_t j = 0; j < t.v.size(); ++j) {
+        const double vlo = j == 0 ? t.v[0] : 0.5 * (t.v[j - 1] + t.v[j]);
+        const double vhi = j + 1 == t.v.size() ? t.v[j] : 0.5 * (t.v[j] + t.v[j + 1]);
+        flux +=
+            mirror * t.cd[i][j] * (vhi - vlo) * kDeg * (std::sin(hi * kDeg) - std::sin(lo * kDeg));
+      }
+    }
+    return flux;
+  }
   const double span = t.h.back() - t.h.front();
   const double circle_factor = span > 0 ? 360.0 / span : 0;
   double flux = 0;
@@ -176,6 +194,20 @@ TEST(Photometry, NodesAreTheFileValuesAndCellCentresTheirMean) {
   }
 }
 
+TEST(Photometry, TypeBNodesAndTheirLateralMirror) {
+  const RawTable t = RawIes(Path("flood_typeb.ies"));
+  const Photometry p = ReadPhotometry(Path("flood_typeb.ies"));
+  EXPECT_EQ(p.type, PhotometricType::kB);
+  EXPECT_EQ(p.horizontal.front(), -90);  // H 0..90 mirrored
+  EXPECT_NEAR(p.opening.length, 0.4, 1e-12);
+  EXPECT_NEAR(p.opening.width, 0.3, 1e-12);
+  for (size_t i = 0; i < t.h.size(); ++i)
+    for (size_t j = 0; j < t.v.size(); ++j) {
+      EXPECT_NEAR(p.IntensityAt(t.h[i], t.v[j]), t.cd[i][j], 1e-9);
+      EXPECT_NEAR(p.IntensityAt(-t.h[i], t.v[j]), t.cd[i][j], 1e-9);
+    }
+}
+
 TEST(Photometry, EulumdatNodesAreCdPerKlmTimesLampFlux) {
   const Photometry p = ReadPhotometry(Path("asymmetric.ldt"));
   EXPECT_EQ(p.format, "EULUMDAT");
@@ -198,7 +230,7 @@ TEST(Photometry, EulumdatNodesAreCdPerKlmTimesLampFlux) {
 }
 
 TEST(Photometry, FluxIsTheFilesPhotometricLumens) {
-  for (const char* name : {"examp1.ies", "wallwasher.ies", "asymmetric.ldt"}) {
+  for (const char* name : {"examp1.ies", "wallwasher.ies", "asymmetric.ldt", "flood_typeb.ies"}) {
     const Photometry p = ReadPhotometry(Path(name));
     const double file = FilePhotometricLumens(name);
     EXPECT_NEAR(p.Flux() / file, 1, 0.01) << name << ": " << p.Flux() << " lm vs " << file;
@@ -320,7 +352,7 @@ double MeshLumens(const Setup& s) {
 }
 
 TEST(PhotometrySolver, ClosedBlackBoxReceivesThePhotometricLumens) {
-  for (const char* name : {"examp1.ies", "wallwasher.ies", "asymmetric.ldt"}) {
+  for (const char* name : {"examp1.ies", "wallwasher.ies", "asymmetric.ldt", "flood_typeb.ies"}) {
     SCOPED_TRACE(name);
     testing::SceneBuilder b;
     const uint32_t black = b.AddMaterial("black", Vec3(0.0));
@@ -371,7 +403,8 @@ TEST(PhotometrySolver, FarFieldIlluminanceIsTheInverseSquareLaw) {
   };
   for (const Case& c : {Case{"examp1.ies", 0, 0, 0}, Case{"examp1.ies", 25, 30, 10},
                         Case{"wallwasher.ies", 0, 0, 0}, Case{"wallwasher.ies", -40, 35, 0},
-                        Case{"asymmetric.ldt", 0, 0, 0}, Case{"asymmetric.ldt", 60, 20, -15}}) {
+                        Case{"asymmetric.ldt", 0, 0, 0}, Case{"asymmetric.ldt", 60, 20, -15},
+                        Case{"flood_typeb.ies", 0, 0, 0}, Case{"flood_typeb.ies", 30, 55, 20}}) {
     SCOPED_TRACE(std::string(c.file) + " yaw " + std::to_string(c.yaw) + " pitch " +
                  std::to_string(c.pitch) + " roll " + std::to_string(c.roll));
     testing::SceneBuilder b;
@@ -393,10 +426,16 @@ TEST(PhotometrySolver, FarFieldIlluminanceIsTheInverseSquareLaw) {
       if (dist < 5 * size) continue;
       const Vec3 w = d / dist;
       const Vec3 local(Dot(w, axes[0]), Dot(w, axes[1]), Dot(w, axes[2]));
-      const double gamma = std::acos(-local.z) / kDeg;
-      const double cplane = std::atan2(local.y, local.x) / kDeg;
+      double horizontal = 0, vertical = 0;  // photometry.h: type C (C, γ), type B (H, V)
+      if (p.type == PhotometricType::kC) {
+        vertical = std::acos(-local.z) / kDeg;
+        horizontal = std::atan2(local.y, local.x) / kDeg;
+      } else {
+        horizontal = std::asin(local.y) / kDeg;
+        vertical = std::atan2(local.x, -local.z) / kDeg;
+      }
       const double tilt = s->luminaires.Luminaires()[0].multiplier;  // TILT=INCLUDE factor
-      const double expect = tilt * p.IntensityAt(cplane, gamma) * (-w.z) / (dist * dist);
+      const double expect = tilt * p.IntensityAt(horizontal, vertical) * (-w.z) / (dist * dist);
       const double got = IlluminanceLux(s->solver->DirectIrradiance()[v]);
       if (expect < 1e-3) {
         EXPECT_LT(got, 2e-3);

@@ -571,7 +571,7 @@ std::string Slurp(const fs::path& p) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
-TEST(PhotometryJob, SameAnswerWithEveryCullModeAndAfterResume) {
+TEST(PhotometryJob, SameAnswerWithEveryCullModeThreadCountAndAfterResume) {
   // The office (its own ceiling emitter) plus a luminaire: shot first, then the patches.
   const fs::path dir = fs::temp_directory_path() / "beamrad-photometry-job";
   fs::remove_all(dir);
@@ -602,6 +602,15 @@ TEST(PhotometryJob, SameAnswerWithEveryCullModeAndAfterResume) {
       reference = bytes;
     else
       EXPECT_TRUE(bytes == reference) << "cull mode " << int(mode) << " changed the answer";
+  }
+  // One thread: the same bytes (every vertex writes its own slot, the gather runs in order).
+  {
+    SolveJobOptions o = job;
+    o.threads = 1;
+    o.outputs = {(dir / "one.ply").string()};
+    o.sensors_out = (dir / "one.csv").string();
+    RunSolveJob(o);
+    EXPECT_TRUE(Slurp(dir / "one.ply") + Slurp(dir / "one.csv") == reference);
   }
   // Interrupted after the luminaire's shot and one more, resumed: the same bytes.
   SolveJobOptions first = job;

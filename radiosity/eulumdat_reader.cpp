@@ -209,6 +209,10 @@ Photometry ReadEulumdat(const std::string& path) {
                    " of C-plane " + Format(p.horizontal[k]) + " (" + std::to_string(count) +
                    " planes expected for Isym " + std::to_string(isym) + ")");
       if (v < 0) throw InputError(path, num.Line(), "negative intensity " + Format(v));
+      if (!std::isfinite(v * factor))
+        throw InputError(path, num.Line(),
+                         "intensity " + Format(v) + " × the factors " + Format(factor) +
+                             " is not a finite number");
       p.candela.push_back(v * factor);
     }
   if (!num.AtEnd()) {
@@ -236,6 +240,7 @@ Photometry ReadEulumdat(const std::string& path) {
   } else {
     p.opening = {LuminousOpening::Shape::kRectangle, area_length, area_width, area_height};
   }
+  photometry_internal::CheckFlux(p);
   return p;
 }
 

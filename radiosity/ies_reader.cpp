@@ -215,7 +215,8 @@ Photometry ReadIes(const std::string& path) {
   read_angles(nh, "horizontal", type_c ? 0 : -90, type_c ? 360 : 90, &p.horizontal);
   const int horizontal_line = in.Line();
   const double factor = p.multiplier * p.ballast_factor * (old_format ? ballast_lamp : 1.0);
-  p.candela.reserve(std::min<size_t>(size_t(nv * nh), 1u << 16));  // a lying count fails before it fills
+  p.candela.reserve(
+      std::min<size_t>(size_t(nv * nh), 1u << 16));  // a lying count fails before it fills
   for (long hh = 0; hh < nh; ++hh)
     for (long vv = 0; vv < nv; ++vv) {
       const double cd =
@@ -223,6 +224,10 @@ Photometry ReadIes(const std::string& path) {
                   " for horizontal angle " + Format(p.horizontal[size_t(hh)]) + " (" +
                   std::to_string(nv) + " × " + std::to_string(nh) + " expected)");
       if (cd < 0) throw InputError(path, in.Line(), "negative candela value " + Format(cd));
+      if (!std::isfinite(cd * factor))
+        throw InputError(path, in.Line(),
+                         "candela value " + Format(cd) + " × the factors " + Format(factor) +
+                             " is not a finite number");
       p.candela.push_back(cd * factor);
     }
   if (!in.AtEnd()) {
@@ -245,6 +250,7 @@ Photometry ReadIes(const std::string& path) {
     p.opening = {LuminousOpening::Shape::kDisc, dl > 0 ? dl : dw, dw > 0 ? dw : dl, std::fabs(h)};
   }
   photometry_internal::ExpandSymmetry(&p, path + ":" + std::to_string(horizontal_line));
+  photometry_internal::CheckFlux(p);
   return p;
 }
 

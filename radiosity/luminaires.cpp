@@ -182,6 +182,10 @@ void LuminaireSet::Add(const Photometry& photometry, const LuminairePlacement& p
   l.source = placement.source;
   l.multiplier = placement.multiplier;
   l.multiplier *= photometry.tilt.Factor(l.TiltDeg());
+  if (!std::isfinite(l.Flux()))
+    throw InputError(placement.source + ": multiplier " +
+                     photometry_internal::Format(l.multiplier) +
+                     " makes the luminaire's flux infinite");
   placed_.push_back(l);
 }
 

@@ -240,6 +240,12 @@ void ExpandSymmetry(Photometry* p, const std::string& where) {
   p->candela = std::move(out);
 }
 
+void CheckFlux(const Photometry& p) {
+  const double flux = p.Flux();
+  if (!std::isfinite(flux))
+    throw InputError(p.file, 0, "the luminous flux of the candela table is not a finite number");
+}
+
 std::string Format(double x) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", x);

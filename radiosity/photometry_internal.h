@@ -18,6 +18,10 @@ std::string Format(double x);
 /// for a range that matches no symmetry.
 void ExpandSymmetry(Photometry* p, const std::string& where);
 
+/// Throws InputError "file: …" when ∮ I dΩ of an otherwise valid table is not finite
+/// (candela near the largest double).
+void CheckFlux(const Photometry& p);
+
 /// The lines of a text file, split at \n, \r\n or a lone \r. Throws InputError
 /// for an unreadable file and for control bytes (a binary file), naming the line.
 std::vector<std::string> ReadTextLines(const std::string& path, const std::string& what);

@@ -140,6 +140,7 @@ std::vector<Case> Cases() {
     {"ies_not_ascending", lum + "@C/ies_not_ascending.ies at 1 1 1'", 1, {"ies_not_ascending.ies:7:", "vertical angles not ascending (22.5 after 45)"}},
     {"ies_missing_tilt_file", lum + "@C/ies_missing_tilt_file.ies at 1 1 1'", 1, {"ies_missing_tilt_file.ies:4:", "cannot open TILT file"}},
     {"ies_bad_units", lum + "@C/ies_bad_units.ies at 1 1 1'", 1, {"ies_bad_units.ies:5:", "unknown units type 3"}},
+    {"ies_huge_multiplier", lum + "@C/ies_huge_multiplier.ies at 1 1 1'", 1, {"ies_huge_multiplier.ies:9:", "candela value 100 × the factors 1e+308 is not a finite number"}},
     {"ies_missing", lum + "@C/no_such_file.ies at 1 1 1'", 1, {"--luminaire 1:", "cannot open photometric file"}},
     {"ldt_truncated", lum + "@C/ldt_truncated.ldt at 1 1 1'", 1, {"ldt_truncated.ldt:48:", "file ends where intensity 3 of 3"}},
     {"ldt_bad_isym", lum + "@C/ldt_bad_isym.ldt at 1 1 1'", 1, {"ldt_bad_isym.ldt:3:", "symmetry indicator Isym 7 (must be 0 to 4)"}},

@@ -693,6 +693,7 @@ TEST(Photometry, BadFilesNameFileAndLine) {
       {"ies_not_ascending.ies", "ies_not_ascending.ies:7: vertical angles not ascending"},
       {"ies_missing_tilt_file.ies", "ies_missing_tilt_file.ies:4: TILT file"},
       {"ies_bad_units.ies", "ies_bad_units.ies:5: unknown units type 3"},
+      {"ies_huge_multiplier.ies", "ies_huge_multiplier.ies:9: candela value 100 × the factors"},
       {"ldt_truncated.ldt", "ldt_truncated.ldt:48: file ends where intensity 3 of 3"},
       {"ldt_bad_isym.ldt", "ldt_bad_isym.ldt:3: symmetry indicator Isym 7"},
       {"ldt_negative_intensity.ldt", "ldt_negative_intensity.ldt:49: negative intensity -5"},

@@ -5,10 +5,9 @@
 // This header is part of beams/, which knows nothing about radiosity.
 #pragma once
 
-#include <glm/glm.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <glm/glm.hpp>
 #include <limits>
 #include <vector>
 
@@ -17,11 +16,21 @@ namespace beamrad {
 using Vec3 = glm::dvec3;
 using Vec2 = glm::dvec2;
 
-inline double Dot(const Vec3& a, const Vec3& b) { return glm::dot(a, b); }
-inline Vec3 Cross(const Vec3& a, const Vec3& b) { return glm::cross(a, b); }
-inline double Length(const Vec3& a) { return glm::length(a); }
-inline double LengthSquared(const Vec3& a) { return glm::dot(a, a); }
-inline Vec3 Normalize(const Vec3& a) { return glm::normalize(a); }
+inline double Dot(const Vec3& a, const Vec3& b) {
+  return glm::dot(a, b);
+}
+inline Vec3 Cross(const Vec3& a, const Vec3& b) {
+  return glm::cross(a, b);
+}
+inline double Length(const Vec3& a) {
+  return glm::length(a);
+}
+inline double LengthSquared(const Vec3& a) {
+  return glm::dot(a, a);
+}
+inline Vec3 Normalize(const Vec3& a) {
+  return glm::normalize(a);
+}
 
 /// Axis-aligned box; an empty box has lo > hi.
 struct AABB {
@@ -41,12 +50,11 @@ struct AABB {
   Vec3 Center() const { return 0.5 * (lo + hi); }
   double Diagonal() const { return Empty() ? 0.0 : Length(hi - lo); }
   bool Overlaps(const AABB& b) const {
-    return lo.x <= b.hi.x && b.lo.x <= hi.x && lo.y <= b.hi.y && b.lo.y <= hi.y &&
-           lo.z <= b.hi.z && b.lo.z <= hi.z;
+    return lo.x <= b.hi.x && b.lo.x <= hi.x && lo.y <= b.hi.y && b.lo.y <= hi.y && lo.z <= b.hi.z &&
+           b.lo.z <= hi.z;
   }
   bool Contains(const Vec3& p) const {
-    return p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y && p.z >= lo.z &&
-           p.z <= hi.z;
+    return p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y && p.z >= lo.z && p.z <= hi.z;
   }
 };
 
@@ -80,7 +88,9 @@ inline Vec3 NewellNormal(const std::vector<Vec3>& poly) {
   return n;
 }
 
-inline double PolygonArea(const std::vector<Vec3>& poly) { return 0.5 * Length(NewellNormal(poly)); }
+inline double PolygonArea(const std::vector<Vec3>& poly) {
+  return 0.5 * Length(NewellNormal(poly));
+}
 
 inline Vec3 PolygonCentroidOfVertices(const std::vector<Vec3>& poly) {
   Vec3 c(0.0);

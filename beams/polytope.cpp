@@ -161,8 +161,7 @@ std::vector<Vec3> ClipPolygon(const std::vector<Vec3>& polygon, const Plane& pla
   return out;
 }
 
-std::vector<std::vector<Vec3>> ClipToBox(const ConvexPolytope& poly, const AABB& box,
-                                         double eps) {
+std::vector<std::vector<Vec3>> ClipToBox(const ConvexPolytope& poly, const AABB& box, double eps) {
   std::vector<std::vector<Vec3>> faces;
   if (box.Empty()) return faces;
   const Vec3& l = box.lo;

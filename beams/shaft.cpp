@@ -12,7 +12,9 @@ struct Candidate {
   uint64_t on_a = 0, on_b = 0;  // bit i: point i of A (B) lies on the plane (within eps)
 };
 
-bool Finite(const Vec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
+bool Finite(const Vec3& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
 
 // Keeps `plane` (or its flip) when every point of both sets is on one side
 // within eps; records which points lie on it. Near-duplicates are dropped.
@@ -143,7 +145,8 @@ std::vector<Vec3> ConvexHullOnPlane(const std::vector<Vec3>& points, const Vec3&
   };
   std::vector<P2> pts;
   pts.reserve(points.size());
-  for (size_t i = 0; i < points.size(); ++i) pts.push_back({Dot(points[i], u), Dot(points[i], v), i});
+  for (size_t i = 0; i < points.size(); ++i)
+    pts.push_back({Dot(points[i], u), Dot(points[i], v), i});
   std::sort(pts.begin(), pts.end(), [](const P2& p, const P2& q) {
     return p.x < q.x || (p.x == q.x && (p.y < q.y || (p.y == q.y && p.index < q.index)));
   });
@@ -200,7 +203,9 @@ Shaft BuildBoxShaft(const AABB& a, const AABB& b, double slack) {
     for (int j = i + 1; j < 3; ++j) {
       for (int si = 0; si < 2; ++si) {
         for (int sj = 0; sj < 2; ++sj) {
-          auto side = [](const AABB& box, int axis, int s) { return s ? box.hi[axis] : box.lo[axis]; };
+          auto side = [](const AABB& box, int axis, int s) {
+            return s ? box.hi[axis] : box.lo[axis];
+          };
           auto attains = [&](const AABB& box, int axis, int s) {
             return side(box, axis, s) == side(extent, axis, s);
           };
@@ -264,7 +269,8 @@ bool MakeListPiece(const std::vector<Vec3>& polygon, ListPiece* out) {
   if (polygon.size() < 3) return false;
   const Vec3 newell = NewellNormal(polygon);
   ListPiece piece;
-  if (!Plane::FromPointNormal(PolygonCentroidOfVertices(polygon), newell, &piece.plane)) return false;
+  if (!Plane::FromPointNormal(PolygonCentroidOfVertices(polygon), newell, &piece.plane))
+    return false;
   for (size_t i = 0; i < polygon.size(); ++i) {
     const Vec3& p0 = polygon[i];
     const Vec3& p1 = polygon[(i + 1) % polygon.size()];

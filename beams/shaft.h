@@ -81,7 +81,11 @@ struct ListSegment {
   ListSegment(const Vec3& from, const Vec3& to) : ListSegment(from, to, Length(to - from)) {}
   /// With its length |to − from| known already.
   ListSegment(const Vec3& from, const Vec3& to, double known_length)
-      : a(from), b(to), d(to - from), lo(glm::min(from, to)), hi(glm::max(from, to)),
+      : a(from),
+        b(to),
+        d(to - from),
+        lo(glm::min(from, to)),
+        hi(glm::max(from, to)),
         length(known_length) {}
   Vec3 a, b, d, lo, hi;
   double length;

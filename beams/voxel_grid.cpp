@@ -36,7 +36,9 @@ int VoxelGrid::AutoResolution(size_t item_count) {
 
 VoxelGrid::VoxelGrid(const AABB& bounds) : requested_bounds_(bounds) {}
 
-void VoxelGrid::Add(uint32_t id, const AABB& box) { items_.push_back({id, box}); }
+void VoxelGrid::Add(uint32_t id, const AABB& box) {
+  items_.push_back({id, box});
+}
 
 void VoxelGrid::Build(int resolution) {
   if (resolution < 0 || resolution > kMaxForcedResolution) {
@@ -116,8 +118,8 @@ AABB VoxelGrid::VoxelBounds(int i, int j, int k) const {
   for (int a = 0; a < 3; ++a) {
     box.lo[a] = bounds_.lo[a] + idx[a] * voxel_size_[a];
     // The last voxel ends exactly on the grid box, whatever the rounding of n · s.
-    box.hi[a] = idx[a] + 1 == res_[a] ? bounds_.hi[a]
-                                      : bounds_.lo[a] + (idx[a] + 1) * voxel_size_[a];
+    box.hi[a] =
+        idx[a] + 1 == res_[a] ? bounds_.hi[a] : bounds_.lo[a] + (idx[a] + 1) * voxel_size_[a];
   }
   return box;
 }
@@ -198,8 +200,7 @@ void VoxelGrid::VoxelsOverlappingAABB(const AABB& box, std::vector<uint32_t>* vo
       for (int i = lo[0]; i <= hi[0]; ++i) voxels->push_back(Linear(i, j, k));
 }
 
-void VoxelGrid::VoxelsOnSegment(const Vec3& a, const Vec3& b,
-                                std::vector<uint32_t>* voxels) const {
+void VoxelGrid::VoxelsOnSegment(const Vec3& a, const Vec3& b, std::vector<uint32_t>* voxels) const {
   voxels->clear();
   if (!built_) return;
   // Clip the segment a + t (b - a), t ∈ [0, 1], to the grid box (slab method).
@@ -222,8 +223,8 @@ void VoxelGrid::VoxelsOnSegment(const Vec3& a, const Vec3& b,
   Index3 idx, step;
   double t_max[3], t_delta[3];
   for (int axis = 0; axis < 3; ++axis) {
-    const int i = static_cast<int>(std::floor((start[axis] - bounds_.lo[axis]) *
-                                              inv_voxel_size_[axis]));
+    const int i =
+        static_cast<int>(std::floor((start[axis] - bounds_.lo[axis]) * inv_voxel_size_[axis]));
     idx[axis] = std::clamp(i, 0, res_[axis] - 1);
     if (d[axis] > 0) {
       step[axis] = 1;

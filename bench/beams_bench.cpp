@@ -33,10 +33,16 @@ std::vector<Vec3> RegularPolygon(int n, double r, const Vec3& center, bool facin
   return p;
 }
 
-std::vector<Vec3> Light(int n = 4) { return RegularPolygon(n, 0.35, {5, 5, 2.99}, true); }
-std::vector<Vec3> Table(int n = 4) { return RegularPolygon(n, 0.85, {5.2, 4.9, 0.75}, false); }
+std::vector<Vec3> Light(int n = 4) {
+  return RegularPolygon(n, 0.35, {5, 5, 2.99}, true);
+}
+std::vector<Vec3> Table(int n = 4) {
+  return RegularPolygon(n, 0.85, {5.2, 4.9, 0.75}, false);
+}
 
-ConvexPolytope TableUmbra() { return *BuildUmbra(Light(), Table(), kEps); }
+ConvexPolytope TableUmbra() {
+  return *BuildUmbra(Light(), Table(), kEps);
+}
 
 std::vector<Vec3> RandomPoints(size_t count) {
   std::mt19937_64 rng(42);

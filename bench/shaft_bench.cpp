@@ -32,7 +32,8 @@ const Clutter& Room() {
     for (int i = 0; i < 2000; ++i) {
       const Vec3 center(x(rng), x(rng), z(rng));
       const Vec3 n = Normalize(Vec3(a(rng), a(rng), a(rng)));
-      const Vec3 u = Normalize(Cross(std::fabs(n.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0), n)) * 0.15;
+      const Vec3 u =
+          Normalize(Cross(std::fabs(n.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0), n)) * 0.15;
       const Vec3 v = Cross(n, u);
       c.squares.push_back({center - u - v, center + u - v, center + u + v, center - u + v});
       ListPiece p;
@@ -46,7 +47,8 @@ const Clutter& Room() {
   return clutter;
 }
 
-const std::vector<Vec3> kLight = {{4.75, 4.75, 2.99}, {4.75, 5.25, 2.99}, {5.25, 5.25, 2.99}, {5.25, 4.75, 2.99}};
+const std::vector<Vec3> kLight = {
+    {4.75, 4.75, 2.99}, {4.75, 5.25, 2.99}, {5.25, 5.25, 2.99}, {5.25, 4.75, 2.99}};
 const std::vector<Vec3> kPatch = {{2, 2, 0.001}, {3, 2, 0.001}, {3, 3, 0.001}, {2, 3, 0.001}};
 
 void BM_BuildPolygonShaft(benchmark::State& state) {
@@ -65,7 +67,8 @@ std::vector<uint32_t> Candidates(const Shaft& shaft) {
     for (uint32_t id : c.grid.Items(voxel)) {
       if (seen[id]) continue;
       seen[id] = 1;
-      if (ClassifyPolygon(shaft.polytope, c.squares[id], 0) != Containment::kOutside) out.push_back(id);
+      if (ClassifyPolygon(shaft.polytope, c.squares[id], 0) != Containment::kOutside)
+        out.push_back(id);
     }
   });
   return out;
@@ -123,11 +126,11 @@ void BM_EmbreeOccluded(benchmark::State& state) {
   RTCDevice device = rtcNewDevice(nullptr);
   RTCScene scene = rtcNewScene(device);
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  float* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
-                                                         RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-                                                         4 * c.squares.size()));
-  unsigned* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-      geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), 2 * c.squares.size()));
+  float* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+      geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 4 * c.squares.size()));
+  unsigned* idx = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                              3 * sizeof(unsigned), 2 * c.squares.size()));
   for (size_t s = 0; s < c.squares.size(); ++s) {
     for (int k = 0; k < 4; ++k)
       for (int a = 0; a < 3; ++a) v[3 * (4 * s + k) + a] = float(c.squares[s][k][a]);

@@ -22,12 +22,12 @@
 #include <string>
 #include <vector>
 
-#include "radiosity/error.h"
-#include "radiosity/mgf_reader.h"
-#include "radiosity/photometry.h"
-#include "radiosity/polygon.h"
-#include "radiosity/scene_io.h"
-#include "radiosity/sensors.h"
+#include "io/mgf/mgf_reader.h"
+#include "io/scene_io.h"
+#include "measure/sensors.h"
+#include "photometry/photometry.h"
+#include "scene/polygon.h"
+#include "util/error.h"
 
 namespace beamrad::fuzz {
 

@@ -12,8 +12,6 @@
 // and a duplicate face are dropped with one counted warning and the solve
 // succeeds; a sliver meshes quickly; an unknown MGF entity is a counted warning.
 #include <gtest/gtest.h>
-
-#include "../common/cli_util.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -28,6 +26,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "../common/cli_util.h"
 
 namespace {
 
@@ -248,7 +248,8 @@ bool IsWarning(const std::string& line) {
   return line.rfind("beamrad: warning:", 0) == 0;
 }
 
-using Result = beamrad::testing::CommandResult;  // exit code: 128 + signal when killed, 124 when `timeout` struck
+using Result = beamrad::testing::CommandResult;  // exit code: 128 + signal when killed, 124 when
+                                                 // `timeout` struck
 
 class BadInput : public ::testing::TestWithParam<Case> {
  public:
@@ -352,8 +353,9 @@ TEST(BadInputCorpus, CoversEveryFormatAndUsesEveryFile) {
   // Every corpus file is exercised by a case (an OBJ case reads its MTL).
   std::string all_args;
   for (const Case& c : Cases()) all_args += c.args + " ";
-  for (const char* odd : {"odd_zero_area_face", "odd_duplicate_face", "odd_sliver_face", "csv_header_only",
-                          "mgf_box", "mgf_unknown_entity", "mgf_include_cycle_b", "ldt_ok"})
+  for (const char* odd :
+       {"odd_zero_area_face", "odd_duplicate_face", "odd_sliver_face", "csv_header_only", "mgf_box",
+        "mgf_unknown_entity", "mgf_include_cycle_b", "ldt_ok"})
     all_args += odd;
   for (const auto& entry : fs::directory_iterator(kCorpus)) {
     const std::string stem = entry.path().stem().string();

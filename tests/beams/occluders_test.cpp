@@ -45,11 +45,11 @@ TEST(Occluders, ScoreFormulas) {
 
 TEST(Occluders, SkipsInvalidCandidates) {
   std::vector<OccluderCandidate> c;
-  c.push_back(Candidate(10, Square({0, 0, 1}, 0.5, 2)));         // valid
+  c.push_back(Candidate(10, Square({0, 0, 1}, 0.5, 2)));          // valid
   c.push_back(Candidate(11, kShooter));                           // the shooter itself
-  c.push_back(Candidate(12, Square({3, 0, 0}, 0.5, 2)));         // coplanar with the shooter
-  c.push_back(Candidate(13, Square({0.05, 0, 1}, 0.5, 0)));      // plane x = 0.05 cuts the shooter
-  c.push_back(Candidate(14, Square({0, 0, -1}, 0.5, 2)));        // entirely behind the shooter
+  c.push_back(Candidate(12, Square({3, 0, 0}, 0.5, 2)));          // coplanar with the shooter
+  c.push_back(Candidate(13, Square({0.05, 0, 1}, 0.5, 0)));       // plane x = 0.05 cuts the shooter
+  c.push_back(Candidate(14, Square({0, 0, -1}, 0.5, 2)));         // entirely behind the shooter
   c.push_back(Candidate(15, {{0, 0, 1}, {1, 0, 1}, {2, 0, 1}}));  // zero area
   c.push_back(Candidate(16, {{0, 0, 1}, {1, 0, 1}}));             // too few vertices
   std::vector<Vec3> within = Square({0.1 + 0.5 * kEps, 0, 1}, 0.5, 0);  // plane x ≈ shooter edge
@@ -125,8 +125,8 @@ TEST(OccluderMerge, CoplanarNeighboursWithConvexUnionBecomeOne) {
   // Two unit squares side by side (z = 0, counter-clockwise about +z) share the edge x = 1.
   const Vec3 p00(0, 0, 0), p10(1, 0, 0), p20(2, 0, 0), p01(0, 1, 0), p11(1, 1, 0), p21(2, 1, 0);
   std::vector<std::vector<uint32_t>> groups;
-  const auto merged = MergeCoplanarNeighbours({Quad(0, {p00, p10, p11, p01}), Quad(1, {p10, p20, p21, p11})},
-                                              1e-12, &groups);
+  const auto merged = MergeCoplanarNeighbours(
+      {Quad(0, {p00, p10, p11, p01}), Quad(1, {p10, p20, p21, p11})}, 1e-12, &groups);
   ASSERT_EQ(merged.size(), 1u);
   EXPECT_EQ(merged[0].vertices.size(), 4u);  // the straight-angle vertices p10, p11 are dropped
   EXPECT_NEAR(merged[0].area, 2.0, 1e-12);
@@ -137,7 +137,8 @@ TEST(OccluderMerge, CoplanarNeighboursWithConvexUnionBecomeOne) {
 TEST(OccluderMerge, TrianglesOfASquareBecomeTheSquare) {
   const Vec3 a(0, 0, 1), b(2, 0, 1), c(2, 3, 1), d(0, 3, 1);
   std::vector<std::vector<uint32_t>> groups;
-  const auto merged = MergeCoplanarNeighbours({Quad(0, {a, b, c}), Quad(1, {a, c, d})}, 1e-12, &groups);
+  const auto merged =
+      MergeCoplanarNeighbours({Quad(0, {a, b, c}), Quad(1, {a, c, d})}, 1e-12, &groups);
   ASSERT_EQ(merged.size(), 1u);
   EXPECT_EQ(merged[0].vertices.size(), 4u);
   EXPECT_NEAR(PolygonArea(merged[0].vertices), 6.0, 1e-12);
@@ -148,18 +149,20 @@ TEST(OccluderMerge, KeepsPiecesWhoseUnionIsNotConvexOrThatDoNotTouch) {
   const Vec3 p00(0, 0, 0), p10(1, 0, 0), p20(2, 0, 0), p01(0, 1, 0), p11(1, 1, 0), p21(2, 1, 0),
       p02(0, 2, 0), p12(1, 2, 0);
   std::vector<std::vector<uint32_t>> groups;
-  auto merged = MergeCoplanarNeighbours({Quad(0, {p00, p10, p11, p01}), Quad(1, {p10, p20, p21, p11}),
-                                         Quad(2, {p01, p11, p12, p02})},
-                                        1e-12, &groups);
+  auto merged = MergeCoplanarNeighbours(
+      {Quad(0, {p00, p10, p11, p01}), Quad(1, {p10, p20, p21, p11}), Quad(2, {p01, p11, p12, p02})},
+      1e-12, &groups);
   EXPECT_EQ(merged.size(), 2u);
   double area = 0;
   for (const auto& m : merged) area += PolygonArea(m.vertices);
   EXPECT_NEAR(area, 3.0, 1e-12);
   // Not coplanar (a fold along the shared edge), or facing the other way: never merged.
-  merged = MergeCoplanarNeighbours({Quad(0, {p00, p10, p11, p01}), Quad(1, {p10, Vec3(2, 0, 1), Vec3(2, 1, 1), p11})},
-                                   1e-12, &groups);
+  merged = MergeCoplanarNeighbours(
+      {Quad(0, {p00, p10, p11, p01}), Quad(1, {p10, Vec3(2, 0, 1), Vec3(2, 1, 1), p11})}, 1e-12,
+      &groups);
   EXPECT_EQ(merged.size(), 2u);
-  merged = MergeCoplanarNeighbours({Quad(0, {p00, p10, p11, p01}), Quad(1, {p10, p11, p21, p20})}, 1e-12, &groups);
+  merged = MergeCoplanarNeighbours({Quad(0, {p00, p10, p11, p01}), Quad(1, {p10, p11, p21, p20})},
+                                   1e-12, &groups);
   EXPECT_EQ(merged.size(), 2u);
 }
 

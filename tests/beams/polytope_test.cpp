@@ -98,7 +98,8 @@ TEST(Polytope, AabbAndPolygonConsistentWithPoints) {
     // Polygons: INSIDE ⇔ all vertices inside; OUTSIDE ⇒ every point of the polygon outside.
     const std::vector<Vec3> polygon = RandomConvexPolygon(rng, c, RandomUnit(rng), h.x + 0.05);
     const Containment pcls = ClassifyPolygon(poly, polygon, kEps);
-    EXPECT_EQ(PolygonOutside(poly, polygon, kEps), pcls == Containment::kOutside) << "trial " << trial;
+    EXPECT_EQ(PolygonOutside(poly, polygon, kEps), pcls == Containment::kOutside)
+        << "trial " << trial;
     ++counts[int(pcls)][1];
     bool all_inside = true;
     for (const Vec3& p : polygon) all_inside = all_inside && ContainsPoint(poly, p, kEps);

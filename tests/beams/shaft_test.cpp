@@ -18,8 +18,12 @@ std::mt19937_64& Rng() {
   static std::mt19937_64 rng(7);
   return rng;
 }
-double Uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(Rng()); }
-Vec3 RandomVec(double lo, double hi) { return Vec3(Uniform(lo, hi), Uniform(lo, hi), Uniform(lo, hi)); }
+double Uniform(double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(Rng());
+}
+Vec3 RandomVec(double lo, double hi) {
+  return Vec3(Uniform(lo, hi), Uniform(lo, hi), Uniform(lo, hi));
+}
 
 // A random point of a convex polygon (fan triangle picked by area, then uniform in it).
 Vec3 PointIn(const std::vector<Vec3>& poly) {
@@ -55,7 +59,8 @@ bool SegmentHitsTriangleExact(const Vec3& a, const Vec3& b, const Vec3& p0, cons
   auto sub = [](const Vec3& x, const Vec3& y) {
     return std::array<LD, 3>{LD(x.x) - y.x, LD(x.y) - y.y, LD(x.z) - y.z};
   };
-  auto det = [](const std::array<LD, 3>& x, const std::array<LD, 3>& y, const std::array<LD, 3>& z) {
+  auto det = [](const std::array<LD, 3>& x, const std::array<LD, 3>& y,
+                const std::array<LD, 3>& z) {
     return x[0] * (y[1] * z[2] - y[2] * z[1]) - x[1] * (y[0] * z[2] - y[2] * z[0]) +
            x[2] * (y[0] * z[1] - y[1] * z[0]);
   };

@@ -106,8 +106,8 @@ void RunConfiguration(std::mt19937_64& rng, int points, UmbraStats* st) {
     // A quarter of the points stress the boundary: a known inside point pushed onto a random
     // umbra plane, then off it by a log-uniform 1e-8 .. 1e-2 to either side.
     if (have_inside && n % 4 == 3) {
-      const Plane& pl = umbra->planes[std::uniform_int_distribution<size_t>(
-          0, umbra->size() - 1)(rng)];
+      const Plane& pl =
+          umbra->planes[std::uniform_int_distribution<size_t>(0, umbra->size() - 1)(rng)];
       const double offset = std::pow(10.0, Uniform(rng, -8.0, -2.0)) * (n % 8 == 3 ? 1 : -1);
       p = last_inside - (pl.Eval(last_inside) - offset) * pl.n;
       ++st->boundary_points;
@@ -272,7 +272,7 @@ TEST(UmbraDegenerate, NonFiniteInput) {
 TEST(UmbraDegenerate, RedundantOccluderVerticesAreRemoved) {
   // Midpoints and duplicates on the square's edges do not add planes.
   const std::vector<Vec3> occluder = {{-0.5, -0.5, 1}, {0, -0.5, 1},  {0.5, -0.5, 1},
-                                      {0.5, -0.5, 1},  {0.5, 0.5, 1},  {-0.5, 0.5, 1}};
+                                      {0.5, -0.5, 1},  {0.5, 0.5, 1}, {-0.5, 0.5, 1}};
   const auto umbra = BuildUmbra(SquareAt(0.0, 0.1), occluder, kEps);
   ASSERT_TRUE(umbra.has_value());
   EXPECT_EQ(umbra->size(), 5u);

@@ -1,9 +1,12 @@
 // Checkpoint and resume (checkpoint.h, solve_job.h): a solve stopped after any
 // shot and resumed from its checkpoint ends bitwise where an uninterrupted
 // solve ends; a checkpoint of another run, or a damaged one, is refused.
-#include "radiosity/checkpoint.h"
+#include "transport/checkpoint.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <csignal>
@@ -15,16 +18,13 @@
 #include <string>
 #include <thread>
 #include <vector>
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include "radiosity/error.h"
-#include "radiosity/mesh.h"
-#include "radiosity/scene_io.h"
-#include "radiosity/solve_job.h"
-#include "radiosity/solver.h"
-#include "radiosity/visibility.h"
+#include "io/scene_io.h"
+#include "mesh/mesh.h"
+#include "pipeline/solve_job.h"
+#include "transport/solver.h"
+#include "util/error.h"
+#include "visibility/visibility.h"
 
 namespace beamrad {
 namespace {
@@ -51,7 +51,9 @@ fs::path TestDir() {
   return dir;
 }
 
-bool SameBits(const Vec3& a, const Vec3& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool SameBits(const Vec3& a, const Vec3& b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 // Exit code of `beamrad ARGS` (stdout and stderr to files in dir).
 int Beamrad(const fs::path& dir, const std::string& args, std::string* err = nullptr) {
@@ -167,12 +169,12 @@ TEST(Checkpoint, DamagedFilesAreInputErrors) {
 
 TEST(Checkpoint, FingerprintMismatchNamesTheField) {
   const Fingerprint saved = {{"scene", "a.obj", false}, {"mesh_size_m", "0.25"}, {"seed", "1"}};
-  EXPECT_NO_THROW(CheckFingerprint("c.ckpt", saved, {{"scene", "moved/a.obj", false},
-                                                     {"mesh_size_m", "0.25"},
-                                                     {"seed", "1"}}));
+  EXPECT_NO_THROW(CheckFingerprint(
+      "c.ckpt", saved, {{"scene", "moved/a.obj", false}, {"mesh_size_m", "0.25"}, {"seed", "1"}}));
   try {
-    CheckFingerprint("c.ckpt", saved,
-                     {{"scene", "a.obj", false}, {"mesh_size_m", "0.1"}, {"seed", "1"}, {"new", "x"}});
+    CheckFingerprint(
+        "c.ckpt", saved,
+        {{"scene", "a.obj", false}, {"mesh_size_m", "0.1"}, {"seed", "1"}, {"new", "x"}});
     ADD_FAILURE() << "accepted";
   } catch (const InputError& e) {
     const std::string what = e.what();
@@ -253,11 +255,12 @@ TEST_F(CheckpointCli, StopResumeAndMismatch) {
   ASSERT_EQ(Beamrad(dir_, base + " -o " + Path("whole.ply")), 0);
 
   std::string err;
-  EXPECT_EQ(Beamrad(dir_,
-                    base + " -o " + Path("a.ply") + " --stats " + Path("a.json") + " --checkpoint " +
-                        Path("a.ckpt") + " --checkpoint-every 0.2 --stop-after-shots 5",
-                    &err),
-            130);
+  EXPECT_EQ(
+      Beamrad(dir_,
+              base + " -o " + Path("a.ply") + " --stats " + Path("a.json") + " --checkpoint " +
+                  Path("a.ckpt") + " --checkpoint-every 0.2 --stop-after-shots 5",
+              &err),
+      130);
   EXPECT_NE(err.find("interrupted by SIGINT after 5 shots"), std::string::npos) << err;
   EXPECT_NE(err.find("--resume " + (dir_ / "a.ckpt").string()), std::string::npos) << err;
   EXPECT_TRUE(fs::exists(dir_ / "a.ckpt"));
@@ -275,8 +278,8 @@ TEST_F(CheckpointCli, StopResumeAndMismatch) {
   EXPECT_FALSE(fs::exists(dir_ / "b.ply"));
 
   ASSERT_EQ(Beamrad(dir_,
-                    base + " -o " + Path("a.ply") + " --stats " + Path("a.json") + " --checkpoint " +
-                        Path("a.ckpt") + " --resume " + Path("a.ckpt"),
+                    base + " -o " + Path("a.ply") + " --stats " + Path("a.json") +
+                        " --checkpoint " + Path("a.ckpt") + " --resume " + Path("a.ckpt"),
                     &err),
             0)
       << err;
@@ -297,7 +300,8 @@ TEST_F(CheckpointCli, BadUsage) {
   EXPECT_FALSE(fs::exists(dir_ / "x.ply"));
   std::string help;
   const fs::path out = dir_ / "help.txt";
-  std::system(("\"" + std::string(BEAMRAD_BINARY) + "\" solve --help >\"" + out.string() + "\"").c_str());
+  std::system(
+      ("\"" + std::string(BEAMRAD_BINARY) + "\" solve --help >\"" + out.string() + "\"").c_str());
   help = Slurp(out);
   EXPECT_NE(help.find("--checkpoint-every"), std::string::npos);
   EXPECT_NE(help.find("--resume"), std::string::npos);
@@ -309,8 +313,8 @@ TEST_F(CheckpointCli, BadUsage) {
 // the signal only goes out once the solve is known to be running.
 void SignalAndResume(const fs::path& dir, int signal, int expected_exit) {
   const std::string scene = kOffice;
-  const std::vector<std::string> common = {"solve", scene, "--mesh-size", "0.2", "--converge",
-                                           "0.002", "-q"};
+  const std::vector<std::string> common = {"solve",      scene,   "--mesh-size", "0.2",
+                                           "--converge", "0.002", "-q"};
   const fs::path ckpt = dir / "s.ckpt";
   std::vector<std::string> args = common;
   for (const char* a : {"-o", "", "--checkpoint", "", "--checkpoint-every", "0"}) args.push_back(a);
@@ -353,8 +357,9 @@ void SignalAndResume(const fs::path& dir, int signal, int expected_exit) {
   std::string quoted;
   for (const std::string& a : common) quoted += " \"" + a + "\"";
   std::string err;
-  ASSERT_EQ(Beamrad(dir, quoted + " -o \"" + (dir / "s.ply").string() + "\" --resume \"" +
-                             ckpt.string() + "\" --stats \"" + (dir / "s.json").string() + "\"",
+  ASSERT_EQ(Beamrad(dir,
+                    quoted + " -o \"" + (dir / "s.ply").string() + "\" --resume \"" +
+                        ckpt.string() + "\" --stats \"" + (dir / "s.json").string() + "\"",
                     &err),
             0)
       << err;
@@ -363,8 +368,12 @@ void SignalAndResume(const fs::path& dir, int signal, int expected_exit) {
   EXPECT_NE(Slurp(dir / "s.json").find("resumed_from_shot"), std::string::npos);
 }
 
-TEST_F(CheckpointCli, RealSigtermThenResume) { SignalAndResume(dir_, SIGTERM, 143); }
-TEST_F(CheckpointCli, RealSigintThenResume) { SignalAndResume(dir_, SIGINT, 130); }
+TEST_F(CheckpointCli, RealSigtermThenResume) {
+  SignalAndResume(dir_, SIGTERM, 143);
+}
+TEST_F(CheckpointCli, RealSigintThenResume) {
+  SignalAndResume(dir_, SIGINT, 130);
+}
 
 }  // namespace
 }  // namespace beamrad

@@ -3,18 +3,18 @@
 // statistics keys, deterministic generators, `bench` agreeing with none, and
 // --max-memory refusing what cannot fit before it allocates.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
-#include "../common/cli_util.h"
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
+
+#include "../common/cli_util.h"
 
 namespace {
 
@@ -23,12 +23,12 @@ namespace fs = std::filesystem;
 using Result = beamrad::testing::CommandResult;
 using beamrad::testing::Slurp;
 
-
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::path(::testing::TempDir()) /
-           ("beamrad_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("beamrad_cli_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -75,10 +75,16 @@ TEST_F(Cli, BadUsageExitsTwo) {
   EXPECT_EQ(Run("").exit_code, 2);
   EXPECT_EQ(Run("solve --no-such-option").exit_code, 2);
   const fs::path box = WriteBox();
-  EXPECT_EQ(Run("solve " + box.string() + " --cull sideways -o " + (dir_ / "a.vtp").string()).exit_code, 2);
-  EXPECT_EQ(Run("solve " + box.string() + " --mesh-size -1 -o " + (dir_ / "a.vtp").string()).exit_code, 2);
+  EXPECT_EQ(
+      Run("solve " + box.string() + " --cull sideways -o " + (dir_ / "a.vtp").string()).exit_code,
+      2);
+  EXPECT_EQ(
+      Run("solve " + box.string() + " --mesh-size -1 -o " + (dir_ / "a.vtp").string()).exit_code,
+      2);
   EXPECT_EQ(Run("solve " + box.string() + " -o " + (dir_ / "a.xyz").string()).exit_code, 2);
-  EXPECT_EQ(Run("solve " + box.string() + " --sensors x.csv -o " + (dir_ / "a.vtp").string()).exit_code, 2);
+  EXPECT_EQ(
+      Run("solve " + box.string() + " --sensors x.csv -o " + (dir_ / "a.vtp").string()).exit_code,
+      2);
   EXPECT_EQ(Run("gen office-floor --rooms 3 -o " + (dir_ / "f.obj").string()).exit_code, 2);
   EXPECT_EQ(Run("gen pyramids -o " + (dir_ / "f.obj").string()).exit_code, 2);
   OnlyExpectedFiles({"box.obj", "box.mtl"});
@@ -93,7 +99,8 @@ TEST_F(Cli, BadInputExitsOneNamingFileAndLineAndWritesNothing) {
   EXPECT_NE(r.err.find("box.obj:21:"), std::string::npos) << r.err;
   OnlyExpectedFiles({"box.obj", "box.mtl"});
 
-  const Result missing = Run("solve " + (dir_ / "nope.obj").string() + " -o " + (dir_ / "a.vtp").string());
+  const Result missing =
+      Run("solve " + (dir_ / "nope.obj").string() + " -o " + (dir_ / "a.vtp").string());
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("nope.obj"), std::string::npos) << missing.err;
   OnlyExpectedFiles({"box.obj", "box.mtl"});
@@ -101,15 +108,16 @@ TEST_F(Cli, BadInputExitsOneNamingFileAndLineAndWritesNothing) {
 
 TEST_F(Cli, SolveWritesEveryOutputWithTheDocumentedStatistics) {
   const fs::path box = WriteBox();
-  const Result r = Run("solve " + box.string() + " --quiet --mesh-size 0.5 -o " + (dir_ / "a.vtp").string() +
-                       " -o " + (dir_ / "a.ply").string() + " --stats " + (dir_ / "a.json").string());
+  const Result r =
+      Run("solve " + box.string() + " --quiet --mesh-size 0.5 -o " + (dir_ / "a.vtp").string() +
+          " -o " + (dir_ / "a.ply").string() + " --stats " + (dir_ / "a.json").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_GT(fs::file_size(dir_ / "a.vtp"), 0u);
   EXPECT_GT(fs::file_size(dir_ / "a.ply"), 0u);
   const nlohmann::json stats = nlohmann::json::parse(Slurp(dir_ / "a.json"));
   for (const char* key : {"surfaces", "patches", "elements", "vertices", "shots", "unshot_fraction",
-                          "converged", "emitted_power_w", "rays_cast", "time_total_s", "time_visibility_s",
-                          "threads", "seed", "culling", "version"})
+                          "converged", "emitted_power_w", "rays_cast", "time_total_s",
+                          "time_visibility_s", "threads", "seed", "culling", "version"})
     EXPECT_TRUE(stats.contains(key)) << key;
   EXPECT_EQ(stats["surfaces"], 7);
   EXPECT_TRUE(stats["converged"].get<bool>());
@@ -119,7 +127,8 @@ TEST_F(Cli, SolveWritesEveryOutputWithTheDocumentedStatistics) {
 
 TEST_F(Cli, BeamCullingReportsItsStatistics) {
   const fs::path box = WriteBox();
-  const Result r = Run("solve " + box.string() + " --quiet --cull beams --stats " + (dir_ / "b.json").string());
+  const Result r =
+      Run("solve " + box.string() + " --quiet --cull beams --stats " + (dir_ / "b.json").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json stats = nlohmann::json::parse(Slurp(dir_ / "b.json"));
   for (const char* key : {"culled_by_beams", "time_beams_s", "occluders_used", "voxels_visited"})
@@ -129,8 +138,9 @@ TEST_F(Cli, BeamCullingReportsItsStatistics) {
 
 TEST_F(Cli, RenderWritesEveryImageWithItsStatistics) {
   const fs::path box = WriteBox();
-  const std::string out = " --quiet --mesh-size 0.5 --stats " + (dir_ / "r.json").string() + " --render " +
-                          (dir_ / "r.png").string() + " --render " + (dir_ / "r.pfm").string() +
+  const std::string out = " --quiet --mesh-size 0.5 --stats " + (dir_ / "r.json").string() +
+                          " --render " + (dir_ / "r.png").string() + " --render " +
+                          (dir_ / "r.pfm").string() +
                           " --size 64x48 --camera 0.3,0.3,1,1.7,1.7,0.8";
   const Result r = Run("solve " + box.string() + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -151,14 +161,15 @@ TEST_F(Cli, RenderWritesEveryImageWithItsStatistics) {
 TEST_F(Cli, BadRenderOptionsExitTwoAndWriteNothing) {
   const fs::path box = WriteBox();
   const std::string stats = " --stats " + (dir_ / "x.json").string();
-  for (const std::string& bad : std::vector<std::string>{" --render " + (dir_ / "x.jpg").string(),
-                                " --render " + (dir_ / "x.png").string() + " --camera 1,2,3",
-                                " --render " + (dir_ / "x.png").string() + " --render-mode rays",
-                                " --render " + (dir_ / "x.png").string() + " --size 10x",
-                                " --render " + (dir_ / "x.png").string() + " --aa-depth 9",
-                                " --render " + (dir_ / "x.png").string() + " --fov 200",
-                                " --render " + (dir_ / "x.png").string() + " --render-crop 0,0,900,10",
-                                " --render " + (dir_ / "x.png").string() + " --background 1,1"}) {
+  for (const std::string& bad : std::vector<std::string>{
+           " --render " + (dir_ / "x.jpg").string(),
+           " --render " + (dir_ / "x.png").string() + " --camera 1,2,3",
+           " --render " + (dir_ / "x.png").string() + " --render-mode rays",
+           " --render " + (dir_ / "x.png").string() + " --size 10x",
+           " --render " + (dir_ / "x.png").string() + " --aa-depth 9",
+           " --render " + (dir_ / "x.png").string() + " --fov 200",
+           " --render " + (dir_ / "x.png").string() + " --render-crop 0,0,900,10",
+           " --render " + (dir_ / "x.png").string() + " --background 1,1"}) {
     const Result r = Run("solve " + box.string() + stats + bad);
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
     EXPECT_FALSE(r.err.empty()) << bad;
@@ -168,8 +179,9 @@ TEST_F(Cli, BadRenderOptionsExitTwoAndWriteNothing) {
 
 TEST_F(Cli, RenderTooLargeForMaxMemoryExitsOneAndWritesNothing) {
   const fs::path box = WriteBox();
-  const Result r = Run("solve " + box.string() + " --stats " + (dir_ / "m.json").string() + " --render " +
-                       (dir_ / "m.png").string() + " --size 8000x8000 --max-memory 500M");
+  const Result r =
+      Run("solve " + box.string() + " --stats " + (dir_ / "m.json").string() + " --render " +
+          (dir_ / "m.png").string() + " --size 8000x8000 --max-memory 500M");
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("--size"), std::string::npos) << r.err;
   OnlyExpectedFiles({"box.obj", "box.mtl", "stderr.txt"});
@@ -211,18 +223,21 @@ void ExpectMemoryRefusal(const Result& r, const std::string& limit) {
   EXPECT_EQ(r.err.rfind("beamrad: error: this solve needs about ", 0), 0u) << r.err;
   const size_t more = r.err.find("more than --max-memory " + limit);
   EXPECT_NE(more, std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("; use a larger --mesh-size or raise --max-memory\n", more), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("; use a larger --mesh-size or raise --max-memory\n", more),
+            std::string::npos)
+      << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
 }  // namespace
 
 TEST_F(Cli, AbsurdMeshSizeIsRefusedBeforeMeshing) {
-  const std::string outputs =
-      " -o " + (dir_ / "a.vtp").string() + " -o " + (dir_ / "a.ply").string() + " --stats " + (dir_ / "a.json").string();
+  const std::string outputs = " -o " + (dir_ / "a.vtp").string() + " -o " +
+                              (dir_ / "a.ply").string() + " --stats " + (dir_ / "a.json").string();
   const auto start = std::chrono::steady_clock::now();
   const Result r = Run("solve --mesh-size 0.0001" + outputs);  // the bundled office: ~10¹⁰ elements
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ExpectMemoryRefusal(r, "");
   EXPECT_NE(r.err.find("TiB (at least "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("at --mesh-size 0.0001 m"), std::string::npos) << r.err;
@@ -231,11 +246,13 @@ TEST_F(Cli, AbsurdMeshSizeIsRefusedBeforeMeshing) {
 }
 
 TEST_F(Cli, SmallMaxMemoryIsRefusedAndSizesParse) {
-  const std::string outputs = " -o " + (dir_ / "a.vtp").string() + " --stats " + (dir_ / "a.json").string();
+  const std::string outputs =
+      " -o " + (dir_ / "a.vtp").string() + " --stats " + (dir_ / "a.json").string();
   ExpectMemoryRefusal(Run("solve --max-memory 1M" + outputs), "1 MiB");
   ExpectMemoryRefusal(Run("solve --max-memory 1048576" + outputs), "1 MiB");
   const fs::path box = WriteBox();
-  ExpectMemoryRefusal(Run("bench " + box.string() + " --quiet --max-memory 512K --repeat 1"), "512 KiB");
+  ExpectMemoryRefusal(Run("bench " + box.string() + " --quiet --max-memory 512K --repeat 1"),
+                      "512 KiB");
   for (const char* bad : {"8X", "-1G", "0", "G", "1.2.3M", "1e3"}) {
     const Result r = Run("solve --max-memory " + std::string(bad) + outputs);
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
@@ -245,7 +262,8 @@ TEST_F(Cli, SmallMaxMemoryIsRefusedAndSizesParse) {
 }
 
 TEST_F(Cli, DefaultMaxMemoryPassesAndTheEstimateIsReported) {
-  const Result r = Run("solve --quiet --stats " + (dir_ / "a.json").string());  // the bundled office
+  const Result r =
+      Run("solve --quiet --stats " + (dir_ / "a.json").string());  // the bundled office
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json stats = nlohmann::json::parse(Slurp(dir_ / "a.json"));
   const double limit = stats["max_memory_bytes"], estimate = stats["memory_estimate_bytes"],
@@ -254,7 +272,8 @@ TEST_F(Cli, DefaultMaxMemoryPassesAndTheEstimateIsReported) {
   EXPECT_LT(estimate, limit);
   EXPECT_GT(peak, 0);
   // An explicit limit just above the estimate passes too.
-  const Result fits = Run("solve --quiet --max-memory " + std::to_string(uint64_t(estimate) + 4096) +
-                          " --stats " + (dir_ / "b.json").string());
+  const Result fits =
+      Run("solve --quiet --max-memory " + std::to_string(uint64_t(estimate) + 4096) + " --stats " +
+          (dir_ / "b.json").string());
   EXPECT_EQ(fits.exit_code, 0) << fits.err;
 }

@@ -1,14 +1,14 @@
 // The memory model behind --max-memory (radiosity/memory_budget.h): size
 // parsing, the machine default, and estimates that bound the counts from below
 // before meshing and follow the built mesh after it.
-#include "radiosity/memory_budget.h"
+#include "pipeline/memory_budget.h"
 
 #include <gtest/gtest.h>
 
-#include "radiosity/error.h"
-#include "radiosity/mesh.h"
-#include "radiosity/scene_io.h"
-#include "radiosity/solve_job.h"
+#include "io/scene_io.h"
+#include "mesh/mesh.h"
+#include "pipeline/solve_job.h"
+#include "util/error.h"
 
 namespace beamrad {
 namespace {
@@ -24,7 +24,8 @@ TEST(MemoryBudget, ParsesSizes) {
   EXPECT_EQ(ParseMemorySize("1.5G"), uint64_t(3) << 29);
   EXPECT_EQ(ParseMemorySize("2T"), uint64_t(2) << 40);
   EXPECT_EQ(ParseMemorySize("100B"), 100u);
-  for (const char* bad : {"", "G", "-1", "0", "0.1", "8X", "8GX", "1.2.3", "1e9", "nan", "inf", "99999999T"})
+  for (const char* bad :
+       {"", "G", "-1", "0", "0.1", "8X", "8GX", "1.2.3", "1e9", "nan", "inf", "99999999T"})
     EXPECT_THROW(ParseMemorySize(bad), UsageError) << bad;
 }
 
@@ -73,9 +74,11 @@ TEST(MemoryBudget, EstimateBeforeMeshingBoundsTheMeshFromBelow) {
   } catch (const ResourceError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("this solve needs about "), std::string::npos) << what;
-    EXPECT_NE(what.find(std::to_string(mesh.vertices.size()) + " vertices"), std::string::npos) << what;
-    EXPECT_NE(what.find("more than --max-memory 1 MiB; use a larger --mesh-size or raise --max-memory"),
-              std::string::npos)
+    EXPECT_NE(what.find(std::to_string(mesh.vertices.size()) + " vertices"), std::string::npos)
+        << what;
+    EXPECT_NE(
+        what.find("more than --max-memory 1 MiB; use a larger --mesh-size or raise --max-memory"),
+        std::string::npos)
         << what;
   }
   EXPECT_NO_THROW(CheckMemory(after, uint64_t(after.Total()) + 1, mo));
@@ -89,7 +92,8 @@ TEST(MemoryBudget, TinyPatchSizeNamesThePatchSize) {
     CheckMemory(EstimateBeforeMeshing(scene, mo, MemoryOptions()), DefaultMaxMemory(), mo);
     ADD_FAILURE() << "--patch-size 1e-4 accepted";
   } catch (const ResourceError& e) {
-    EXPECT_NE(std::string(e.what()).find("use a larger --patch-size"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("use a larger --patch-size"), std::string::npos)
+        << e.what();
   }
 }
 

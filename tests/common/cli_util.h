@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -14,8 +15,6 @@
 #include <string>
 #include <system_error>
 #include <vector>
-
-#include <unistd.h>
 
 namespace beamrad::testing {
 
@@ -33,7 +32,8 @@ inline std::string Slurp(const std::filesystem::path& path) {
 
 /// Runs `command` (a shell command line without redirections) with stdout
 /// discarded, stdin empty and stderr captured through `stderr_file`.
-inline CommandResult RunCapturingStderr(const std::string& command, const std::filesystem::path& stderr_file) {
+inline CommandResult RunCapturingStderr(const std::string& command,
+                                        const std::filesystem::path& stderr_file) {
   const std::string cmd = command + " >/dev/null 2>\"" + stderr_file.string() + "\" </dev/null";
   const int status = std::system(cmd.c_str());
   CommandResult r;
@@ -46,8 +46,8 @@ inline CommandResult RunCapturingStderr(const std::string& command, const std::f
 /// The numeric rows of a CSV file whose first line must be `header` (checked
 /// with EXPECT_EQ); every row must have `columns` fields (rows that do not are
 /// reported and skipped).
-inline std::vector<std::vector<double>> ReadNumericCsv(const std::string& path, const std::string& header,
-                                                       size_t columns) {
+inline std::vector<std::vector<double>> ReadNumericCsv(const std::string& path,
+                                                       const std::string& header, size_t columns) {
   std::ifstream in(path);
   std::string line;
   std::getline(in, line);

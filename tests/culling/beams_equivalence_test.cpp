@@ -7,13 +7,13 @@
 #include <filesystem>
 
 #include "../physics/test_scenes.h"
-#include "radiosity/culling.h"
-#include "radiosity/form_factor.h"
-#include "radiosity/mesh.h"
-#include "radiosity/scene_generators.h"
-#include "radiosity/scene_io.h"
-#include "radiosity/solver.h"
-#include "radiosity/visibility.h"
+#include "culling/culling.h"
+#include "formfactor/form_factor.h"
+#include "generators/scene_generators.h"
+#include "io/scene_io.h"
+#include "mesh/mesh.h"
+#include "transport/solver.h"
+#include "visibility/visibility.h"
 
 namespace beamrad {
 namespace {
@@ -43,7 +43,8 @@ Result SolveWith(const Scene& scene, CullMode mode, double mesh_size, double con
   solver.SetCuller(culler.get());
   solver.Run([](const ProgressiveSolver&) {});
   Result r;
-  for (uint32_t v = 0; v < mesh.vertices.size(); ++v) r.radiosity.push_back(solver.VertexRadiosity(v));
+  for (uint32_t v = 0; v < mesh.vertices.size(); ++v)
+    r.radiosity.push_back(solver.VertexRadiosity(v));
   r.stats = solver.Statistics();
   if (culler) culler->AddStatistics(&r.culler_stats);
   return r;

@@ -9,9 +9,9 @@
 #include <random>
 
 #include "beams/shaft.h"
-#include "radiosity/mesh.h"
-#include "radiosity/scene_io.h"
-#include "radiosity/visibility.h"
+#include "io/scene_io.h"
+#include "mesh/mesh.h"
+#include "visibility/visibility.h"
 
 namespace beamrad {
 namespace {
@@ -45,7 +45,8 @@ TEST(ListRayAgreement, DecidedRaysAgreeWithEmbreeOnTheBundledOffice) {
       a = 1 - a;
       b = 1 - b;
     }
-    return it.triangle[0] + a * (it.triangle[1] - it.triangle[0]) + b * (it.triangle[2] - it.triangle[0]);
+    return it.triangle[0] + a * (it.triangle[1] - it.triangle[0]) +
+           b * (it.triangle[2] - it.triangle[0]);
   };
   uint64_t rays = 0, decided = 0, disagree = 0, ambiguous = 0, blocked = 0;
   std::uniform_int_distribution<size_t> pick(0, items.size() - 1);
@@ -81,11 +82,12 @@ TEST(ListRayAgreement, DecidedRaysAgreeWithEmbreeOnTheBundledOffice) {
   }
   RecordProperty("rays", std::to_string(rays));
   RecordProperty("ambiguous", std::to_string(ambiguous));
-  std::printf("list ray test vs Embree: %llu rays, %llu blocked, %llu decided, %llu disagree, "
-              "%llu ambiguous (%.4f %%)\n",
-              (unsigned long long)rays, (unsigned long long)blocked, (unsigned long long)decided,
-              (unsigned long long)disagree, (unsigned long long)ambiguous,
-              100.0 * double(ambiguous) / double(rays));
+  std::printf(
+      "list ray test vs Embree: %llu rays, %llu blocked, %llu decided, %llu disagree, "
+      "%llu ambiguous (%.4f %%)\n",
+      (unsigned long long)rays, (unsigned long long)blocked, (unsigned long long)decided,
+      (unsigned long long)disagree, (unsigned long long)ambiguous,
+      100.0 * double(ambiguous) / double(rays));
   EXPECT_GT(blocked, rays / 10);
   // Not one decided ray disagrees (the issue asks for 99.99 %)...
   EXPECT_EQ(disagree, 0u);

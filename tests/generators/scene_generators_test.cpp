@@ -3,6 +3,8 @@
 // dir, read back with LoadScene and checked for its counts, its orientation
 // (faces point into the air), its construction (sealed room, furniture clear
 // of walls and of each other, buildings on their blocks) and determinism.
+#include "generators/scene_generators.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,11 +18,10 @@
 #include <vector>
 
 #include "beams/math.h"
-#include "radiosity/error.h"
-#include "radiosity/mesh.h"
-#include "radiosity/scene.h"
-#include "radiosity/scene_generators.h"
-#include "radiosity/scene_io.h"
+#include "io/scene_io.h"
+#include "mesh/mesh.h"
+#include "scene/scene.h"
+#include "util/error.h"
 
 namespace beamrad {
 namespace {
@@ -46,9 +47,13 @@ std::string ReadBytes(const std::string& path) {
   return ss.str();
 }
 
-std::string MtlPath(const std::string& obj) { return obj.substr(0, obj.size() - 4) + ".mtl"; }
+std::string MtlPath(const std::string& obj) {
+  return obj.substr(0, obj.size() - 4) + ".mtl";
+}
 
-Vec3 Centroid(const std::vector<Vec3>& polygon) { return PolygonCentroidOfVertices(polygon); }
+Vec3 Centroid(const std::vector<Vec3>& polygon) {
+  return PolygonCentroidOfVertices(polygon);
+}
 
 AABB BoundsOf(const std::vector<Vec3>& points) {
   AABB box;
@@ -271,8 +276,7 @@ bool InsideSolid(const OfficeFloorPlan& plan, const Vec3& p) {
   for (const OfficeSolid& s : plan.solids) {
     // Closed box, with a margin: a start point on a solid's edge is not in the air either.
     const AABB box = Box(s.box.lo - Vec3(1e-6), s.box.hi + Vec3(1e-6));
-    if (box.Contains(p))
-      return true;
+    if (box.Contains(p)) return true;
   }
   return false;
 }
@@ -490,7 +494,7 @@ TEST_P(OfficeFloor, IsWellFormedWithOneSealedLitRoom) {
       continue;
     }
     const std::map<std::string, int> expected = {
-        {"floor", 1}, {"ceiling", 1}, {"luminaire", 2}, {"panel", 6},
+        {"floor", 1},         {"ceiling", 1}, {"luminaire", 2}, {"panel", 6},
         {"desk0", 6 + 4 * 4}, {"cabinet", 5}, {"chair0", 5}};
     if (part == "walls") {
       const int ix = std::stoi(name.substr(4)), iy = std::stoi(name.substr(name.find('_') + 1));

@@ -8,13 +8,14 @@
 #include <string>
 #include <vector>
 
-#include "radiosity/error.h"
-#include "radiosity/scene_io.h"
+#include "io/scene_io.h"
+#include "util/error.h"
 
 namespace beamrad::io_test {
 
 /// A file `prefix + name` under the test temp dir holding `text`; returns its path.
-inline std::string WriteTemp(const std::string& prefix, const std::string& name, const std::string& text) {
+inline std::string WriteTemp(const std::string& prefix, const std::string& name,
+                             const std::string& text) {
   const std::string path = ::testing::TempDir() + prefix + name;
   std::ofstream(path, std::ios::binary) << text;
   return path;

@@ -1,27 +1,27 @@
 // tests/io/obj_reader_test.cpp — OBJ + MTL through LoadScene, good and malformed files.
-#include "radiosity/obj_reader.h"
+#include "io/obj_reader.h"
 
 #include <gtest/gtest.h>
-
-#include "io_test_util.h"
 
 #include <fstream>
 #include <string>
 
-#include "radiosity/error.h"
-#include "radiosity/scene_io.h"
+#include "io/scene_io.h"
+#include "io_test_util.h"
+#include "util/error.h"
 
 namespace beamrad {
 namespace {
 
-std::string TempPath(const std::string& name) { return testing::TempDir() + "beamrad_obj_" + name; }
+std::string TempPath(const std::string& name) {
+  return testing::TempDir() + "beamrad_obj_" + name;
+}
 
 std::string Write(const std::string& name, const std::string& text) {
   return io_test::WriteTemp("beamrad_obj_", name, text);
 }
 
 using io_test::LoadError;
-
 
 const char* kRoomMtl =
     "# room materials\n"
@@ -36,32 +36,32 @@ TEST(ObjReader, QuadRoomWithMaterials) {
   Write("room.mtl", kRoomMtl);
   const std::string path = Write("room.obj",
                                  "mtllib beamrad_obj_room.mtl\n"  // 1
-                                 "v 0 0 0\n"           // 2
-                                 "v 4 0 0\n"           // 3
-                                 "v 4 3 0\n"           // 4
-                                 "v 0 3 0\n"           // 5
-                                 "v 0 0 2.5\n"         // 6
-                                 "v 4 0 2.5\n"         // 7
-                                 "v 4 3 2.5\n"         // 8
-                                 "v 0 3 2.5\n"         // 9
-                                 "vn 0 0 1\n"          // 10
-                                 "g floor\n"           // 11
-                                 "usemtl wall\n"       // 12
-                                 "f 1//1 2//1 3//1 4//1\n"  // 13 floor, +z
-                                 "g ceiling\n"         // 14
-                                 "f -4 -1 -2 -3\n"     // 15 ceiling, -z
-                                 "g walls\n"           // 16
-                                 "f 1 5 6 2\n"         // 17 y = 0, +y
-                                 "f 2 6 7 3\n"         // 18 x = 4, -x
-                                 "f 3 7 8 4\n"         // 19 y = 3, -y
-                                 "f 4 8 5 1\n"         // 20 x = 0, +x
-                                 "o lamp\n"            // 21
-                                 "v 1.5 1 2.49\n"      // 22
-                                 "v 1.5 2 2.49\n"      // 23
-                                 "v 2.5 2 2.49\n"      // 24
-                                 "v 2.5 1 2.49\n"      // 25
-                                 "usemtl lamp\n"       // 26
-                                 "f -4 -3 -2 -1\n");   // 27 lamp, -z
+                                 "v 0 0 0\n"                      // 2
+                                 "v 4 0 0\n"                      // 3
+                                 "v 4 3 0\n"                      // 4
+                                 "v 0 3 0\n"                      // 5
+                                 "v 0 0 2.5\n"                    // 6
+                                 "v 4 0 2.5\n"                    // 7
+                                 "v 4 3 2.5\n"                    // 8
+                                 "v 0 3 2.5\n"                    // 9
+                                 "vn 0 0 1\n"                     // 10
+                                 "g floor\n"                      // 11
+                                 "usemtl wall\n"                  // 12
+                                 "f 1//1 2//1 3//1 4//1\n"        // 13 floor, +z
+                                 "g ceiling\n"                    // 14
+                                 "f -4 -1 -2 -3\n"                // 15 ceiling, -z
+                                 "g walls\n"                      // 16
+                                 "f 1 5 6 2\n"                    // 17 y = 0, +y
+                                 "f 2 6 7 3\n"                    // 18 x = 4, -x
+                                 "f 3 7 8 4\n"                    // 19 y = 3, -y
+                                 "f 4 8 5 1\n"                    // 20 x = 0, +x
+                                 "o lamp\n"                       // 21
+                                 "v 1.5 1 2.49\n"                 // 22
+                                 "v 1.5 2 2.49\n"                 // 23
+                                 "v 2.5 2 2.49\n"                 // 24
+                                 "v 2.5 1 2.49\n"                 // 25
+                                 "usemtl lamp\n"                  // 26
+                                 "f -4 -3 -2 -1\n");              // 27 lamp, -z
   std::vector<std::string> warnings;
   Scene scene = LoadScene(path, LoadOptions(), &warnings);
   EXPECT_TRUE(warnings.empty()) << warnings[0];
@@ -195,11 +195,12 @@ TEST(ObjReader, ZeroAreaFaceIsDroppedWithAWarning) {
   Scene scene = LoadScene(good, LoadOptions(), &warnings);
   EXPECT_EQ(scene.surfaces.size(), 1u);
   ASSERT_EQ(warnings.size(), 2u);
-  EXPECT_EQ(warnings[1], "beamrad: warning: " + good + ": dropped 2 zero-area faces (first at " +
-                             good + ":7)");
+  EXPECT_EQ(warnings[1],
+            "beamrad: warning: " + good + ": dropped 2 zero-area faces (first at " + good + ":7)");
   EXPECT_EQ(warnings[0], "beamrad: warning: " + good +
                              ": gave 3 faces without a material the default grey (reflectance "
-                             "0.5) (first at " + good + ":6)");
+                             "0.5) (first at " +
+                             good + ":6)");
   EXPECT_EQ(scene.warnings, 3 + 2);
 }
 
@@ -227,7 +228,8 @@ TEST(ObjReader, MalformedFilesNameFileAndLine) {
        ":5: face texture coordinate index 2 out of range (1 texture coordinate so far)"},
       {"missing_mtl.obj", "# header\nmtllib nowhere.mtl\nv 0 0 0\n",
        ":2: material library 'nowhere.mtl' not found"},
-      {"unknown_mtl.obj", "mtllib beamrad_obj_ok.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nusemtl red\nf 1 2 3\n",
+      {"unknown_mtl.obj",
+       "mtllib beamrad_obj_ok.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nusemtl red\nf 1 2 3\n",
        ":5: unknown material 'red'"},
       {"short_v.obj", "v 0 0 0\nv 1 0\n", ":2: vertex has 2 coordinates (3 needed)"},
       {"noname.obj", "v 0 0 0\nusemtl\n", ":2: usemtl without a material name"},
@@ -243,15 +245,18 @@ TEST(ObjReader, MalformedFilesNameFileAndLine) {
 TEST(ObjReader, BadMaterialValuesNameTheMtlLine) {
   Write("hot.mtl", "newmtl a\nKd 0.5 0.5 0.5\n\nnewmtl b\nKd 0.5 1.2 0.5\n");
   std::string path = Write("hot.obj", "mtllib beamrad_obj_hot.mtl\nv 0 0 0\n");
-  EXPECT_CONTAINS(LoadError(path), TempPath("hot.mtl") + ":5: diffuse reflectance Kd of material 'b' "
-                                                         "outside [0, 1]");
+  EXPECT_CONTAINS(LoadError(path), TempPath("hot.mtl") +
+                                       ":5: diffuse reflectance Kd of material 'b' "
+                                       "outside [0, 1]");
   Write("neg.mtl", "newmtl a\nKd 0.5 0.5 0.5\nKe 1 -1 1\n");
   path = Write("neg.obj", "mtllib beamrad_obj_neg.mtl\nv 0 0 0\n");
-  EXPECT_CONTAINS(LoadError(path), TempPath("neg.mtl") + ":3: negative emitted radiance Ke of "
-                                                         "material 'a'");
+  EXPECT_CONTAINS(LoadError(path), TempPath("neg.mtl") +
+                                       ":3: negative emitted radiance Ke of "
+                                       "material 'a'");
   Write("word.mtl", "newmtl a\nKd red\n");
   path = Write("word.obj", "mtllib beamrad_obj_word.mtl\nv 0 0 0\n");
-  EXPECT_CONTAINS(LoadError(path), TempPath("word.mtl") + ":2: Kd value 'red' is not a finite number");
+  EXPECT_CONTAINS(LoadError(path),
+                  TempPath("word.mtl") + ":2: Kd value 'red' is not a finite number");
 }
 
 TEST(ObjReader, BinaryJunkAndTruncatedFilesFailCleanly) {
@@ -279,7 +284,8 @@ TEST(ObjReader, BinaryJunkAndTruncatedFilesFailCleanly) {
 }
 
 TEST(ObjReader, NonPlanarQuadIsAnError) {
-  const std::string path = Write("twisted.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0.4\nv 0 1 0\n\nf 1 2 3 4\n");
+  const std::string path =
+      Write("twisted.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0.4\nv 0 1 0\n\nf 1 2 3 4\n");
   EXPECT_CONTAINS(LoadError(path), path + ":6: non-planar polygon (deviation 0.09");
 }
 

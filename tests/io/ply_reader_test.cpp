@@ -1,15 +1,14 @@
 // tests/io/ply_reader_test.cpp — PLY and OFF through LoadScene, and --emit rules.
-#include "radiosity/ply_reader.h"
+#include "io/ply_reader.h"
 
 #include <gtest/gtest.h>
-
-#include "io_test_util.h"
 
 #include <fstream>
 #include <string>
 
-#include "radiosity/error.h"
-#include "radiosity/scene_io.h"
+#include "io/scene_io.h"
+#include "io_test_util.h"
+#include "util/error.h"
 
 namespace beamrad {
 namespace {
@@ -19,7 +18,6 @@ std::string Write(const std::string& name, const std::string& text) {
 }
 
 using io_test::LoadError;
-
 
 // Floor (grey 200), a white ceiling panel at z = 3 and a red wall, face colours.
 const char* kRoomPly =
@@ -100,10 +98,11 @@ TEST(PlyReader, HeightRuleAndVertexColours) {
 }
 
 TEST(OffReader, CubeWithoutColours) {
-  const std::string path = Write("cube.off",
-                                 "OFF\n8 6 0\n"
-                                 "0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
-                                 "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 1 2 6 5\n4 2 3 7 6\n4 3 0 4 7\n");
+  const std::string path =
+      Write("cube.off",
+            "OFF\n8 6 0\n"
+            "0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n"
+            "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 1 2 6 5\n4 2 3 7 6\n4 3 0 4 7\n");
   LoadOptions options;
   options.scale = 2;
   std::vector<std::string> warnings;

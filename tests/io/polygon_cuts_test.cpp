@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "radiosity/polygon.h"
+#include "scene/polygon.h"
 
 namespace beamrad {
 namespace {
@@ -113,7 +113,8 @@ TEST(MeshWithCuts, RandomCutsTerminateAndCover) {
       Vec3 a(0.2 + 1.6 * uniform(), 0.2 + 1.6 * uniform(), 0);
       Vec3 b(a.x + (uniform() - 0.5), a.y + (uniform() - 0.5), 0);
       if (c % 3 == 0) b.y = a.y + 1e-13 * uniform();  // nearly axis-parallel
-      if (c % 4 == 1 && !cuts.empty()) a = cuts.back().second + Vec3(1e-14, 0, 0);  // near a cut end
+      if (c % 4 == 1 && !cuts.empty())
+        a = cuts.back().second + Vec3(1e-14, 0, 0);  // near a cut end
       cuts.push_back({a, b});
     }
     const CutMesh m = Mesh(poly, n, 0.5, cuts);

@@ -1,12 +1,12 @@
 // tests/io/polygon_test.cpp — FinishSurface / FinishPolygon and MeshPolygonCDT.
-#include "radiosity/polygon.h"
+#include "scene/polygon.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
-#include "radiosity/error.h"
+#include "util/error.h"
 
 namespace beamrad {
 namespace {
@@ -25,8 +25,8 @@ double TriangleArea(const Vec3& a, const Vec3& b, const Vec3& c) {
 }
 
 // Sum of triangle areas; every triangle must be CCW seen from `n` and non-degenerate.
-double CheckTriangles(const std::vector<Vec3>& pts, const std::vector<std::array<uint32_t, 3>>& tris,
-                      const Vec3& n) {
+double CheckTriangles(const std::vector<Vec3>& pts,
+                      const std::vector<std::array<uint32_t, 3>>& tris, const Vec3& n) {
   double sum = 0;
   for (const auto& t : tris) {
     for (uint32_t i : t) EXPECT_LT(i, pts.size());
@@ -178,7 +178,8 @@ void CheckMesh(const std::vector<Vec3>& poly, const Vec3& n, double max_edge, do
   for (const Vec3& p : pts) EXPECT_NEAR(Dot(p - poly[0], n), 0.0, 1e-12);
   EXPECT_NEAR(CheckTriangles(pts, tris, n), area, 1e-9 * area);
   for (const auto& t : tris)
-    for (int k = 0; k < 3; ++k) EXPECT_LE(Length(pts[t[k]] - pts[t[(k + 1) % 3]]), max_edge * (1 + 1e-9));
+    for (int k = 0; k < 3; ++k)
+      EXPECT_LE(Length(pts[t[k]] - pts[t[(k + 1) % 3]]), max_edge * (1 + 1e-9));
   EXPECT_GT(tris.size(), size_t(area / (max_edge * max_edge)));  // really refined
   // Deterministic.
   std::vector<Vec3> pts2;

@@ -1,7 +1,7 @@
 // tests/mgf/mgf_reader_test.cpp — the MGF reader (radiosity/mgf_reader.h): each
 // construct of the MGF specification on a small hand-written file, the errors,
 // and the public MGF scenes in ../shared/scenes/mgf.
-#include "radiosity/mgf_reader.h"
+#include "io/mgf/mgf_reader.h"
 
 #include <gtest/gtest.h>
 
@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "radiosity/error.h"
-#include "radiosity/scene_io.h"
+#include "io/scene_io.h"
+#include "util/error.h"
 
 namespace beamrad {
 namespace {
@@ -80,7 +80,9 @@ void ExpectVec(const Vec3& a, const Vec3& b, double tol) {
   EXPECT_NEAR(a.z, b.z, tol);
 }
 
-double Lum(const Vec3& rgb) { return IlluminanceLux(rgb) / 179.0; }
+double Lum(const Vec3& rgb) {
+  return IlluminanceLux(rgb) / 179.0;
+}
 
 // A grey material and the unit square in z = 0, facing +z; `body` goes after.
 const char* kUnitSquare =
@@ -95,25 +97,25 @@ const char* kUnitSquare =
 
 TEST(MgfReader, VerticesFacesAndObjectNames) {
   const Loaded l = Load("faces.mgf",
-                        "# a comment\n"                    // 1
-                        "m grey =\n"                       // 2
-                        "\trd 0.5\n"                       // 3
-                        "v a =\n"                          // 4
-                        "  p 0 0 0\n"                      // 5
-                        "  n 0 0 1\n"                      // 6
-                        "v b = a\n"                        // 7  template: copies a
-                        "  p 2 0 0\n"                      // 8
-                        "v c =\n"                          // 9
-                        "  p 2 1 0\n"                      // 10
-                        "o room\n"                         // 11
-                        "o floor\n"                        // 12
-                        "f a b c\n"                        // 13
-                        "o\n"                              // 14
-                        "v d = c\n"                        // 15
-                        "  p 0 1 0\n"                      // 16
-                        "f d c a\n"                        // 17 clockwise: faces -z
-                        "o\n"                              // 18
-                        "f b c d\n");                      // 19
+                        "# a comment\n"  // 1
+                        "m grey =\n"     // 2
+                        "\trd 0.5\n"     // 3
+                        "v a =\n"        // 4
+                        "  p 0 0 0\n"    // 5
+                        "  n 0 0 1\n"    // 6
+                        "v b = a\n"      // 7  template: copies a
+                        "  p 2 0 0\n"    // 8
+                        "v c =\n"        // 9
+                        "  p 2 1 0\n"    // 10
+                        "o room\n"       // 11
+                        "o floor\n"      // 12
+                        "f a b c\n"      // 13
+                        "o\n"            // 14
+                        "v d = c\n"      // 15
+                        "  p 0 1 0\n"    // 16
+                        "f d c a\n"      // 17 clockwise: faces -z
+                        "o\n"            // 18
+                        "f b c d\n");    // 19
   ASSERT_EQ(l.scene.surfaces.size(), 3u);
   const Surface& s = l.scene.surfaces[0];
   EXPECT_EQ(s.name, "room/floor");
@@ -278,7 +280,7 @@ TEST(MgfReader, TransformsActInOrderAndNest) {
   const Loaded l = Load("xf.mgf", std::string(kUnitSquare) +
                                       "xf -t 1 0 0 -rz 90\n"  // translate, then rotate
                                       "f a b c d\n"
-                                      "xf -s 2\n"              // enclosed: acts first
+                                      "xf -s 2\n"  // enclosed: acts first
                                       "f a b c d\n"
                                       "xf\n"
                                       "xf\n"
@@ -286,7 +288,8 @@ TEST(MgfReader, TransformsActInOrderAndNest) {
   ASSERT_EQ(l.scene.surfaces.size(), 3u);
   // a = (0,0,0) → (1,0,0) → rotated 90° about Z → (0,1,0).
   ExpectVec(l.scene.surfaces[0].polygon[0], Vec3(0, 1, 0), 1e-12);
-  ExpectVec(l.scene.surfaces[0].polygon[1], Vec3(0, 2, 0), 1e-12);  // b = (1,0,0) → (2,0,0) → (0,2,0)
+  ExpectVec(l.scene.surfaces[0].polygon[1], Vec3(0, 2, 0),
+            1e-12);  // b = (1,0,0) → (2,0,0) → (0,2,0)
   // Scaled by 2 first: c = (1,1,0) → (2,2,0) → (3,2,0) → (−2,3,0).
   ExpectVec(l.scene.surfaces[1].polygon[2], Vec3(-2, 3, 0), 1e-12);
   EXPECT_NEAR(l.scene.surfaces[1].area, 4, 1e-12);
@@ -306,19 +309,18 @@ TEST(MgfReader, MirrorKeepsTheFront) {
 
 TEST(MgfReader, ArraysAndRepeats) {
   const Loaded l = Load("array.mgf", std::string(kUnitSquare) +
-                                         "xf -a 3 -t 2 0 0\n"   // 3 instances along x
+                                         "xf -a 3 -t 2 0 0\n"  // 3 instances along x
                                          "f a b c d\n"
                                          "xf\n"
                                          "xf -a 2 -t 0 2 0 -a 3 -t 0 0 5 -i 1 -t 10 0 0\n"
-                                         "v e =\n p 0 0 0\n"    // redefined per instance
+                                         "v e =\n p 0 0 0\n"  // redefined per instance
                                          "f e b c\n"
                                          "xf\n"
-                                         "xf -i 3 -rz 30\n"     // 3 × 30° = 90°
+                                         "xf -i 3 -rz 30\n"  // 3 × 30° = 90°
                                          "f a b c d\n"
                                          "xf\n");
   ASSERT_EQ(l.scene.surfaces.size(), 3u + 6u + 1u);
-  for (int k = 0; k < 3; ++k)
-    EXPECT_NEAR(l.scene.surfaces[k].polygon[0].x, 2.0 * k, 1e-12);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(l.scene.surfaces[k].polygon[0].x, 2.0 * k, 1e-12);
   std::vector<Vec3> corners;
   for (int k = 3; k < 9; ++k) corners.push_back(l.scene.surfaces[k].polygon[0]);
   for (int j = 0; j < 2; ++j)
@@ -360,11 +362,13 @@ TEST(MgfReader, IncludeErrors) {
   std::string e = LoadError("cycle_top.mgf", "i cycle_a.mgf\n");
   EXPECT_CONTAINS(e, Dir() + "cycle_b.mgf:2: include cycle: " + Dir() + "cycle_a.mgf includes " +
                          Dir() + "cycle_b.mgf includes " + Dir() + "cycle_a.mgf");
-  EXPECT_CONTAINS(e, "(included from " + Dir() + "cycle_a.mgf:1, from " + Dir() + "cycle_top.mgf:1)");
+  EXPECT_CONTAINS(e,
+                  "(included from " + Dir() + "cycle_a.mgf:1, from " + Dir() + "cycle_top.mgf:1)");
   EXPECT_CONTAINS(LoadError("self.mgf", "i self.mgf\n"), "self.mgf:1: include cycle");
 
   e = LoadError("missing.mgf", "# nothing\ni sub/nowhere.mgf -t 1 0 0\n");
-  EXPECT_CONTAINS(e, Dir() + "missing.mgf:2: cannot open included file 'sub/nowhere.mgf' (looked for " +
+  EXPECT_CONTAINS(e, Dir() +
+                         "missing.mgf:2: cannot open included file 'sub/nowhere.mgf' (looked for " +
                          Dir() + "sub/nowhere.mgf)");
   EXPECT_CONTAINS(LoadError("absolute.mgf", "i /etc/passwd\n"),
                   "absolute.mgf:1: absolute include path '/etc/passwd'");
@@ -581,8 +585,8 @@ TEST(MgfReader, NonDiffuseEntitiesAreCountedWarnings) {
   EXPECT_CONTAINS(Warning(l, "(td)"), "ignored 1 diffuse transmittance (td)");
   EXPECT_CONTAINS(Warning(l, "(ir)"), "ignored 1 index of refraction (ir)");
   EXPECT_CONTAINS(Warning(l, "sides"), "ignored 1 sides entities");
-  EXPECT_CONTAINS(Warning(l, "unknown"), "ignored 1 unknown MGF entities (first at " + Dir() +
-                                             "ignored.mgf:18)");
+  EXPECT_CONTAINS(Warning(l, "unknown"),
+                  "ignored 1 unknown MGF entities (first at " + Dir() + "ignored.mgf:18)");
   EXPECT_EQ(l.scene.warnings, 7);  // ies places a luminaire (tests/photometry)
   ExpectVec(l.scene.materials[0].reflectance, Vec3(0.5), 1e-4);  // rs not folded in
 }
@@ -593,9 +597,12 @@ TEST(MgfReader, MalformedEntitiesNameFileAndLine) {
                   "bad_p.mgf:2: 'p' argument 'zero' is not a finite number");
   EXPECT_CONTAINS(LoadError("bad_f.mgf", sq + "f a b\n"),
                   "bad_f.mgf:11: 'f' takes at least 3 arguments (f v1 v2 v3 ...), got 2");
-  EXPECT_CONTAINS(LoadError("undef_v.mgf", sq + "f a b c e\n"), "undef_v.mgf:11: undefined vertex 'e'");
-  EXPECT_CONTAINS(LoadError("undef_m.mgf", "\nm nothing\n"), "undef_m.mgf:2: undefined material 'nothing'");
-  EXPECT_CONTAINS(LoadError("undef_c.mgf", "c x = y\n"), "undef_c.mgf:1: undefined colour template 'y'");
+  EXPECT_CONTAINS(LoadError("undef_v.mgf", sq + "f a b c e\n"),
+                  "undef_v.mgf:11: undefined vertex 'e'");
+  EXPECT_CONTAINS(LoadError("undef_m.mgf", "\nm nothing\n"),
+                  "undef_m.mgf:2: undefined material 'nothing'");
+  EXPECT_CONTAINS(LoadError("undef_c.mgf", "c x = y\n"),
+                  "undef_c.mgf:1: undefined colour template 'y'");
   EXPECT_CONTAINS(LoadError("bad_eq.mgf", "m x + y\n"), "bad_eq.mgf:1: expected '=' after 'm x'");
   EXPECT_CONTAINS(LoadError("bad_rd.mgf", "m x =\n rd 1.5\n"),
                   "bad_rd.mgf:2: diffuse reflectance rd 1.5 outside [0, 1]");
@@ -603,17 +610,24 @@ TEST(MgfReader, MalformedEntitiesNameFileAndLine) {
                   "bad_ed.mgf:2: diffuse emittance ed -1 is negative");
   EXPECT_CONTAINS(LoadError("bad_cxy.mgf", "c x =\n cxy 0.8 0.5\n"),
                   "bad_cxy.mgf:2: chromaticity (0.8, 0.5) is not a colour");
-  EXPECT_CONTAINS(LoadError("bad_sides.mgf", "m x =\n sides 3\n"), "bad_sides.mgf:2: sides must be 1 or 2");
+  EXPECT_CONTAINS(LoadError("bad_sides.mgf", "m x =\n sides 3\n"),
+                  "bad_sides.mgf:2: sides must be 1 or 2");
   EXPECT_CONTAINS(LoadError("bad_xf.mgf", sq + "xf -t 1 0\n"),
                   "bad_xf.mgf:11: transform option '-t' needs 3 numbers");
-  EXPECT_CONTAINS(LoadError("bad_xf2.mgf", "xf -q\n"), "bad_xf2.mgf:1: unknown transform option '-q'");
+  EXPECT_CONTAINS(LoadError("bad_xf2.mgf", "xf -q\n"),
+                  "bad_xf2.mgf:1: unknown transform option '-q'");
   EXPECT_CONTAINS(LoadError("bad_xf3.mgf", "\nxf\n"),
                   "bad_xf3.mgf:2: 'xf' ends a transform, but none is open in this file");
-  EXPECT_CONTAINS(LoadError("open_xf.mgf", "\n\nxf -rz 10\n"), "open_xf.mgf:3: xf not ended in this file");
-  EXPECT_CONTAINS(LoadError("bad_o.mgf", "o a\no\no\n"), "bad_o.mgf:3: 'o' ends an object, but none is open");
-  EXPECT_CONTAINS(LoadError("bad_sph.mgf", "v c =\nsph c 0\n"), "bad_sph.mgf:2: sphere radius is zero");
-  EXPECT_CONTAINS(LoadError("bad_prism.mgf", sq + "prism a b c d 0\n"), "bad_prism.mgf:11: prism length is zero");
-  EXPECT_CONTAINS(LoadError("binary.mgf", "v a =\n p 0 0 0\x01\n"), "binary.mgf:2: control byte 0x01");
+  EXPECT_CONTAINS(LoadError("open_xf.mgf", "\n\nxf -rz 10\n"),
+                  "open_xf.mgf:3: xf not ended in this file");
+  EXPECT_CONTAINS(LoadError("bad_o.mgf", "o a\no\no\n"),
+                  "bad_o.mgf:3: 'o' ends an object, but none is open");
+  EXPECT_CONTAINS(LoadError("bad_sph.mgf", "v c =\nsph c 0\n"),
+                  "bad_sph.mgf:2: sphere radius is zero");
+  EXPECT_CONTAINS(LoadError("bad_prism.mgf", sq + "prism a b c d 0\n"),
+                  "bad_prism.mgf:11: prism length is zero");
+  EXPECT_CONTAINS(LoadError("binary.mgf", "v a =\n p 0 0 0\x01\n"),
+                  "binary.mgf:2: control byte 0x01");
   try {
     LoadScene(Dir() + "absent.mgf");
     ADD_FAILURE() << "no error for a missing file";
@@ -666,8 +680,8 @@ TEST(MgfScenes, OfficeIsYUpWithLightsAtTheCeiling) {
   LoadOptions options;
   options.up = "y";
   Loaded l;
-  l.scene = LoadScene(std::string(BEAMRAD_SHARED_DIR) + "/scenes/mgf/office.mgf", options,
-                      &l.warnings);
+  l.scene =
+      LoadScene(std::string(BEAMRAD_SHARED_DIR) + "/scenes/mgf/office.mgf", options, &l.warnings);
   const AABB room = l.scene.Bounds();
   EXPECT_NEAR(room.hi.z, 51 * 0.0762, 1e-9);  // xf -s .0762 of a 51-unit ceiling
   int fluorescent = 0;

@@ -1,8 +1,7 @@
 // tests/output/atomic_file_test.cpp — all-or-nothing writes (radiosity/atomic_file.h).
-#include "radiosity/atomic_file.h"
+#include "util/atomic_file.h"
 
 #include <gtest/gtest.h>
-
 #include <sys/stat.h>
 
 #include <cstdio>
@@ -27,7 +26,7 @@ TEST(AtomicFile, WritesContentAndLeavesNoTemporary) {
     EXPECT_NE(temp, path);
     EXPECT_EQ(std::filesystem::path(temp).parent_path(), dir.path());
     EXPECT_EQ(std::filesystem::path(temp).extension(), ".txt");  // format-by-name writers
-    EXPECT_TRUE(std::filesystem::exists(temp));  // created before the callback
+    EXPECT_TRUE(std::filesystem::exists(temp));                  // created before the callback
     EXPECT_FALSE(std::filesystem::exists(path));
     std::ofstream(temp) << "hello\n";
   });

@@ -1,5 +1,5 @@
 // tests/output/image_io_test.cpp — PNG, PFM and HDR written and read back (radiosity/image_io.h).
-#include "radiosity/image_io.h"
+#include "io/image_io.h"
 
 #include <gtest/gtest.h>
 
@@ -14,9 +14,9 @@
 #include <cstring>
 #include <sstream>
 
-#include "radiosity/error.h"
-#include "radiosity/tonemap.h"
+#include "io/tonemap.h"
 #include "tests/output/output_test_util.h"
+#include "util/error.h"
 
 namespace beamrad {
 namespace {

@@ -26,8 +26,8 @@
 
 #include <stdexcept>
 
-#include "radiosity/ply_writer.h"
-#include "radiosity/vtp_writer.h"
+#include "io/ply_writer.h"
+#include "io/vtp_writer.h"
 #include "tests/output/output_test_util.h"
 
 namespace beamrad {
@@ -39,7 +39,7 @@ using testing::ScratchDir;
 // Two quads sharing an edge and a triangle sharing an edge with the second quad.
 ExportMesh SmallMesh() {
   ExportMesh m;
-  m.positions = {{0, 0, 0},   {1, 0, 0},      {1, 1, 0.125}, {0, 1, 0.125},
+  m.positions = {{0, 0, 0},   {1, 0, 0},     {1, 1, 0.125},   {0, 1, 0.125},
                  {2, 0, 0.0}, {2, 1, 0.125}, {3, 0.5, 0.0625}};
   // Values that need double precision to survive.
   m.positions[0] += Vec3(0.1234567890123, -2.5e-9, 1e-12);
@@ -214,8 +214,8 @@ TEST(PlyWriter, RoundTripsColoursAndFaces) {
   OmMesh read;
   read.request_vertex_colors();
   read.request_vertex_normals();
-  OpenMesh::IO::Options options = OpenMesh::IO::Options::VertexColor |
-                                  OpenMesh::IO::Options::VertexNormal;
+  OpenMesh::IO::Options options =
+      OpenMesh::IO::Options::VertexColor | OpenMesh::IO::Options::VertexNormal;
   ASSERT_TRUE(OpenMesh::IO::read_mesh(read, path, options));
   EXPECT_TRUE(options.check(OpenMesh::IO::Options::VertexColor));
   EXPECT_TRUE(options.check(OpenMesh::IO::Options::VertexNormal));

@@ -1,5 +1,5 @@
 // tests/output/tonemap_test.cpp — the sRGB curve and auto exposure (radiosity/tonemap.h).
-#include "radiosity/tonemap.h"
+#include "io/tonemap.h"
 
 #include <gtest/gtest.h>
 

@@ -16,7 +16,7 @@
 //   - near the opening the illuminance stays finite and matches a brute-force integral over
 //     the opening;
 //   - bad files fail with file:line; placement files, grids and MGF `ies` place what they say.
-#include "radiosity/photometry.h"
+#include "photometry/photometry.h"
 
 #include <gtest/gtest.h>
 
@@ -30,13 +30,13 @@
 #include <vector>
 
 #include "../physics/test_scenes.h"
-#include "radiosity/error.h"
-#include "radiosity/luminaires.h"
-#include "radiosity/mesh.h"
-#include "radiosity/scene_io.h"
-#include "radiosity/solve_job.h"
-#include "radiosity/solver.h"
-#include "radiosity/visibility.h"
+#include "io/scene_io.h"
+#include "mesh/mesh.h"
+#include "pipeline/solve_job.h"
+#include "transport/luminaires.h"
+#include "transport/solver.h"
+#include "util/error.h"
+#include "visibility/visibility.h"
 
 namespace beamrad {
 namespace {

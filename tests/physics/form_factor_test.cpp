@@ -1,5 +1,5 @@
 // Form factors against the closed forms of ALGORITHMS.md §6 a–f.
-#include "radiosity/form_factor.h"
+#include "formfactor/form_factor.h"
 
 #include <gtest/gtest.h>
 
@@ -91,8 +91,8 @@ TEST(DiskApproximation, FarFieldCorner) {
   SourceSamplingOptions options;
   options.kappa = 0.0625;
   options.max_depth = 8;
-  const double f = DiskApproximationFormFactor(Rect(0, 0, 1, 1, 1), Vec3(0, 0, -1), Vec3(0.0),
-                                               kUp, options, 3);
+  const double f =
+      DiskApproximationFormFactor(Rect(0, 0, 1, 1, 1), Vec3(0, 0, -1), Vec3(0.0), kUp, options, 3);
   EXPECT_NEAR(f / 0.138532, 1.0, 0.005);
 }
 
@@ -124,7 +124,9 @@ TEST(AreaFormFactor, CoaxialParallelDisks) {
 
 TEST(AreaFormFactor, DirectlyOpposedRectangles) {
   // §6e: X = Y = 1 → 0.199825; a = 1, b = 1.5, c = 0.5 → 0.475576.
-  struct Case { double a, b, c, expected; };
+  struct Case {
+    double a, b, c, expected;
+  };
   for (const Case& k : {Case{1, 1, 1, 0.199825}, Case{1, 1.5, 0.5, 0.475576}}) {
     const std::vector<Vec3> top = Rect(0, 0, k.a, k.b, k.c);
     const double f = AreaIntegral(120, [&](double s, double t, double* w) {

@@ -1,5 +1,5 @@
 // The whole solver on enclosures with known answers (ALGORITHMS.md §6g–h, §7).
-#include "radiosity/solver.h"
+#include "transport/solver.h"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -7,9 +7,9 @@
 #include <random>
 
 #include "beams/shaft.h"
-#include "radiosity/mesh.h"
-#include "radiosity/visibility.h"
+#include "mesh/mesh.h"
 #include "test_scenes.h"
+#include "visibility/visibility.h"
 
 namespace beamrad {
 namespace {
@@ -32,8 +32,8 @@ std::unique_ptr<Solved> Solve(Scene scene, double mesh_size, double patch_size, 
   mo.patch_size = patch_size;
   const double eps = RayEpsilon(s->scene);
   s->mesh = BuildMesh(s->scene, mo, eps);
-  s->visibility = brute_force ? MakeBruteForceVisibility(s->scene, eps)
-                              : MakeEmbreeVisibility(s->scene, eps);
+  s->visibility =
+      brute_force ? MakeBruteForceVisibility(s->scene, eps) : MakeEmbreeVisibility(s->scene, eps);
   SolverOptions so;
   so.converge = converge;
   so.seed = seed;
@@ -58,7 +58,8 @@ TEST(Solver, WhiteFurnace) {
   double worst = 0;
   for (uint32_t v = 0; v < s->mesh.vertices.size(); ++v)
     worst = std::max(worst, std::fabs(s->solver->VertexRadiosity(v).y / expected - 1));
-  EXPECT_LT(worst, 0.005) << "largest relative error over " << s->mesh.vertices.size() << " vertices";
+  EXPECT_LT(worst, 0.005) << "largest relative error over " << s->mesh.vertices.size()
+                          << " vertices";
 }
 
 TEST(Solver, EnergyBookkeepingCloses) {

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "radiosity/scene.h"
+#include "scene/scene.h"
 
 namespace beamrad::testing {
 

@@ -12,7 +12,7 @@
 //     at the same sampling (measured 0.07 % at 96 × 96; 0.02 % at 256 × 256 with
 //     bench/compare_images.py), below 1 % with the default 4× penumbra samples (measured 0.3 %,
 //     the penumbrae's noise); the picture does not depend on the thread count.
-#include "radiosity/render.h"
+#include "display/render.h"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
@@ -23,9 +23,9 @@
 #include <vector>
 
 #include "../physics/test_scenes.h"
-#include "radiosity/error.h"
-#include "radiosity/scene_io.h"
-#include "radiosity/solve_job.h"
+#include "io/scene_io.h"
+#include "pipeline/solve_job.h"
+#include "util/error.h"
 
 namespace beamrad {
 namespace {

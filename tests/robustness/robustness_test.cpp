@@ -20,10 +20,10 @@
 #include <vector>
 
 #include "../physics/test_scenes.h"
-#include "radiosity/culling.h"
-#include "radiosity/mesh.h"
-#include "radiosity/solver.h"
-#include "radiosity/visibility.h"
+#include "culling/culling.h"
+#include "mesh/mesh.h"
+#include "transport/solver.h"
+#include "visibility/visibility.h"
 
 namespace beamrad {
 namespace {
@@ -48,7 +48,8 @@ Solved Solve(const Scene& scene, CullMode mode, double mesh_size, double patch_s
   const std::unique_ptr<Visibility> visibility = MakeEmbreeVisibility(scene, eps);
   CullOptions co;
   co.ray_epsilon = eps;
-  const std::unique_ptr<ShotCuller> culler = MakeShotCuller(mode, scene, s.mesh, co, visibility.get());
+  const std::unique_ptr<ShotCuller> culler =
+      MakeShotCuller(mode, scene, s.mesh, co, visibility.get());
   SolverOptions so;
   so.converge = converge;
   so.max_shots = max_shots;
@@ -56,7 +57,8 @@ Solved Solve(const Scene& scene, CullMode mode, double mesh_size, double patch_s
   ProgressiveSolver solver(scene, s.mesh, *visibility, so);
   solver.SetCuller(culler.get());
   solver.Run([](const ProgressiveSolver&) {});
-  for (uint32_t v = 0; v < s.mesh.vertices.size(); ++v) s.radiosity.push_back(solver.VertexRadiosity(v));
+  for (uint32_t v = 0; v < s.mesh.vertices.size(); ++v)
+    s.radiosity.push_back(solver.VertexRadiosity(v));
   s.direct = solver.DirectIrradiance();
   s.indirect = solver.IndirectIrradiance();
   for (uint32_t p = 0; p < s.mesh.patches.size(); ++p) s.unshot.push_back(solver.PatchUnshot(p));
@@ -74,8 +76,8 @@ bool Sound(const Vec3& v) {
 std::string Where(const Scene& scene, const Solved& s, uint32_t v) {
   const MeshVertex& mv = s.mesh.vertices[v];
   const Vec3& p = mv.position;
-  return "vertex " + std::to_string(v) + " (" + std::to_string(p.x) + ", " + std::to_string(p.y) + ", " +
-         std::to_string(p.z) + ") on " + scene.surfaces[mv.surface].name;
+  return "vertex " + std::to_string(v) + " (" + std::to_string(p.x) + ", " + std::to_string(p.y) +
+         ", " + std::to_string(p.z) + ") on " + scene.surfaces[mv.surface].name;
 }
 
 /// What the energy bookkeeping may show besides closing exactly.
@@ -91,8 +93,8 @@ void ExpectSound(const Scene& scene, const Solved& s, Energy energy) {
   for (uint32_t v = 0; v < s.mesh.vertices.size(); ++v) {
     if (Sound(s.radiosity[v]) && Sound(s.direct[v]) && Sound(s.indirect[v])) continue;
     if (++bad <= 5)
-      ADD_FAILURE() << Where(scene, s, v) << ": B " << s.radiosity[v].x << ", direct " << s.direct[v].x
-                    << ", indirect " << s.indirect[v].x;
+      ADD_FAILURE() << Where(scene, s, v) << ": B " << s.radiosity[v].x << ", direct "
+                    << s.direct[v].x << ", indirect " << s.indirect[v].x;
   }
   EXPECT_EQ(bad, 0) << "unsound vertices out of " << s.mesh.vertices.size();
   for (uint32_t p = 0; p < s.unshot.size(); ++p) EXPECT_TRUE(Sound(s.unshot[p])) << "patch " << p;
@@ -116,7 +118,8 @@ void ExpectSound(const Scene& scene, const Solved& s, Energy energy) {
 }
 
 /// Solves with --cull none and --cull beams, checks both and that they agree.
-std::pair<Solved, Solved> SolveBoth(const Scene& scene, double mesh_size, double patch_size, Energy energy) {
+std::pair<Solved, Solved> SolveBoth(const Scene& scene, double mesh_size, double patch_size,
+                                    Energy energy) {
   Solved none = Solve(scene, CullMode::kNone, mesh_size, patch_size);
   Solved beams = Solve(scene, CullMode::kBeams, mesh_size, patch_size);
   {
@@ -245,7 +248,8 @@ TEST(Robustness, SliverFaces) {
   const double w = 1e-5;
   b.AddRect(0, 1.0, Vec3(1, 1, 0), Vec3(1, 2.5, w), +1, wall, "fin lying");
   b.AddRect(1, 1.0, Vec3(2.5, 1, 0), Vec3(2.5 + w, 1, 1.5), -1, wall, "fin standing");
-  b.AddPolygon({Vec3(0.5, 3, 1), Vec3(2.5, 3, 1), Vec3(1.5, 3, 1 + w)}, Vec3(0, -1, 0), wall, "needle");
+  b.AddPolygon({Vec3(0.5, 3, 1), Vec3(2.5, 3, 1), Vec3(1.5, 3, 1 + w)}, Vec3(0, -1, 0), wall,
+               "needle");
   b.AddRect(2, 2.49, Vec3(1.5, 1, 0), Vec3(2.5, 2, 0), -1, light, "light");
   b.AddRect(2, 2.49, Vec3(3, 1, 0), Vec3(3 + w, 2.5, 0), -1, strip, "strip light");
   const Scene& scene = b.scene();
@@ -288,7 +292,8 @@ TEST(Robustness, VerticesOnOccluderAndEmitterPlanes) {
     for (uint32_t v = 0; v < s->mesh.vertices.size(); ++v) {
       const Vec3& p = s->mesh.vertices[v].position;
       // Floor points under the table's middle: every segment to the light crosses the table.
-      if (!OnSurface(scene, *s, v, "floor") || std::fabs(p.x - 2) > 0.5 || std::fabs(p.y - 1.5) > 0.5)
+      if (!OnSurface(scene, *s, v, "floor") || std::fabs(p.x - 2) > 0.5 ||
+          std::fabs(p.y - 1.5) > 0.5)
         continue;
       ++umbra;
       EXPECT_EQ(s->direct[v].y, 0) << Where(scene, *s, v) << ": direct light through the table";
@@ -317,7 +322,8 @@ Scene LightInClosedBox(bool thick_walls) {
   const uint32_t white = b.AddMaterial("white", Vec3(0.7));
   const uint32_t light = b.AddMaterial("light", Vec3(0.0), Vec3(50.0));
   b.AddBox(Vec3(0, 0, 0), Vec3(1, 1, 1), /*inward=*/true, white, "box inside");
-  if (thick_walls) b.AddBox(Vec3(-0.1, -0.1, -0.1), Vec3(1.1, 1.1, 1.1), /*inward=*/false, white, "box outside");
+  if (thick_walls)
+    b.AddBox(Vec3(-0.1, -0.1, -0.1), Vec3(1.1, 1.1, 1.1), /*inward=*/false, white, "box outside");
   // A luminaire under the lid, 1 cm from the east wall, facing down; a second one standing on
   // the floor against the south wall, facing north (its rays graze the box's edges).
   b.AddRect(2, 0.98, Vec3(0.5, 0.3, 0), Vec3(0.99, 0.7, 0), -1, light, "light");
@@ -336,8 +342,8 @@ void ExpectDarkOutside(const Scene& scene, const Solved& s) {
     ++outside;
     if (s.direct[v] == Vec3(0.0) && s.indirect[v] == Vec3(0.0)) continue;
     if (++lit <= 5)
-      ADD_FAILURE() << Where(scene, s, v) << ": light through a closed wall, direct " << s.direct[v].y
-                    << ", indirect " << s.indirect[v].y;
+      ADD_FAILURE() << Where(scene, s, v) << ": light through a closed wall, direct "
+                    << s.direct[v].y << ", indirect " << s.indirect[v].y;
   }
   EXPECT_GT(outside, 300);
   EXPECT_EQ(lit, 0) << "vertices outside the box that got light";

@@ -18,9 +18,6 @@
 // The engine runs as a separate process (BEAMRAD_BINARY) at its default
 // settings, exactly as a user runs it; both solves take well under a second.
 #include <gtest/gtest.h>
-
-#include "../common/cli_util.h"
-
 #include <stdlib.h>    // mkdtemp
 #include <sys/wait.h>  // WIFEXITED
 
@@ -34,6 +31,8 @@
 #include <string>
 #include <vector>
 
+#include "../common/cli_util.h"
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -42,12 +41,18 @@ constexpr double kPanelX0 = 1.0, kPanelX1 = 2.2, kPanelY0 = 2.2, kPanelY1 = 2.8,
 
 using V3 = std::array<double, 3>;
 
-V3 Sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double Dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+V3 Sub(const V3& a, const V3& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+double Dot(const V3& a, const V3& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 V3 Cross(const V3& a, const V3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
-double Norm(const V3& a) { return std::sqrt(Dot(a, a)); }
+double Norm(const V3& a) {
+  return std::sqrt(Dot(a, a));
+}
 
 struct SensorSpec {
   V3 p, n;
@@ -58,7 +63,8 @@ std::vector<SensorSpec> Sensors() {
   std::vector<SensorSpec> s;
   for (double x : {0.5, 1.5, 2.5, 3.5, 4.5})
     for (double y : {0.5, 1.5, 2.5, 3.5}) s.push_back({{x, y, 0.0}, {0, 0, 1}});
-  for (auto xy : std::vector<std::array<double, 2>>{{1.6, 2.5}, {1.0, 1.0}, {2.5, 2.0}, {3.8, 1.2}, {4.2, 3.3}})
+  for (auto xy : std::vector<std::array<double, 2>>{
+           {1.6, 2.5}, {1.0, 1.0}, {2.5, 2.0}, {3.8, 1.2}, {4.2, 3.3}})
     s.push_back({{xy[0], xy[1], 0.8}, {0, 0, 1}});
   s.push_back({{0.0, 2.5, 1.0}, {1, 0, 0}});
   s.push_back({{0.0, 2.5, 2.0}, {1, 0, 0}});
@@ -85,17 +91,21 @@ double PanelFactorParallel(const V3& p) {
   const double c = kPanelZ - p[2];
   auto g = [c](double dx, double dy) {
     if (dx == 0 || dy == 0) return 0.0;
-    return std::copysign(1.0, dx) * std::copysign(1.0, dy) * HowellB3(std::fabs(dx), std::fabs(dy), c);
+    return std::copysign(1.0, dx) * std::copysign(1.0, dy) *
+           HowellB3(std::fabs(dx), std::fabs(dy), c);
   };
-  const double x1 = kPanelX0 - p[0], x2 = kPanelX1 - p[0], y1 = kPanelY0 - p[1], y2 = kPanelY1 - p[1];
+  const double x1 = kPanelX0 - p[0], x2 = kPanelX1 - p[0], y1 = kPanelY0 - p[1],
+               y2 = kPanelY1 - p[1];
   return g(x2, y2) - g(x1, y2) - g(x2, y1) + g(x1, y1);
 }
 
 // Lambert's formula (§6a); the whole panel lies in front of every sensor here
 // (checked), so no clipping is needed.
 double PanelFactorLambert(const V3& p, const V3& n) {
-  const std::vector<V3> panel = {{kPanelX0, kPanelY0, kPanelZ}, {kPanelX0, kPanelY1, kPanelZ},
-                                 {kPanelX1, kPanelY1, kPanelZ}, {kPanelX1, kPanelY0, kPanelZ}};
+  const std::vector<V3> panel = {{kPanelX0, kPanelY0, kPanelZ},
+                                 {kPanelX0, kPanelY1, kPanelZ},
+                                 {kPanelX1, kPanelY1, kPanelZ},
+                                 {kPanelX1, kPanelY0, kPanelZ}};
   double sum = 0;
   for (size_t i = 0; i < panel.size(); ++i) {
     const V3 d0 = Sub(panel[i], p), d1 = Sub(panel[(i + 1) % panel.size()], p);
@@ -138,31 +148,35 @@ void WriteRoom(const ScratchDir& dir, bool black) {
   quad("wall", {{0, 4, 0}, {5, 4, 0}, {5, 4, 3}, {0, 4, 3}});
   quad("wall", {{0, 0, 0}, {0, 4, 0}, {0, 4, 3}, {0, 0, 3}});
   quad("wall", {{5, 0, 0}, {5, 0, 3}, {5, 4, 3}, {5, 4, 0}});
-  quad("panel", {{kPanelX0, kPanelY0, kPanelZ}, {kPanelX0, kPanelY1, kPanelZ},
-                 {kPanelX1, kPanelY1, kPanelZ}, {kPanelX1, kPanelY0, kPanelZ}});
+  quad("panel", {{kPanelX0, kPanelY0, kPanelZ},
+                 {kPanelX0, kPanelY1, kPanelZ},
+                 {kPanelX1, kPanelY1, kPanelZ},
+                 {kPanelX1, kPanelY0, kPanelZ}});
   std::ofstream csv(dir.File("sensors.csv"));
   csv << "x,y,z,nx,ny,nz\n";
   for (const SensorSpec& s : Sensors())
-    csv << s.p[0] << ',' << s.p[1] << ',' << s.p[2] << ',' << s.n[0] << ',' << s.n[1] << ',' << s.n[2] << "\n";
+    csv << s.p[0] << ',' << s.p[1] << ',' << s.p[2] << ',' << s.n[0] << ',' << s.n[1] << ','
+        << s.n[2] << "\n";
 }
 
 // Runs `beamrad solve` at its default settings; returns E_r, E_g, E_b per sensor.
 std::vector<V3> Solve(const ScratchDir& dir) {
-  const std::string command = std::string("\"") + BEAMRAD_BINARY + "\" solve \"" + dir.File("room.obj") +
-                              "\" --sensors \"" + dir.File("sensors.csv") + "\" --sensors-out \"" +
-                              dir.File("out.csv") + "\" --stats \"" + dir.File("stats.json") + "\" -q";
+  const std::string command = std::string("\"") + BEAMRAD_BINARY + "\" solve \"" +
+                              dir.File("room.obj") + "\" --sensors \"" + dir.File("sensors.csv") +
+                              "\" --sensors-out \"" + dir.File("out.csv") + "\" --stats \"" +
+                              dir.File("stats.json") + "\" -q";
   const int status = std::system(command.c_str());
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << command << " -> status " << status;
   std::vector<V3> e;
-  for (const auto& v : beamrad::testing::ReadNumericCsv(dir.File("out.csv"),
-                                                        "x,y,z,nx,ny,nz,E_r,E_g,E_b,illuminance_lux", 10))
+  for (const auto& v : beamrad::testing::ReadNumericCsv(
+           dir.File("out.csv"), "x,y,z,nx,ny,nz,E_r,E_g,E_b,illuminance_lux", 10))
     e.push_back({v[6], v[7], v[8]});
   return e;
 }
 
 TEST(ValidationRoom, ClosedFormsAreSane) {
   EXPECT_NEAR(HowellB3(1, 1, 1), 0.138532, 1e-6);  // ALGORITHMS.md §6b
-  for (const SensorSpec& s : Sensors()) {  // the two closed forms agree where both apply
+  for (const SensorSpec& s : Sensors()) {          // the two closed forms agree where both apply
     if (s.n[2] == 1) {
       EXPECT_NEAR(PanelFactorParallel(s.p), PanelFactorLambert(s.p, s.n), 1e-12);
     }
@@ -178,8 +192,9 @@ TEST(ValidationRoom, BlackRoomIrradianceIsTheClosedFormDirect) {
   for (size_t i = 0; i < sensors.size(); ++i) {
     const double ref = DirectIrradiance(sensors[i]);
     for (int c = 0; c < 3; ++c)
-      EXPECT_NEAR(e[i][c], ref, 0.01 * ref) << "sensor " << i << " at (" << sensors[i].p[0] << ", "
-                                            << sensors[i].p[1] << ", " << sensors[i].p[2] << ") channel " << c;
+      EXPECT_NEAR(e[i][c], ref, 0.01 * ref)
+          << "sensor " << i << " at (" << sensors[i].p[0] << ", " << sensors[i].p[1] << ", "
+          << sensors[i].p[2] << ") channel " << c;
   }
 }
 

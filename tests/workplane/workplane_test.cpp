@@ -9,10 +9,6 @@
 // B-3 superposed over four corner rectangles (written here, independent of the
 // engine's form factors); lux = 179 · E for grey light.
 #include <gtest/gtest.h>
-
-#include "../common/cli_util.h"
-#include <nlohmann/json.hpp>
-
 #include <stdlib.h>    // mkdtemp
 #include <sys/wait.h>  // WIFEXITED
 
@@ -21,11 +17,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "../common/cli_util.h"
 
 #define STB_IMAGE_STATIC
 #define STB_IMAGE_IMPLEMENTATION
@@ -41,10 +40,10 @@
 #pragma GCC diagnostic pop
 #endif
 
-#include "radiosity/error.h"
-#include "radiosity/falsecolor.h"
-#include "radiosity/scene_io.h"
-#include "radiosity/workplane.h"
+#include "io/scene_io.h"
+#include "measure/falsecolor.h"
+#include "measure/workplane.h"
+#include "util/error.h"
 
 namespace {
 
@@ -68,7 +67,8 @@ double DirectLux(double x, double y, double z) {
   const double c = kPanelZ - z;
   auto g = [c](double dx, double dy) {
     if (dx == 0 || dy == 0) return 0.0;
-    return std::copysign(1.0, dx) * std::copysign(1.0, dy) * HowellB3(std::fabs(dx), std::fabs(dy), c);
+    return std::copysign(1.0, dx) * std::copysign(1.0, dy) *
+           HowellB3(std::fabs(dx), std::fabs(dy), c);
   };
   const double x1 = kPanelX0 - x, x2 = kPanelX1 - x, y1 = kPanelY0 - y, y2 = kPanelY1 - y;
   const double f = g(x2, y2) - g(x1, y2) - g(x2, y1) + g(x1, y1);
@@ -103,10 +103,12 @@ void WriteRoom(const ScratchDir& dir, bool black) {
   quad("walls", "wall", {{0, 4, 0}, {5, 4, 0}, {5, 4, 3}, {0, 4, 3}});
   quad("walls", "wall", {{0, 0, 0}, {0, 4, 0}, {0, 4, 3}, {0, 0, 3}});
   quad("walls", "wall", {{5, 0, 0}, {5, 0, 3}, {5, 4, 3}, {5, 4, 0}});
-  quad("panel", "panel", {{kPanelX0, kPanelY0, kPanelZ}, {kPanelX0, kPanelY1, kPanelZ},
-                          {kPanelX1, kPanelY1, kPanelZ}, {kPanelX1, kPanelY0, kPanelZ}});
+  quad("panel", "panel",
+       {{kPanelX0, kPanelY0, kPanelZ},
+        {kPanelX0, kPanelY1, kPanelZ},
+        {kPanelX1, kPanelY1, kPanelZ},
+        {kPanelX1, kPanelY0, kPanelZ}});
 }
-
 
 using Result = beamrad::testing::CommandResult;
 
@@ -156,7 +158,9 @@ std::vector<GridPoint> ReadWorkplaneCsv(const std::string& path) {
   return points;
 }
 
-bool HaveXvfbRun() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
+bool HaveXvfbRun() {
+  return std::system("command -v xvfb-run >/dev/null 2>&1") == 0;
+}
 
 // ---------------------------------------------------------------------------
 
@@ -189,7 +193,8 @@ TEST(Workplane, GridFollowsTheSpacingRuleInsetByHalfASpacing) {
   WriteRoom(dir, /*black=*/true);
   const beamrad::Scene scene = beamrad::LoadScene(dir.File("room.obj"));
   // d = 5 m: p = 0.6155 m; ⌈5/p⌉ = 9 by ⌈4/p⌉ = 7 points, spaced 5/9 and 4/7 m.
-  std::vector<beamrad::WorkplaneGrid> grids = beamrad::BuildWorkplaneGrids(scene, "room.obj", 0.8, 0);
+  std::vector<beamrad::WorkplaneGrid> grids =
+      beamrad::BuildWorkplaneGrids(scene, "room.obj", 0.8, 0);
   ASSERT_EQ(grids.size(), 1u);
   const beamrad::WorkplaneGrid& g = grids[0];
   EXPECT_EQ(g.name, "floor");
@@ -226,11 +231,11 @@ TEST(Workplane, FloorRuleSkipsFurnitureAndPanelsButKeepsStoreys) {
   // down); the upper storey's floor at 3.0 m.
   ScratchDir dir;
   std::ofstream obj(dir.File("storeys.obj"));
-  obj << "v 0 0 0\nv 10 0 0\nv 10 10 0\nv 0 10 0\n"            // 1-4 ground floor, up
-         "v 2 2 0.75\nv 4 2 0.75\nv 4 3 0.75\nv 2 3 0.75\n"    // 5-8 desk top, up
-         "v 5 5 2.5\nv 7 5 2.5\nv 7 7 2.5\nv 5 7 2.5\n"        // 9-12 panel top, up
-         "v 0 0 2.8\nv 0 10 2.8\nv 10 10 2.8\nv 10 0 2.8\n"    // 13-16 ceiling, down
-         "v 0 0 3\nv 10 0 3\nv 10 10 3\nv 0 10 3\n"            // 17-20 upper floor, up
+  obj << "v 0 0 0\nv 10 0 0\nv 10 10 0\nv 0 10 0\n"          // 1-4 ground floor, up
+         "v 2 2 0.75\nv 4 2 0.75\nv 4 3 0.75\nv 2 3 0.75\n"  // 5-8 desk top, up
+         "v 5 5 2.5\nv 7 5 2.5\nv 7 7 2.5\nv 5 7 2.5\n"      // 9-12 panel top, up
+         "v 0 0 2.8\nv 0 10 2.8\nv 10 10 2.8\nv 10 0 2.8\n"  // 13-16 ceiling, down
+         "v 0 0 3\nv 10 0 3\nv 10 10 3\nv 0 10 3\n"          // 17-20 upper floor, up
          "g ground\nf 1 2 3 4\ng desk\nf 5 6 7 8\ng panel\nf 9 10 11 12\n"
          "g ceiling\nf 13 14 15 16\ng upper\nf 17 18 19 20\n";
   obj.close();
@@ -245,12 +250,14 @@ TEST(Workplane, FloorRuleSkipsFurnitureAndPanelsButKeepsStoreys) {
 }
 
 TEST(Workplane, BundledOfficeFloorsAreItsFloorFaces) {
-  const beamrad::Scene scene = beamrad::LoadScene(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/office.obj");
+  const beamrad::Scene scene =
+      beamrad::LoadScene(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/office.obj");
   const std::vector<uint32_t> floors = beamrad::FindFloors(scene, 0.8);
   ASSERT_GE(floors.size(), 2u);
   for (uint32_t s : floors) {
     const beamrad::Surface& surface = scene.surfaces[s];
-    EXPECT_EQ(scene.materials[surface.material].name, "floor") << surface.name << " " << surface.source;
+    EXPECT_EQ(scene.materials[surface.material].name, "floor")
+        << surface.name << " " << surface.source;
   }
   size_t floor_faces = 0;
   for (const beamrad::Surface& surface : scene.surfaces)
@@ -278,9 +285,10 @@ TEST(Workplane, FalseColourScaleAndMap) {
 TEST(Workplane, BlackRoomGridIsTheClosedFormDirectWithItsStatistics) {
   ScratchDir dir;
   WriteRoom(dir, /*black=*/true);
-  const Result r = RunBeamrad(dir, "solve \"" + dir.File("room.obj") + "\" -q --workplane 0.8 --workplane-out \"" +
-                                dir.File("grid.csv") + "\" --falsecolor \"" + dir.File("plan.png") +
-                                "\" --stats \"" + dir.File("stats.json") + "\"");
+  const Result r = RunBeamrad(
+      dir, "solve \"" + dir.File("room.obj") + "\" -q --workplane 0.8 --workplane-out \"" +
+               dir.File("grid.csv") + "\" --falsecolor \"" + dir.File("plan.png") +
+               "\" --stats \"" + dir.File("stats.json") + "\"");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<GridPoint> points = ReadWorkplaneCsv(dir.File("grid.csv"));
   ASSERT_EQ(points.size(), 63u);
@@ -328,18 +336,20 @@ TEST(Workplane, BlackRoomGridIsTheClosedFormDirectWithItsStatistics) {
 TEST(Workplane, GivenSpacingAndFloorFalsecolorWithoutWorkplane) {
   ScratchDir dir;
   WriteRoom(dir, /*black=*/false);
-  Result r = RunBeamrad(dir, "solve \"" + dir.File("room.obj") + "\" -q --workplane 0.85,0.5 --stats \"" +
-                          dir.File("stats.json") + "\" --workplane-out \"" + dir.File("grid.csv") + "\"");
+  Result r = RunBeamrad(dir, "solve \"" + dir.File("room.obj") +
+                                 "\" -q --workplane 0.85,0.5 --stats \"" + dir.File("stats.json") +
+                                 "\" --workplane-out \"" + dir.File("grid.csv") + "\"");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json stats = nlohmann::json::parse(Slurp(dir.File("stats.json")));
   EXPECT_EQ(stats["workplanes"][0]["points"], 80);
   EXPECT_EQ(stats["workplanes"][0]["spacing_m"], 0.5);
   const std::vector<GridPoint> points = ReadWorkplaneCsv(dir.File("grid.csv"));
   ASSERT_EQ(points.size(), 80u);
-  for (const GridPoint& p : points) EXPECT_GT(p.lux, DirectLux(p.x, p.y, p.z)) << "interreflection adds";
+  for (const GridPoint& p : points)
+    EXPECT_GT(p.lux, DirectLux(p.x, p.y, p.z)) << "interreflection adds";
 
-  r = RunBeamrad(dir, "solve \"" + dir.File("room.obj") + "\" -q --falsecolor \"" + dir.File("floor.png") +
-                   "\" --stats \"" + dir.File("stats2.json") + "\"");
+  r = RunBeamrad(dir, "solve \"" + dir.File("room.obj") + "\" -q --falsecolor \"" +
+                          dir.File("floor.png") + "\" --stats \"" + dir.File("stats2.json") + "\"");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Png png = ReadPng(dir.File("floor.png"));
   EXPECT_EQ(png.width, beamrad::kFalsecolorWidth);
@@ -351,7 +361,8 @@ TEST(Workplane, GivenSpacingAndFloorFalsecolorWithoutWorkplane) {
 TEST(Workplane, BadOptionsAreUsageErrorsAndWriteNothing) {
   ScratchDir dir;
   WriteRoom(dir, /*black=*/true);
-  const std::string room = "solve \"" + dir.File("room.obj") + "\" -q --stats \"" + dir.File("s.json") + "\" ";
+  const std::string room =
+      "solve \"" + dir.File("room.obj") + "\" -q --stats \"" + dir.File("s.json") + "\" ";
   EXPECT_EQ(RunBeamrad(dir, room + "--workplane -1").exit_code, 2);
   EXPECT_EQ(RunBeamrad(dir, room + "--workplane 0.8,0").exit_code, 2);
   EXPECT_EQ(RunBeamrad(dir, room + "--workplane abc").exit_code, 2);
@@ -370,8 +381,9 @@ class View : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new ScratchDir;
     WriteRoom(*dir_, /*black=*/false);
-    const Result r = RunBeamrad(*dir_, "solve \"" + dir_->File("room.obj") + "\" -q --mesh-size 0.5 -o \"" +
-                                    dir_->File("room.vtp") + "\"");
+    const Result r =
+        RunBeamrad(*dir_, "solve \"" + dir_->File("room.obj") + "\" -q --mesh-size 0.5 -o \"" +
+                              dir_->File("room.vtp") + "\"");
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   static void TearDownTestSuite() {
@@ -385,7 +397,8 @@ ScratchDir* View::dir_ = nullptr;
 TEST_F(View, RendersColoursAndIlluminanceUnderXvfb) {
   if (!HaveXvfbRun()) GTEST_SKIP() << "xvfb-run is not installed (Debian package xvfb)";
   const std::string vtp = "\"" + dir_->File("room.vtp") + "\"";
-  Result r = RunBeamrad(*dir_, "view " + vtp + " -o \"" + dir_->File("colors.png") + "\" --size 320x240",
+  Result r =
+      RunBeamrad(*dir_, "view " + vtp + " -o \"" + dir_->File("colors.png") + "\" --size 320x240",
                  "xvfb-run -a ");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   Png png = ReadPng(dir_->File("colors.png"));
@@ -393,9 +406,10 @@ TEST_F(View, RendersColoursAndIlluminanceUnderXvfb) {
   EXPECT_EQ(png.height, 240);
   EXPECT_GT(png.DistinctColours(), 8u);
 
-  r = RunBeamrad(*dir_, "view " + vtp + " -o \"" + dir_->File("lux.png") +
+  r = RunBeamrad(*dir_,
+                 "view " + vtp + " -o \"" + dir_->File("lux.png") +
                      "\" --array illuminance_lux --size 400x300 --camera 4.5,0.5,2.5,2.5,2,0.8",
-          "xvfb-run -a ");
+                 "xvfb-run -a ");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   png = ReadPng(dir_->File("lux.png"));
   EXPECT_EQ(png.width, 400);
@@ -404,8 +418,9 @@ TEST_F(View, RendersColoursAndIlluminanceUnderXvfb) {
 }
 
 TEST_F(View, WithoutADisplayExitsOneAndExplains) {
-  const Result r = RunBeamrad(*dir_, "view \"" + dir_->File("room.vtp") + "\" -o \"" + dir_->File("none.png") + "\"",
-                       "env -u DISPLAY ");
+  const Result r = RunBeamrad(
+      *dir_, "view \"" + dir_->File("room.vtp") + "\" -o \"" + dir_->File("none.png") + "\"",
+      "env -u DISPLAY ");
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("DISPLAY"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("xvfb-run -a beamrad view"), std::string::npos) << r.err;
@@ -423,7 +438,8 @@ TEST_F(View, BadArgumentsAreReported) {
   const Result missing = RunBeamrad(*dir_, "view \"" + dir_->File("nope.vtp") + "\"" + out);
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("nope.vtp"), std::string::npos) << missing.err;
-  const Result array = RunBeamrad(*dir_, "view " + vtp + out + " --array no_such_array", "env -u DISPLAY ");
+  const Result array =
+      RunBeamrad(*dir_, "view " + vtp + out + " --array no_such_array", "env -u DISPLAY ");
   EXPECT_EQ(array.exit_code, 1);
   EXPECT_NE(array.err.find("no_such_array"), std::string::npos) << array.err;
   EXPECT_NE(array.err.find("illuminance_lux"), std::string::npos) << array.err;

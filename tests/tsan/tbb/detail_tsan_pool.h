@@ -4,9 +4,9 @@
 #pragma once
 
 #include <algorithm>
-#include <cstdint>
 #include <condition_variable>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <mutex>
 #include <thread>
@@ -16,7 +16,9 @@ namespace tbb {
 namespace tsan_detail {
 
 // At least 2, so that there is something to race even on one core.
-inline int HardwareThreads() { return int(std::max(2u, std::thread::hardware_concurrency())); }
+inline int HardwareThreads() {
+  return int(std::max(2u, std::thread::hardware_concurrency()));
+}
 
 // global_control's stack of max_allowed_parallelism values (the smallest wins).
 struct Limits {

@@ -5,6 +5,8 @@
 
 namespace tbb {
 namespace info {
-inline int default_concurrency() { return tsan_detail::HardwareThreads(); }
+inline int default_concurrency() {
+  return tsan_detail::HardwareThreads();
+}
 }  // namespace info
 }  // namespace tbb

@@ -1,0 +1,233 @@
+#include "culling/beam_culler.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "beams/occluders.h"
+#include "beams/polytope.h"
+#include "beams/umbra.h"
+#include "beams/voxel_grid.h"
+
+namespace beamrad {
+namespace {
+
+// Below this many receiver vertices a shot's umbrae are walked on one thread.
+constexpr size_t kParallelWalkVertices = 8192;
+
+// Payoff model of the adaptive umbra count, calibrated with `beamrad bench`
+// on 2 threads (docs/BENCHMARKS.md; only the ratios matter): a culled vertex
+// that the solver would not have rejected anyway saves its form factor and
+// ≥ 4 shadow rays, about 0.5 µs of wall time; ranking, building and walking
+// one umbra costs about 8 µs plus 20 ns a voxel and 10 ns a point test. Break
+// even is thus near 16 useful vertices an umbra: one furnished room gets ~12
+// (beams switch themselves nearly off), a floor of rooms ~450.
+constexpr double kSavedNsPerCulledVertex = 500;
+constexpr double kNsPerVoxel = 20, kNsPerPointTest = 10, kNsPerUmbra = 8000;
+
+class BeamCuller final : public ShotCuller {
+ public:
+  BeamCuller(const Scene& scene, const Mesh& mesh, const CullOptions& options)
+      : scene_(scene), mesh_(mesh), options_(options) {
+    plane_epsilon_ = SceneEpsilon(scene);
+    inside_epsilon_ = std::max(options.ray_epsilon, plane_epsilon_);
+    // Occluders: convex pieces of the modelling polygons (§3.4), then coplanar
+    // neighbours whose union is convex merged into one (wall panels that meet
+    // edge to edge, the triangles of a concave polygon).
+    std::vector<OccluderCandidate> pieces;
+    std::vector<uint32_t> piece_surface;
+    for (uint32_t s = 0; s < scene.surfaces.size(); ++s) {
+      const Surface& surface = scene.surfaces[s];
+      auto add = [&](std::vector<Vec3> vertices) {
+        OccluderCandidate c;
+        c.id = uint32_t(pieces.size());
+        c.area = PolygonArea(vertices);
+        c.normal = surface.normal;
+        c.vertices = std::move(vertices);
+        if (c.area > 0) {
+          pieces.push_back(std::move(c));
+          piece_surface.push_back(s);
+        }
+      };
+      if (surface.convex) {
+        add(surface.polygon);
+      } else {
+        for (const auto& t : surface.triangles)
+          add({surface.polygon[t[0]], surface.polygon[t[1]], surface.polygon[t[2]]});
+      }
+    }
+    std::vector<std::vector<uint32_t>> groups;
+    candidates_ = MergeCoplanarNeighbours(pieces, SceneEpsilon(scene), &groups);
+    candidate_surfaces_.resize(candidates_.size());
+    for (size_t c = 0; c < candidates_.size(); ++c)
+      for (uint32_t piece : groups[c]) candidate_surfaces_[c].push_back(piece_surface[piece]);
+    merged_pieces_ = pieces.size() - candidates_.size();
+    // Receivers: the vertices' ray origins, where the rays start.
+    AABB box = scene.Bounds();
+    for (const MeshVertex& v : mesh.vertices) box.Extend(v.ray_origin);
+    const Vec3 pad(std::max(1e-6, 1e-6 * box.Diagonal()));
+    grid_ = VoxelGrid(AABB{box.lo - pad, box.hi + pad});
+    for (uint32_t v = 0; v < mesh.vertices.size(); ++v) {
+      AABB point;
+      point.Extend(mesh.vertices[v].ray_origin);
+      grid_.Add(v, point);
+    }
+    grid_.Build(options.grid);
+    vertex_count_ = mesh.vertices.size();
+    hidden_stamp_ = std::make_unique<std::atomic<uint64_t>[]>(vertex_count_);
+    for (size_t v = 0; v < vertex_count_; ++v) hidden_stamp_[v].store(0, std::memory_order_relaxed);
+  }
+
+  void BeginShot(uint32_t shooter_patch, uint64_t shot) override {
+    const auto start = std::chrono::steady_clock::now();
+    stamp_ = shot + 1;
+    const Patch& shooter = mesh_.patches[shooter_patch];
+    const uint32_t shooter_surface = shooter.surface;
+
+    // Adaptive count (deterministic: it depends on counts only). In scenes
+    // where the umbrae hide little (one open room) they cost more than the
+    // rays they save, so the count falls towards 1; in a building it stays
+    // at --occluders.
+    const int budget = std::max(1, std::min(options_.occluders, active_occluders_));
+    OccluderRankOptions rank;
+    rank.k = size_t(budget) * 2 + 4;  // spares for the ones skipped below
+    rank.eps = plane_epsilon_;
+    const std::vector<RankedOccluder> ranked = RankOccluders(shooter.polygon, candidates_, rank);
+    // Choose the umbrae serially (deterministic), walk them in parallel.
+    umbrae_.clear();
+    for (const RankedOccluder& r : ranked) {
+      if (int(umbrae_.size()) >= budget) break;
+      const OccluderCandidate& occluder = candidates_[r.index];
+      const std::vector<uint32_t>& surfaces = candidate_surfaces_[r.index];
+      if (std::find(surfaces.begin(), surfaces.end(), shooter_surface) != surfaces.end()) continue;
+      // Keep the occluder well clear of the shooter so that the crossing point
+      // of every segment lies outside the rays' shortened end (header note).
+      const Plane plane{occluder.normal, -Dot(occluder.normal, occluder.vertices[0])};
+      bool too_close = false;
+      for (const Vec3& y : shooter.polygon)
+        too_close |= std::fabs(plane.Eval(y)) <= 4 * options_.ray_epsilon;
+      if (too_close) continue;
+      std::optional<ConvexPolytope> umbra =
+          BuildUmbra(shooter.polygon, occluder.vertices, plane_epsilon_);
+      if (umbra) umbrae_.push_back(std::move(*umbra));
+    }
+    const int used = int(umbrae_.size());
+    // The union of the umbrae does not depend on the order of the walks, and
+    // exactly one walk flips a vertex's stamp, so the counts are deterministic.
+    std::atomic<uint64_t> voxels{0}, marked{0}, useful{0}, partial_items{0};
+    auto walk = [&](int u) {
+      const ConvexPolytope& umbra = umbrae_[u];
+      Mailbox& mailbox = mailboxes_.local();
+      mailbox.Resize(vertex_count_);
+      mailbox.NextBeam();
+      uint64_t local_marked = 0, local_useful = 0, local_partial = 0;
+      // The walk classifies voxels with the same margin as the point test, so
+      // a voxel wholly inside holds only points that would pass it.
+      const size_t visited = grid_.ForEachVoxelInPolytope(
+          umbra, inside_epsilon_, [&](uint32_t voxel, bool fully_inside) {
+            if (!fully_inside) local_partial += grid_.Items(voxel).size();
+            for (uint32_t v : grid_.Items(voxel)) {
+              if (hidden_stamp_[v].load(std::memory_order_relaxed) == stamp_ ||
+                  !mailbox.FirstVisit(v))
+                continue;
+              if (fully_inside ||
+                  ContainsPoint(umbra, mesh_.vertices[v].ray_origin, inside_epsilon_)) {
+                if (hidden_stamp_[v].exchange(stamp_, std::memory_order_relaxed) != stamp_) {
+                  ++local_marked;
+                  // Would the solver have cast rays? (Not if the shooter is behind it.)
+                  const MeshVertex& vertex = mesh_.vertices[v];
+                  const Vec3& n = scene_.surfaces[vertex.surface].normal;
+                  bool faces = false;
+                  for (const Vec3& y : shooter.polygon) faces |= Dot(n, y - vertex.ray_origin) > 0;
+                  local_useful += faces && vertex.surface != shooter_surface;
+                }
+              }
+            }
+          });
+      voxels += visited;
+      marked += local_marked;
+      useful += local_useful;
+      partial_items += local_partial;
+    };
+    // Small scenes: the walks are a few microseconds each, less than the cost
+    // of handing them to other threads.
+    if (vertex_count_ >= kParallelWalkVertices) {
+      tbb::parallel_for(0, used, walk);
+    } else {
+      for (int u = 0; u < used; ++u) walk(u);
+    }
+    voxels_visited_ += voxels;
+    marked_ += marked;
+    useful_marked_ += useful;
+    // Exponentially averaged payoff over the recent shots; halve or double.
+    const double saved = kSavedNsPerCulledVertex * double(useful.load());
+    const double cost = kNsPerVoxel * double(voxels.load()) +
+                        kNsPerPointTest * double(partial_items.load()) + kNsPerUmbra * double(used);
+    if (used > 0) {
+      payoff_saved_ = 0.8 * payoff_saved_ + 0.2 * saved;
+      payoff_cost_ = 0.8 * payoff_cost_ + 0.2 * cost;
+      if (payoff_saved_ < payoff_cost_)
+        active_occluders_ = std::max(1, budget / 2);
+      else if (payoff_saved_ > 2 * payoff_cost_)
+        active_occluders_ = std::min(options_.occluders, budget * 2);
+    }
+    active_sum_ += uint64_t(budget);
+    ++shots_;
+    occluders_used_ += uint64_t(used);
+    time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+
+  Verdict Classify(uint32_t vertex) const override {
+    return hidden_stamp_[vertex].load(std::memory_order_relaxed) == stamp_ ? Verdict::kHidden
+                                                                           : Verdict::kUnknown;
+  }
+
+  void AddStatistics(nlohmann::json* stats) const override {
+    (*stats)["time_beams_s"] = time_s_;
+    (*stats)["occluders_used"] = occluders_used_;
+    (*stats)["voxels_visited"] = voxels_visited_;
+    (*stats)["beam_vertices_marked"] = marked_;
+    (*stats)["beam_vertices_marked_useful"] = useful_marked_;
+    (*stats)["occluders_per_shot_mean"] = shots_ ? double(active_sum_) / double(shots_) : 0.0;
+    (*stats)["occluder_candidates"] = candidates_.size();
+    (*stats)["occluder_pieces_merged"] = merged_pieces_;
+    const auto& r = grid_.resolution();
+    (*stats)["grid_resolution"] = nlohmann::json::array({r[0], r[1], r[2]});
+    (*stats)["occluders_per_shot"] = options_.occluders;
+  }
+
+ private:
+  const Scene& scene_;
+  const Mesh& mesh_;
+  CullOptions options_;
+  double plane_epsilon_ = 0, inside_epsilon_ = 0;
+  std::vector<OccluderCandidate> candidates_;
+  std::vector<std::vector<uint32_t>> candidate_surfaces_;  ///< the surfaces a candidate covers
+  size_t merged_pieces_ = 0;
+  VoxelGrid grid_;
+  size_t vertex_count_ = 0;
+  std::vector<ConvexPolytope> umbrae_;                     ///< this shot's beams
+  tbb::enumerable_thread_specific<Mailbox> mailboxes_;     ///< one per worker thread
+  std::unique_ptr<std::atomic<uint64_t>[]> hidden_stamp_;  ///< == stamp_: hidden this shot
+  uint64_t stamp_ = 0;
+  uint64_t occluders_used_ = 0, voxels_visited_ = 0, marked_ = 0, useful_marked_ = 0;
+  int active_occluders_ = 1 << 30;  ///< adaptive umbra count (clamped to --occluders)
+  double payoff_saved_ = 0, payoff_cost_ = 0;
+  uint64_t active_sum_ = 0, shots_ = 0;
+  double time_s_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<ShotCuller> MakeBeamCuller(const Scene& scene, const Mesh& mesh,
+                                           const CullOptions& options) {
+  return std::make_unique<BeamCuller>(scene, mesh, options);
+}
+
+}  // namespace beamrad

@@ -1,0 +1,39 @@
+// radiosity/culling/beam_culler.h — occluder beams over a voxel grid (Hasenfratz 1998,
+// survey §5.2; ALGORITHMS.md §3).
+//
+// Before a shot casts any ray, the beam culler picks the best occluders for
+// the shooter among the modelling polygons (convex pieces of the unmeshed
+// surfaces: whole convex polygons, triangles of concave ones), ranked by the
+// solid angle Ω ≈ A|n·u|/d² they subtend from the shooter; builds for each
+// the exact umbra beam (beams/umbra.h: the region every segment from the
+// shooter crosses the occluder); walks the voxels of a regular grid that the
+// beam covers (beams/voxel_grid.h), and marks hidden every receiver vertex
+// whose ray origin is strictly inside. A voxel wholly inside the beam marks
+// all its vertices without tests; a mailbox makes sure each vertex is tested
+// once per beam. Marked vertices get F = 0 with no rays.
+//
+// Conservative by construction: a vertex is marked only if every segment from
+// its ray origin to any point of the shooter crosses an occluder polygon at a
+// point farther than the ray shortening from the shooter, which the exact
+// rays would also report as blocked. Occluders closer to the shooter's plane
+// than 4 ray epsilons are skipped for that reason, and the inside test uses
+// the ray epsilon (not the much smaller plane epsilon) as its margin, so
+// Embree's float arithmetic cannot disagree on points near the boundary.
+//
+// Limits (§3.6): the union of single-occluder umbras misses what several
+// occluders hide only together (occluder fusion): a wall split in panels, a
+// floor cut into tiles. Such receivers are simply not culled (they get rays).
+#pragma once
+
+#include <memory>
+
+#include "culling/culling.h"
+#include "mesh/mesh.h"
+#include "scene/scene.h"
+
+namespace beamrad {
+
+std::unique_ptr<ShotCuller> MakeBeamCuller(const Scene& scene, const Mesh& mesh,
+                                           const CullOptions& options);
+
+}  // namespace beamrad

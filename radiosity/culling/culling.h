@@ -1,0 +1,67 @@
+// radiosity/culling/culling.h — where the conservative culling stages plug into a shot.
+//
+// A ShotCuller sees one shot at a time: BeginShot() prepares whatever it
+// needs for the shooter (Hasenfratz's umbra beams over the voxel grid,
+// ALGORITHMS.md §3; Choi's shadow pyramids, §4), then Classify() tells the
+// solver, per receiver vertex, whether the shooter is
+//   kHidden   — wholly invisible: F = 0, no rays;
+//   kVisible  — wholly visible:  F = F_unoccluded, no rays;
+//   kUnknown  — cast the shadow rays as usual.
+// Every culler must be conservative: a verdict other than kUnknown must equal
+// what the rays would have found, so turning culling on or off never changes
+// the answer (same samples, same seed).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace beamrad {
+
+enum class CullMode { kNone, kBeams, kPyramids, kAll };
+
+/// "none", "beams", "pyramids", "all" → CullMode; throws UsageError otherwise.
+CullMode ParseCullMode(const std::string& name);
+const char* CullModeName(CullMode mode);
+
+struct CullOptions {
+  int grid = 0;        ///< voxel grid resolution N (N³); 0 = automatic from the scene
+  int occluders = 16;  ///< occluders (umbra beams) per shot, best first (--occluders K)
+  int pyramid_max_candidates = 32;  ///< PYSHA N_max: longer candidate lists use full-scene rays
+  int pyramid_min_rays = 0;  ///< PYSHA R_min: receivers needing fewer rays use full-scene rays
+  double ray_epsilon = 0;    ///< the solver's ray offset (RayEpsilon), metres
+};
+
+class Visibility;
+
+enum class Verdict : uint8_t { kUnknown = 0, kHidden = 1, kVisible = 2 };
+
+class ShotCuller {
+ public:
+  virtual ~ShotCuller() = default;
+  /// Called once per shot, before any Classify(); single-threaded.
+  virtual void BeginShot(uint32_t shooter_patch, uint64_t shot) = 0;
+  /// Thread-safe after BeginShot().
+  virtual Verdict Classify(uint32_t vertex) const = 0;
+  /// The back end for the shadow rays of a kUnknown vertex (Choi's candidate
+  /// list, §4), or nullptr for the scene's exact one. Thread-safe after
+  /// BeginShot(); the object may be the calling thread's own and stays valid
+  /// until that thread's next call. It must answer exactly what the scene's
+  /// back end answers.
+  virtual const Visibility* RayVisibility(uint32_t /*vertex*/) const { return nullptr; }
+  /// Adds this culler's statistics keys (e.g. culled_by_beams, time_beams_s).
+  virtual void AddStatistics(nlohmann::json* stats) const = 0;
+};
+
+struct Scene;
+struct Mesh;
+
+/// The culler for a mode: nullptr for kNone. `exact` is the scene's visibility
+/// back end; the pyramid modes hand it the rays their lists cannot decide and
+/// need it (std::invalid_argument without). Throws UsageError for bad options.
+std::unique_ptr<ShotCuller> MakeShotCuller(CullMode mode, const Scene& scene, const Mesh& mesh,
+                                           const CullOptions& options,
+                                           const Visibility* exact = nullptr);
+
+}  // namespace beamrad

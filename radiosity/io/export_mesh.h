@@ -1,0 +1,47 @@
+// radiosity/io/export_mesh.h — what the mesh writers (.vtp, .ply) receive.
+//
+// A flat, writer-friendly copy of the solved mesh: it decouples the file
+// formats from the solver's internal layout. All radiometric arrays are per
+// vertex, RGB, W/m²; `colors` are tone-mapped sRGB bytes (see tonemap.h).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "beams/math.h"
+
+namespace beamrad {
+
+struct ExportMesh {
+  // Points.
+  std::vector<Vec3> positions;
+  std::vector<Vec3> normals;
+  std::vector<Vec3> radiosity;                 ///< converged B = E + ρH (no ambient term), W/m²
+  std::vector<Vec3> irradiance;                ///< total incident H, W/m²
+  std::vector<Vec3> direct_irradiance;         ///< first bounce from emitters, W/m²
+  std::vector<float> illuminance_lux;          ///< 179·(0.265,0.670,0.065)·H
+  std::vector<std::array<uint8_t, 3>> colors;  ///< display: tone-mapped sRGB of (B + ρ·ambient)/π
+  // Cells: triangles or quads (count 3 or 4, unused index ignored).
+  std::vector<std::array<uint32_t, 4>> cells;
+  std::vector<uint8_t> cell_sizes;
+  std::vector<int32_t> cell_surface_id;
+  std::vector<int32_t> cell_material_id;
+  std::vector<Vec3> cell_reflectance;
+  /// Field data written as string arrays (units, exposure, solver settings…).
+  std::map<std::string, std::string> field_data;
+};
+
+struct Mesh;
+class ProgressiveSolver;
+struct Scene;
+
+/// Flattens the solved mesh for the writers. `exposure` ≤ 0 means automatic
+/// (tonemap.h AutoExposure over the display radiance of non-emitting vertices).
+/// Records units, the exposure used and the ambient term in field_data.
+ExportMesh BuildExportMesh(const Scene& scene, const Mesh& mesh, const ProgressiveSolver& solver,
+                           double exposure, bool ambient_in_colors = true);
+
+}  // namespace beamrad

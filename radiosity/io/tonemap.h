@@ -1,0 +1,63 @@
+// radiosity/io/tonemap.h — radiance (W·sr⁻¹·m⁻², linear RGB) to 8-bit sRGB.
+//
+// One tone-mapping rule for everything beamrad shows: mesh vertex colours
+// (.vtp/.ply, from the displayed radiance B'/π) and rendered images (.png).
+//
+//   1. Exposure: v = exposure · L per channel (L in W·sr⁻¹·m⁻², v unitless;
+//      v = 1 is display white). No curve, no per-channel normalisation, so
+//      hues and ratios between surfaces are kept until clipping.
+//   2. Clamp v to [0, 1] (NaN counts as 0).
+//   3. Encode with the exact sRGB transfer function (IEC 61966-2-1):
+//        s = 12.92·v                  for v ≤ 0.0031308
+//        s = 1.055·v^(1/2.4) − 0.055  otherwise
+//   4. Byte = round(255·s).  (e.g. v = 0.5 → 188, v = 0.18 → 118.)
+//
+// AutoExposure picks the exposure so that the area-weighted 95th percentile
+// of Rec. 709 luminance maps to 0.9 before the curve (rule in the function's
+// comment). Emitters should be left out by the caller (weight 0), otherwise
+// a bright luminaire covering more than 5 % of the area sets the exposure.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "beams/math.h"
+
+namespace beamrad {
+
+struct ToneMap {
+  double exposure = 1.0;  ///< multiplies radiance (sr·m²/W) before clamping
+};
+
+/// Where AutoExposure puts the reference luminance before the sRGB curve.
+constexpr double kAutoExposureTarget = 0.9;
+/// Which area-weighted luminance quantile AutoExposure uses.
+constexpr double kAutoExposureQuantile = 0.95;
+
+/// Exposure = kAutoExposureTarget / Lq, where Lq is the area-weighted
+/// kAutoExposureQuantile quantile of Luminance709(radiance[i]): sort the
+/// samples by luminance, accumulate weights, and Lq is the luminance of the
+/// first sample at which the running sum reaches 95 % of the total weight.
+/// Samples with a weight ≤ 0 or a non-finite weight or luminance are ignored
+/// (that is how callers exclude emitters); zero and negative luminances take
+/// part (clamped to 0). `weights` (areas, m²) may be empty, meaning equal
+/// weights; otherwise it must have radiance.size() entries
+/// (std::invalid_argument). Returns 1 when nothing is left or Lq ≤ 0
+/// (e.g. an all-black solution).
+double AutoExposure(const std::vector<Vec3>& radiance, const std::vector<double>& weights);
+
+/// The sRGB transfer function (step 3 above) of a linear value, clamped to [0, 1] first.
+double LinearToSrgb(double linear);
+
+/// Its inverse, for tests and readers: sRGB-encoded s in [0, 1] to linear.
+double SrgbToLinear(double srgb);
+
+/// Steps 1–4 for one RGB radiance.
+std::array<uint8_t, 3> ToSrgb8(const Vec3& radiance, double exposure);
+
+inline std::array<uint8_t, 3> ToSrgb8(const Vec3& radiance, const ToneMap& tone_map) {
+  return ToSrgb8(radiance, tone_map.exposure);
+}
+
+}  // namespace beamrad

@@ -1,0 +1,72 @@
+#include <cstdio>
+
+#include "io/export_mesh.h"
+#include "io/tonemap.h"
+#include "mesh/mesh.h"
+#include "transport/solver.h"
+
+namespace beamrad {
+
+ExportMesh BuildExportMesh(const Scene& scene, const Mesh& mesh, const ProgressiveSolver& solver,
+                           double exposure, bool ambient_in_colors) {
+  ExportMesh out;
+  const size_t n = mesh.vertices.size();
+  out.positions.resize(n);
+  out.normals.resize(n);
+  out.radiosity.resize(n);
+  out.irradiance.resize(n);
+  out.direct_irradiance.resize(n);
+  out.illuminance_lux.resize(n);
+  out.colors.resize(n);
+  const Vec3 ambient = ambient_in_colors ? solver.Ambient() : Vec3(0.0);
+  std::vector<Vec3> display_radiance(n);
+  std::vector<double> weights(n, 0.0);
+  for (size_t v = 0; v < n; ++v) {
+    const Surface& surface = scene.surfaces[mesh.vertices[v].surface];
+    const Material& material = scene.materials[surface.material];
+    out.positions[v] = mesh.vertices[v].position;
+    out.normals[v] = surface.normal;
+    out.radiosity[v] = solver.VertexRadiosity(uint32_t(v));
+    out.direct_irradiance[v] = solver.DirectIrradiance()[v];
+    out.irradiance[v] = solver.DirectIrradiance()[v] + solver.IndirectIrradiance()[v];
+    out.illuminance_lux[v] = float(IlluminanceLux(out.irradiance[v]));
+    display_radiance[v] = (out.radiosity[v] + material.reflectance * ambient) / M_PI;
+  }
+  // Auto exposure over non-emitters, weighted by the area each vertex represents.
+  for (const Element& e : mesh.elements) {
+    if (scene.materials[scene.surfaces[e.surface].material].IsEmitter()) continue;
+    for (int k = 0; k < e.count; ++k) weights[e.v[k]] += e.area / e.count;
+  }
+  const double used_exposure = exposure > 0 ? exposure : AutoExposure(display_radiance, weights);
+  for (size_t v = 0; v < n; ++v) out.colors[v] = ToSrgb8(display_radiance[v], used_exposure);
+
+  out.cells.reserve(mesh.elements.size());
+  for (const Element& e : mesh.elements) {
+    out.cells.push_back(e.v);
+    out.cell_sizes.push_back(e.count);
+    out.cell_surface_id.push_back(int32_t(e.surface));
+    out.cell_material_id.push_back(int32_t(scene.surfaces[e.surface].material));
+    out.cell_reflectance.push_back(scene.materials[scene.surfaces[e.surface].material].reflectance);
+  }
+
+  char buffer[128];
+  out.field_data["units_length"] = "m";
+  out.field_data["units_radiosity"] = "W/m^2 (exitance, per RGB channel; no ambient term)";
+  out.field_data["units_irradiance"] = "W/m^2 (per RGB channel)";
+  out.field_data["units_illuminance"] = "lux = 179*(0.265 R + 0.670 G + 0.065 B) of irradiance";
+  out.field_data["colors"] =
+      "sRGB of display radiance (B + rho*ambient)/pi times exposure, clamped";
+  std::snprintf(buffer, sizeof buffer, "%.9g", used_exposure);
+  out.field_data["tonemap_exposure"] = buffer;
+  std::snprintf(buffer, sizeof buffer, "%.9g %.9g %.9g", ambient.x, ambient.y, ambient.z);
+  out.field_data["ambient_w_m2"] = buffer;
+  const SolverOptions& o = solver.Options();
+  std::snprintf(buffer, sizeof buffer, "converge=%g max_shots=%llu seed=%llu kappa=%g", o.converge,
+                (unsigned long long)o.max_shots, (unsigned long long)o.seed, o.sampling.kappa);
+  out.field_data["solver_settings"] = buffer;
+  std::snprintf(buffer, sizeof buffer, "%llu", (unsigned long long)solver.Shots());
+  out.field_data["shots"] = buffer;
+  return out;
+}
+
+}  // namespace beamrad

@@ -1,0 +1,138 @@
+#include "mesh/surface_cuts.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace beamrad {
+namespace {
+
+// Clips the segment [a, b] (on the plane of a convex polygon with normal n,
+// counter-clockwise seen from n) to the polygon: Cyrus–Beck with the in-plane
+// inward edge normals. Returns false when nothing is left.
+bool ClipToConvex(const std::vector<Vec3>& poly, const Vec3& n, Vec3* a, Vec3* b) {
+  double t0 = 0, t1 = 1;
+  const Vec3 d = *b - *a;
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const Vec3& p = poly[i];
+    const Vec3 inward = Cross(n, poly[(i + 1) % poly.size()] - p);
+    const double num = Dot(inward, *a - p);  // ≥ 0 inside
+    const double den = Dot(inward, d);
+    if (den == 0) {
+      if (num < 0) return false;
+      continue;
+    }
+    const double t = -num / den;
+    if (den > 0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
+    if (t0 >= t1) return false;
+  }
+  const Vec3 start = *a;
+  *a = start + t0 * d;
+  *b = start + t1 * d;
+  return true;
+}
+
+double DistanceToSegment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  const double len2 = LengthSquared(d);
+  const double t = len2 > 0 ? std::clamp(Dot(p - a, d) / len2, 0.0, 1.0) : 0.0;
+  return Length(p - (a + t * d));
+}
+
+bool OnBoundary(const Surface& s, const Vec3& p, double tolerance) {
+  for (size_t i = 0; i < s.polygon.size(); ++i)
+    if (DistanceToSegment(p, s.polygon[i], s.polygon[(i + 1) % s.polygon.size()]) <= tolerance)
+      return true;
+  return false;
+}
+
+// The segment where triangle (p0, p1, p2) meets the plane {x : n·x + d = 0},
+// when the triangle reaches strictly into the front side (n·x + d > ε).
+bool TrianglePlaneSegment(const Vec3 p[3], const Vec3& n, double d, double eps, Vec3* a, Vec3* b) {
+  double dist[3];
+  bool front = false;
+  for (int i = 0; i < 3; ++i) {
+    dist[i] = Dot(n, p[i]) + d;
+    front |= dist[i] > eps;
+  }
+  if (!front) return false;
+  std::vector<Vec3> points;
+  for (int i = 0; i < 3; ++i) {
+    if (std::fabs(dist[i]) <= eps) points.push_back(p[i] - dist[i] * n);
+    const int j = (i + 1) % 3;
+    if ((dist[i] > eps && dist[j] < -eps) || (dist[i] < -eps && dist[j] > eps)) {
+      const double t = dist[i] / (dist[i] - dist[j]);
+      points.push_back(p[i] + t * (p[j] - p[i]));
+    }
+  }
+  if (points.size() < 2) return false;
+  // The two extreme points along the segment's direction.
+  size_t ia = 0, ib = 1;
+  double best = LengthSquared(points[1] - points[0]);
+  for (size_t i = 0; i < points.size(); ++i)
+    for (size_t j = i + 1; j < points.size(); ++j)
+      if (LengthSquared(points[j] - points[i]) > best) {
+        best = LengthSquared(points[j] - points[i]);
+        ia = i;
+        ib = j;
+      }
+  *a = points[ia];
+  *b = points[ib];
+  return best > eps * eps;
+}
+
+}  // namespace
+
+std::vector<std::vector<CutSegment>> ComputeSurfaceCuts(const Scene& scene, double eps) {
+  const size_t count = scene.surfaces.size();
+  std::vector<std::vector<CutSegment>> cuts(count);
+  std::vector<AABB> boxes(count);
+  for (size_t i = 0; i < count; ++i) {
+    for (const Vec3& p : scene.surfaces[i].polygon) boxes[i].Extend(p);
+    boxes[i].lo -= Vec3(eps);
+    boxes[i].hi += Vec3(eps);
+  }
+  // Sweep along x: candidate pairs have overlapping boxes.
+  std::vector<uint32_t> order(count);
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+    return boxes[a].lo.x < boxes[b].lo.x || (boxes[a].lo.x == boxes[b].lo.x && a < b);
+  });
+  std::vector<std::pair<uint32_t, uint32_t>> pairs;
+  for (size_t i = 0; i < count; ++i)
+    for (size_t j = i + 1; j < count && boxes[order[j]].lo.x <= boxes[order[i]].hi.x; ++j)
+      if (boxes[order[i]].Overlaps(boxes[order[j]])) pairs.push_back({order[i], order[j]});
+
+  auto add_cuts = [&](uint32_t s_index, uint32_t t_index) {
+    const Surface& s = scene.surfaces[s_index];
+    const Surface& t = scene.surfaces[t_index];
+    if (std::fabs(Dot(s.normal, t.normal)) > 1 - 1e-12) return;  // parallel planes
+    const double d = -Dot(s.normal, s.polygon[0]);
+    for (const auto& tri : t.triangles) {
+      const Vec3 p[3] = {t.polygon[tri[0]], t.polygon[tri[1]], t.polygon[tri[2]]};
+      Vec3 a, b;
+      if (!TrianglePlaneSegment(p, s.normal, d, eps, &a, &b)) continue;
+      for (const auto& stri : s.triangles) {
+        const std::vector<Vec3> piece = {s.polygon[stri[0]], s.polygon[stri[1]],
+                                         s.polygon[stri[2]]};
+        Vec3 ca = a, cb = b;
+        if (!ClipToConvex(piece, s.normal, &ca, &cb)) continue;
+        if (Length(cb - ca) <= 10 * eps) continue;
+        if (OnBoundary(s, 0.5 * (ca + cb), 10 * eps) && OnBoundary(s, ca, 10 * eps) &&
+            OnBoundary(s, cb, 10 * eps))
+          continue;  // along the surface's own border: nothing to split
+        cuts[s_index].push_back({ca, cb});
+      }
+    }
+  };
+  for (const auto& [i, j] : pairs) {
+    add_cuts(i, j);
+    add_cuts(j, i);
+  }
+  return cuts;
+}
+
+}  // namespace beamrad

@@ -1,0 +1,275 @@
+#include "pipeline/bench_job.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+
+#include "pipeline/memory_budget.h"
+#include "pipeline/solve_job.h"
+#include "util/error.h"
+#include "util/progress.h"
+#include "util/version.h"
+#include "visibility/visibility.h"
+
+namespace beamrad {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n == 0 ? 0.0 : (n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]));
+}
+
+// Forwards to a back end and keeps every 4th segment (per thread, at most
+// kMaxRecorded in all) for the raw-throughput measurement.
+class RecordingVisibility final : public Visibility {
+ public:
+  static constexpr size_t kMaxRecordedPerThread = size_t(4) << 20;
+  explicit RecordingVisibility(const Visibility& inner, size_t per_thread_cap)
+      : inner_(inner), cap_(per_thread_cap) {}
+  bool Occluded(const Vec3& from, const Vec3& to, uint32_t target) const override {
+    Local& local = local_.local();
+    if ((local.counter++ & 3) == 0 && local.segments.size() < cap_)
+      local.segments.push_back({from, to});
+    return inner_.Occluded(from, to, target);
+  }
+  std::string Name() const override { return inner_.Name(); }
+  std::vector<std::pair<Vec3, Vec3>> Segments() const {
+    std::vector<std::pair<Vec3, Vec3>> all;
+    for (const Local& l : local_) all.insert(all.end(), l.segments.begin(), l.segments.end());
+    return all;
+  }
+
+ private:
+  struct Local {
+    uint64_t counter = 0;
+    std::vector<std::pair<Vec3, Vec3>> segments;
+  };
+  const Visibility& inner_;
+  size_t cap_;
+  mutable tbb::enumerable_thread_specific<Local> local_;
+};
+
+struct ModeRun {
+  std::vector<double> wall_s;
+  std::vector<double> visibility_s;  ///< the ray loop's time in each repeat
+  SolverStatistics stats;
+  nlohmann::json culler_stats;
+  std::vector<Vec3> radiosity;
+};
+
+}  // namespace
+
+BenchResult RunBench(const BenchOptions& options) {
+  if (options.repeat < 1) throw UsageError("--repeat must be ≥ 1");
+  if (options.modes.empty()) throw UsageError("--modes must name at least one mode");
+  const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  tbb::global_control thread_limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  std::vector<std::string> scenes = options.scenes;
+  if (scenes.empty()) scenes.push_back(DefaultScenePath());
+  std::vector<CullMode> modes = options.modes;
+  // `none` is the reference of every comparison: run it even when not asked for.
+  if (std::find(modes.begin(), modes.end(), CullMode::kNone) == modes.end())
+    modes.insert(modes.begin(), CullMode::kNone);
+  const bool show = ProgressBar::AutoEnabled(!options.progress);
+  const uint64_t max_memory = options.max_memory > 0 ? options.max_memory : DefaultMaxMemory();
+
+  BenchResult result;
+  nlohmann::json& report = result.report;
+  report["version"] = Version();
+  report["threads"] = threads;
+  report["repeat"] = options.repeat;
+  report["tolerance"] = options.tolerance;
+  report["mesh_size_m"] = options.mesh.mesh_size;
+  report["patch_size_m"] = options.mesh.patch_size;
+  report["converge"] = options.solver.converge;
+  report["seed"] = options.solver.seed;
+  report["occluders_per_shot"] = options.cull.occluders;
+  report["scenes"] = nlohmann::json::array();
+
+  for (const std::string& path : scenes) {
+    const Scene scene = LoadScene(path, options.load);
+    if (!scene.HasEmitters())
+      throw InputError(path, 0, "the scene has no emitters (no material with Ke > 0)");
+    MemoryOptions memory;
+    memory.cull = CullMode::kNone;
+    for (const CullMode m : modes)
+      if (m != CullMode::kNone) memory.cull = m;
+    for (const int g : options.grids) memory.grid = std::max(memory.grid, g);
+    memory.threads = threads;
+    memory.outputs = false;
+    memory.bench_modes = int(modes.size());
+    CheckMemory(EstimateBeforeMeshing(scene, options.mesh, memory), max_memory, options.mesh);
+    const double ray_epsilon = RayEpsilon(scene);
+    const Mesh mesh = BuildMesh(scene, options.mesh, ray_epsilon);
+    CheckMemory(EstimateAfterMeshing(scene, mesh, memory), max_memory, options.mesh);
+    const std::unique_ptr<Visibility> visibility = MakeEmbreeVisibility(scene, ray_epsilon);
+    SolverOptions solver_options = options.solver;
+    solver_options.sampling.edge_inset = 2 * ray_epsilon;  // as RunSolveJob does (form_factor.h)
+
+    nlohmann::json scene_report;
+    scene_report["scene"] = path;
+    scene_report["surfaces"] = scene.surfaces.size();
+    scene_report["patches"] = mesh.patches.size();
+    scene_report["elements"] = mesh.elements.size();
+    scene_report["vertices"] = mesh.vertices.size();
+    scene_report["runs"] = nlohmann::json::array();
+
+    for (const int grid : options.grids) {
+      std::vector<ModeRun> runs(modes.size());
+      for (int r = 0; r < options.repeat; ++r) {
+        for (size_t m = 0; m < modes.size(); ++m) {
+          if (show)
+            std::fprintf(stderr, "\rbeamrad bench: %s grid %d, %s, run %d/%d ...        ",
+                         std::filesystem::path(path).filename().string().c_str(), grid,
+                         CullModeName(modes[m]), r + 1, options.repeat);
+          CullOptions cull = options.cull;
+          cull.grid = grid;
+          cull.ray_epsilon = ray_epsilon;
+          const auto start = Clock::now();
+          std::unique_ptr<ShotCuller> culler =
+              MakeShotCuller(modes[m], scene, mesh, cull, visibility.get());
+          ProgressiveSolver solver(scene, mesh, *visibility, solver_options);
+          solver.SetCuller(culler.get());
+          solver.Run([](const ProgressiveSolver&) {});
+          runs[m].wall_s.push_back(Seconds(start));
+          runs[m].visibility_s.push_back(solver.Statistics().time_visibility_s);
+          if (r == 0) {
+            runs[m].stats = solver.Statistics();
+            runs[m].culler_stats = nlohmann::json::object();
+            runs[m].culler_stats["rays_cast"] = runs[m].stats.rays_cast;
+            if (culler) culler->AddStatistics(&runs[m].culler_stats);
+            runs[m].radiosity.resize(mesh.vertices.size());
+            for (uint32_t v = 0; v < mesh.vertices.size(); ++v)
+              runs[m].radiosity[v] = solver.VertexRadiosity(v);
+          }
+        }
+      }
+      const double none_median = Median(runs[0].wall_s);
+      for (size_t m = 0; m < modes.size(); ++m) {
+        const ModeRun& run = runs[m];
+        double worst = 0;
+        for (size_t v = 0; v < run.radiosity.size(); ++v)
+          for (int c = 0; c < 3; ++c) {
+            const double a = runs[0].radiosity[v][c], b = run.radiosity[v][c];
+            if (a == b) continue;
+            worst = std::max(worst, std::fabs(a - b) / std::max(std::fabs(a), 1e-12));
+          }
+        const bool agrees = worst <= options.tolerance;
+        result.agree = result.agree && agrees;
+        nlohmann::json j;
+        j["mode"] = CullModeName(modes[m]);
+        j["grid"] = grid;
+        j["wall_s"] = run.wall_s;
+        j["median_s"] = Median(run.wall_s);
+        j["speedup_vs_none"] = none_median / Median(run.wall_s);
+        j["shots"] = run.stats.shots;
+        j["rays_cast"] = run.stats.rays_cast;
+        j["vertex_shots"] = run.stats.vertex_shots;
+        j["vertex_shots_rejected"] = run.stats.vertex_shots_rejected;
+        j["culled_vertex_shots"] = run.stats.vertex_shots_hidden + run.stats.vertex_shots_visible;
+        j["hidden_vertex_shots"] = run.stats.vertex_shots_hidden;
+        j["visible_vertex_shots"] = run.stats.vertex_shots_visible;
+        j["blocked_vertex_shots"] = run.stats.vertex_shots_blocked;
+        // Times: medians over the repeats, like the wall time (counts are the same in every
+        // repeat).
+        const double visibility_median = Median(run.visibility_s);
+        j["time_visibility_s"] = visibility_median;
+        j["time_culling_s"] = run.stats.time_culling_s;
+        j["rays_per_second"] =
+            visibility_median > 0 ? double(run.stats.rays_cast) / visibility_median : 0.0;
+        j["max_rel_diff_vs_none"] = worst;
+        j["agrees"] = agrees;
+        j["culler"] = run.culler_stats;
+        scene_report["runs"].push_back(j);
+      }
+    }
+
+    if (options.raw_embree) {
+      // The solver's own ray distribution, recorded on a none-mode solve.
+      RecordingVisibility recorder(*visibility,
+                                   RecordingVisibility::kMaxRecordedPerThread / size_t(threads));
+      SolverOptions so = solver_options;
+      so.max_shots = options.record_shots;
+      ProgressiveSolver solver(scene, mesh, recorder, so);
+      solver.Run([](const ProgressiveSolver&) {});
+      const std::vector<std::pair<Vec3, Vec3>> segments = recorder.Segments();
+      const SolverStatistics st = solver.Statistics();
+      const double solver_rate =
+          st.time_visibility_s > 0 ? double(st.rays_cast) / st.time_visibility_s : 0;
+      // The recording run's rate is slowed by the recording; the none runs' rate above is the
+      // solver's figure.
+      double none_rate = 0;
+      for (const auto& j : scene_report["runs"])
+        if (j["mode"] == "none" && j["grid"] == options.grids.front())
+          none_rate = j["rays_per_second"];
+      const double raw = RawEmbreeOccludedThroughput(scene, segments);
+      nlohmann::json e;
+      e["segments"] = segments.size();
+      e["recorded_over_shots"] = st.shots;
+      e["raw_rtcOccluded1_rays_per_second"] = raw;
+      e["solver_rays_per_second"] = none_rate;
+      e["solver_fraction_of_raw"] = raw > 0 ? none_rate / raw : 0.0;
+      e["recording_run_rays_per_second"] = solver_rate;
+      scene_report["embree"] = e;
+    }
+    report["scenes"].push_back(scene_report);
+  }
+  if (show) std::fprintf(stderr, "\r%80s\r", "");
+  report["agree"] = result.agree;
+  return result;
+}
+
+std::string FormatBenchTable(const nlohmann::json& report) {
+  std::ostringstream out;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-22s %5s %-8s %10s %8s %12s %12s %9s %9s %10s %s\n", "scene",
+                "grid", "mode", "median_s", "speedup", "rays", "culled", "beams_s", "vis_s",
+                "max_diff", "ok");
+  out << line;
+  for (const auto& s : report["scenes"]) {
+    const std::string name =
+        std::filesystem::path(s["scene"].get<std::string>()).filename().string();
+    for (const auto& r : s["runs"]) {
+      const double beams_s =
+          r["culler"].contains("time_beams_s") ? r["culler"]["time_beams_s"].get<double>() : 0.0;
+      std::snprintf(line, sizeof line,
+                    "%-22s %5d %-8s %10.3f %7.2fx %12llu %12llu %9.3f %9.3f %10.2e %s\n",
+                    name.c_str(), r["grid"].get<int>(), r["mode"].get<std::string>().c_str(),
+                    r["median_s"].get<double>(), r["speedup_vs_none"].get<double>(),
+                    (unsigned long long)r["rays_cast"].get<uint64_t>(),
+                    (unsigned long long)r["culled_vertex_shots"].get<uint64_t>(), beams_s,
+                    r["time_visibility_s"].get<double>(), r["max_rel_diff_vs_none"].get<double>(),
+                    r["agrees"].get<bool>() ? "yes" : "NO");
+      out << line;
+    }
+    if (s.contains("embree")) {
+      const auto& e = s["embree"];
+      std::snprintf(
+          line, sizeof line,
+          "%-22s embree: raw rtcOccluded1 %.3g rays/s on %llu recorded solver rays; solver "
+          "%.3g rays/s = %.0f%% of raw\n",
+          name.c_str(), e["raw_rtcOccluded1_rays_per_second"].get<double>(),
+          (unsigned long long)e["segments"].get<uint64_t>(),
+          e["solver_rays_per_second"].get<double>(),
+          100 * e["solver_fraction_of_raw"].get<double>());
+      out << line;
+    }
+  }
+  return out.str();
+}
+
+}  // namespace beamrad

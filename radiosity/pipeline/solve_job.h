@@ -1,0 +1,89 @@
+// radiosity/pipeline/solve_job.h — the main job: load, mesh, solve, measure, write.
+//
+// `beamrad solve` fills SolveJobOptions from the command line and calls
+// RunSolveJob; tests and benchmarks call it directly. Every output goes
+// through an atomic rename, so a failed or interrupted job leaves no partial
+// file; bad input throws InputError, bad options UsageError (culling.h,
+// error.h), before any output is written.
+//
+// Memory (memory_budget.h): the job's memory is estimated before meshing and
+// again right after, before the solver allocates; more than max_memory throws
+// ResourceError (exit 1) with nothing written.
+//
+// Checkpoints (checkpoint.h): with checkpoint_path the solver state is written
+// every checkpoint_every seconds, between shots. While the solve runs, SIGINT
+// and SIGTERM only set a flag; the loop stops before the next shot, writes the
+// checkpoint (if any) and throws Interrupted. A second signal kills as usual.
+// resume_path continues from a checkpoint whose fingerprint matches this
+// job's scene, mesh and solver settings, to bitwise the same result.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "culling/culling.h"
+#include "display/render.h"
+#include "io/scene_io.h"
+#include "mesh/mesh.h"
+#include "transport/solver.h"
+
+namespace beamrad {
+
+struct SolveJobOptions {
+  std::string scene_path;            ///< empty: the bundled default scene
+  std::vector<std::string> outputs;  ///< .vtp, .ply (several allowed)
+  std::string stats_path;            ///< JSON statistics
+  LoadOptions load;
+  MeshOptions mesh;
+  SolverOptions solver;
+  CullMode cull = CullMode::kNone;
+  CullOptions cull_options;  ///< --grid, --occluders (ray_epsilon is filled in)
+  int threads = 0;           ///< 0: all hardware threads
+  double exposure = 0;       ///< ≤ 0: automatic
+  std::string sensors_in, sensors_out;
+  std::vector<std::string> luminaire_files;       ///< --luminaires FILE (luminaires.h), repeatable
+  std::vector<std::string> luminaire_statements;  ///< --luminaire 'FILE at X Y Z …', repeatable
+  bool workplane = false;         ///< --workplane: sensor grids over the floors (workplane.h)
+  double workplane_height = 0.8;  ///< m above each floor
+  double workplane_spacing = 0;   ///< m; 0: EN 12464-1 p = 0.2·5^log10(d)
+  std::string workplane_out;      ///< CSV of the work-plane points (needs workplane)
+  std::string falsecolor_path;    ///< plan-view false-colour PNG (falsecolor.h)
+  bool quiet = false;
+  bool progress = true;               ///< progress bar when stderr is a terminal
+  std::string visibility = "embree";  ///< or "brute-force" (tests)
+  std::string checkpoint_path;        ///< write the solver state here (checkpoint.h)
+  double checkpoint_every = 60;       ///< seconds between checkpoints; 0: after every shot
+  std::string resume_path;            ///< continue from this checkpoint
+  uint64_t stop_after_shots = 0;  ///< tests: act as if SIGINT came once this many shots are done
+  uint64_t max_memory = 0;        ///< --max-memory, bytes; 0: DefaultMaxMemory() (memory_budget.h)
+  // Display pass (render.h): every path gets the same picture (.png, .pfm, .hdr).
+  std::vector<std::string> renders;
+  std::string camera;    ///< --camera spec; empty: the scene's "# camera:" or automatic
+  double fov_deg = 0;    ///< vertical; ≤ 0: the scene's "# fov:", else 50 (automatic camera: 60)
+  RenderOptions render;  ///< size, aa_depth, mode, background, wireframe
+};
+
+/// Thrown by RunSolveJob when SIGINT or SIGTERM (or stop_after_shots) stopped
+/// the solve between two shots. The checkpoint, if one was asked for, has been
+/// written; no other output has. what() says how to resume.
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted(int signal, const std::string& message)
+      : std::runtime_error(message), signal_(signal) {}
+  int Signal() const { return signal_; }
+  int ExitCode() const { return 128 + signal_; }  ///< 130 for SIGINT, 143 for SIGTERM
+
+ private:
+  int signal_;
+};
+
+/// The bundled default scene (scenes/office.obj).
+std::string DefaultScenePath();
+
+/// Runs the whole job and returns the statistics (also written to stats_path).
+nlohmann::json RunSolveJob(const SolveJobOptions& options);
+
+}  // namespace beamrad

@@ -1,0 +1,101 @@
+// radiosity/scene/scene.h — the scene as the modeller gave it.
+//
+// A Scene is a list of planar **surfaces** (one input polygon each, one
+// material), in metres, with the up axis +Z after loading (readers apply
+// --scale and --up). The surfaces are kept unmeshed: the beams use them as
+// occluders (ALGORITHMS.md §3.4) and Embree traces against their triangles.
+//
+// Units:
+//   Material::reflectance  diffuse reflectance ρ per RGB channel, in [0, 1].
+//   Material::emission     emitted radiance Ke, W·sr⁻¹·m⁻² per channel (as
+//                          Mitsuba and pbrt read MTL Ke). Exitance is π·Ke.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "beams/math.h"
+
+namespace beamrad {
+
+struct Material {
+  std::string name;
+  Vec3 reflectance{0.5};
+  Vec3 emission{0.0};  ///< radiance Ke, W·sr⁻¹·m⁻²
+
+  bool IsEmitter() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
+  /// Emitted exitance (W/m² per channel) of a Lambertian emitter: π · Ke.
+  Vec3 Exitance() const { return M_PI * emission; }
+};
+
+/// One planar input polygon with one material.
+struct Surface {
+  std::vector<Vec3> polygon;  ///< counter-clockwise seen from the front (normal side)
+  Vec3 normal{0, 0, 1};       ///< unit normal from Newell's method
+  double area = 0;
+  uint32_t material = 0;
+  std::string name;  ///< OBJ group/object name, MGF object, … (may be empty)
+  /// Triangulation of `polygon` (indices into it); CGAL-constrained for concave polygons.
+  std::vector<std::array<uint32_t, 3>> triangles;
+  bool convex = true;
+  std::string source;  ///< "file:line" of the face, for messages
+};
+
+/// A photometric luminaire placed by the scene file (MGF `ies`) or a placement
+/// file (luminaires.h): where, how aimed and how scaled; the photometric file
+/// is read when the solve starts (photometry.h).
+struct LuminairePlacement {
+  std::string file;    ///< photometric file (IES or .ldt), as resolved against its referrer
+  Vec3 position{0.0};  ///< photometric centre, scene metres
+  /// Where the luminaire's X, Y, Z axes point in the scene (unit vectors).
+  std::array<Vec3, 3> axes{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+  double multiplier = 1;  ///< on top of the file's own factors
+  std::string source;     ///< "file:line" of the placement
+};
+
+struct Scene {
+  std::vector<Material> materials;
+  std::vector<Surface> surfaces;
+  std::vector<LuminairePlacement> luminaires;  ///< MGF `ies` entities
+  std::string name;  ///< scene name, e.g. file stem: used for default output names
+  int warnings = 0;  ///< number of recoverable oddities dropped while loading
+
+  AABB Bounds() const {
+    AABB box;
+    for (const Surface& s : surfaces)
+      for (const Vec3& p : s.polygon) box.Extend(p);
+    return box;
+  }
+  bool HasEmitters() const {
+    for (const Surface& s : surfaces)
+      if (materials[s.material].IsEmitter()) return true;
+    return false;
+  }
+};
+
+/// Calls f(surface index, vertices) for every convex piece of the scene: a convex surface whole,
+/// a concave one as the triangles of its triangulation. The pieces are what the shadow pyramids
+/// and the display pass test rays and shafts against.
+template <typename F>
+void ForEachConvexPiece(const Scene& scene, F&& f) {
+  for (uint32_t s = 0; s < scene.surfaces.size(); ++s) {
+    const Surface& surface = scene.surfaces[s];
+    if (surface.convex) {
+      f(s, surface.polygon);
+    } else {
+      for (const auto& t : surface.triangles)
+        f(s,
+          std::vector<Vec3>{surface.polygon[t[0]], surface.polygon[t[1]], surface.polygon[t[2]]});
+    }
+  }
+}
+
+/// Computes normal, area, convexity and triangulation of a freshly read polygon.
+/// Returns false (and leaves *why filled) when the polygon must be dropped:
+/// fewer than 3 distinct vertices or zero area. Throws InputError for NaN/inf.
+/// Implemented in polygon.cpp (CGAL for concave polygons).
+bool FinishSurface(Surface* surface, double scene_epsilon, std::string* why);
+
+}  // namespace beamrad

@@ -1,0 +1,337 @@
+#include "transport/solver.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <chrono>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "transport/luminaires.h"
+
+namespace beamrad {
+namespace {
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+Vec3 Multiply(const Vec3& a, const Vec3& b) {
+  return a * b;
+}
+
+}  // namespace
+
+ProgressiveSolver::ProgressiveSolver(const Scene& scene, const Mesh& mesh,
+                                     const Visibility& visibility, const SolverOptions& options)
+    : scene_(scene), mesh_(mesh), visibility_(visibility), options_(options) {
+  const size_t vertex_count = mesh.vertices.size();
+  vertex_reflectance_.resize(vertex_count);
+  vertex_emission_.resize(vertex_count);
+  vertex_normal_.resize(vertex_count);
+  for (size_t v = 0; v < vertex_count; ++v) {
+    const Surface& s = scene.surfaces[mesh.vertices[v].surface];
+    const Material& m = scene.materials[s.material];
+    vertex_reflectance_[v] = m.reflectance;
+    vertex_emission_[v] = m.Exitance();
+    vertex_normal_[v] = s.normal;
+  }
+  direct_.assign(vertex_count, Vec3(0.0));
+  indirect_.assign(vertex_count, Vec3(0.0));
+  form_factor_.assign(vertex_count, 0.0);
+
+  const size_t patch_count = mesh.patches.size();
+  patch_reflectance_.resize(patch_count);
+  unshot_emitted_.resize(patch_count);
+  unshot_reflected_.assign(patch_count, Vec3(0.0));
+  for (size_t p = 0; p < patch_count; ++p) {
+    const Material& m = scene.materials[scene.surfaces[mesh.patches[p].surface].material];
+    patch_reflectance_[p] = m.reflectance;
+    unshot_emitted_[p] = m.Exitance();
+    emitted_power_ += m.Exitance() * mesh.patches[p].area;
+  }
+  emitted_luminance_ = Luminance709(emitted_power_);
+}
+
+void ProgressiveSolver::SetLuminaires(const std::vector<PlacedLuminaire>* luminaires) {
+  if (stats_.shots > 0) throw std::logic_error("SetLuminaires after the first shot");
+  if (luminaires_)
+    for (const PlacedLuminaire& l : *luminaires_) emitted_power_ -= l.Power();
+  luminaires_ = luminaires;
+  if (luminaires_)
+    for (const PlacedLuminaire& l : *luminaires_) emitted_power_ += l.Power();
+  emitted_luminance_ = Luminance709(emitted_power_);
+}
+
+Vec3 ProgressiveSolver::LuminairesUnshot() const {
+  Vec3 unshot(0.0);
+  if (luminaires_)
+    for (size_t k = size_t(stats_.shots); k < luminaires_->size(); ++k)
+      unshot += (*luminaires_)[k].Power();
+  return unshot;
+}
+
+double ProgressiveSolver::UnshotFraction() const {
+  if (!(emitted_luminance_ > 0)) return 0.0;
+  double unshot = Luminance709(LuminairesUnshot());
+  for (size_t p = 0; p < mesh_.patches.size(); ++p)
+    unshot += Luminance709(PatchUnshot(uint32_t(p))) * mesh_.patches[p].area;
+  return unshot / emitted_luminance_;
+}
+
+uint32_t ProgressiveSolver::SelectShooter() const {
+  uint32_t best = 0;
+  double best_power = -1;
+  for (uint32_t p = 0; p < mesh_.patches.size(); ++p) {
+    const double power = Luminance709(PatchUnshot(p)) * mesh_.patches[p].area;
+    if (power > best_power) {  // strict: ties go to the lowest index (deterministic)
+      best_power = power;
+      best = p;
+    }
+  }
+  return best_power > 0 ? best : UINT32_MAX;
+}
+
+double ProgressiveSolver::FormFactorAt(const Vec3& position, const Vec3& ray_origin,
+                                       const Vec3& normal, uint32_t patch_index,
+                                       uint64_t sample_seed, std::vector<SourceSample>* samples,
+                                       uint64_t* rays, const Visibility* visibility) const {
+  const Patch& patch = mesh_.patches[patch_index];
+  return EstimateFormFactor(position, ray_origin, normal, patch.polygon, patch.centroid,
+                            scene_.surfaces[patch.surface].normal, options_.sampling, sample_seed,
+                            visibility ? *visibility : visibility_, patch.surface, samples, rays);
+}
+
+double ProgressiveSolver::VertexFormFactor(uint32_t vertex, uint32_t patch,
+                                           uint64_t sample_seed) const {
+  std::vector<SourceSample> samples;
+  uint64_t rays = 0;
+  const MeshVertex& v = mesh_.vertices[vertex];
+  if (mesh_.patches[patch].surface == v.surface) return 0.0;
+  return FormFactorAt(v.ray_origin, v.ray_origin, vertex_normal_[vertex], patch, sample_seed,
+                      &samples, &rays);
+}
+
+bool ProgressiveSolver::Shoot() {
+  if (Converged()) return false;
+  if (options_.max_shots > 0 && stats_.shots >= options_.max_shots) return false;
+  if (luminaires_ && stats_.shots < luminaires_->size()) {
+    ShootLuminaire(size_t(stats_.shots));
+    return true;
+  }
+  const uint32_t shooter = SelectShooter();
+  if (shooter == UINT32_MAX) return false;
+  const uint64_t shot = stats_.shots;
+  const Patch& patch = mesh_.patches[shooter];
+
+  if (culler_) {
+    const auto start = std::chrono::steady_clock::now();
+    culler_->BeginShot(shooter, shot);
+    stats_.time_culling_s += Seconds(start);
+  }
+
+  // Per-vertex form factors, in parallel; each task writes only its own slots.
+  const auto start = std::chrono::steady_clock::now();
+  const uint64_t shot_seed = HashCombine(options_.seed, shot);
+  const Vec3 shooter_normal = scene_.surfaces[patch.surface].normal;
+  std::atomic<uint64_t> rays{0}, rejected{0}, hidden{0}, visible{0}, blocked{0};
+  tbb::enumerable_thread_specific<std::vector<SourceSample>> scratch;
+  const size_t vertex_count = mesh_.vertices.size();
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, vertex_count, 256),
+      [&](const tbb::blocked_range<size_t>& range) {
+        std::vector<SourceSample>& samples = scratch.local();
+        uint64_t local_rays = 0, local_rejected = 0, local_hidden = 0, local_visible = 0,
+                 local_blocked = 0;
+        for (size_t v = range.begin(); v != range.end(); ++v) {
+          double f = 0;
+          const MeshVertex& vertex = mesh_.vertices[v];
+          if (vertex.surface == patch.surface ||
+              !SourceFacesReceiver(vertex.ray_origin, vertex_normal_[v], patch.polygon,
+                                   patch.centroid, shooter_normal)) {
+            ++local_rejected;  // coplanar with or behind the shooter, or the shooter behind it
+          } else {
+            const Verdict verdict = culler_ ? culler_->Classify(uint32_t(v)) : Verdict::kUnknown;
+            if (verdict == Verdict::kHidden) {
+              ++local_hidden;
+            } else if (verdict == Verdict::kVisible) {
+              ++local_visible;
+              f = PointToPolygonFormFactor(vertex.ray_origin, vertex_normal_[v], patch.polygon);
+            } else {
+              // Evaluated at the nudged point: a vertex exactly on a wall/floor edge
+              // would see the adjacent wall edge-on (F = 0); the nudge gives the
+              // limit from inside the element, which is what the element represents.
+              const uint64_t rays_before = local_rays;
+              const Visibility* rays_with = culler_ ? culler_->RayVisibility(uint32_t(v)) : nullptr;
+              f = FormFactorAt(vertex.ray_origin, vertex.ray_origin, vertex_normal_[v], shooter,
+                               HashCombine(shot_seed, v), &samples, &local_rays, rays_with);
+              if (f == 0 && local_rays > rays_before) ++local_blocked;
+            }
+          }
+          form_factor_[v] = f;
+        }
+        rays += local_rays;
+        rejected += local_rejected;
+        hidden += local_hidden;
+        visible += local_visible;
+        blocked += local_blocked;
+      });
+  stats_.time_visibility_s += Seconds(start);
+  stats_.rays_cast += rays;
+  stats_.vertex_shots += vertex_count;
+  stats_.vertex_shots_rejected += rejected;
+  stats_.vertex_shots_hidden += hidden;
+  stats_.vertex_shots_visible += visible;
+  stats_.vertex_shots_blocked += blocked;
+
+  // Distribute. Vertex irradiance keeps the emitted (direct) and reflected
+  // (indirect) parts of the shooter's unshot radiosity apart.
+  const Vec3 shot_emitted = unshot_emitted_[shooter];
+  const Vec3 shot_reflected = unshot_reflected_[shooter];
+  const Vec3 shot_radiosity = shot_emitted + shot_reflected;
+  const bool has_direct = shot_emitted.x > 0 || shot_emitted.y > 0 || shot_emitted.z > 0;
+  const bool has_indirect = shot_reflected.x > 0 || shot_reflected.y > 0 || shot_reflected.z > 0;
+  for (size_t v = 0; v < vertex_count; ++v) {
+    const double f = form_factor_[v];
+    if (f == 0) continue;
+    if (has_direct) direct_[v] += shot_emitted * f;
+    if (has_indirect) indirect_[v] += shot_reflected * f;
+  }
+  unshot_emitted_[shooter] = Vec3(0.0);
+  unshot_reflected_[shooter] = Vec3(0.0);
+
+  // Patch gather in a fixed order (ALGORITHMS.md §1): received irradiance
+  // power R_p = A_p ΔB_s Σ_k w_pk F_k; ρ R_p becomes unshot, (1 − ρ) R_p is absorbed.
+  Vec3 received_total(0.0), absorbed_now(0.0);
+  for (size_t p = 0; p < mesh_.patches.size(); ++p) {
+    double gathered = 0;
+    for (uint32_t k = mesh_.patch_gather_offset[p]; k < mesh_.patch_gather_offset[p + 1]; ++k)
+      gathered += mesh_.patch_gather_weight[k] * form_factor_[mesh_.patch_gather_vertex[k]];
+    if (gathered == 0) continue;
+    const Vec3 irradiance = shot_radiosity * gathered;
+    const Vec3 received = irradiance * mesh_.patches[p].area;
+    unshot_reflected_[p] += Multiply(patch_reflectance_[p], irradiance);
+    received_total += received;
+    absorbed_now += Multiply(Vec3(1.0) - patch_reflectance_[p], received);
+  }
+  absorbed_ += absorbed_now;
+  escaped_ += shot_radiosity * patch.area - received_total;
+  ++stats_.shots;
+  return true;
+}
+
+void ProgressiveSolver::ShootLuminaire(size_t k) {
+  // ALGORITHMS.md §8.4: ΔE_v = Σ_k (I(ω_k)/n) cosθ_v,k / r_k² · V(v, y_k), white light of
+  // I / kLumensPerWatt W/sr per channel; form_factor_ holds ΔE_v (W/m² per channel).
+  const PlacedLuminaire& luminaire = (*luminaires_)[k];
+  const auto start = std::chrono::steady_clock::now();
+  std::atomic<uint64_t> rays{0}, rejected{0};
+  const size_t vertex_count = mesh_.vertices.size();
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, vertex_count, 256),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      uint64_t local_rays = 0, local_rejected = 0;
+                      for (size_t v = range.begin(); v != range.end(); ++v) {
+                        const Vec3& x = mesh_.vertices[v].ray_origin;
+                        const uint64_t before = local_rays;
+                        const double lux = LuminaireIlluminance(luminaire, x, x, vertex_normal_[v],
+                                                                options_.sampling.kappa,
+                                                                &visibility_, &local_rays);
+                        if (local_rays == before) ++local_rejected;
+                        form_factor_[v] = lux / kLumensPerWatt;
+                      }
+                      rays += local_rays;
+                      rejected += local_rejected;
+                    });
+  stats_.time_visibility_s += Seconds(start);
+  stats_.rays_cast += rays;
+  stats_.vertex_shots += vertex_count;
+  stats_.vertex_shots_rejected += rejected;
+  for (size_t v = 0; v < vertex_count; ++v)
+    if (form_factor_[v] != 0) direct_[v] += Vec3(form_factor_[v]);
+
+  // Patch gather as in Shoot(), with the irradiance itself in form_factor_.
+  Vec3 received_total(0.0), absorbed_now(0.0);
+  for (size_t p = 0; p < mesh_.patches.size(); ++p) {
+    double gathered = 0;
+    for (uint32_t i = mesh_.patch_gather_offset[p]; i < mesh_.patch_gather_offset[p + 1]; ++i)
+      gathered += mesh_.patch_gather_weight[i] * form_factor_[mesh_.patch_gather_vertex[i]];
+    if (gathered == 0) continue;
+    const Vec3 irradiance(gathered);
+    const Vec3 received = irradiance * mesh_.patches[p].area;
+    unshot_reflected_[p] += Multiply(patch_reflectance_[p], irradiance);
+    received_total += received;
+    absorbed_now += Multiply(Vec3(1.0) - patch_reflectance_[p], received);
+  }
+  absorbed_ += absorbed_now;
+  escaped_ += luminaire.Power() - received_total;
+  ++stats_.shots;
+}
+
+Vec3 ProgressiveSolver::VertexReflected(uint32_t v) const {
+  return Multiply(vertex_reflectance_[v], direct_[v] + indirect_[v]);
+}
+
+Vec3 ProgressiveSolver::VertexRadiosity(uint32_t v) const {
+  return vertex_emission_[v] + VertexReflected(v);
+}
+
+Vec3 ProgressiveSolver::Ambient() const {
+  // §1.3: ambient = Σ ΔB_p A_p / Σ A_p (1 − ρ_p), per channel.
+  Vec3 unshot_power(0.0), absorbing_area(0.0);
+  for (size_t p = 0; p < mesh_.patches.size(); ++p) {
+    const double area = mesh_.patches[p].area;
+    unshot_power += PatchUnshot(uint32_t(p)) * area;
+    absorbing_area += (Vec3(1.0) - patch_reflectance_[p]) * area;
+  }
+  unshot_power += LuminairesUnshot();
+  Vec3 ambient(0.0);
+  for (int c = 0; c < 3; ++c)
+    ambient[c] = absorbing_area[c] > 0 ? unshot_power[c] / absorbing_area[c] : 0.0;
+  return ambient;
+}
+
+SolverState ProgressiveSolver::State() const {
+  SolverState state;
+  state.unshot_emitted = unshot_emitted_;
+  state.unshot_reflected = unshot_reflected_;
+  state.direct = direct_;
+  state.indirect = indirect_;
+  state.form_factor = form_factor_;
+  state.absorbed = absorbed_;
+  state.escaped = escaped_;
+  state.stats = stats_;
+  return state;
+}
+
+void ProgressiveSolver::RestoreState(SolverState state) {
+  const size_t patches = mesh_.patches.size(), vertices = mesh_.vertices.size();
+  if (state.unshot_emitted.size() != patches || state.unshot_reflected.size() != patches ||
+      state.direct.size() != vertices || state.indirect.size() != vertices ||
+      state.form_factor.size() != vertices)
+    throw std::invalid_argument("solver state does not match the mesh (" + std::to_string(patches) +
+                                " patches, " + std::to_string(vertices) + " vertices)");
+  unshot_emitted_ = std::move(state.unshot_emitted);
+  unshot_reflected_ = std::move(state.unshot_reflected);
+  direct_ = std::move(state.direct);
+  indirect_ = std::move(state.indirect);
+  form_factor_ = std::move(state.form_factor);
+  absorbed_ = state.absorbed;
+  escaped_ = state.escaped;
+  stats_ = state.stats;
+}
+
+EnergyBalance ProgressiveSolver::Energy() const {
+  EnergyBalance e;
+  e.emitted = emitted_power_;
+  e.absorbed = absorbed_;
+  e.escaped = escaped_;
+  for (size_t p = 0; p < mesh_.patches.size(); ++p)
+    e.unshot += PatchUnshot(uint32_t(p)) * mesh_.patches[p].area;
+  e.unshot += LuminairesUnshot();
+  return e;
+}
+
+}  // namespace beamrad

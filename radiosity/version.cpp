@@ -1,5 +1,0 @@
-#include "radiosity/version.h"
-
-namespace beamrad {
-const char* Version() { return BEAMRAD_VERSION; }
-}  // namespace beamrad

@@ -2,7 +2,7 @@
 # library lists its sources and states the libraries it may use; the
 # direction is one way (docs/ARCHITECTURE.md draws it):
 #
-#   util ← scene ← io ← mesh ← visibility ← formfactor ← culling ← transport ← measure
+#   util ← photometry ← scene ← io ← mesh ← visibility ← formfactor ← culling ← transport ← measure
 #   ← display ← pipeline
 #                 (io/mgf is part of io)         generators: util, scene
 #
@@ -40,6 +40,11 @@ beamrad_library(scene
   USES util
   PRIVATE_LINK CGAL::CGAL)
 
+# Luminaire photometry: IES LM-63 and EULUMDAT files, I(C, γ), flux.
+beamrad_library(photometry
+  SOURCES photometry/photometry.cpp photometry/ies_reader.cpp photometry/eulumdat_reader.cpp
+  USES util)
+
 beamrad_library(io
   SOURCES io/scene_io.cpp io/obj_reader.cpp io/ply_reader.cpp io/mgf/mgf_reader.cpp
           io/image_io.cpp io/tonemap.cpp io/vtp_writer.cpp io/ply_writer.cpp
@@ -70,8 +75,9 @@ beamrad_library(culling
   PUBLIC_LINK nlohmann_json::nlohmann_json TBB::tbb)
 
 beamrad_library(transport
-  SOURCES transport/solver.cpp transport/unshot_estimate.cpp transport/checkpoint.cpp
-  USES culling formfactor visibility mesh scene util
+  SOURCES transport/solver.cpp transport/unshot_estimate.cpp transport/luminaires.cpp
+          transport/checkpoint.cpp
+  USES culling formfactor photometry visibility mesh scene util
   PUBLIC_LINK TBB::tbb)
 
 beamrad_library(measure

@@ -54,6 +54,8 @@ beamrad_test_area(output
   mesh_writers_test.cpp
   scenes_test.cpp
   tonemap_test.cpp)
+beamrad_test_area(photometry
+  photometry_test.cpp)
 beamrad_test_area(physics
   closed_room_test.cpp
   form_factor_test.cpp

@@ -12,6 +12,7 @@
 
 #include "beams/epsilon.h"
 #include "formfactor/form_factor.h"
+#include "transport/luminaires.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/parse.h"
@@ -131,7 +132,8 @@ ToleranceCheck CheckTolerance(const Scene& scene, const Mesh& mesh, const Progre
 }
 
 SensorField::SensorField(const Scene& scene, const Mesh& mesh, const Visibility& visibility,
-                         const std::vector<Sensor>& sensors, double ray_epsilon, uint64_t seed) {
+                         const std::vector<Sensor>& sensors, double ray_epsilon, uint64_t seed,
+                         const std::vector<PlacedLuminaire>* luminaires) {
   SourceSamplingOptions direct_sampling;
   direct_sampling.kappa = 0.125;
   direct_sampling.min_depth = 3;
@@ -171,6 +173,11 @@ SensorField::SensorField(const Scene& scene, const Mesh& mesh, const Visibility&
           direct_sampling, HashCombine(sensor_seed, p), visibility, patch.surface, &samples, &rays);
       direct += material.Exitance() * f;
     }
+    if (luminaires)
+      for (const PlacedLuminaire& l : *luminaires)
+        direct += Vec3(LuminaireIlluminance(l, sensor.position, origin, sensor.normal,
+                                            direct_sampling.kappa, &visibility, &rays) /
+                       kLumensPerWatt);
     direct_[i] = direct;
     // Indirect light: every element of a reflecting surface. (A patch-level
     // shortcut — the patch's own rays first, its elements' rays only where some
@@ -238,7 +245,8 @@ std::vector<SensorReading> MeasureSensors(const Scene& scene, const Mesh& mesh,
                                           const Visibility& visibility,
                                           const std::vector<Sensor>& sensors, double ray_epsilon,
                                           uint64_t seed) {
-  return SensorField(scene, mesh, visibility, sensors, ray_epsilon, seed).Read(scene, mesh, solver);
+  return SensorField(scene, mesh, visibility, sensors, ray_epsilon, seed, solver.Luminaires())
+      .Read(scene, mesh, solver);
 }
 
 void WriteSensors(const std::string& path, const std::vector<Sensor>& sensors,

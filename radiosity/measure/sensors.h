@@ -70,8 +70,10 @@ Vec3 SensorGrowthBound(const Scene& scene, const Mesh& mesh, const ProgressiveSo
 /// (same samples, same seeds); MeasureSensors is SensorField(...).Read(...).
 class SensorField {
  public:
+  /// `luminaires` (solver.Luminaires(); null: none) add their direct light.
   SensorField(const Scene& scene, const Mesh& mesh, const Visibility& visibility,
-              const std::vector<Sensor>& sensors, double ray_epsilon, uint64_t seed);
+              const std::vector<Sensor>& sensors, double ray_epsilon, uint64_t seed,
+              const std::vector<PlacedLuminaire>* luminaires = nullptr);
   std::vector<SensorReading> Read(const Scene& scene, const Mesh& mesh,
                                   const ProgressiveSolver& solver) const;
   size_t Points() const { return direct_.size(); }

@@ -318,7 +318,7 @@ void ProgressiveSolver::ShootLuminaire(size_t k) {
                       rays += local_rays;
                       rejected += local_rejected;
                     });
-  stats_.time_visibility_s += Seconds(start);
+  stats_.time_visibility_s += SecondsSince(start);
   stats_.rays_cast += rays;
   stats_.vertex_shots += vertex_count;
   stats_.vertex_shots_rejected += rejected;

@@ -305,10 +305,10 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   ProgressBar bar(options.progress && ProgressBar::AutoEnabled(options.quiet));
   int stop_signal = 0;
   // The tolerance rule (solve_job.h): checked whenever the unshot fraction
-  // crosses a power of 0.9 below 0.2 — a rule of the state alone, so a resumed
-  // solve checks after the same shots. The points' geometry (SensorField) is
-  // gathered at the first check and read again at each (a dot product a point),
-  // and measures the sensors at the end.
+  // crosses a power of 0.9 below kToleranceMaxUnshot × --converge — a rule of the state alone, so a
+  // resumed solve checks after the same shots. The points' geometry (SensorField) is gathered at
+  // the first check and read again at each (a dot product a point), and measures the sensors at the
+  // end.
   std::unique_ptr<SensorField> sensor_field, workplane_field;
   std::vector<Sensor> workplane_points;
   for (const WorkplaneGrid& g : workplanes)
@@ -348,7 +348,8 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
       const double before = solver.UnshotFraction();
       if (!solver.Shoot()) break;
       const double after = solver.UnshotFraction();
-      if (tolerance > 0 && after < 0.2 && bucket(after) != bucket(before) && tolerance_met()) {
+      if (tolerance > 0 && after < kToleranceMaxUnshot * options.solver.converge &&
+          bucket(after) != bucket(before) && tolerance_met()) {
         stopped_by = "tolerance";
         bar.Update(after, options.solver.converge, solver.Shots());
         break;

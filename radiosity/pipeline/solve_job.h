@@ -71,6 +71,11 @@ struct SolveJobOptions {
 };
 
 constexpr double kToleranceFromConverge = -1;
+/// The tolerance rule stops a solve only once the unshot fraction is below this
+/// many times --converge: kErrorEstimateFactor was calibrated on solves stopped
+/// at unshot fractions of 1–2.25 % (validation/check_unshot.py), and an earlier
+/// stop would lean on the estimate where it was not measured.
+constexpr double kToleranceMaxUnshot = 2.5;
 /// The tolerance a job uses: options.tolerance, or --converge by default.
 inline double ToleranceOf(const SolveJobOptions& o) {
   return o.tolerance == kToleranceFromConverge ? o.solver.converge : o.tolerance;

@@ -328,8 +328,9 @@ TEST(Robustness, VerticesOnOccluderAndEmitterPlanes) {
     for (int k = 0; k < e.count; ++k) {
       const uint32_t v = e.v[k];
       const Vec3& p = none.mesh.vertices[v].position;
-      if (p.x > 3.4 + 1e-9 && p.y > 2.4 + 1e-9)
+      if (p.x > 3.4 + 1e-9 && p.y > 2.4 + 1e-9) {
         EXPECT_EQ(none.direct[v].y, 0) << Where(scene, none, v) << ": light under the cabinet";
+      }
     }
   }
   EXPECT_GT(under_cabinet, 0);

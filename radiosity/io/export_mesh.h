@@ -31,6 +31,9 @@ struct ExportMesh {
   std::vector<int32_t> cell_surface_id;
   std::vector<int32_t> cell_material_id;
   std::vector<Vec3> cell_reflectance;
+  /// Names indexed by cell_surface_id / cell_material_id (the .vtp's field data
+  /// surface_names / material_names; "" where the input gave none).
+  std::vector<std::string> surface_names, material_names;
   /// Field data written as string arrays (units, exposure, solver settings…).
   std::map<std::string, std::string> field_data;
 };

@@ -32,6 +32,8 @@ void CheckMesh(const ExportMesh& mesh) {
   const size_t points = mesh.positions.size();
   CheckSize(mesh.normals.size(), points, "normals");
   CheckSize(mesh.colors.size(), points, "colors");
+  CheckSize(mesh.illuminance_lux.size(), points, "illuminance_lux");
+  CheckSize(mesh.radiosity.size(), points, "radiosity");
   if (mesh.cell_sizes.size() != mesh.cells.size()) {
     throw std::invalid_argument("WritePly: " + std::to_string(mesh.cell_sizes.size()) +
                                 " cell sizes for " + std::to_string(mesh.cells.size()) + " cells");
@@ -69,11 +71,29 @@ bool CanAddManifold(const PlyMesh& mesh, const std::vector<PlyMesh::VertexHandle
   return true;
 }
 
-void BuildMesh(const ExportMesh& in, PlyMesh* out) {
+// Per-vertex float properties beyond OpenMesh's standard ones: `quality` = illuminance in
+// lux (MeshLab's per-vertex quality: colour-map and histogram it), radiosity_r/g/b in W/m².
+struct ExtraProperties {
+  OpenMesh::VPropHandleT<float> quality, radiosity[3];
+  bool has_quality = false, has_radiosity = false;
+};
+
+void BuildMesh(const ExportMesh& in, PlyMesh* out, ExtraProperties* extra) {
   const bool has_normals = !in.normals.empty();
   const bool has_colors = !in.colors.empty();
   if (has_normals) out->request_vertex_normals();
   if (has_colors) out->request_vertex_colors();
+  extra->has_quality = !in.illuminance_lux.empty();
+  extra->has_radiosity = !in.radiosity.empty();
+  if (extra->has_quality) {
+    out->add_property(extra->quality, "quality");
+    out->property(extra->quality).set_persistent(true);
+  }
+  if (extra->has_radiosity)
+    for (int c = 0; c < 3; ++c) {
+      out->add_property(extra->radiosity[c], std::string("radiosity_") + "rgb"[c]);
+      out->property(extra->radiosity[c]).set_persistent(true);
+    }
 
   auto add_vertex = [&](size_t i) {
     const Vec3& p = in.positions[i];
@@ -86,6 +106,10 @@ void BuildMesh(const ExportMesh& in, PlyMesh* out) {
       const auto& c = in.colors[i];
       out->set_color(vh, PlyMesh::Color(c[0], c[1], c[2]));
     }
+    if (extra->has_quality) out->property(extra->quality, vh) = in.illuminance_lux[i];
+    if (extra->has_radiosity)
+      for (int c = 0; c < 3; ++c)
+        out->property(extra->radiosity[c], vh) = float(in.radiosity[i][c]);
     return vh;
   };
 
@@ -114,11 +138,13 @@ void BuildMesh(const ExportMesh& in, PlyMesh* out) {
 void WritePly(const std::string& path, const ExportMesh& mesh) {
   CheckMesh(mesh);
   PlyMesh ply;
-  BuildMesh(mesh, &ply);
+  ExtraProperties extra;
+  BuildMesh(mesh, &ply, &extra);
 
   OpenMesh::IO::Options options = OpenMesh::IO::Options::Binary | OpenMesh::IO::Options::LSB;
   if (!mesh.normals.empty()) options += OpenMesh::IO::Options::VertexNormal;
   if (!mesh.colors.empty()) options += OpenMesh::IO::Options::VertexColor;
+  if (extra.has_quality || extra.has_radiosity) options += OpenMesh::IO::Options::Custom;
 
   WriteFileAtomically(path, [&](const std::string& temp) {
     // Through a stream with an explicit format, so that the file name's

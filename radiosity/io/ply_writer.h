@@ -5,10 +5,13 @@
 // (atomic_file.h).
 //   element vertex: float x y z (metres, Z up); float nx ny nz when the
 //                   ExportMesh has normals; uchar red green blue when it has
-//                   colours (tone-mapped sRGB, tonemap.h).
+//                   colours (tone-mapped sRGB, tonemap.h); float quality =
+//                   illuminance in lux (MeshLab's per-vertex quality: its
+//                   colour map and histogram) and float radiosity_r,
+//                   radiosity_g, radiosity_b (W/m²) when it has them.
 //   element face:   list of vertex indices (triangles and quads, as given by
 //                   cell_sizes), counter-clockwise seen from the front.
-// PLY has no place for the radiometric arrays; use .vtp for those.
+// The other radiometric arrays and the name tables are in the .vtp.
 //
 // OpenMesh stores a halfedge mesh. A cell that would make it non-manifold
 // (an edge used by a third face or twice in the same direction, or a

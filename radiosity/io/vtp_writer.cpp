@@ -158,6 +158,17 @@ vtkNew<vtkPolyData> BuildPolyData(const ExportMesh& mesh) {
     entry->InsertNextValue(value);
     field_data->AddArray(entry);
   }
+  // Name tables: surface_names[surface_id], material_names[material_id] (ParaView selects
+  // and thresholds by them).
+  for (const auto& [name, names] : {std::pair<const char*, const std::vector<std::string>&>{
+                                        "surface_names", mesh.surface_names},
+                                    {"material_names", mesh.material_names}}) {
+    if (names.empty()) continue;
+    vtkNew<vtkStringArray> table;
+    table->SetName(name);
+    for (const std::string& n : names) table->InsertNextValue(n);
+    field_data->AddArray(table);
+  }
   poly->SetFieldData(field_data);
   return poly;
 }

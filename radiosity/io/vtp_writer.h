@@ -21,7 +21,10 @@
 //     surface_id, material_id  int ×1
 //     reflectance      float ×3, diffuse ρ in [0, 1]
 //   Field data: one vtkStringArray with one value per ExportMesh::field_data
-//   entry, named by its key (units, exposure, solver settings, …).
+//   entry, named by its key (units, exposure, solver settings, …); and the name
+//   tables surface_names and material_names, vtkStringArrays with one value per
+//   surface / material, indexed by the surface_id / material_id cell arrays
+//   (OBJ g/o names, MTL newmtl names; "" where the input gave none).
 //
 // Errors: std::invalid_argument for an inconsistent ExportMesh (array sizes,
 // cell sizes other than 3 or 4, indices out of range); std::runtime_error

@@ -51,6 +51,9 @@ ExportMesh BuildExportMesh(const Scene& scene, const Mesh& mesh, const Progressi
     out.cell_reflectance.push_back(scene.materials[scene.surfaces[e.surface].material].reflectance);
   }
 
+  for (const Surface& surface : scene.surfaces) out.surface_names.push_back(surface.name);
+  for (const Material& material : scene.materials) out.material_names.push_back(material.name);
+
   char buffer[128];
   out.field_data["units_length"] = "m";
   out.field_data["units_radiosity"] = "W/m^2 (exitance, per RGB channel; no ambient term)";

@@ -24,6 +24,10 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <map>
 #include <stdexcept>
 
 #include "io/ply_writer.h"
@@ -312,6 +316,121 @@ TEST(PlyWriter, RejectsBadMeshAndUnwritableDirectory) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
   }
+}
+
+// Issue 19: the .vtp names the surfaces and materials (field data indexed by the cell ids),
+// the .ply carries illuminance as MeshLab's per-vertex quality and the radiosity as floats.
+TEST(VtpWriter, WritesSurfaceAndMaterialNameTables) {
+  ScratchDir dir;
+  ExportMesh mesh = SmallMesh();
+  mesh.surface_names.assign(10, "");
+  mesh.surface_names[7] = "desk";
+  mesh.surface_names[9] = "floor";
+  mesh.material_names = {"white", "wood", "grey paint"};
+  const std::string path = dir.File("names.vtp");
+  WriteVtp(path, mesh);
+  vtkSmartPointer<vtkPolyData> poly = ReadVtp(path);
+  vtkFieldData* fd = poly->GetFieldData();
+  auto* surfaces = vtkStringArray::SafeDownCast(fd->GetAbstractArray("surface_names"));
+  auto* materials = vtkStringArray::SafeDownCast(fd->GetAbstractArray("material_names"));
+  ASSERT_NE(surfaces, nullptr);
+  ASSERT_NE(materials, nullptr);
+  ASSERT_EQ(surfaces->GetNumberOfValues(), 10);
+  ASSERT_EQ(materials->GetNumberOfValues(), 3);
+  auto* surface_id = vtkIntArray::SafeDownCast(poly->GetCellData()->GetArray("surface_id"));
+  auto* material_id = vtkIntArray::SafeDownCast(poly->GetCellData()->GetArray("material_id"));
+  ASSERT_NE(surface_id, nullptr);
+  ASSERT_NE(material_id, nullptr);
+  const char* cell_surface[3] = {"desk", "desk", "floor"};
+  const char* cell_material[3] = {"white", "grey paint", "wood"};
+  for (vtkIdType c = 0; c < 3; ++c) {
+    EXPECT_EQ(surfaces->GetValue(surface_id->GetValue(c)), cell_surface[c]) << c;
+    EXPECT_EQ(materials->GetValue(material_id->GetValue(c)), cell_material[c]) << c;
+  }
+}
+
+TEST(PlyWriter, WritesIlluminanceAsQualityAndRadiosityAsFloats) {
+  ScratchDir dir;
+  const ExportMesh mesh = SmallMesh();
+  const std::string path = dir.File("lux.ply");
+  WritePly(path, mesh);
+  const std::string bytes = ReadBytes(path);
+  const std::string header = bytes.substr(0, bytes.find("end_header"));
+  for (const char* p : {"property float quality", "property float radiosity_r",
+                        "property float radiosity_g", "property float radiosity_b"})
+    EXPECT_NE(header.find(p), std::string::npos) << p << "\n" << header;
+
+  OmMesh read;
+  read.request_vertex_colors();
+  read.request_vertex_normals();
+  OpenMesh::IO::Options options = OpenMesh::IO::Options::VertexColor |
+                                  OpenMesh::IO::Options::VertexNormal |
+                                  OpenMesh::IO::Options::Custom;
+  ASSERT_TRUE(OpenMesh::IO::read_mesh(read, path, options));
+  OpenMesh::VPropHandleT<float> quality, radiosity[3];
+  ASSERT_TRUE(read.get_property_handle(quality, "quality"));
+  for (int c = 0; c < 3; ++c)
+    ASSERT_TRUE(read.get_property_handle(radiosity[c], std::string("radiosity_") + "rgb"[c]));
+  ASSERT_EQ(read.n_vertices(), 7u);
+  for (auto vh : read.vertices()) {
+    const size_t i = vh.idx();
+    EXPECT_FLOAT_EQ(read.property(quality, vh), mesh.illuminance_lux[i]) << i;
+    for (int c = 0; c < 3; ++c)
+      EXPECT_FLOAT_EQ(read.property(radiosity[c], vh), float(mesh.radiosity[i][c])) << i;
+    const auto color = read.color(vh);  // the standard properties are still read as before
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(color[k], mesh.colors[i][k]) << i;
+  }
+}
+
+// End to end: a solved OBJ's .vtp names its groups and materials, so ParaView can select
+// "floor"; its .ply's quality is the .vtp's illuminance_lux.
+TEST(MeshWriters, SolvedSceneCarriesNamesAndLux) {
+  ScratchDir dir;
+  std::ofstream(dir.File("room.mtl")) << "newmtl white\nKd 0.6 0.6 0.6\nnewmtl lamp\nKe 10 10 10\n";
+  std::ofstream(dir.File("room.obj"))
+      << "mtllib room.mtl\nv 0 0 0\nv 2 0 0\nv 2 2 0\nv 0 2 0\nv 0 0 2\nv 2 0 2\nv 2 2 2\n"
+         "v 0 2 2\nv 0.8 0.8 1.99\nv 0.8 1.2 1.99\nv 1.2 1.2 1.99\nv 1.2 0.8 1.99\n"
+         "usemtl white\ng floor\nf 1 2 3 4\ng ceiling\nf 5 8 7 6\ng walls\nf 1 4 8 5\n"
+         "f 2 6 7 3\nf 1 5 6 2\nf 4 3 7 8\ng light\nusemtl lamp\nf 9 10 11 12\n";
+  const std::string cmd = std::string("\"") + BEAMRAD_BINARY + "\" solve " + dir.File("room.obj") +
+                          " -q --mesh-size 0.5 -o " + dir.File("room.vtp") + " -o " +
+                          dir.File("room.ply") + " 2>/dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  vtkSmartPointer<vtkPolyData> poly = ReadVtp(dir.File("room.vtp"));
+  auto* surfaces =
+      vtkStringArray::SafeDownCast(poly->GetFieldData()->GetAbstractArray("surface_names"));
+  auto* materials =
+      vtkStringArray::SafeDownCast(poly->GetFieldData()->GetAbstractArray("material_names"));
+  ASSERT_NE(surfaces, nullptr);
+  ASSERT_NE(materials, nullptr);
+  auto* surface_id = vtkIntArray::SafeDownCast(poly->GetCellData()->GetArray("surface_id"));
+  auto* material_id = vtkIntArray::SafeDownCast(poly->GetCellData()->GetArray("material_id"));
+  ASSERT_NE(surface_id, nullptr);
+  std::map<std::string, int> cells;
+  for (vtkIdType c = 0; c < poly->GetNumberOfCells(); ++c) {
+    const std::string name = surfaces->GetValue(surface_id->GetValue(c));
+    ++cells[name];
+    EXPECT_EQ(materials->GetValue(material_id->GetValue(c)), name == "light" ? "lamp" : "white");
+  }
+  EXPECT_EQ(cells.size(), 4u);
+  EXPECT_GT(cells["floor"], 0);
+  EXPECT_EQ(cells["floor"], cells["ceiling"]);
+  EXPECT_GT(cells["walls"], 0);
+
+  auto* lux = vtkFloatArray::SafeDownCast(poly->GetPointData()->GetArray("illuminance_lux"));
+  ASSERT_NE(lux, nullptr);
+  OmMesh read;
+  OpenMesh::IO::Options options = OpenMesh::IO::Options::Custom;
+  ASSERT_TRUE(OpenMesh::IO::read_mesh(read, dir.File("room.ply"), options));
+  OpenMesh::VPropHandleT<float> quality;
+  ASSERT_TRUE(read.get_property_handle(quality, "quality"));
+  ASSERT_EQ(read.n_vertices(), size_t(poly->GetNumberOfPoints()));  // a manifold mesh
+  double peak = 0;
+  for (auto vh : read.vertices()) {
+    EXPECT_FLOAT_EQ(read.property(quality, vh), lux->GetValue(vh.idx())) << vh.idx();
+    peak = std::max(peak, double(read.property(quality, vh)));
+  }
+  EXPECT_GT(peak, 0);
 }
 
 }  // namespace

@@ -19,16 +19,30 @@ namespace {
 
 constexpr const char* kSolveHelp = R"(Solve progressive radiosity on a scene and write the lit mesh.
 
-Reads an OBJ+MTL (Kd = reflectance, Ke = emitted radiance W/sr/m^2), PLY or OFF
-scene in metres, meshes it into patches (shooters) and elements (receivers),
-shoots light from the patch with the most unshot power until the unshot
-fraction drops below --converge, and writes the radiosity at every element
-vertex: .vtp for ParaView (Colors, radiosity, irradiance, illuminance_lux),
-.ply with vertex colours for MeshLab, illuminance at --sensors points, and
-JSON statistics.
+Reads an OBJ+MTL (Kd = reflectance, Ke = emitted radiance W/sr/m^2), MGF
+(LBNL's Materials and Geometry Format: .mgf), PLY or OFF scene in metres,
+meshes it into patches (shooters) and elements (receivers), shoots light from
+the patch with the most unshot power until the unshot fraction drops below
+--converge, and writes the radiosity at every element vertex: .vtp for ParaView
+(Colors, radiosity, irradiance, illuminance_lux), .ply with vertex colours for
+MeshLab, illuminance at --sensors points, and JSON statistics. PLY and OFF have
+no materials: their emitters come from --emit rules, '#RRGGBB=R,G,B' (the faces
+of that 8-bit colour emit radiance Ke = R,G,B) or e.g. 'z>2.9=10' (the faces
+whose centroid is above 2.9 m, after --scale/--up).
+
+Frames: after loading, coordinates are metres with +z up. --scale multiplies
+the file's coordinates; --up names the file's up axis and rotates it to +z:
+--up y maps a file point (x, y, z) to (x, -z, y); x: (-z, y, x); -y: (x, z, -y);
+-z: (x, -y, -z); -x: (z, y, -x). --camera, --workplane heights and the work
+planes are in this transformed frame (metres, z up); the scene's own
+'# camera:' comment and the --sensors CSV (points and normals, in the model's
+units and axes) go through --scale/--up like the geometry, and --sensors-out
+gives them back as read. A sensor outside the scene's box is warned about.
 
 Without -o and --stats it writes out/<scene>.vtp, out/<scene>.ply and
-out/<scene>.json. Without SCENE it solves the bundled office.
+out/<scene>.json. Without SCENE it solves the bundled office. The folder out/
+is created when missing; an output in any other missing folder fails at once
+(exit 2), before anything is loaded.
 
 Checkpoints: with --checkpoint FILE the solver state is written to FILE
 (atomically) every --checkpoint-every seconds, between shots. Ctrl-C (SIGINT)
@@ -49,8 +63,10 @@ Examples:
   beamrad solve                                    # the bundled office
   beamrad solve scenes/cornell-box.obj -o out/cb.vtp --stats out/cb.json
   beamrad solve room.obj --sensors pts.csv --sensors-out lux.csv
-  beamrad solve room.obj --workplane 0.8 --workplane-out grid.csv --falsecolor plan.png
+  beamrad solve scenes/office.obj --workplane 0.8 --workplane-out grid.csv --falsecolor plan.png
   beamrad solve model.obj --scale 0.001 --up y     # millimetres, Y up
+  beamrad solve scenes/mgf/office.mgf --up y        # MGF, Y up
+  beamrad solve scan.ply --emit '#FFFFFF=10,10,10'  # white faces emit Ke 10 W/sr/m^2
   beamrad solve big.obj --checkpoint out/big.ckpt   # Ctrl-C, then:
   beamrad solve big.obj --checkpoint out/big.ckpt --resume out/big.ckpt)";
 
@@ -59,7 +75,7 @@ class SolveCommand final : public Command {
   void Add(CLI::App& parent) override {
     CLI::App* solve = app_ = parent.add_subcommand("solve", kSolveHelp);
     solve->add_option("scene", job.scene_path,
-                      "Scene file (.obj, .ply, .off); default: the bundled office");
+                      "Scene file (.obj, .mgf, .ply, .off); default: the bundled office");
     solve->add_option("-o,--output", job.outputs, "Output mesh (.vtp, .ply); repeatable");
     solve->add_option("--stats", job.stats_path, "Write statistics as JSON to this file");
     solve->add_option("--mesh-size", job.mesh.mesh_size, "Element (receiver) size in metres")
@@ -109,7 +125,9 @@ class SolveCommand final : public Command {
         ->add_option("--kappa", job.solver.sampling.kappa,
                      "Source subdivision: split a source piece while sqrt(area) > kappa * distance")
         ->capture_default_str();
-    solve->add_option("--sensors", job.sensors_in, "Sensor points CSV (header x,y,z,nx,ny,nz)");
+    solve->add_option("--sensors", job.sensors_in,
+                      "Sensor points CSV (header x,y,z,nx,ny,nz), in the model's frame: "
+                      "transformed by --scale/--up like the scene");
     solve->add_option("--sensors-out", job.sensors_out,
                       "Write irradiance (W/m^2) and illuminance (lux) at the sensors to this CSV");
     solve->add_option(
@@ -125,9 +143,10 @@ class SolveCommand final : public Command {
     solve->add_option("--render", job.renders,
                       "Render the solved scene to this image (.png tone-mapped sRGB, .pfm/.hdr "
                       "linear radiance); repeatable");
-    solve->add_option("--camera", job.camera,
-                      "ex,ey,ez,tx,ty,tz[,ux,uy,uz]: eye, target (and up) in metres; default: the "
-                      "scene's '# camera:' comment, else automatic");
+    solve->add_option(
+        "--camera", job.camera,
+        "ex,ey,ez,tx,ty,tz[,ux,uy,uz]: eye, target (and up) in metres, in the frame after "
+        "--scale/--up (z up); default: the scene's '# camera:' comment, else automatic");
     solve->add_option("--fov", job.fov_deg,
                       "Vertical field of view in degrees (default: the scene's '# fov:', else 50; "
                       "60 with the automatic camera)");
@@ -156,14 +175,18 @@ class SolveCommand final : public Command {
                     "Darken the element edges in the rendered image");
     solve->add_option("--scale", job.load.scale, "Multiply input coordinates by this to get metres")
         ->capture_default_str();
-    solve->add_option("--up", job.load.up, "Input up axis: x, y, z, -x, -y or -z")
+    solve
+        ->add_option("--up", job.load.up,
+                     "Input up axis: x, y, z, -x, -y or -z (y: (x, y, z) -> (x, -z, y))")
         ->capture_default_str();
     solve->add_option(
         "--emit", emit_rules,
-        "PLY/OFF emitter rule (see the README), e.g. 'color=255,255,255:10,10,10'; repeatable");
+        "PLY/OFF emitter rule: '#RRGGBB=R,G,B' (faces of that colour emit radiance Ke) or "
+        "e.g. 'z>2.9=10' (faces above 2.9 m); repeatable");
     solve->add_option("--exposure", job.exposure,
                       "Tone-map exposure for Colors (default: automatic)");
-    solve->add_flag("-q,--quiet", job.quiet, "No progress bar");
+    solve->add_flag("-q,--quiet", job.quiet,
+                    "No progress bar (the summary, warnings and 'wrote' lines stay)");
     solve->add_option("--checkpoint", job.checkpoint_path,
                       "Write the solver state to this file periodically and on SIGINT/SIGTERM");
     checkpoint_every = solve
@@ -195,6 +218,7 @@ class SolveCommand final : public Command {
       throw beamrad::UsageError("--checkpoint-every needs --checkpoint FILE");
     for (const std::string& rule : emit_rules)
       job.load.emitters.push_back(beamrad::ParseEmitterRule(rule));
+    job.default_output_dir = "out";  // created when missing; any other missing folder fails
     explicit_stats = !job.stats_path.empty();
     if (job.outputs.empty() && !explicit_stats) {
       const std::string scene =
@@ -204,34 +228,86 @@ class SolveCommand final : public Command {
       job.stats_path = "out/" + stem + ".json";
     }
     const nlohmann::json stats = beamrad::RunSolveJob(job);
-    if (!job.quiet) {
-      std::fprintf(
-          stderr, "beamrad: %s: %d elements, %d vertices, %d shots, unshot %.3g%%, %.2f s\n",
-          stats["scene"].get<std::string>().c_str(), stats["elements"].get<int>(),
-          stats["vertices"].get<int>(), stats["shots"].get<int>(),
-          100 * stats["unshot_fraction"].get<double>(), stats["time_total_s"].get<double>());
-      for (const std::string& out : job.outputs)
-        std::fprintf(stderr, "beamrad: wrote %s\n", out.c_str());
-      if (!job.stats_path.empty())
-        std::fprintf(stderr, "beamrad: wrote %s\n", job.stats_path.c_str());
-      if (!job.sensors_out.empty())
-        std::fprintf(stderr, "beamrad: wrote %s\n", job.sensors_out.c_str());
-      if (!job.workplane_out.empty())
-        std::fprintf(stderr, "beamrad: wrote %s\n", job.workplane_out.c_str());
-      if (!job.falsecolor_path.empty())
-        std::fprintf(stderr, "beamrad: wrote %s\n", job.falsecolor_path.c_str());
-      if (!job.renders.empty())
-        std::fprintf(stderr, "beamrad: rendered %s in %.2f s (%s, %.1f%% of the pixels uniform)\n",
-                     job.renders.front().c_str(), stats["time_render_s"].get<double>(),
-                     stats["render_mode"].get<std::string>().c_str(),
-                     100 * stats["pixels_uniform_fraction"].get<double>());
-      for (size_t i = 1; i < job.renders.size(); ++i)
-        std::fprintf(stderr, "beamrad: wrote %s\n", job.renders[i].c_str());
-    }
+    PrintSummary(stats);  // also under -q: it silences only the progress bars
     return 0;
   }
 
  private:
+  // The one-line summary with a light level, the warnings, each phase's time and what was
+  // written, on stderr.
+  void PrintSummary(const nlohmann::json& stats) const {
+    std::string light;
+    char buffer[512];
+    if (stats.contains("workplanes") && !stats["workplanes"].empty()) {
+      for (const nlohmann::json& grid : stats["workplanes"]) {
+        std::snprintf(buffer, sizeof buffer,
+                      "%swork plane %s: E_avg %.4g lx, E_min %.4g lx, U0 %.2f",
+                      light.empty() ? "" : "; ", grid["surface"].get<std::string>().c_str(),
+                      grid["E_avg_lux"].get<double>(), grid["E_min_lux"].get<double>(),
+                      grid["U0"].get<double>());
+        light += buffer;
+      }
+    } else {
+      const nlohmann::json& e = stats["illuminance_lux"];
+      std::snprintf(buffer, sizeof buffer, "illuminance %.4g to %.4g lx (mean %.4g lx)",
+                    e["min"].get<double>(), e["max"].get<double>(), e["mean"].get<double>());
+      light = buffer;
+    }
+    const double escaped = stats["escaped_fraction"].get<double>();
+    if (escaped > 0.01) {
+      std::snprintf(buffer, sizeof buffer, "; %.1f%% of the power escaped", 100 * escaped);
+      light += buffer;
+    }
+    std::fprintf(stderr, "beamrad: %s: %d elements, %d vertices, %d shots, unshot %.3g%%; %s\n",
+                 stats["scene"].get<std::string>().c_str(), stats["elements"].get<int>(),
+                 stats["vertices"].get<int>(), stats["shots"].get<int>(),
+                 100 * stats["unshot_fraction"].get<double>(), light.c_str());
+    if (!stats["converged"].get<bool>()) {
+      const uint64_t max_shots = stats["max_shots"].get<uint64_t>();
+      std::fprintf(
+          stderr,
+          "beamrad: warning: not converged: the solve stopped after %d shots%s with "
+          "%.3g%% of the emitted power unshot (--converge %g), so the results are too "
+          "dark; raise --max-shots (0: no limit) or loosen --converge\n",
+          stats["shots"].get<int>(),
+          max_shots > 0 ? (" (--max-shots " + std::to_string(max_shots) + ")").c_str() : "",
+          100 * stats["unshot_fraction"].get<double>(), stats["converge"].get<double>());
+    }
+    std::string phases = "load " + Seconds(stats["time_load_s"]) + ", mesh " +
+                         Seconds(stats["time_mesh_s"]) + ", solve " +
+                         Seconds(stats["time_solve_total_s"]);
+    if (!job.sensors_in.empty() || job.workplane)
+      phases += std::string(job.workplane ? ", work plane" : ", sensors") +
+                (job.workplane && !job.sensors_in.empty() ? " and sensors " : " ") +
+                Seconds(stats["time_sensors_s"]);
+    if (!job.renders.empty()) phases += ", render " + Seconds(stats["time_render_s"]);
+    phases += ", write " + Seconds(stats["time_write_s"]);
+    std::fprintf(stderr, "beamrad: time: %s (total %s)\n", phases.c_str(),
+                 Seconds(stats["time_total_s"]).c_str());
+    for (const std::string& out : job.outputs)
+      std::fprintf(stderr, "beamrad: wrote %s\n", out.c_str());
+    if (!job.stats_path.empty())
+      std::fprintf(stderr, "beamrad: wrote %s\n", job.stats_path.c_str());
+    if (!job.sensors_out.empty())
+      std::fprintf(stderr, "beamrad: wrote %s\n", job.sensors_out.c_str());
+    if (!job.workplane_out.empty())
+      std::fprintf(stderr, "beamrad: wrote %s\n", job.workplane_out.c_str());
+    if (!job.falsecolor_path.empty())
+      std::fprintf(stderr, "beamrad: wrote %s\n", job.falsecolor_path.c_str());
+    if (!job.renders.empty())
+      std::fprintf(stderr, "beamrad: rendered %s in %.2f s (%s, %.1f%% of the pixels uniform)\n",
+                   job.renders.front().c_str(), stats["time_render_s"].get<double>(),
+                   stats["render_mode"].get<std::string>().c_str(),
+                   100 * stats["pixels_uniform_fraction"].get<double>());
+    for (size_t i = 1; i < job.renders.size(); ++i)
+      std::fprintf(stderr, "beamrad: wrote %s\n", job.renders[i].c_str());
+  }
+  static std::string Seconds(const nlohmann::json& value) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.2f s", value.get<double>());
+    return buffer;
+  }
+
   beamrad::SolveJobOptions job;
   std::string cull = "none";
   std::vector<std::string> emit_rules;

@@ -32,6 +32,7 @@ beamrad_test_area(checkpoint
   checkpoint_test.cpp)
 beamrad_test_area(cli
   cli_test.cpp
+  first_hour_test.cpp
   memory_budget_test.cpp)
 beamrad_test_area(culling
   beams_equivalence_test.cpp

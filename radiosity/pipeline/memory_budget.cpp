@@ -203,7 +203,42 @@ MemoryEstimate EstimateAfterMeshing(const Scene& scene, const Mesh& mesh,
   return e;
 }
 
-void CheckMemory(const MemoryEstimate& e, uint64_t max_memory, const MeshOptions& mesh_options) {
+namespace {
+// 9000 → "9,000"; 0.5 → "0.5".
+std::string Metres(double m) {
+  char buffer[64];
+  if (!(std::fabs(m) >= 1000 && std::fabs(m) < 1e15)) {
+    std::snprintf(buffer, sizeof buffer, "%.3g", m);
+    return buffer;
+  }
+  std::snprintf(buffer, sizeof buffer, "%.0f", std::round(m));
+  std::string digits = buffer, out;
+  for (size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+    out += digits[i];
+  }
+  return out;
+}
+}  // namespace
+
+std::string ScaleAdvice(const Scene& scene, const std::string& up) {
+  const AABB box = scene.Bounds();
+  if (box.Empty()) return "";
+  const Vec3 size = box.hi - box.lo;
+  if (!(std::max({size.x, size.y, size.z}) > kLargestPlausibleExtent)) return "";
+  double faces_y = 0, faces_z = 0;
+  for (const Surface& s : scene.surfaces) {
+    faces_y += s.area * std::fabs(s.normal.y);
+    faces_z += s.area * std::fabs(s.normal.z);
+  }
+  const bool y_up = (up.empty() || up == "z") && faces_y > faces_z;
+  return "the scene is " + Metres(size.x) + " × " + Metres(size.y) + " × " + Metres(size.z) +
+         " m; if the model is in millimetres use --scale 0.001" + (y_up ? " --up y" : "") +
+         (y_up ? " (most of its area faces ±y: floors and ceilings of a Y-up model)" : "");
+}
+
+void CheckMemory(const MemoryEstimate& e, uint64_t max_memory, const MeshOptions& mesh_options,
+                 const std::string& advice) {
   if (e.Total() <= double(max_memory)) return;
   char sizes[96];
   std::snprintf(sizes, sizeof sizes, " at --mesh-size %g m, --patch-size %g m",
@@ -217,7 +252,7 @@ void CheckMemory(const MemoryEstimate& e, uint64_t max_memory, const MeshOptions
       (e.render > 0.5 * e.Total()
            ? ", a smaller --size (the picture alone needs " + FormatBytes(e.render) + ")"
            : std::string()) +
-      " or raise --max-memory");
+      " or raise --max-memory" + (advice.empty() ? std::string() : "; " + advice));
 }
 
 uint64_t PeakResidentBytes() {

@@ -94,8 +94,16 @@ MemoryEstimate EstimateAfterMeshing(const Scene& scene, const Mesh& mesh,
 ///   "this solve needs about 5.2 TiB (at least 1.2e+10 elements, 6e+09 vertices
 ///    at --mesh-size 0.0001 m), more than --max-memory 18.4 GiB; use a larger
 ///    --mesh-size or raise --max-memory"
+/// `advice` (ScaleAdvice), when not empty, is appended: "…; the scene is …".
 void CheckMemory(const MemoryEstimate& estimate, uint64_t max_memory,
-                 const MeshOptions& mesh_options);
+                 const MeshOptions& mesh_options, const std::string& advice = "");
+
+/// A millimetre (or inch) model read as metres: when the scene's largest extent exceeds
+/// kLargestPlausibleExtent, "the scene is 9,000 × 5,000 × 4,600 m; if the model is in
+/// millimetres use --scale 0.001" (with " --up y" when `up` is the default z and more of
+/// the area faces ±y than ±z: floors and ceilings of a Y-up model); else "".
+constexpr double kLargestPlausibleExtent = 2000;  ///< metres: larger than any building
+std::string ScaleAdvice(const Scene& scene, const std::string& up);
 
 /// Peak resident set size of this process so far (getrusage), bytes.
 uint64_t PeakResidentBytes();

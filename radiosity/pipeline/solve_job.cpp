@@ -13,6 +13,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <limits>
 #include <memory>
 
 #include "display/render.h"
@@ -47,21 +49,28 @@ nlohmann::json ToJson(const Vec3& v) {
 // An output that cannot be written fails now, not after the solve and after the
 // outputs before it were written (they would be left behind).
 void CheckOutputPath(const std::string& option, const std::string& path,
-                     const std::vector<std::string>& inputs) {
+                     const std::vector<std::string>& inputs, const std::string& creatable_dir) {
   namespace fs = std::filesystem;
   std::error_code error;
   if (fs::is_directory(path, error)) throw UsageError(option + " " + path + ": is a directory");
   for (const std::string& input : inputs)
     if (!input.empty() && fs::equivalent(path, input, error))
       throw UsageError(option + " " + path + ": would overwrite the input file " + input);
-  // create_directories makes the missing folders in the nearest existing one.
-  fs::path existing = fs::path(path).parent_path();
-  while (!existing.empty() && !fs::exists(existing, error)) existing = existing.parent_path();
-  if (existing.empty()) existing = ".";
-  if (!fs::is_directory(existing, error))
-    throw UsageError(option + " " + path + ": '" + existing.string() + "' is not a directory");
-  if (access(existing.c_str(), W_OK | X_OK) != 0)
-    throw UsageError(option + " " + path + ": cannot write in '" + existing.string() +
+  // A missing folder is an error (a typo must not create a tree), except the default out/.
+  fs::path dir = fs::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  if (!fs::exists(dir, error)) {
+    if (creatable_dir.empty() ||
+        dir.lexically_normal() != fs::path(creatable_dir).lexically_normal())
+      throw UsageError(option + " " + path + ": the directory '" + dir.string() +
+                       "' does not exist (create it first)");
+    dir = dir.parent_path();
+    if (dir.empty()) dir = ".";
+  }
+  if (!fs::is_directory(dir, error))
+    throw UsageError(option + " " + path + ": '" + dir.string() + "' is not a directory");
+  if (access(dir.c_str(), W_OK | X_OK) != 0)
+    throw UsageError(option + " " + path + ": cannot write in '" + dir.string() +
                      "': " + std::strerror(errno));
 }
 
@@ -105,15 +114,99 @@ void CheckOutputs(const SolveJobOptions& options) {
   // (--checkpoint may name the --resume file: it is rewritten as the solve goes on.)
   const std::vector<std::string> inputs = {
       options.scene_path.empty() ? DefaultScenePath() : options.scene_path, options.sensors_in};
-  for (const std::string& out : options.outputs) CheckOutputPath("-o", out, inputs);
-  for (const std::string& out : options.renders) CheckOutputPath("--render", out, inputs);
+  for (const std::string& out : options.outputs)
+    CheckOutputPath("-o", out, inputs, options.default_output_dir);
+  for (const std::string& out : options.renders)
+    CheckOutputPath("--render", out, inputs, options.default_output_dir);
   for (const auto& [option, path] :
        {std::pair<const char*, const std::string&>{"--stats", options.stats_path},
         {"--sensors-out", options.sensors_out},
         {"--workplane-out", options.workplane_out},
         {"--falsecolor", options.falsecolor_path},
         {"--checkpoint", options.checkpoint_path}})
-    if (!path.empty()) CheckOutputPath(option, path, inputs);
+    if (!path.empty()) CheckOutputPath(option, path, inputs, options.default_output_dir);
+}
+
+// The illuminance range of the scene (summary line): min / area-weighted mean / max of the
+// vertex illuminance over the elements of non-emitting surfaces.
+nlohmann::json SceneIlluminance(const Scene& scene, const Mesh& mesh,
+                                const ProgressiveSolver& solver) {
+  const std::vector<Vec3>& direct = solver.DirectIrradiance();
+  const std::vector<Vec3>& indirect = solver.IndirectIrradiance();
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo, sum = 0, area = 0;
+  for (const Element& e : mesh.elements) {
+    if (scene.materials[scene.surfaces[e.surface].material].IsEmitter()) continue;
+    for (int k = 0; k < e.count; ++k) {
+      const double lux = IlluminanceLux(direct[e.v[k]] + indirect[e.v[k]]);
+      lo = std::min(lo, lux);
+      hi = std::max(hi, lux);
+      sum += lux * e.area / e.count;
+    }
+    area += e.area;
+  }
+  if (!(area > 0)) return {{"min", 0.0}, {"mean", 0.0}, {"max", 0.0}};
+  return {{"min", lo}, {"mean", sum / area}, {"max", hi}};
+}
+
+// --sensors go through --scale/--up like the geometry; a sensor outside the scene's box
+// (a model-frame CSV with another scale, …) reads 0 lx: one warning names the first few.
+std::vector<Sensor> SensorsInSceneFrame(const std::vector<Sensor>& in, const LoadOptions& load,
+                                        const Scene& scene, const std::string& path,
+                                        std::vector<std::string>* warnings) {
+  LoadOptions rotation = load;
+  rotation.scale = 1;
+  std::vector<Sensor> out = in;
+  for (Sensor& s : out) {
+    s.position = ToSceneFrame(load, s.position);
+    s.normal = glm::normalize(ToSceneFrame(rotation, s.normal));
+  }
+  const AABB box = scene.Bounds();
+  if (box.Empty() || out.empty()) return out;
+  const double slack = 1e-3 + 1e-6 * glm::length(box.hi - box.lo);
+  // The CSV line of each data row (sensors.cpp skips blank and '#' lines and the header).
+  std::vector<int> lines;
+  {
+    std::ifstream file(path);
+    std::string line;
+    int number = 0;
+    bool header = false;
+    while (std::getline(file, line)) {
+      ++number;
+      const size_t first = line.find_first_not_of(" \t\r");
+      if (first == std::string::npos || line[first] == '#') continue;
+      if (!header) {
+        header = true;
+        continue;
+      }
+      lines.push_back(number);
+    }
+  }
+  std::string where;
+  size_t outside = 0;
+  for (size_t i = 0; i < out.size(); ++i) {
+    const Vec3& p = out[i].position;
+    if (p.x >= box.lo.x - slack && p.y >= box.lo.y - slack && p.z >= box.lo.z - slack &&
+        p.x <= box.hi.x + slack && p.y <= box.hi.y + slack && p.z <= box.hi.z + slack)
+      continue;
+    if (++outside <= 3) {
+      char buffer[160];
+      std::snprintf(buffer, sizeof buffer, "%s%s:%d (%.4g, %.4g, %.4g m)",
+                    where.empty() ? "" : ", ", path.c_str(),
+                    i < lines.size() ? lines[i] : int(i) + 2, p.x, p.y, p.z);
+      where += buffer;
+    }
+  }
+  if (outside > 0) {
+    char box_text[160];
+    std::snprintf(box_text, sizeof box_text, "(%.4g, %.4g, %.4g) to (%.4g, %.4g, %.4g) m", box.lo.x,
+                  box.lo.y, box.lo.z, box.hi.x, box.hi.y, box.hi.z);
+    warnings->push_back("beamrad: warning: " + std::to_string(outside) + " of " +
+                        std::to_string(out.size()) +
+                        " sensors lie outside the scene's bounding box " + box_text +
+                        " and will read about 0 lx: " + where + (outside > 3 ? ", …" : "") +
+                        " (sensor points and normals go through --scale/--up like the scene)");
+  }
+  return out;
 }
 
 // The shortest of %.15g / %.17g that reads back as d: "0.4", not "0.40000000000000002".
@@ -197,6 +290,21 @@ class StopSignals {
 
 }  // namespace
 
+InputError NoEmittersError(const std::string& scene_path) {
+  const std::string ext = Extension(scene_path);
+  std::string how;
+  if (ext == ".ply" || ext == ".off")
+    how =
+        "PLY/OFF have no materials: make faces emit with --emit, e.g. --emit '#FFFFFF=10' "
+        "(the faces coloured #FFFFFF emit radiance Ke = 10 W/(sr m^2)) or --emit 'z>2.9=10' "
+        "(the faces whose centroid is above 2.9 m)";
+  else if (ext == ".mgf")
+    how = "give the lamps a material with an emission (MGF 'ed')";
+  else
+    how = "give the lamps' material an emitted radiance, e.g. 'Ke 10 10 10' in the .mtl";
+  return InputError(scene_path, 0, "the scene has no emitters (no material with Ke > 0); " + how);
+}
+
 nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   const auto job_start = Clock::now();
   CheckOutputs(options);
@@ -213,10 +321,11 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   auto t = Clock::now();
   std::vector<std::string> load_warnings;  // printed once the inputs passed: an error is line 1
   Scene scene = LoadScene(scene_path, options.load, &load_warnings);
-  if (!scene.HasEmitters())
-    throw InputError(scene_path, 0, "the scene has no emitters (no material with Ke > 0)");
-  std::vector<Sensor> sensors;
-  if (!options.sensors_in.empty()) sensors = ReadSensors(options.sensors_in);
+  if (!scene.HasEmitters()) throw NoEmittersError(scene_path);
+  std::vector<Sensor> sensors_file;  // as the CSV gives them (written back so)
+  if (!options.sensors_in.empty()) sensors_file = ReadSensors(options.sensors_in);
+  const std::vector<Sensor> sensors =
+      SensorsInSceneFrame(sensors_file, options.load, scene, options.sensors_in, &load_warnings);
   std::vector<WorkplaneGrid> workplanes;  // floors found before the solve: bad input fails early
   if (options.workplane)
     workplanes =
@@ -239,7 +348,10 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
     memory.render_pixels = double(options.render.width) * double(options.render.height);
     memory.render_supersample = options.render.mode == RenderMode::kSupersample;
   }
-  CheckMemory(EstimateBeforeMeshing(scene, options.mesh, memory), max_memory, options.mesh);
+  const std::string scale_advice = ScaleAdvice(scene, options.load.up);
+  CheckMemory(EstimateBeforeMeshing(scene, options.mesh, memory), max_memory, options.mesh,
+              scale_advice);
+  if (!scale_advice.empty()) load_warnings.push_back("beamrad: warning: " + scale_advice);
   for (const std::string& line : load_warnings) std::fprintf(stderr, "%s\n", line.c_str());
   const double time_load = SecondsSince(t);
 
@@ -250,7 +362,7 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   const double time_mesh = SecondsSince(t);
   // Memory, check 2: exact counts, before Embree, the culler and the solver allocate.
   const MemoryEstimate memory_estimate = EstimateAfterMeshing(scene, mesh, memory);
-  CheckMemory(memory_estimate, max_memory, options.mesh);
+  CheckMemory(memory_estimate, max_memory, options.mesh, scale_advice);
   Fingerprint fingerprint;
   if (!options.checkpoint_path.empty() || !options.resume_path.empty()) {
     fingerprint = MakeFingerprint(options, scene_path, scene, mesh);
@@ -396,6 +508,12 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   stats["absorbed_power_w"] = ToJson(energy.absorbed);
   stats["unshot_power_w"] = ToJson(energy.unshot);
   stats["escaped_power_w"] = ToJson(energy.escaped);
+  stats["escaped_fraction"] =  // luminous-weighted, of the emitted power
+      IlluminanceLux(energy.emitted) > 0
+          ? IlluminanceLux(energy.escaped) / IlluminanceLux(energy.emitted)
+          : 0.0;
+  stats["illuminance_lux"] = SceneIlluminance(scene, mesh, solver);
+  stats["max_shots"] = options.solver.max_shots;
   stats["ambient_w_m2"] = ToJson(solver.Ambient());
   stats["rays_cast"] = st.rays_cast;
   stats["vertex_shots"] = st.vertex_shots;
@@ -406,6 +524,7 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   stats["time_mesh_s"] = time_mesh;
   stats["time_accel_build_s"] = time_accel;
   stats["time_solve_s"] = time_solve;
+  stats["time_solve_total_s"] = time_accel + time_culler_setup + time_solve;  // the solve phase
   stats["time_visibility_s"] = st.time_visibility_s;
   stats["time_culling_s"] = st.time_culling_s;
   stats["time_sensors_s"] = time_sensors;
@@ -444,7 +563,7 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
 
   // Write (each atomically). Sensors first: they are the cheapest to lose.
   t = Clock::now();
-  if (!options.sensors_out.empty()) WriteSensors(options.sensors_out, sensors, readings);
+  if (!options.sensors_out.empty()) WriteSensors(options.sensors_out, sensors_file, readings);
   if (!options.workplane_out.empty()) WriteWorkplaneCsv(options.workplane_out, workplanes);
   if (!options.falsecolor_path.empty()) {
     char title[96];

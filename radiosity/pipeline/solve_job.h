@@ -30,6 +30,7 @@
 #include "mesh/mesh.h"
 #include "transport/solver.h"
 #include "util/data_paths.h"  // DefaultScenePath
+#include "util/error.h"
 
 namespace beamrad {
 
@@ -37,6 +38,9 @@ struct SolveJobOptions {
   std::string scene_path;            ///< empty: the bundled default scene
   std::vector<std::string> outputs;  ///< .vtp, .ply (several allowed)
   std::string stats_path;            ///< JSON statistics
+  /// The one output folder that may be missing and is then created (`solve`'s default out/);
+  /// any other missing folder of an output is a UsageError before any work.
+  std::string default_output_dir;
   LoadOptions load;
   MeshOptions mesh;
   SolverOptions solver;
@@ -78,6 +82,10 @@ class Interrupted : public std::runtime_error {
  private:
   int signal_;
 };
+
+/// "the scene has no emitters …" with how to add one: Ke in the .mtl (OBJ), an emitting
+/// material (MGF), an --emit rule (PLY/OFF).
+InputError NoEmittersError(const std::string& scene_path);
 
 /// Runs the whole job and returns the statistics (also written to stats_path).
 nlohmann::json RunSolveJob(const SolveJobOptions& options);

@@ -370,6 +370,10 @@ class Recoverable : public ::testing::Test {
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << text;
     std::vector<std::string> warnings;
     for (const std::string& line : Lines(text)) {
+      // -q keeps the summary, the phase times and the "wrote" lines (issue 19).
+      if (line.rfind("beamrad: " + scene.string() + ": ", 0) == 0 ||
+          line.rfind("beamrad: time: ", 0) == 0 || line.rfind("beamrad: wrote ", 0) == 0)
+        continue;
       EXPECT_TRUE(IsWarning(line)) << line;
       if (IsWarning(line)) warnings.push_back(line);
     }

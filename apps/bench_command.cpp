@@ -1,4 +1,6 @@
 // apps/bench_command.cpp — `beamrad bench`: options and the call into the libraries.
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -21,10 +23,14 @@ For each SCENE (default: the bundled office) the mesh, the Embree scene and the
 source samples are built once; each mode in --modes is solved --repeat times
 (interleaved with the others), and the table gives the median wall time of the
 solve, the speedup versus --cull none, rays cast, vertex-shots culled, time in
-the beams and in the ray loop, and the largest per-vertex relative difference
+the beams, in the pyramids and in the ray loop, the grid each culler chose, and
+the fastest and slowest repeat beside the median, and the largest per-vertex relative difference
 of the radiosity versus none. It exits 1 if any mode differs from none by more
 than --tolerance. It also casts the solver's own recorded shadow rays with bare
-rtcOccluded1 calls and prints the solver's rays/s as a fraction of that.
+rtcOccluded1 calls and prints the solver's rays/s as a fraction of that. When
+stdout is not a terminal each row is printed as soon as its mode has finished.
+The JSON records max_shots and, per run, whether it converged: a row stopped by
+--max-shots is marked "not converged".
 
 Examples:
   beamrad gen office-floor -o out/floor.obj
@@ -105,8 +111,23 @@ class BenchCommand final : public Command {
       bench_options.max_memory = beamrad::ParseMemorySize(bench_max_memory);
     bench_options.raw_embree = !bench_no_raw;
     bench_options.progress = !bench_quiet;
+    // Not a terminal (a log, a pipe): each row as its mode finishes, not all at the end.
+    const bool stream = !isatty(fileno(stdout));
+    bool header = false;
+    if (stream)
+      bench_options.on_mode_done = [&](const std::string& scene, const nlohmann::json& run) {
+        if (!header) std::fputs(beamrad::FormatBenchHeader().c_str(), stdout);
+        header = true;
+        std::fputs(beamrad::FormatBenchRow(scene, run).c_str(), stdout);
+        std::fflush(stdout);
+      };
     const beamrad::BenchResult result = beamrad::RunBench(bench_options);
-    std::fputs(beamrad::FormatBenchTable(result.report).c_str(), stdout);
+    if (stream) {
+      for (const auto& scene : result.report["scenes"])
+        std::fputs(beamrad::FormatBenchEmbree(scene).c_str(), stdout);
+    } else {
+      std::fputs(beamrad::FormatBenchTable(result.report).c_str(), stdout);
+    }
     if (!bench_json.empty()) {
       const std::filesystem::path dir = std::filesystem::path(bench_json).parent_path();
       if (!dir.empty()) std::filesystem::create_directories(dir);

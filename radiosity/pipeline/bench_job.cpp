@@ -65,7 +65,53 @@ struct ModeRun {
   SolverStatistics stats;
   nlohmann::json culler_stats;
   std::vector<Vec3> radiosity;
+  bool converged = false;
 };
+
+nlohmann::json ModeRecord(CullMode mode, int grid, const ModeRun& run, const ModeRun& none,
+                          const BenchOptions& options) {
+  const double none_median = Median(none.wall_s);
+  double worst = 0;
+  for (size_t v = 0; v < run.radiosity.size(); ++v)
+    for (int c = 0; c < 3; ++c) {
+      const double a = none.radiosity[v][c], b = run.radiosity[v][c];
+      if (a == b) continue;
+      worst = std::max(worst, std::fabs(a - b) / std::max(std::fabs(a), 1e-12));
+    }
+  const bool agrees = worst <= options.tolerance;
+  nlohmann::json j;
+  j["mode"] = CullModeName(mode);
+  j["grid"] = grid;  // as asked (0: automatic); grid_resolution: the one the culler chose
+  if (run.culler_stats.contains("grid_resolution"))
+    j["grid_resolution"] = run.culler_stats["grid_resolution"];
+  else if (run.culler_stats.contains("pyramid_grid_resolution"))
+    j["grid_resolution"] = run.culler_stats["pyramid_grid_resolution"];
+  j["wall_s"] = run.wall_s;
+  j["median_s"] = Median(run.wall_s);
+  j["min_s"] = *std::min_element(run.wall_s.begin(), run.wall_s.end());
+  j["max_s"] = *std::max_element(run.wall_s.begin(), run.wall_s.end());
+  j["speedup_vs_none"] = none_median / Median(run.wall_s);
+  j["shots"] = run.stats.shots;
+  j["converged"] = run.converged;
+  j["rays_cast"] = run.stats.rays_cast;
+  j["vertex_shots"] = run.stats.vertex_shots;
+  j["vertex_shots_rejected"] = run.stats.vertex_shots_rejected;
+  j["culled_vertex_shots"] = run.stats.vertex_shots_hidden + run.stats.vertex_shots_visible;
+  j["hidden_vertex_shots"] = run.stats.vertex_shots_hidden;
+  j["visible_vertex_shots"] = run.stats.vertex_shots_visible;
+  j["blocked_vertex_shots"] = run.stats.vertex_shots_blocked;
+  // Times: medians over the repeats, like the wall time (counts are the same in every
+  // repeat).
+  const double visibility_median = Median(run.visibility_s);
+  j["time_visibility_s"] = visibility_median;
+  j["time_culling_s"] = run.stats.time_culling_s;
+  j["rays_per_second"] =
+      visibility_median > 0 ? double(run.stats.rays_cast) / visibility_median : 0.0;
+  j["max_rel_diff_vs_none"] = worst;
+  j["agrees"] = agrees;
+  j["culler"] = run.culler_stats;
+  return j;
+}
 
 }  // namespace
 
@@ -92,14 +138,14 @@ BenchResult RunBench(const BenchOptions& options) {
   report["mesh_size_m"] = options.mesh.mesh_size;
   report["patch_size_m"] = options.mesh.patch_size;
   report["converge"] = options.solver.converge;
+  report["max_shots"] = options.solver.max_shots;  // 0: none; see each run's "converged"
   report["seed"] = options.solver.seed;
   report["occluders_per_shot"] = options.cull.occluders;
   report["scenes"] = nlohmann::json::array();
 
   for (const std::string& path : scenes) {
     const Scene scene = LoadScene(path, options.load);
-    if (!scene.HasEmitters())
-      throw InputError(path, 0, "the scene has no emitters (no material with Ke > 0)");
+    if (!scene.HasEmitters()) throw NoEmittersError(path);
     MemoryOptions memory;
     memory.cull = CullMode::kNone;
     for (const CullMode m : modes)
@@ -108,10 +154,12 @@ BenchResult RunBench(const BenchOptions& options) {
     memory.threads = threads;
     memory.outputs = false;
     memory.bench_modes = int(modes.size());
-    CheckMemory(EstimateBeforeMeshing(scene, options.mesh, memory), max_memory, options.mesh);
+    const std::string advice = ScaleAdvice(scene, options.load.up);
+    CheckMemory(EstimateBeforeMeshing(scene, options.mesh, memory), max_memory, options.mesh,
+                advice);
     const double ray_epsilon = RayEpsilon(scene);
     const Mesh mesh = BuildMesh(scene, options.mesh, ray_epsilon);
-    CheckMemory(EstimateAfterMeshing(scene, mesh, memory), max_memory, options.mesh);
+    CheckMemory(EstimateAfterMeshing(scene, mesh, memory), max_memory, options.mesh, advice);
     const std::unique_ptr<Visibility> visibility = MakeEmbreeVisibility(scene, ray_epsilon);
     SolverOptions solver_options = options.solver;
     solver_options.sampling.edge_inset = 2 * ray_epsilon;  // as RunSolveJob does (form_factor.h)
@@ -145,6 +193,7 @@ BenchResult RunBench(const BenchOptions& options) {
           runs[m].visibility_s.push_back(solver.Statistics().time_visibility_s);
           if (r == 0) {
             runs[m].stats = solver.Statistics();
+            runs[m].converged = solver.Converged();
             runs[m].culler_stats = nlohmann::json::object();
             runs[m].culler_stats["rays_cast"] = runs[m].stats.rays_cast;
             if (culler) culler->AddStatistics(&runs[m].culler_stats);
@@ -152,45 +201,17 @@ BenchResult RunBench(const BenchOptions& options) {
             for (uint32_t v = 0; v < mesh.vertices.size(); ++v)
               runs[m].radiosity[v] = solver.VertexRadiosity(v);
           }
-        }
-      }
-      const double none_median = Median(runs[0].wall_s);
-      for (size_t m = 0; m < modes.size(); ++m) {
-        const ModeRun& run = runs[m];
-        double worst = 0;
-        for (size_t v = 0; v < run.radiosity.size(); ++v)
-          for (int c = 0; c < 3; ++c) {
-            const double a = runs[0].radiosity[v][c], b = run.radiosity[v][c];
-            if (a == b) continue;
-            worst = std::max(worst, std::fabs(a - b) / std::max(std::fabs(a), 1e-12));
+          // A mode's record is complete after its last repeat (none, the reference, runs
+          // first in every round): report it now, so a long benchmark shows its progress.
+          if (r + 1 == options.repeat) {
+            scene_report["runs"].push_back(ModeRecord(modes[m], grid, runs[m], runs[0], options));
+            result.agree = result.agree && scene_report["runs"].back()["agrees"].get<bool>();
+            if (options.on_mode_done) {
+              if (show) std::fprintf(stderr, "\r%80s\r", "");
+              options.on_mode_done(path, scene_report["runs"].back());
+            }
           }
-        const bool agrees = worst <= options.tolerance;
-        result.agree = result.agree && agrees;
-        nlohmann::json j;
-        j["mode"] = CullModeName(modes[m]);
-        j["grid"] = grid;
-        j["wall_s"] = run.wall_s;
-        j["median_s"] = Median(run.wall_s);
-        j["speedup_vs_none"] = none_median / Median(run.wall_s);
-        j["shots"] = run.stats.shots;
-        j["rays_cast"] = run.stats.rays_cast;
-        j["vertex_shots"] = run.stats.vertex_shots;
-        j["vertex_shots_rejected"] = run.stats.vertex_shots_rejected;
-        j["culled_vertex_shots"] = run.stats.vertex_shots_hidden + run.stats.vertex_shots_visible;
-        j["hidden_vertex_shots"] = run.stats.vertex_shots_hidden;
-        j["visible_vertex_shots"] = run.stats.vertex_shots_visible;
-        j["blocked_vertex_shots"] = run.stats.vertex_shots_blocked;
-        // Times: medians over the repeats, like the wall time (counts are the same in every
-        // repeat).
-        const double visibility_median = Median(run.visibility_s);
-        j["time_visibility_s"] = visibility_median;
-        j["time_culling_s"] = run.stats.time_culling_s;
-        j["rays_per_second"] =
-            visibility_median > 0 ? double(run.stats.rays_cast) / visibility_median : 0.0;
-        j["max_rel_diff_vs_none"] = worst;
-        j["agrees"] = agrees;
-        j["culler"] = run.culler_stats;
-        scene_report["runs"].push_back(j);
+        }
       }
     }
 
@@ -229,43 +250,63 @@ BenchResult RunBench(const BenchOptions& options) {
   return result;
 }
 
-std::string FormatBenchTable(const nlohmann::json& report) {
-  std::ostringstream out;
+std::string FormatBenchHeader() {
   char line[512];
-  std::snprintf(line, sizeof line, "%-22s %5s %-8s %10s %8s %12s %12s %9s %9s %10s %s\n", "scene",
-                "grid", "mode", "median_s", "speedup", "rays", "culled", "beams_s", "vis_s",
-                "max_diff", "ok");
-  out << line;
-  for (const auto& s : report["scenes"]) {
-    const std::string name =
-        std::filesystem::path(s["scene"].get<std::string>()).filename().string();
-    for (const auto& r : s["runs"]) {
-      const double beams_s =
-          r["culler"].contains("time_beams_s") ? r["culler"]["time_beams_s"].get<double>() : 0.0;
-      std::snprintf(line, sizeof line,
-                    "%-22s %5d %-8s %10.3f %7.2fx %12llu %12llu %9.3f %9.3f %10.2e %s\n",
-                    name.c_str(), r["grid"].get<int>(), r["mode"].get<std::string>().c_str(),
-                    r["median_s"].get<double>(), r["speedup_vs_none"].get<double>(),
-                    (unsigned long long)r["rays_cast"].get<uint64_t>(),
-                    (unsigned long long)r["culled_vertex_shots"].get<uint64_t>(), beams_s,
-                    r["time_visibility_s"].get<double>(), r["max_rel_diff_vs_none"].get<double>(),
-                    r["agrees"].get<bool>() ? "yes" : "NO");
-      out << line;
-    }
-    if (s.contains("embree")) {
-      const auto& e = s["embree"];
-      std::snprintf(
-          line, sizeof line,
-          "%-22s embree: raw rtcOccluded1 %.3g rays/s on %llu recorded solver rays; solver "
-          "%.3g rays/s = %.0f%% of raw\n",
-          name.c_str(), e["raw_rtcOccluded1_rays_per_second"].get<double>(),
-          (unsigned long long)e["segments"].get<uint64_t>(),
-          e["solver_rays_per_second"].get<double>(),
-          100 * e["solver_fraction_of_raw"].get<double>());
-      out << line;
-    }
+  std::snprintf(line, sizeof line,
+                "%-22s %-11s %-8s %10s %9s %9s %8s %12s %12s %9s %10s %9s %10s %s\n", "scene",
+                "grid", "mode", "median_s", "min_s", "max_s", "speedup", "rays", "culled",
+                "beams_s", "pyramids_s", "vis_s", "max_diff", "ok");
+  return line;
+}
+
+std::string FormatBenchRow(const std::string& scene, const nlohmann::json& r) {
+  const std::string name = std::filesystem::path(scene).filename().string();
+  const auto culler_time = [&](const char* key) {
+    return r["culler"].contains(key) ? r["culler"][key].get<double>() : 0.0;
+  };
+  std::string grid = "-";  // none: no grid
+  if (r.contains("grid_resolution")) {
+    const auto& g = r["grid_resolution"];
+    grid = std::to_string(g[0].get<int>()) + "x" + std::to_string(g[1].get<int>()) + "x" +
+           std::to_string(g[2].get<int>());
   }
-  return out.str();
+  char line[512];
+  std::snprintf(
+      line, sizeof line,
+      "%-22s %-11s %-8s %10.3f %9.3f %9.3f %7.2fx %12llu %12llu %9.3f %10.3f %9.3f "
+      "%10.2e %s%s\n",
+      name.c_str(), grid.c_str(), r["mode"].get<std::string>().c_str(), r["median_s"].get<double>(),
+      r["min_s"].get<double>(), r["max_s"].get<double>(), r["speedup_vs_none"].get<double>(),
+      (unsigned long long)r["rays_cast"].get<uint64_t>(),
+      (unsigned long long)r["culled_vertex_shots"].get<uint64_t>(), culler_time("time_beams_s"),
+      culler_time("time_pyramids_s"), r["time_visibility_s"].get<double>(),
+      r["max_rel_diff_vs_none"].get<double>(), r["agrees"].get<bool>() ? "yes" : "NO",
+      r.value("converged", true) ? "" : " (not converged: --max-shots)");
+  return line;
+}
+
+std::string FormatBenchEmbree(const nlohmann::json& s) {
+  if (!s.contains("embree")) return "";
+  const std::string name = std::filesystem::path(s["scene"].get<std::string>()).filename().string();
+  const auto& e = s["embree"];
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "%-22s embree: raw rtcOccluded1 %.3g rays/s on %llu recorded solver rays; solver "
+                "%.3g rays/s = %.0f%% of raw\n",
+                name.c_str(), e["raw_rtcOccluded1_rays_per_second"].get<double>(),
+                (unsigned long long)e["segments"].get<uint64_t>(),
+                e["solver_rays_per_second"].get<double>(),
+                100 * e["solver_fraction_of_raw"].get<double>());
+  return line;
+}
+
+std::string FormatBenchTable(const nlohmann::json& report) {
+  std::string out = FormatBenchHeader();
+  for (const auto& s : report["scenes"]) {
+    for (const auto& r : s["runs"]) out += FormatBenchRow(s["scene"].get<std::string>(), r);
+    out += FormatBenchEmbree(s);
+  }
+  return out;
 }
 
 }  // namespace beamrad

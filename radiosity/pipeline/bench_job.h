@@ -19,6 +19,7 @@
 // a fraction of that.
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -45,6 +46,9 @@ struct BenchOptions {
   SolverOptions solver;
   CullOptions cull;
   uint64_t max_memory = 0;  ///< --max-memory, bytes; 0: DefaultMaxMemory() (memory_budget.h)
+  /// Called with the scene path and the mode's record (a "runs" entry) as soon as a mode's
+  /// last repeat is done (bench on a non-terminal prints a table row from it).
+  std::function<void(const std::string& scene, const nlohmann::json& run)> on_mode_done;
 };
 
 struct BenchResult {
@@ -56,5 +60,9 @@ BenchResult RunBench(const BenchOptions& options);
 
 /// The human table of a report (one line per scene × grid × mode).
 std::string FormatBenchTable(const nlohmann::json& report);
+/// The table's pieces: its header, one run's row, a scene's Embree line ("" if none).
+std::string FormatBenchHeader();
+std::string FormatBenchRow(const std::string& scene, const nlohmann::json& run);
+std::string FormatBenchEmbree(const nlohmann::json& scene_report);
 
 }  // namespace beamrad

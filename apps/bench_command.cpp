@@ -80,6 +80,13 @@ class BenchCommand final : public Command {
     bench->add_option("--scale", bench_options.load.scale, "Input units to metres")
         ->capture_default_str();
     bench->add_option("--up", bench_options.load.up, "Input up axis")->capture_default_str();
+    bench->add_option("--emit", bench_emit,
+                      "PLY/OFF emitter rule, as for solve: '#RRGGBB=R,G,B' or e.g. 'z>2.9=10'; "
+                      "repeatable");
+    bench
+        ->add_option("--kappa", bench_options.solver.sampling.kappa,
+                     "Source subdivision, as for solve")
+        ->capture_default_str();
     bench
         ->add_option(
             "--max-memory", bench_max_memory,
@@ -107,6 +114,10 @@ class BenchCommand final : public Command {
         throw beamrad::UsageError("--grid: '" + g + "' is not a resolution in [0, 512]");
       bench_options.grids.push_back(n);
     }
+    for (const std::string& rule : bench_emit)
+      bench_options.load.emitters.push_back(beamrad::ParseEmitterRule(rule));
+    if (!(bench_options.solver.sampling.kappa > 0))
+      throw beamrad::UsageError("--kappa must be a positive number");
     if (!bench_max_memory.empty())
       bench_options.max_memory = beamrad::ParseMemorySize(bench_max_memory);
     bench_options.raw_embree = !bench_no_raw;
@@ -146,6 +157,7 @@ class BenchCommand final : public Command {
   std::string bench_modes = "none,beams", bench_grids = "0", bench_json;
   bool bench_no_raw = false, bench_quiet = false;
   std::string bench_max_memory;
+  std::vector<std::string> bench_emit;
 };
 
 }  // namespace

@@ -463,6 +463,16 @@ TEST_F(FirstHour, BenchStreamsRowsWithTheGridChosenAndMaxShots) {
     EXPECT_EQ(run["wall_s"].size(), 3u);
   }
   ASSERT_TRUE(runs[1].contains("grid_resolution")) << runs[1].dump();
+  // A PLY scene can be benchmarked: bench takes --emit (and --kappa) as solve does.
+  std::ofstream(dir_ / "room.ply") << "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\n"
+                                      "property float y\nproperty float z\nelement face 2\n"
+                                      "property list uchar int vertex_indices\nend_header\n"
+                                      "0 0 0\n2 0 0\n2 2 0\n0 2 0\n0.5 0.5 1\n0.5 1.5 1\n"
+                                      "1.5 1.5 1\n1.5 0.5 1\n4 0 1 2 3\n4 4 5 6 7\n";
+  const Result ply = Run("bench " + (dir_ / "room.ply").string() +
+                         " --emit 'z>0.5=10' --kappa 0.5 --modes none --repeat 1 --max-shots 2 "
+                         "--mesh-size 0.5 --no-raw-embree -q");
+  EXPECT_EQ(ply.exit_code, 0) << ply.err;
   EXPECT_GT(runs[1]["grid_resolution"][0].get<int>(), 0);
   EXPECT_EQ(runs[1]["grid"], 0);  // asked: automatic
 }

@@ -1,4 +1,6 @@
 // apps/bench_command.cpp — `beamrad bench`: options and the call into the libraries.
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -22,10 +24,14 @@ For each SCENE (default: the bundled office) the mesh, the Embree scene and the
 source samples are built once; each mode in --modes is solved --repeat times
 (interleaved with the others), and the table gives the median wall time of the
 solve, the speedup versus --cull none, rays cast, vertex-shots culled, time in
-the beams and in the ray loop, and the largest per-vertex relative difference
+the beams, in the pyramids and in the ray loop, the grid each culler chose, and
+the fastest and slowest repeat beside the median, and the largest per-vertex relative difference
 of the radiosity versus none. It exits 1 if any mode differs from none by more
 than --tolerance. It also casts the solver's own recorded shadow rays with bare
-rtcOccluded1 calls and prints the solver's rays/s as a fraction of that.
+rtcOccluded1 calls and prints the solver's rays/s as a fraction of that. When
+stdout is not a terminal each row is printed as soon as its mode has finished.
+The JSON records max_shots and, per run, whether it converged: a row stopped by
+--max-shots is marked "not converged".
 
 Examples:
   beamrad gen office-floor -o out/floor.obj
@@ -75,6 +81,13 @@ class BenchCommand final : public Command {
     bench->add_option("--scale", bench_options.load.scale, "Input units to metres")
         ->capture_default_str();
     bench->add_option("--up", bench_options.load.up, "Input up axis")->capture_default_str();
+    bench->add_option("--emit", bench_emit,
+                      "PLY/OFF emitter rule, as for solve: '#RRGGBB=R,G,B' or e.g. 'z>2.9=10'; "
+                      "repeatable");
+    bench
+        ->add_option("--kappa", bench_options.solver.sampling.kappa,
+                     "Source subdivision, as for solve")
+        ->capture_default_str();
     bench
         ->add_option(
             "--max-memory", bench_max_memory,
@@ -96,12 +109,31 @@ class BenchCommand final : public Command {
         throw beamrad::UsageError("--grid: '" + g + "' is not a resolution in [0, 512]");
       bench_options.grids.push_back(int(n));
     }
+    for (const std::string& rule : bench_emit)
+      bench_options.load.emitters.push_back(beamrad::ParseEmitterRule(rule));
+    if (!(bench_options.solver.sampling.kappa > 0))
+      throw beamrad::UsageError("--kappa must be a positive number");
     if (!bench_max_memory.empty())
       bench_options.max_memory = beamrad::ParseMemorySize(bench_max_memory);
     bench_options.raw_embree = !bench_no_raw;
     bench_options.progress = !bench_quiet;
+    // Not a terminal (a log, a pipe): each row as its mode finishes, not all at the end.
+    const bool stream = !isatty(fileno(stdout));
+    bool header = false;
+    if (stream)
+      bench_options.on_mode_done = [&](const std::string& scene, const nlohmann::json& run) {
+        if (!header) std::fputs(beamrad::FormatBenchHeader().c_str(), stdout);
+        header = true;
+        std::fputs(beamrad::FormatBenchRow(scene, run).c_str(), stdout);
+        std::fflush(stdout);
+      };
     const beamrad::BenchResult result = beamrad::RunBench(bench_options);
-    std::fputs(beamrad::FormatBenchTable(result.report).c_str(), stdout);
+    if (stream) {
+      for (const auto& scene : result.report["scenes"])
+        std::fputs(beamrad::FormatBenchEmbree(scene).c_str(), stdout);
+    } else {
+      std::fputs(beamrad::FormatBenchTable(result.report).c_str(), stdout);
+    }
     if (!bench_json.empty()) {
       const std::filesystem::path dir = std::filesystem::path(bench_json).parent_path();
       if (!dir.empty()) std::filesystem::create_directories(dir);
@@ -120,6 +152,7 @@ class BenchCommand final : public Command {
   std::string bench_modes = "none,beams", bench_grids = "0", bench_json;
   bool bench_no_raw = false, bench_quiet = false;
   std::string bench_max_memory;
+  std::vector<std::string> bench_emit;
 };
 
 }  // namespace

@@ -74,8 +74,8 @@
 #include "beams/polytope.h"
 #include "beams/shaft.h"
 #include "beams/voxel_grid.h"
-#include "scene/scene.h"
 #include "formfactor/form_factor.h"
+#include "scene/scene.h"
 #include "visibility/visibility.h"
 
 namespace beamrad {

@@ -151,10 +151,10 @@ std::vector<Case> Cases() {
     // --- sensors CSV
     {"csv_bad_header", sensors + "@C/csv_bad_header.csv", 1, {"csv_bad_header.csv:1:", "expected the header 'x,y,z,nx,ny,nz'"}},
     {"csv_wrong_field_count", sensors + "@C/csv_wrong_field_count.csv", 1, {"csv_wrong_field_count.csv:3:", "found 5"}},
-    {"csv_nan", sensors + "@C/csv_nan.csv", 1, {"csv_nan.csv:3:", "field 2 is not finite"}},
-    {"csv_inf", sensors + "@C/csv_inf.csv", 1, {"csv_inf.csv:2:", "field 3 is not finite"}},
+    {"csv_nan", sensors + "@C/csv_nan.csv", 1, {"csv_nan.csv:3:", "field 2 ('nan') is not a finite decimal number"}},
+    {"csv_inf", sensors + "@C/csv_inf.csv", 1, {"csv_inf.csv:2:", "field 3 (", "is not a finite decimal number"}},
     {"csv_zero_normal", sensors + "@C/csv_zero_normal.csv", 1, {"csv_zero_normal.csv:2:", "sensor normal is zero"}},
-    {"csv_not_a_number", sensors + "@C/csv_not_a_number.csv", 1, {"csv_not_a_number.csv:2:", "('one') is not a number"}},
+    {"csv_not_a_number", sensors + "@C/csv_not_a_number.csv", 1, {"csv_not_a_number.csv:2:", "('one') is not a finite decimal number"}},
     {"csv_empty", sensors + "@C/csv_empty.csv", 1, {"csv_empty.csv:", "empty sensors file"}},
     {"csv_truncated", sensors + "@C/csv_truncated.csv", 1, {"csv_truncated.csv:3:", "found 3"}},
     {"csv_binary_junk", sensors + "@I/junk.csv", 1, {"junk.csv:", "binary data"}},

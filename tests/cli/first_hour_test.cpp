@@ -365,7 +365,9 @@ TEST_F(FirstHour, EveryHelpExampleRuns) {
 // Sensors are in the model's frame: --scale/--up move them with the scene, --sensors-out
 // gives them back as read, and a sensor outside the scene's box is warned about (file:line).
 TEST_F(FirstHour, SensorsFollowScaleAndUpAndOutsideOnesAreNamed) {
-  const std::string header = "x,y,z,nx,ny,nz,E_r,E_g,E_b,illuminance_lux";
+  const std::string header =
+      "x,y,z,nx,ny,nz,E_r,E_g,E_b,illuminance_lux,illuminance_lux_shot,unshot_lux,"
+      "error_estimate_lux,error_bound_lux";
   const fs::path metres = WriteBox(1, "m");
   std::ofstream(dir_ / "m.csv") << "x,y,z,nx,ny,nz\n1,1,0.5,0,0,1\n0.5,1.5,1,1,0,0\n";
   const Result a =
@@ -373,7 +375,7 @@ TEST_F(FirstHour, SensorsFollowScaleAndUpAndOutsideOnesAreNamed) {
           " --sensors-out " + (dir_ / "m_out.csv").string() + " -o " + (dir_ / "a.vtp").string());
   ASSERT_EQ(a.exit_code, 0) << a.err;
   EXPECT_EQ(a.err.find("outside"), std::string::npos) << a.err;
-  const auto expected = beamrad::testing::ReadNumericCsv((dir_ / "m_out.csv").string(), header, 10);
+  const auto expected = beamrad::testing::ReadNumericCsv((dir_ / "m_out.csv").string(), header, 14);
   ASSERT_EQ(expected.size(), 2u);
   ASSERT_GT(expected[0][9], 0);
 
@@ -404,7 +406,7 @@ TEST_F(FirstHour, SensorsFollowScaleAndUpAndOutsideOnesAreNamed) {
           " --scale 0.001 --up y --mesh-size 0.5 --sensors " + (dir_ / "mm.csv").string() +
           " --sensors-out " + (dir_ / "mm_out.csv").string() + " -o " + (dir_ / "b.vtp").string());
   ASSERT_EQ(b.exit_code, 0) << b.err;
-  const auto got = beamrad::testing::ReadNumericCsv((dir_ / "mm_out.csv").string(), header, 10);
+  const auto got = beamrad::testing::ReadNumericCsv((dir_ / "mm_out.csv").string(), header, 14);
   ASSERT_EQ(got.size(), 3u);
   EXPECT_EQ(got[0][0], 1000);  // written back as read
   EXPECT_EQ(got[0][1], 500);

@@ -8,10 +8,10 @@
 
 #include "../physics/test_scenes.h"
 #include "culling/culling.h"
+#include "formfactor/form_factor.h"
 #include "generators/scene_generators.h"
 #include "io/scene_io.h"
 #include "mesh/mesh.h"
-#include "formfactor/form_factor.h"
 #include "transport/solver.h"
 #include "visibility/visibility.h"
 

@@ -647,8 +647,13 @@ TEST(PhotometryJob, WorkedExampleOfTheReadme) {
   std::ifstream in(dir / "lux.csv");
   std::string line;
   std::getline(in, line);
+  ASSERT_EQ(line.rfind("x,y,z,nx,ny,nz,E_r,E_g,E_b,illuminance_lux,", 0), 0u) << line;
   std::vector<double> lux;
-  while (std::getline(in, line)) lux.push_back(std::stod(line.substr(line.rfind(',') + 1)));
+  while (std::getline(in, line)) {  // the 10th column
+    size_t at = 0;
+    for (int k = 0; k < 9; ++k) at = line.find(',', at) + 1;
+    lux.push_back(std::stod(line.substr(at, line.find(',', at) - at)));
+  }
   ASSERT_EQ(lux.size(), 2u);
   // By hand: E = I cos θ / d² with the file's candela (README).
   EXPECT_NEAR(lux[0], 600.0 / 9, 1e-3);

@@ -7,9 +7,9 @@
 #include <random>
 
 #include "beams/shaft.h"
+#include "formfactor/form_factor.h"
 #include "mesh/mesh.h"
 #include "test_scenes.h"
-#include "formfactor/form_factor.h"
 #include "visibility/visibility.h"
 
 namespace beamrad {
@@ -69,8 +69,9 @@ TEST(Solver, EnergyBookkeepingCloses) {
   // absorbed from the final vertex irradiance through the patches' gather
   // weights — each shot books A_p (1 − ρ_p) Σ_k w_pk ΔB F_k, and the vertex
   // irradiance is Σ over shots of ΔB F_k, so the sums must agree to rounding.
-  // Escaped, what is left, must then match the running sum and be ≥ 0.
-  // (A bug that books ρ instead of 1 − ρ, or forgets a shot's gather, fails.)
+  // (closed shots scale their receipts: see below). Escaped, what is left,
+  // must be ≥ 0. (A bug that books ρ instead of 1 − ρ, or forgets a shot's
+  // gather, fails.)
   auto s = Solve(testing::TwoRoomsSharingAWall(), 0.5, 1.0, 0.02);
   const EnergyBalance e = s->solver->Energy();
   Vec3 emitted(0.0), unshot(0.0), absorbed(0.0);
@@ -93,7 +94,17 @@ TEST(Solver, EnergyBookkeepingCloses) {
     ASSERT_GT(emitted[c], 0);
     EXPECT_NEAR(e.emitted[c], emitted[c], tol) << "channel " << c;
     EXPECT_NEAR(e.unshot[c], unshot[c], tol) << "channel " << c;
-    EXPECT_NEAR(e.absorbed[c], absorbed[c], 1e-7 * emitted[c]) << "channel " << c;
+    // A shot whose hemisphere probes all hit a surface has its receipts scaled
+    // by closure_scale (solver.h) so that nothing escapes: the booked absorption
+    // then lies between the extreme scales times the vertex-based sum, and
+    // equals it when no shot was closed.
+    const SolverStatistics& st = s->solver->Statistics();
+    const double lo = std::min(1.0, st.closure_scale_min), hi = std::max(1.0, st.closure_scale_max);
+    EXPECT_GE(e.absorbed[c], lo * absorbed[c] - 1e-7 * emitted[c]) << "channel " << c;
+    EXPECT_LE(e.absorbed[c], hi * absorbed[c] + 1e-7 * emitted[c]) << "channel " << c;
+    if (st.shots_closed == 0) {
+      EXPECT_NEAR(e.absorbed[c], absorbed[c], 1e-7 * emitted[c]);
+    }
     EXPECT_NEAR(e.absorbed[c] + e.unshot[c] + e.escaped[c], e.emitted[c], tol) << "channel " << c;
     EXPECT_GE(e.escaped[c], -tol) << "channel " << c;
     EXPECT_LT(e.unshot[c], 0.02 * e.emitted[c] * 3)

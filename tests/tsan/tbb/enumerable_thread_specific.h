@@ -1,11 +1,13 @@
 // tests/tsan/tbb/enumerable_thread_specific.h — TSan stand-in for TBB
-// (tests/tsan/README.md): one default-constructed T per thread that asks,
-// in a deque (stable references), found under a mutex.
+// (tests/tsan/README.md): one T per thread that asks (default-constructed, or
+// a copy of the exemplar given to the constructor, as TBB's), in a deque
+// (stable references), found under a mutex.
 #pragma once
 
 #include <deque>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 namespace tbb {
@@ -17,6 +19,7 @@ class enumerable_thread_specific {
   using const_iterator = typename std::deque<T>::const_iterator;
 
   enumerable_thread_specific() = default;
+  explicit enumerable_thread_specific(const T& exemplar) : exemplar_(exemplar) {}
   enumerable_thread_specific(const enumerable_thread_specific&) = delete;
   enumerable_thread_specific& operator=(const enumerable_thread_specific&) = delete;
 
@@ -28,7 +31,12 @@ class enumerable_thread_specific {
     std::lock_guard<std::mutex> lock(mutex_);
     auto [it, inserted] = index_.emplace(std::this_thread::get_id(), values_.size());
     exists = !inserted;
-    if (inserted) values_.emplace_back();
+    if (inserted) {
+      if (exemplar_)
+        values_.push_back(*exemplar_);
+      else
+        values_.emplace_back();
+    }
     return values_[it->second];
   }
   size_t size() const { return values_.size(); }
@@ -46,6 +54,7 @@ class enumerable_thread_specific {
   std::mutex mutex_;
   std::deque<T> values_;
   std::map<std::thread::id, size_t> index_;
+  std::optional<T> exemplar_;
 };
 
 }  // namespace tbb

@@ -757,15 +757,17 @@ TEST(MgfLibraries, TestSceneIncludingAllLibrariesLoads) {
 }
 
 TEST(MgfLibraries, SceneUsingNamesFromEveryLibrary) {
-  // A model beside a copy of Materials/, including each library and using a
-  // colour or material from each; the light's colour is the CIE daylight
+  // A model beside a copy of Materials/, including each of the eight files and
+  // using a colour or material from each; the light's colour is the CIE daylight
   // basis S2 (day2), whose samples go negative.
   const std::string dir = Dir() + "libs/";
   fs::remove_all(dir);
   fs::create_directories(dir + "model");
   fs::copy(MaterialsDir(), dir + "Materials", fs::copy_options::recursive);
-  const char* libs[] = {"illums",  "macbeth", "munsell",   "dupont",
-                        "objects", "realobj", "custommats"};
+  // test.mgf is itself a small scene (a face and a light) that includes five
+  // of the others again: MGF redefines named contexts, so that is legal.
+  const char* libs[] = {"illums",  "macbeth", "munsell",    "dupont",
+                        "objects", "realobj", "custommats", "test"};
   std::string text;
   for (const char* lib : libs) text += std::string("i ../Materials/") + lib + ".mgf\n";
   text +=
@@ -774,7 +776,7 @@ TEST(MgfLibraries, SceneUsingNamesFromEveryLibrary) {
       "v a =\n  p 0 0 0\nv b =\n  p 1 0 0\nv c =\n  p 1 1 0\nv d =\n  p 0 1 0\n";
   const char* materials[] = {"macbeth_skin", "Munsell_10YR_8/10", "Dupont_Chip1",
                              "Rock1",        "PineNeedles",       "Chrome",
-                             "daylight"};
+                             "white",        "daylight"};
   double z = 0;
   for (const char* m : materials) {
     text += std::string("m ") + m + "\nxf -t 0 0 " + std::to_string(z) + "\nf a b c d\nxf\n";
@@ -783,7 +785,7 @@ TEST(MgfLibraries, SceneUsingNamesFromEveryLibrary) {
   std::ofstream(dir + "model/uses_libraries.mgf") << text;
   Loaded l;
   l.scene = LoadScene(dir + "model/uses_libraries.mgf", LoadOptions(), &l.warnings);
-  EXPECT_EQ(l.scene.surfaces.size(), std::size(materials));
+  EXPECT_EQ(l.scene.surfaces.size(), std::size(materials) + 2);  // + test.mgf's face and light
   int emitters = 0;
   for (const Surface& s : l.scene.surfaces) {
     const Material& m = l.scene.materials[s.material];
@@ -797,10 +799,11 @@ TEST(MgfLibraries, SceneUsingNamesFromEveryLibrary) {
       continue;
     }
     ++emitters;
+    if (m.name != "daylight") continue;  // the other is test.mgf's own light
     // ed 1000 lm/m² of a clipped but luminance-kept colour: Ke luminance ed/(179 π).
     EXPECT_NEAR(Lum(m.emission), 1000 / (179 * M_PI), 1e-6);
   }
-  EXPECT_EQ(emitters, 1);
+  EXPECT_EQ(emitters, 2);
   EXPECT_CONTAINS(Warning(l, "cspec spectra with negative samples"), "illums.mgf:");
 }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "io/scene_io.h"
+#include "pipeline/solve_job.h"
 #include "util/error.h"
 
 namespace beamrad {
@@ -805,6 +806,21 @@ TEST(MgfLibraries, SceneUsingNamesFromEveryLibrary) {
   }
   EXPECT_EQ(emitters, 2);
   EXPECT_CONTAINS(Warning(l, "cspec spectra with negative samples"), "illums.mgf:");
+}
+
+TEST(MgfLibraries, ModelIncludingTheLibrariesSolves) {
+  // test.mgf includes five standard libraries (whose illuminants have signed
+  // spectra) and has a light: the whole job runs and writes its outputs.
+  SolveJobOptions job;
+  job.scene_path = MaterialsDir() + "test.mgf";
+  job.outputs = {Dir() + "libraries_solved.ply"};
+  job.stats_path = Dir() + "libraries_solved.json";
+  job.quiet = true;
+  job.progress = false;
+  const nlohmann::json stats = RunSolveJob(job);
+  EXPECT_TRUE(stats["converged"].get<bool>());
+  EXPECT_GT(stats["shots"].get<int>(), 0);
+  EXPECT_TRUE(fs::exists(Dir() + "libraries_solved.ply"));
 }
 
 TEST(MgfLibraries, DegenerateButLegalColoursWarnOncePerKind) {

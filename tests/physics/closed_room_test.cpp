@@ -8,7 +8,9 @@
 
 #include <cmath>
 
+#include "beams/epsilon.h"
 #include "mesh/mesh.h"
+#include "solve_helpers.h"
 #include "test_scenes.h"
 #include "transport/solver.h"
 #include "visibility/visibility.h"
@@ -17,31 +19,16 @@ namespace beamrad {
 namespace {
 
 using testing::SceneBuilder;
-
-struct Solved {
-  Scene scene;
-  Mesh mesh;
-  std::unique_ptr<Visibility> visibility;
-  std::unique_ptr<ProgressiveSolver> solver;
-};
+using testing::Solved;
+using testing::SolveScene;
 
 std::unique_ptr<Solved> Solve(Scene scene, double mesh_size, double patch_size, double converge,
                               uint64_t max_shots = 0) {
-  auto s = std::make_unique<Solved>();
-  s->scene = std::move(scene);
-  MeshOptions mo;
-  mo.mesh_size = mesh_size;
-  mo.patch_size = patch_size;
-  const double eps = RayEpsilon(s->scene);
-  s->mesh = BuildMesh(s->scene, mo, eps);
-  s->visibility = MakeEmbreeVisibility(s->scene, eps);
   SolverOptions so;
   so.converge = converge;
   so.max_shots = max_shots;
-  so.sampling.edge_inset = 2 * eps;  // as RunSolveJob
-  s->solver = std::make_unique<ProgressiveSolver>(s->scene, s->mesh, *s->visibility, so);
-  s->solver->Run([](const ProgressiveSolver&) {});
-  return s;
+  so.sampling.edge_inset = EdgeInset(RayEpsilon(scene));  // as RunSolveJob
+  return SolveScene(std::move(scene), mesh_size, patch_size, so);
 }
 
 // The 1990 comparison room, scaled down (5 × 3 × 1.5 m keeps the test fast): floor ρ 0.3,

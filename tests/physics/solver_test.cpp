@@ -9,6 +9,7 @@
 #include "beams/shaft.h"
 #include "formfactor/form_factor.h"
 #include "mesh/mesh.h"
+#include "solve_helpers.h"
 #include "test_scenes.h"
 #include "visibility/visibility.h"
 
@@ -16,31 +17,15 @@ namespace beamrad {
 namespace {
 
 using testing::SceneBuilder;
-
-struct Solved {
-  Scene scene;
-  Mesh mesh;
-  std::unique_ptr<Visibility> visibility;
-  std::unique_ptr<ProgressiveSolver> solver;
-};
+using testing::Solved;
+using testing::SolveScene;
 
 std::unique_ptr<Solved> Solve(Scene scene, double mesh_size, double patch_size, double converge,
                               bool brute_force = false, uint64_t seed = 1) {
-  auto s = std::make_unique<Solved>();
-  s->scene = std::move(scene);
-  MeshOptions mo;
-  mo.mesh_size = mesh_size;
-  mo.patch_size = patch_size;
-  const double eps = RayEpsilon(s->scene);
-  s->mesh = BuildMesh(s->scene, mo, eps);
-  s->visibility =
-      brute_force ? MakeBruteForceVisibility(s->scene, eps) : MakeEmbreeVisibility(s->scene, eps);
   SolverOptions so;
   so.converge = converge;
   so.seed = seed;
-  s->solver = std::make_unique<ProgressiveSolver>(s->scene, s->mesh, *s->visibility, so);
-  s->solver->Run([](const ProgressiveSolver&) {});
-  return s;
+  return SolveScene(std::move(scene), mesh_size, patch_size, so, brute_force);
 }
 
 Scene FurnaceBox(double rho, double ke) {

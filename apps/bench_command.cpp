@@ -135,8 +135,7 @@ class BenchCommand final : public Command {
       std::fputs(beamrad::FormatBenchTable(result.report).c_str(), stdout);
     }
     if (!bench_json.empty()) {
-      const std::filesystem::path dir = std::filesystem::path(bench_json).parent_path();
-      if (!dir.empty()) std::filesystem::create_directories(dir);
+      beamrad::CreateParentDirectories(bench_json);
       beamrad::WriteStringAtomically(bench_json, result.report.dump(2) + "\n");
     }
     if (!result.agree) {

@@ -4,6 +4,7 @@
 
 #include "commands.h"
 #include "generators/scene_generators.h"
+#include "util/atomic_file.h"
 #include "util/error.h"
 
 namespace beamrad::apps {
@@ -53,6 +54,7 @@ class GenCommand final : public Command {
   int Run() override {
     if (!ParseRooms(gen_rooms, &gen_options.rooms_x, &gen_options.rooms_y))
       throw beamrad::UsageError("--rooms must look like 4x3, got '" + gen_rooms + "'");
+    beamrad::CreateParentDirectories(gen_output);
     beamrad::GenerateScene(gen_kind, gen_options, gen_output);
     std::fprintf(stderr, "beamrad: wrote %s\n", gen_output.c_str());
     return 0;

@@ -53,7 +53,8 @@ beamrad_library(io
 
 beamrad_library(mesh
   SOURCES mesh/mesh.cpp mesh/surface_cuts.cpp
-  USES scene util)
+  USES scene util
+  PRIVATE_LINK TBB::tbb)
 
 beamrad_library(visibility
   SOURCES visibility/embree_visibility.cpp visibility/brute_force_visibility.cpp

@@ -2,6 +2,12 @@
 # registered with CTest through gtest_discover_tests; the label is the area,
 # so that a stage can pick areas (scripts/sanitizers.sh: ctest -L).
 include(GoogleTest)
+# Per-test limit: the instrumented builds run the same tests 3-10x slower.
+if(BEAMRAD_SANITIZE OR BEAMRAD_TSAN)
+  set(BEAMRAD_TEST_TIMEOUT 900)
+else()
+  set(BEAMRAD_TEST_TIMEOUT 300)
+endif()
 function(beamrad_test_area area)
   list(TRANSFORM ARGN PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/${area}/)
   add_executable(${area}_tests ${ARGN})
@@ -16,7 +22,8 @@ function(beamrad_test_area area)
     # 3x slower to compile; the library under test keeps the build type's -O.
     target_compile_options(${area}_tests PRIVATE -O0)
   endif()
-  gtest_discover_tests(${area}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS ${area})
+  gtest_discover_tests(${area}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${BEAMRAD_TEST_TIMEOUT}
+                       LABELS ${area})
 endfunction()
 
 beamrad_test_area(badinput

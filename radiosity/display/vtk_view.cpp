@@ -133,8 +133,7 @@ void Render(const ViewOptions& options, vtkPolyData* polydata, vtkDataArray* arr
   grab->ReadFrontBufferOff();
   grab->Update();
 
-  const std::filesystem::path dir = std::filesystem::path(options.output).parent_path();
-  if (!dir.empty()) std::filesystem::create_directories(dir);
+  CreateParentDirectories(options.output);
   WriteFileAtomically(options.output, [&](const std::string& temp) {
     vtkNew<vtkPNGWriter> writer;
     writer->SetInputConnection(grab->GetOutputPort());

@@ -10,6 +10,7 @@
 
 #include "io/image_io.h"
 #include "io/tonemap.h"
+#include "util/atomic_file.h"
 
 #if defined(__GNUC__)
 #pragma GCC diagnostic push
@@ -191,8 +192,7 @@ FalsecolorScale WriteFalsecolorPng(const std::string& path, const std::vector<Pl
     canvas.Text(kBarX1 + 10, y - 6, Label(k * scale.step), black);
   }
 
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  if (!dir.empty()) std::filesystem::create_directories(dir);
+  CreateParentDirectories(path);
   WritePng(path, canvas.Image(), 1.0);  // the pixels hold exact sRGB bytes, linearised
   return scale;
 }

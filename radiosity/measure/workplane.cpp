@@ -262,8 +262,7 @@ void WriteWorkplaneCsv(const std::string& path, const std::vector<WorkplaneGrid>
       out += line;
     }
   }
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  if (!dir.empty()) std::filesystem::create_directories(dir);
+  CreateParentDirectories(path);
   WriteStringAtomically(path, out);
 }
 

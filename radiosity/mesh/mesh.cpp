@@ -1,5 +1,7 @@
 #include "mesh/mesh.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -63,11 +65,12 @@ class MeshBuilder {
   Mesh Build() {
     mesh_.surface_first_patch.push_back(0);
     const std::vector<std::vector<CutSegment>> cuts = ComputeSurfaceCuts(scene_, cut_epsilon_);
+    TriangulateGeneralSurfaces(cuts);
     for (uint32_t s = 0; s < scene_.surfaces.size(); ++s) {
       const Surface& surface = scene_.surfaces[s];
       const size_t first_element = mesh_.elements.size();
       if (!IsParallelogram(surface.polygon) || !MeshParallelogram(s, surface, cuts[s]))
-        MeshGeneral(s, surface, cuts[s]);
+        MeshGeneral(s, surface);
       SplitVerticesOnCuts(surface, cuts[s], first_element);
       mesh_.surface_first_patch.push_back(uint32_t(mesh_.patches.size()));
     }
@@ -108,7 +111,10 @@ class MeshBuilder {
   // element grid, so patch borders are element borders and no T-junctions
   // arise. Cuts parallel to the sides (walls standing on a floor) add grid
   // lines; returns false when a cut is oblique, for the general mesher.
-  bool MeshParallelogram(uint32_t s, const Surface& surface, const std::vector<CutSegment>& cuts) {
+  // The parameters along the sides a = p1 − p0 and b = p3 − p0 at which the
+  // cuts cross the parallelogram; false when a cut is oblique.
+  bool ParallelogramBreaks(const Surface& surface, const std::vector<CutSegment>& cuts,
+                           std::vector<double>* breaks_a, std::vector<double>* breaks_b) const {
     const Vec3 origin = surface.polygon[0];
     const Vec3 a = surface.polygon[1] - origin, b = surface.polygon[3] - origin;
     // Parameters (α, β) of a point origin + α a + β b.
@@ -119,19 +125,29 @@ class MeshBuilder {
       *alpha = (bb * da - ab * db) / det;
       *beta = (aa * db - ab * da) / det;
     };
-    std::vector<double> breaks_a = {0.0, 1.0}, breaks_b = {0.0, 1.0};
+    *breaks_a = {0.0, 1.0};
+    *breaks_b = {0.0, 1.0};
     const double tol_a = cut_epsilon_ / Length(a), tol_b = cut_epsilon_ / Length(b);
     for (const CutSegment& cut : cuts) {
       double a0, b0, a1, b1;
       params(cut.a, &a0, &b0);
       params(cut.b, &a1, &b1);
       if (std::fabs(a1 - a0) <= tol_a)
-        breaks_a.push_back(0.5 * (a0 + a1));
+        breaks_a->push_back(0.5 * (a0 + a1));
       else if (std::fabs(b1 - b0) <= tol_b)
-        breaks_b.push_back(0.5 * (b0 + b1));
+        breaks_b->push_back(0.5 * (b0 + b1));
       else
         return false;
     }
+    return true;
+  }
+
+  bool MeshParallelogram(uint32_t s, const Surface& surface, const std::vector<CutSegment>& cuts) {
+    std::vector<double> breaks_a, breaks_b;
+    if (!ParallelogramBreaks(surface, cuts, &breaks_a, &breaks_b)) return false;
+    const Vec3 origin = surface.polygon[0];
+    const Vec3 a = surface.polygon[1] - origin, b = surface.polygon[3] - origin;
+    const double tol_a = cut_epsilon_ / Length(a), tol_b = cut_epsilon_ / Length(b);
     const std::vector<double> lines_a = GridLines(breaks_a, Length(a), tol_a);
     const std::vector<double> lines_b = GridLines(breaks_b, Length(b), tol_b);
     // lines_* hold element grid lines; patch_* the indices of the patch lines among them.
@@ -215,20 +231,51 @@ class MeshBuilder {
     return patch_lines;
   }
 
-  // Other polygons: CGAL constrained-Delaunay patches of size ≤ patch_size,
-  // each split into k² triangles with one k per surface. Lattice points on a
-  // patch edge are keyed by the edge's end points, so neighbours share them.
-  void MeshGeneral(uint32_t s, const Surface& surface, const std::vector<CutSegment>& cuts) {
+  // The constrained-Delaunay patches of one surface (MeshPolygonCDTWithCuts).
+  struct PatchTriangulation {
+    bool done = false;
+    std::string error;  // an InputError's message, rethrown in surface order
     std::vector<Vec3> points;
     std::vector<std::array<uint32_t, 3>> triangles;
+  };
+
+  void Triangulate(const Surface& surface, const std::vector<CutSegment>& cuts,
+                   PatchTriangulation* out) const {
     std::vector<std::pair<Vec3, Vec3>> constraints;
     for (const CutSegment& c : cuts) constraints.push_back({c.a, c.b});
     try {
       MeshPolygonCDTWithCuts(surface.polygon, surface.normal, options_.patch_size, constraints,
-                             &points, &triangles);
+                             &out->points, &out->triangles);
     } catch (const InputError& e) {
-      throw InputError(surface.source + ": " + e.what());
+      out->error = surface.source + ": " + e.what();
     }
+    out->done = true;
+  }
+
+  // The CGAL triangulations (most of the meshing time on models of many small
+  // polygons, such as tessellated spheres) are independent per surface: they
+  // run in parallel, each into its own slot, and the mesh is assembled from
+  // them in surface order afterwards, so it does not depend on the threads.
+  void TriangulateGeneralSurfaces(const std::vector<std::vector<CutSegment>>& cuts) {
+    triangulations_.assign(scene_.surfaces.size(), {});
+    tbb::parallel_for(size_t(0), scene_.surfaces.size(), [&](size_t s) {
+      const Surface& surface = scene_.surfaces[s];
+      std::vector<double> breaks_a, breaks_b;
+      if (!IsParallelogram(surface.polygon) ||
+          !ParallelogramBreaks(surface, cuts[s], &breaks_a, &breaks_b))
+        Triangulate(surface, cuts[s], &triangulations_[s]);
+    });
+  }
+
+  // Other polygons: CGAL constrained-Delaunay patches of size ≤ patch_size,
+  // each split into k² triangles with one k per surface. Lattice points on a
+  // patch edge are keyed by the edge's end points, so neighbours share them.
+  void MeshGeneral(uint32_t s, const Surface& surface) {
+    PatchTriangulation& cdt = triangulations_[s];
+    BEAMRAD_CHECK(cdt.done, "every surface the general mesher takes was triangulated");
+    if (!cdt.error.empty()) throw InputError(cdt.error);
+    const std::vector<Vec3> points = std::move(cdt.points);
+    const std::vector<std::array<uint32_t, 3>> triangles = std::move(cdt.triangles);
     double longest = 0;
     for (const auto& t : triangles)
       for (int k = 0; k < 3; ++k)
@@ -390,6 +437,7 @@ class MeshBuilder {
   double eps_;
   double cut_epsilon_;
   size_t max_elements_;
+  std::vector<PatchTriangulation> triangulations_;
   Mesh mesh_;
 };
 

@@ -425,8 +425,7 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
     }
   }
   const auto save_checkpoint = [&] {
-    const std::filesystem::path dir = std::filesystem::path(options.checkpoint_path).parent_path();
-    if (!dir.empty()) std::filesystem::create_directories(dir);
+    CreateParentDirectories(options.checkpoint_path);
     WriteCheckpoint(options.checkpoint_path, Checkpoint{fingerprint, solver.State()});
   };
   ProgressBar bar(options.progress && ProgressBar::AutoEnabled(options.quiet));
@@ -707,14 +706,12 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
     const double mesh_exposure = std::stod(exported.field_data.at("tonemap_exposure"));
     const double exposure = options.exposure > 0 ? options.exposure : mesh_exposure;
     for (const std::string& out : options.renders) {
-      const std::filesystem::path dir = std::filesystem::path(out).parent_path();
-      if (!dir.empty()) std::filesystem::create_directories(dir);
+      CreateParentDirectories(out);
       WriteImage(out, picture, exposure);
     }
     if (!options.renders.empty()) stats["render_exposure"] = exposure;
     for (const std::string& out : options.outputs) {
-      const std::filesystem::path dir = std::filesystem::path(out).parent_path();
-      if (!dir.empty()) std::filesystem::create_directories(dir);
+      CreateParentDirectories(out);
       if (Extension(out) == ".vtp")
         WriteVtp(out, exported);
       else
@@ -728,8 +725,7 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   stats["memory_peak_rss_bytes"] = PeakResidentBytes();
   stats["time_total_s"] = SecondsSince(job_start);
   if (!options.stats_path.empty()) {
-    const std::filesystem::path dir = std::filesystem::path(options.stats_path).parent_path();
-    if (!dir.empty()) std::filesystem::create_directories(dir);
+    CreateParentDirectories(options.stats_path);
     // replace: a scene path that is not UTF-8 must not fail the job after the meshes are written.
     const std::string text = stats.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
     WriteStringAtomically(options.stats_path, text + "\n");

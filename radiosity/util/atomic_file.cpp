@@ -96,4 +96,13 @@ void WriteStringAtomically(const std::string& path, const std::string& contents)
   });
 }
 
+void CreateParentDirectories(const std::string& path) {
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (dir.empty()) return;
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error)
+    throw std::runtime_error("cannot create the folder of '" + path + "': " + error.message());
+}
+
 }  // namespace beamrad

@@ -35,4 +35,11 @@ void WriteFileAtomically(const std::string& path,
 /// Writes `contents` (bytes, no newline translation) to `path` atomically.
 void WriteStringAtomically(const std::string& path, const std::string& contents);
 
+/// Creates the folders above `path` that do not exist yet (`-o out/a/x.vtp`
+/// makes out/a/, as a user expects); nothing when the path has no folder.
+/// WriteFileAtomically itself never creates folders: the commands call this
+/// for the outputs a user names. Throws std::runtime_error
+/// "cannot create the folder of '<path>': <reason>".
+void CreateParentDirectories(const std::string& path);
+
 }  // namespace beamrad

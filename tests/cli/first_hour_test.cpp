@@ -285,81 +285,93 @@ std::vector<std::string> Words(const std::string& line) {
   return words;
 }
 
-// Every example line of every --help text runs (in an empty folder, so outputs go there;
-// scenes/ is the source tree's): exit 0, or, when it names an input that does not exist
-// (a placeholder such as model.obj), exit 1 naming that input: never a usage error.
-TEST_F(FirstHour, EveryHelpExampleRuns) {
+// Every example line of a subcommand's --help text runs (in an empty folder, so outputs go
+// there; scenes/ is the source tree's): exit 0, or, when it names an input that does not exist
+// (a placeholder such as model.obj), exit 1 naming that input: never a usage error. Returns
+// the examples run to completion.
+int RunHelpExamples(const std::string& sub, const fs::path& dir) {
   const std::string bin = std::string("\"") + BEAMRAD_BINARY + "\"";
-  const fs::path work = dir_ / "work";
+  const fs::path work = dir / "work";
   fs::create_directories(work);
-  int executed = 0, placeholders = 0, xvfb = 0;
+  int executed = 0, examples = 0;
   const std::vector<std::string> outputs = {"-o",           "--output",      "--stats",
                                             "--json",       "--sensors-out", "--workplane-out",
                                             "--falsecolor", "--render",      "--checkpoint"};
-  for (const std::string sub : {"solve", "bench", "gen", "view"}) {
-    const std::string help = Capture(bin + " " + sub + " --help");
-    ASSERT_NE(help.find("Examples:"), std::string::npos) << sub;
-    int examples = 0;
-    for (std::string line : Lines(help.substr(help.find("Examples:")))) {
-      const size_t first = line.find_first_not_of(' ');
-      if (first == std::string::npos) continue;
-      line = line.substr(first);
-      if (line.rfind("beamrad ", 0) != 0 && line.rfind("xvfb-run ", 0) != 0) continue;
-      ++examples;
-      const size_t comment = line.find("  #");
-      if (comment != std::string::npos) line = line.substr(0, comment);
-      if (line.rfind("xvfb-run ", 0) == 0) {  // needs an X server
-        ++xvfb;
-        continue;
+  const std::string help = Capture(bin + " " + sub + " --help");
+  EXPECT_NE(help.find("Examples:"), std::string::npos) << sub;
+  if (help.find("Examples:") == std::string::npos) return 0;
+  for (std::string line : Lines(help.substr(help.find("Examples:")))) {
+    const size_t first = line.find_first_not_of(' ');
+    if (first == std::string::npos) continue;
+    line = line.substr(first);
+    if (line.rfind("beamrad ", 0) != 0 && line.rfind("xvfb-run ", 0) != 0) continue;
+    ++examples;
+    const size_t comment = line.find("  #");
+    if (comment != std::string::npos) line = line.substr(0, comment);
+    if (line.rfind("xvfb-run ", 0) == 0) continue;  // needs an X server: View.* run those
+    size_t start = 0;
+    while (start < line.size()) {  // "a && b"
+      size_t end = line.find(" && ", start);
+      if (end == std::string::npos) end = line.size();
+      std::vector<std::string> words = Words(line.substr(start, end - start));
+      start = end + 4;
+      EXPECT_FALSE(words.empty()) << line;
+      if (words.empty()) break;
+      EXPECT_EQ(words[0], "beamrad") << line;
+      std::string command = bin;
+      std::vector<std::string> missing;
+      for (size_t i = 1; i < words.size(); ++i) {
+        std::string w = words[i];
+        if (w.rfind("scenes/", 0) == 0) w = std::string(BEAMRAD_SOURCE_DIR) + "/" + w;
+        const std::string ext = fs::path(w).extension().string();
+        const bool is_output =
+            std::find(outputs.begin(), outputs.end(), words[i - 1]) != outputs.end();
+        const bool looks_like_file = ext == ".obj" || ext == ".mgf" || ext == ".ply" ||
+                                     ext == ".off" || ext == ".csv" || ext == ".ckpt" ||
+                                     ext == ".vtp";
+        if (looks_like_file && !is_output &&
+            !fs::exists(fs::path(w).is_absolute() ? w : (work / w).string()))
+          missing.push_back(words[i]);
+        command += " " + w;
       }
-      size_t start = 0;
-      while (start < line.size()) {  // "a && b"
-        size_t end = line.find(" && ", start);
-        if (end == std::string::npos) end = line.size();
-        std::vector<std::string> words = Words(line.substr(start, end - start));
-        start = end + 4;
-        ASSERT_FALSE(words.empty());
-        ASSERT_EQ(words[0], "beamrad") << line;
-        std::string command = bin;
-        std::vector<std::string> missing;
-        for (size_t i = 1; i < words.size(); ++i) {
-          std::string w = words[i];
-          if (w.rfind("scenes/", 0) == 0) w = std::string(BEAMRAD_SOURCE_DIR) + "/" + w;
-          const std::string ext = fs::path(w).extension().string();
-          const bool is_output =
-              std::find(outputs.begin(), outputs.end(), words[i - 1]) != outputs.end();
-          const bool looks_like_file = ext == ".obj" || ext == ".mgf" || ext == ".ply" ||
-                                       ext == ".off" || ext == ".csv" || ext == ".ckpt" ||
-                                       ext == ".vtp";
-          if (looks_like_file && !is_output &&
-              !fs::exists(fs::path(w).is_absolute() ? w : (work / w).string()))
-            missing.push_back(words[i]);
-          command += " " + w;
-        }
-        // Keep it fast: few shots (the examples do not set --max-shots).
-        if ((words[1] == "solve" || words[1] == "bench") &&
-            line.find("--max-shots") == std::string::npos)
-          command += " --max-shots 3";
-        if (words[1] == "bench") command += " --no-raw-embree";
-        if (words[1] == "bench" && line.find("--repeat") == std::string::npos)
-          command += " --repeat 1";
-        const Result r = beamrad::testing::RunCapturingStderr(
-            "cd \"" + work.string() + "\" && " + command, dir_ / "stderr.txt");
-        if (missing.empty()) {
-          EXPECT_EQ(r.exit_code, 0) << sub << " --help example: " << line << "\n" << r.err;
-          ++executed;
-        } else {
-          EXPECT_EQ(r.exit_code, 1) << sub << " --help example: " << line << "\n" << r.err;
-          bool named = false;
-          for (const std::string& m : missing) named |= r.err.find(m) != std::string::npos;
-          EXPECT_TRUE(named) << line << "\n" << r.err;
-          ++placeholders;
-        }
+      // Keep it fast: few shots (the examples do not set --max-shots).
+      if (words.size() > 1 && (words[1] == "solve" || words[1] == "bench") &&
+          line.find("--max-shots") == std::string::npos)
+        command += " --max-shots 3";
+      if (words.size() > 1 && words[1] == "bench") {
+        command += " --no-raw-embree";
+        if (line.find("--repeat") == std::string::npos) command += " --repeat 1";
+      }
+      const Result r = beamrad::testing::RunCapturingStderr(
+          "cd \"" + work.string() + "\" && " + command, dir / "stderr.txt");
+      if (missing.empty()) {
+        EXPECT_EQ(r.exit_code, 0) << sub << " --help example: " << line << "\n" << r.err;
+        ++executed;
+      } else {
+        EXPECT_EQ(r.exit_code, 1) << sub << " --help example: " << line << "\n" << r.err;
+        bool named = false;
+        for (const std::string& m : missing) named |= r.err.find(m) != std::string::npos;
+        EXPECT_TRUE(named) << line << "\n" << r.err;
       }
     }
-    EXPECT_GE(examples, 2) << sub << " --help has too few examples";
   }
-  EXPECT_GE(executed, 8) << placeholders << " placeholders, " << xvfb << " need X";
+  EXPECT_GE(examples, 2) << sub << " --help has too few examples";
+  return executed;
+}
+
+// One test per subcommand, so that each stays well inside the per-test time limit
+// under the sanitizers (solve's examples mesh the MGF office).
+TEST_F(FirstHour, EverySolveHelpExampleRuns) {
+  EXPECT_GE(RunHelpExamples("solve", dir_), 4);
+}
+TEST_F(FirstHour, EveryBenchHelpExampleRuns) {
+  EXPECT_GE(RunHelpExamples("bench", dir_), 3);
+}
+TEST_F(FirstHour, EveryGenHelpExampleRuns) {
+  EXPECT_GE(RunHelpExamples("gen", dir_), 4);
+}
+TEST_F(FirstHour, ViewHelpExamplesAllNeedAnXServer) {
+  EXPECT_EQ(RunHelpExamples("view", dir_), 0);
 }
 
 // Sensors are in the model's frame: --scale/--up move them with the scene, --sensors-out

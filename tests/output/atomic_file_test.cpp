@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
@@ -108,6 +109,24 @@ TEST(AtomicFile, WriterThatRemovesItsFileIsAnError) {
       WriteFileAtomically(path, [](const std::string& temp) { std::remove(temp.c_str()); }),
       std::runtime_error);
   EXPECT_TRUE(dir.Entries().empty());
+}
+
+TEST(AtomicFile, CreateParentDirectoriesMakesTheMissingFoldersOnly) {
+  ScratchDir dir;
+  const std::string path = dir.File("a/b/out.vtp");
+  CreateParentDirectories(path);
+  EXPECT_TRUE(std::filesystem::is_directory(dir.File("a/b")));
+  EXPECT_FALSE(std::filesystem::exists(path));
+  WriteStringAtomically(path, "x");
+  CreateParentDirectories(path);              // already there: nothing to do
+  CreateParentDirectories("plain-name.vtp");  // no folder
+  WriteStringAtomically(dir.File("file"), "x");
+  try {
+    CreateParentDirectories(dir.File("file/sub/out.png"));
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("file/sub/out.png"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

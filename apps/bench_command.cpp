@@ -10,6 +10,7 @@
 #include "culling/culling.h"
 #include "pipeline/bench_job.h"
 #include "pipeline/memory_budget.h"
+#include "shared_options.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/parse.h"
@@ -56,38 +57,16 @@ class BenchCommand final : public Command {
         ->add_option("--tolerance", bench_options.tolerance,
                      "Largest allowed per-vertex relative difference versus none")
         ->capture_default_str();
-    bench->add_option("--mesh-size", bench_options.mesh.mesh_size, "Element size in metres")
-        ->capture_default_str();
-    bench->add_option("--patch-size", bench_options.mesh.patch_size, "Patch size in metres")
-        ->capture_default_str();
     bench->add_option("--converge", bench_options.solver.converge, "Convergence target")
         ->capture_default_str();
-    bench->add_option("--max-shots", bench_options.solver.max_shots, "Shot limit (0: none)")
-        ->capture_default_str();
-    bench->add_option("--occluders", bench_options.cull.occluders, "Umbrae per shot for beams")
-        ->capture_default_str();
-    bench
-        ->add_option("--pyramid-max-candidates", bench_options.cull.pyramid_max_candidates,
-                     "PYSHA N_max for pyramids and all")
-        ->capture_default_str();
-    bench
-        ->add_option("--pyramid-min-rays", bench_options.cull.pyramid_min_rays,
-                     "PYSHA R_min for pyramids and all")
-        ->capture_default_str();
+    AddMaxShotsOption(bench, &bench_options.solver.max_shots, "Shot limit (0: none)");
+    AddMeshOptions(bench, &bench_options.mesh);
+    AddCullTuningOptions(bench, &bench_options.cull);
     bench->add_option("--threads", bench_options.threads, "Worker threads (0: all cores)")
         ->capture_default_str();
-    bench->add_option("--seed", bench_options.solver.seed, "Source-sample seed")
-        ->capture_default_str();
-    bench->add_option("--scale", bench_options.load.scale, "Input units to metres")
-        ->capture_default_str();
-    bench->add_option("--up", bench_options.load.up, "Input up axis")->capture_default_str();
-    bench->add_option("--emit", bench_emit,
-                      "PLY/OFF emitter rule, as for solve: '#RRGGBB=R,G,B' or e.g. 'z>2.9=10'; "
-                      "repeatable");
-    bench
-        ->add_option("--kappa", bench_options.solver.sampling.kappa,
-                     "Source subdivision, as for solve")
-        ->capture_default_str();
+    AddSamplingOptions(bench, &bench_options.solver);
+    AddLuminaireOptions(bench, &bench_options.luminaires);
+    AddLoadOptions(bench, &bench_options.load, &bench_emit);
     bench
         ->add_option(
             "--max-memory", bench_max_memory,
@@ -109,10 +88,7 @@ class BenchCommand final : public Command {
         throw beamrad::UsageError("--grid: '" + g + "' is not a resolution in [0, 512]");
       bench_options.grids.push_back(int(n));
     }
-    for (const std::string& rule : bench_emit)
-      bench_options.load.emitters.push_back(beamrad::ParseEmitterRule(rule));
-    if (!(bench_options.solver.sampling.kappa > 0))
-      throw beamrad::UsageError("--kappa must be a positive number");
+    ApplySharedOptions(bench_emit, &bench_options.load, bench_options.solver);
     if (!bench_max_memory.empty())
       bench_options.max_memory = beamrad::ParseMemorySize(bench_max_memory);
     bench_options.raw_embree = !bench_no_raw;

@@ -11,6 +11,7 @@
 #include "measure/workplane.h"
 #include "pipeline/memory_budget.h"
 #include "pipeline/solve_job.h"
+#include "shared_options.h"
 #include "util/data_paths.h"
 #include "util/error.h"
 
@@ -72,77 +73,16 @@ Examples:
 
 class SolveCommand final : public Command {
  public:
-  // Long on purpose: one add_option per solve option, in the order --help
-  // lists them; split up, the option list would be harder to read, not easier.
+  // The options in the order --help lists them, in groups.
   void Add(CLI::App& parent) override {
     CLI::App* solve = app_ = parent.add_subcommand("solve", kSolveHelp);
     solve->add_option("scene", job.scene_path,
                       "Scene file (.obj, .mgf, .ply, .off); default: the bundled office");
     solve->add_option("-o,--output", job.outputs, "Output mesh (.vtp, .ply); repeatable");
     solve->add_option("--stats", job.stats_path, "Write statistics as JSON to this file");
-    solve->add_option("--mesh-size", job.mesh.mesh_size, "Element (receiver) size in metres")
-        ->capture_default_str();
-    solve->add_option("--patch-size", job.mesh.patch_size, "Patch (shooter) size in metres")
-        ->capture_default_str();
-    solve
-        ->add_option("--converge", job.solver.converge,
-                     "Stop when unshot power / emitted power falls below this")
-        ->capture_default_str();
-    solve->add_option(
-        "--tolerance", job.tolerance,
-        "Also stop once the estimated error of the illuminance is below this share of "
-        "the reading at every sensor and work-plane point and, area-weighted, on the "
-        "mesh (default: the value of --converge; 0: --converge only)");
-    solve
-        ->add_option("--max-shots", job.solver.max_shots,
-                     "Stop after this many shots (0: no limit)")
-        ->check([](const std::string& v) {  // else "-1" wraps to 2^64 - 1
-          return v.find('-') == std::string::npos ? std::string() : "must be ≥ 0, got " + v;
-        })
-        ->capture_default_str();
-    solve
-        ->add_option("--cull", cull,
-                     "Visibility culling before rays: none | beams | pyramids | all (all give the "
-                     "same answer)")
-        ->capture_default_str();
-    solve
-        ->add_option("--grid", job.cull_options.grid,
-                     "Voxel grid resolution N (N^3) for the culling stages; 0: automatic")
-        ->capture_default_str();
-    solve
-        ->add_option("--occluders", job.cull_options.occluders,
-                     "Occluder beams (umbrae) built per shot by --cull beams")
-        ->capture_default_str();
-    solve
-        ->add_option(
-            "--pyramid-max-candidates", job.cull_options.pyramid_max_candidates,
-            "PYSHA N_max: receivers whose shadow pyramid lists more candidates use full-scene rays")
-        ->capture_default_str();
-    solve
-        ->add_option("--pyramid-min-rays", job.cull_options.pyramid_min_rays,
-                     "PYSHA R_min: receivers needing fewer rays use full-scene rays")
-        ->capture_default_str();
-    solve
-        ->add_option("--threads", job.threads,
-                     "Worker threads (0: all cores); results do not depend on it")
-        ->capture_default_str();
-    solve->add_option("--seed", job.solver.seed, "Seed of the source-sample jitter")
-        ->capture_default_str();
-    solve
-        ->add_option("--kappa", job.solver.sampling.kappa,
-                     "Source subdivision: split a source piece while sqrt(area) > kappa * distance")
-        ->capture_default_str();
-    solve
-        ->add_option(
-            "--luminaires", job.luminaire_files,
-            "Luminaire placement file (IES/EULUMDAT luminaires; README, Luminaires); repeatable")
-        ->allow_extra_args(
-            false);  // one value per occurrence: a scene path after it stays the scene
-    solve
-        ->add_option("--luminaire", job.luminaire_statements,
-                     "One luminaire or grid, e.g. 'lamp.ies at 2 3 2.7 pitch 30' or "
-                     "'grid lamp.ldt 3x4 over 0 0 6 8 at 2.7'; repeatable")
-        ->allow_extra_args(false);
+    AddMeshOptions(solve, &job.mesh);
+    AddSolveOptions(solve);
+    AddLuminaireOptions(solve, &job.luminaires);
     solve->add_option("--sensors", job.sensors_in,
                       "Sensor points CSV (header x,y,z,nx,ny,nz), in the model's frame: "
                       "transformed by --scale/--up like the scene");
@@ -158,6 +98,70 @@ class SolveCommand final : public Command {
     solve->add_option("--falsecolor", job.falsecolor_path,
                       "Write a plan-view false-colour PNG of the work planes (else of the floors), "
                       "with a lux legend");
+    AddRenderOptions(solve);
+    AddLoadOptions(solve, &job.load, &emit_rules);
+    AddJobOptions(solve);
+  }
+
+  int Run() override {
+    job.cull = beamrad::ParseCullMode(cull);
+    beamrad::ParseImageSize(render_size, &job.render.width, &job.render.height);
+    job.render.mode = beamrad::ParseRenderMode(render_mode);
+    if (!render_crop.empty()) beamrad::ParseRenderCrop(render_crop, &job.render);
+    if (!background.empty()) job.render.background = beamrad::ParseBackground(background);
+    if (!solve_max_memory.empty()) job.max_memory = beamrad::ParseMemorySize(solve_max_memory);
+    job.workplane = !workplane_spec.empty();
+    if (job.workplane)
+      beamrad::ParseWorkplaneSpec(workplane_spec, &job.workplane_height, &job.workplane_spacing);
+    if (checkpoint_every->count() > 0 && job.checkpoint_path.empty())
+      throw beamrad::UsageError("--checkpoint-every needs --checkpoint FILE");
+    ApplySharedOptions(emit_rules, &job.load, job.solver);
+    job.default_output_dir = "out";  // created when missing; any other missing folder fails
+    explicit_stats = !job.stats_path.empty();
+    if (job.outputs.empty() && !explicit_stats) {
+      const std::string scene =
+          job.scene_path.empty() ? beamrad::DefaultScenePath() : job.scene_path;
+      const std::string stem = std::filesystem::path(scene).stem().string();
+      job.outputs = {"out/" + stem + ".vtp", "out/" + stem + ".ply"};
+      job.stats_path = "out/" + stem + ".json";
+    }
+    const nlohmann::json stats = beamrad::RunSolveJob(job);
+    PrintSummary(stats);  // also under -q: it silences only the progress bars
+    return 0;
+  }
+
+ private:
+  // --converge … --kappa: when to stop, how to cull, how to sample.
+  void AddSolveOptions(CLI::App* solve) {
+    solve
+        ->add_option("--converge", job.solver.converge,
+                     "Stop when unshot power / emitted power falls below this")
+        ->capture_default_str();
+    solve->add_option(
+        "--tolerance", job.tolerance,
+        "Also stop once the estimated error of the illuminance is below this share of "
+        "the reading at every sensor and work-plane point and, area-weighted, on the "
+        "mesh (default: the value of --converge; 0: --converge only)");
+    AddMaxShotsOption(solve, &job.solver.max_shots, "Stop after this many shots (0: no limit)");
+    solve
+        ->add_option("--cull", cull,
+                     "Visibility culling before rays: none | beams | pyramids | all (all give the "
+                     "same answer)")
+        ->capture_default_str();
+    solve
+        ->add_option("--grid", job.cull_options.grid,
+                     "Voxel grid resolution N (N^3) for the culling stages; 0: automatic")
+        ->capture_default_str();
+    AddCullTuningOptions(solve, &job.cull_options);
+    solve
+        ->add_option("--threads", job.threads,
+                     "Worker threads (0: all cores); results do not depend on it")
+        ->capture_default_str();
+    AddSamplingOptions(solve, &job.solver);
+  }
+
+  // The display pass (render.h).
+  void AddRenderOptions(CLI::App* solve) {
     solve->add_option("--render", job.renders,
                       "Render the solved scene to this image (.png tone-mapped sRGB, .pfm/.hdr "
                       "linear radiance); repeatable");
@@ -191,16 +195,10 @@ class SolveCommand final : public Command {
                       "x,y,w,h: render only these pixels (the rest stays black)");
     solve->add_flag("--wireframe", job.render.wireframe,
                     "Darken the element edges in the rendered image");
-    solve->add_option("--scale", job.load.scale, "Multiply input coordinates by this to get metres")
-        ->capture_default_str();
-    solve
-        ->add_option("--up", job.load.up,
-                     "Input up axis: x, y, z, -x, -y or -z (y: (x, y, z) -> (x, -z, y))")
-        ->capture_default_str();
-    solve->add_option(
-        "--emit", emit_rules,
-        "PLY/OFF emitter rule: '#RRGGBB=R,G,B' (faces of that colour emit radiance Ke) or "
-        "e.g. 'z>2.9=10' (faces above 2.9 m); repeatable");
+  }
+
+  // Exposure, progress, checkpoints, memory.
+  void AddJobOptions(CLI::App* solve) {
     solve->add_option("--exposure", job.exposure,
                       "Tone-map exposure for Colors (default: automatic)");
     solve->add_flag("-q,--quiet", job.quiet,
@@ -222,35 +220,6 @@ class SolveCommand final : public Command {
     solve->add_option("--stop-after-shots", job.stop_after_shots)->group("");
   }
 
-  int Run() override {
-    job.cull = beamrad::ParseCullMode(cull);
-    beamrad::ParseImageSize(render_size, &job.render.width, &job.render.height);
-    job.render.mode = beamrad::ParseRenderMode(render_mode);
-    if (!render_crop.empty()) beamrad::ParseRenderCrop(render_crop, &job.render);
-    if (!background.empty()) job.render.background = beamrad::ParseBackground(background);
-    if (!solve_max_memory.empty()) job.max_memory = beamrad::ParseMemorySize(solve_max_memory);
-    job.workplane = !workplane_spec.empty();
-    if (job.workplane)
-      beamrad::ParseWorkplaneSpec(workplane_spec, &job.workplane_height, &job.workplane_spacing);
-    if (checkpoint_every->count() > 0 && job.checkpoint_path.empty())
-      throw beamrad::UsageError("--checkpoint-every needs --checkpoint FILE");
-    for (const std::string& rule : emit_rules)
-      job.load.emitters.push_back(beamrad::ParseEmitterRule(rule));
-    job.default_output_dir = "out";  // created when missing; any other missing folder fails
-    explicit_stats = !job.stats_path.empty();
-    if (job.outputs.empty() && !explicit_stats) {
-      const std::string scene =
-          job.scene_path.empty() ? beamrad::DefaultScenePath() : job.scene_path;
-      const std::string stem = std::filesystem::path(scene).stem().string();
-      job.outputs = {"out/" + stem + ".vtp", "out/" + stem + ".ply"};
-      job.stats_path = "out/" + stem + ".json";
-    }
-    const nlohmann::json stats = beamrad::RunSolveJob(job);
-    PrintSummary(stats);  // also under -q: it silences only the progress bars
-    return 0;
-  }
-
- private:
   // The one-line summary with a light level, the warnings, each phase's time and what was
   // written, on stderr.
   void PrintSummary(const nlohmann::json& stats) const {

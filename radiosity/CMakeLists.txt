@@ -94,7 +94,9 @@ beamrad_library(display
   PRIVATE_LINK ${VTK_LIBRARIES})
 
 beamrad_library(pipeline
-  SOURCES pipeline/solve_job.cpp pipeline/bench_job.cpp pipeline/memory_budget.cpp
+  SOURCES pipeline/solve_pipeline.cpp pipeline/solve_job.cpp pipeline/solve_job_checks.cpp
+          pipeline/solve_job_inputs.cpp pipeline/solve_job_statistics.cpp pipeline/bench_job.cpp
+          pipeline/memory_budget.cpp
   USES display measure transport culling formfactor visibility mesh io scene util
   PUBLIC_LINK nlohmann_json::nlohmann_json)
 

@@ -13,7 +13,8 @@
 #include <sstream>
 
 #include "pipeline/memory_budget.h"
-#include "pipeline/solve_job.h"
+#include "pipeline/solve_pipeline.h"
+#include "util/data_paths.h"
 #include "util/error.h"
 #include "util/progress.h"
 #include "util/timer.h"
@@ -115,24 +116,152 @@ nlohmann::json ModeRecord(CullMode mode, int grid, const ModeRun& run, const Mod
 
 }  // namespace
 
+namespace {
+
+// What every scene of one bench shares.
+struct BenchSetup {
+  const BenchOptions& options;
+  std::vector<CullMode> modes;  ///< none first when it was not asked for
+  int threads = 0;
+  bool show = false;  ///< the progress line
+  uint64_t max_memory = 0;
+};
+
+// One solve of one mode, timed from the culler's construction to the solver's end; the
+// first repeat keeps the statistics and the radiosity that ModeRecord compares.
+void RunMode(const BenchSetup& setup, CullMode mode, int grid, bool first_repeat,
+             const LoadedScene& loaded, const MeshedScene& meshed, const Visibility& visibility,
+             const SolverOptions& solver_options, ModeRun* run) {
+  CullOptions cull = setup.options.cull;
+  cull.grid = grid;
+  const auto start = Clock::now();
+  std::unique_ptr<ShotCuller> culler =
+      MakeCuller(mode, cull, loaded.scene, meshed.mesh, meshed.ray_epsilon, &visibility);
+  const std::unique_ptr<ProgressiveSolver> solver =
+      MakeSolver(loaded, meshed, visibility, solver_options, culler.get());
+  solver->Run([](const ProgressiveSolver&) {});
+  run->wall_s.push_back(SecondsSince(start));
+  run->visibility_s.push_back(solver->Statistics().time_visibility_s);
+  if (!first_repeat) return;
+  run->stats = solver->Statistics();
+  run->converged = solver->Converged();
+  run->culler_stats = nlohmann::json::object();
+  run->culler_stats["rays_cast"] = run->stats.rays_cast;
+  if (culler) culler->AddStatistics(&run->culler_stats);
+  run->radiosity.resize(meshed.mesh.vertices.size());
+  for (uint32_t v = 0; v < meshed.mesh.vertices.size(); ++v)
+    run->radiosity[v] = solver->VertexRadiosity(v);
+}
+
+// Raw Embree throughput on the solver's own ray distribution, recorded on a none-mode solve
+// (bench_job.h). `none_rate` is the none runs' rate (the recording run's is slowed by the
+// recording).
+nlohmann::json RawEmbreeRecord(const BenchSetup& setup, const LoadedScene& loaded,
+                               const MeshedScene& meshed, const Visibility& visibility,
+                               const SolverOptions& solver_options, double none_rate) {
+  RecordingVisibility recorder(visibility,
+                               RecordingVisibility::kMaxRecordedPerThread / size_t(setup.threads));
+  SolverOptions so = solver_options;
+  so.max_shots = setup.options.record_shots;
+  const std::unique_ptr<ProgressiveSolver> solver =
+      MakeSolver(loaded, meshed, recorder, so, nullptr);
+  solver->Run([](const ProgressiveSolver&) {});
+  const std::vector<std::pair<Vec3, Vec3>> segments = recorder.Segments();
+  const SolverStatistics st = solver->Statistics();
+  const double solver_rate =
+      st.time_visibility_s > 0 ? double(st.rays_cast) / st.time_visibility_s : 0;
+  const double raw = RawEmbreeOccludedThroughput(loaded.scene, segments);
+  nlohmann::json e;
+  e["segments"] = segments.size();
+  e["recorded_over_shots"] = st.shots;
+  e["raw_rtcOccluded1_rays_per_second"] = raw;
+  e["solver_rays_per_second"] = none_rate;
+  e["solver_fraction_of_raw"] = raw > 0 ? none_rate / raw : 0.0;
+  e["recording_run_rays_per_second"] = solver_rate;
+  return e;
+}
+
+// Every grid × repeat × mode of one scene, through the shared stages (solve_pipeline.h) as
+// `beamrad solve` runs them; `agree` turns false when a mode disagrees with none.
+nlohmann::json BenchScene(const BenchSetup& setup, const std::string& path, bool* agree) {
+  const BenchOptions& options = setup.options;
+  const LoadedScene loaded = LoadStage(path, options.load, options.luminaires);
+  for (const std::string& line : loaded.warnings) std::fprintf(stderr, "%s\n", line.c_str());
+  MemoryOptions memory;
+  memory.cull = CullMode::kNone;
+  for (const CullMode m : setup.modes)
+    if (m != CullMode::kNone) memory.cull = m;
+  for (const int g : options.grids) memory.grid = std::max(memory.grid, g);
+  memory.threads = setup.threads;
+  memory.outputs = false;
+  memory.bench_modes = int(setup.modes.size());
+  CheckMemoryBeforeMeshing(loaded, options.mesh, memory, setup.max_memory);
+  const MeshedScene meshed = MeshStage(loaded, options.mesh, memory, setup.max_memory);
+  const std::unique_ptr<Visibility> visibility =
+      MakeVisibility("embree", loaded.scene, meshed.ray_epsilon);
+  const SolverOptions solver_options = SolverOptionsFor(options.solver, meshed.ray_epsilon);
+
+  nlohmann::json scene_report;
+  scene_report["scene"] = path;
+  scene_report["surfaces"] = loaded.scene.surfaces.size();
+  scene_report["patches"] = meshed.mesh.patches.size();
+  scene_report["elements"] = meshed.mesh.elements.size();
+  scene_report["vertices"] = meshed.mesh.vertices.size();
+  scene_report["runs"] = nlohmann::json::array();
+  double none_rate = 0;
+  for (const int grid : options.grids) {
+    std::vector<ModeRun> runs(setup.modes.size());
+    for (int r = 0; r < options.repeat; ++r) {
+      for (size_t m = 0; m < setup.modes.size(); ++m) {
+        if (setup.show)
+          std::fprintf(stderr, "\rbeamrad bench: %s grid %d, %s, run %d/%d ...        ",
+                       std::filesystem::path(path).filename().string().c_str(), grid,
+                       CullModeName(setup.modes[m]), r + 1, options.repeat);
+        RunMode(setup, setup.modes[m], grid, r == 0, loaded, meshed, *visibility, solver_options,
+                &runs[m]);
+        if (r + 1 < options.repeat) continue;
+        // A mode's record is complete after its last repeat (none, the reference, runs first
+        // in every round): report it now, so a long benchmark shows its progress.
+        const nlohmann::json record = ModeRecord(setup.modes[m], grid, runs[m], runs[0], options);
+        scene_report["runs"].push_back(record);
+        *agree = *agree && record["agrees"].get<bool>();
+        if (setup.modes[m] == CullMode::kNone && grid == options.grids.front())
+          none_rate = record["rays_per_second"];
+        if (options.on_mode_done) {
+          if (setup.show) std::fprintf(stderr, "\r%80s\r", "");
+          options.on_mode_done(path, record);
+        }
+      }
+    }
+  }
+  if (options.raw_embree)
+    scene_report["embree"] =
+        RawEmbreeRecord(setup, loaded, meshed, *visibility, solver_options, none_rate);
+  return scene_report;
+}
+
+}  // namespace
+
 BenchResult RunBench(const BenchOptions& options) {
   if (options.repeat < 1) throw UsageError("--repeat must be ≥ 1");
   if (options.modes.empty()) throw UsageError("--modes must name at least one mode");
-  const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
-  tbb::global_control thread_limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+  BenchSetup setup{options, {}, 0, false, 0};
+  setup.threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
+  tbb::global_control thread_limit(tbb::global_control::max_allowed_parallelism,
+                                   size_t(setup.threads));
   std::vector<std::string> scenes = options.scenes;
   if (scenes.empty()) scenes.push_back(DefaultScenePath());
-  std::vector<CullMode> modes = options.modes;
+  setup.modes = options.modes;
   // `none` is the reference of every comparison: run it even when not asked for.
-  if (std::find(modes.begin(), modes.end(), CullMode::kNone) == modes.end())
-    modes.insert(modes.begin(), CullMode::kNone);
-  const bool show = ProgressBar::AutoEnabled(!options.progress);
-  const uint64_t max_memory = options.max_memory > 0 ? options.max_memory : DefaultMaxMemory();
+  if (std::find(setup.modes.begin(), setup.modes.end(), CullMode::kNone) == setup.modes.end())
+    setup.modes.insert(setup.modes.begin(), CullMode::kNone);
+  setup.show = ProgressBar::AutoEnabled(!options.progress);
+  setup.max_memory = options.max_memory > 0 ? options.max_memory : DefaultMaxMemory();
 
   BenchResult result;
   nlohmann::json& report = result.report;
   report["version"] = Version();
-  report["threads"] = threads;
+  report["threads"] = setup.threads;
   report["repeat"] = options.repeat;
   report["tolerance"] = options.tolerance;
   report["mesh_size_m"] = options.mesh.mesh_size;
@@ -142,112 +271,9 @@ BenchResult RunBench(const BenchOptions& options) {
   report["seed"] = options.solver.seed;
   report["occluders_per_shot"] = options.cull.occluders;
   report["scenes"] = nlohmann::json::array();
-
-  for (const std::string& path : scenes) {
-    const Scene scene = LoadScene(path, options.load);
-    if (!scene.HasEmitters()) throw NoEmittersError(path);
-    MemoryOptions memory;
-    memory.cull = CullMode::kNone;
-    for (const CullMode m : modes)
-      if (m != CullMode::kNone) memory.cull = m;
-    for (const int g : options.grids) memory.grid = std::max(memory.grid, g);
-    memory.threads = threads;
-    memory.outputs = false;
-    memory.bench_modes = int(modes.size());
-    const std::string advice = ScaleAdvice(scene, options.load.up);
-    CheckMemory(EstimateBeforeMeshing(scene, options.mesh, memory), max_memory, options.mesh,
-                advice);
-    const double ray_epsilon = RayEpsilon(scene);
-    const Mesh mesh = BuildMesh(scene, options.mesh, ray_epsilon);
-    CheckMemory(EstimateAfterMeshing(scene, mesh, memory), max_memory, options.mesh, advice);
-    const std::unique_ptr<Visibility> visibility = MakeEmbreeVisibility(scene, ray_epsilon);
-    SolverOptions solver_options = options.solver;
-    solver_options.sampling.edge_inset =
-        EdgeInset(ray_epsilon);  // as RunSolveJob does (form_factor.h)
-
-    nlohmann::json scene_report;
-    scene_report["scene"] = path;
-    scene_report["surfaces"] = scene.surfaces.size();
-    scene_report["patches"] = mesh.patches.size();
-    scene_report["elements"] = mesh.elements.size();
-    scene_report["vertices"] = mesh.vertices.size();
-    scene_report["runs"] = nlohmann::json::array();
-
-    for (const int grid : options.grids) {
-      std::vector<ModeRun> runs(modes.size());
-      for (int r = 0; r < options.repeat; ++r) {
-        for (size_t m = 0; m < modes.size(); ++m) {
-          if (show)
-            std::fprintf(stderr, "\rbeamrad bench: %s grid %d, %s, run %d/%d ...        ",
-                         std::filesystem::path(path).filename().string().c_str(), grid,
-                         CullModeName(modes[m]), r + 1, options.repeat);
-          CullOptions cull = options.cull;
-          cull.grid = grid;
-          cull.ray_epsilon = ray_epsilon;
-          cull.edge_inset = EdgeInset(ray_epsilon);
-          const auto start = Clock::now();
-          std::unique_ptr<ShotCuller> culler =
-              MakeShotCuller(modes[m], scene, mesh, cull, visibility.get());
-          ProgressiveSolver solver(scene, mesh, *visibility, solver_options);
-          solver.SetCuller(culler.get());
-          solver.Run([](const ProgressiveSolver&) {});
-          runs[m].wall_s.push_back(SecondsSince(start));
-          runs[m].visibility_s.push_back(solver.Statistics().time_visibility_s);
-          if (r == 0) {
-            runs[m].stats = solver.Statistics();
-            runs[m].converged = solver.Converged();
-            runs[m].culler_stats = nlohmann::json::object();
-            runs[m].culler_stats["rays_cast"] = runs[m].stats.rays_cast;
-            if (culler) culler->AddStatistics(&runs[m].culler_stats);
-            runs[m].radiosity.resize(mesh.vertices.size());
-            for (uint32_t v = 0; v < mesh.vertices.size(); ++v)
-              runs[m].radiosity[v] = solver.VertexRadiosity(v);
-          }
-          // A mode's record is complete after its last repeat (none, the reference, runs
-          // first in every round): report it now, so a long benchmark shows its progress.
-          if (r + 1 == options.repeat) {
-            scene_report["runs"].push_back(ModeRecord(modes[m], grid, runs[m], runs[0], options));
-            result.agree = result.agree && scene_report["runs"].back()["agrees"].get<bool>();
-            if (options.on_mode_done) {
-              if (show) std::fprintf(stderr, "\r%80s\r", "");
-              options.on_mode_done(path, scene_report["runs"].back());
-            }
-          }
-        }
-      }
-    }
-
-    if (options.raw_embree) {
-      // The solver's own ray distribution, recorded on a none-mode solve.
-      RecordingVisibility recorder(*visibility,
-                                   RecordingVisibility::kMaxRecordedPerThread / size_t(threads));
-      SolverOptions so = solver_options;
-      so.max_shots = options.record_shots;
-      ProgressiveSolver solver(scene, mesh, recorder, so);
-      solver.Run([](const ProgressiveSolver&) {});
-      const std::vector<std::pair<Vec3, Vec3>> segments = recorder.Segments();
-      const SolverStatistics st = solver.Statistics();
-      const double solver_rate =
-          st.time_visibility_s > 0 ? double(st.rays_cast) / st.time_visibility_s : 0;
-      // The recording run's rate is slowed by the recording; the none runs' rate above is the
-      // solver's figure.
-      double none_rate = 0;
-      for (const auto& j : scene_report["runs"])
-        if (j["mode"] == "none" && j["grid"] == options.grids.front())
-          none_rate = j["rays_per_second"];
-      const double raw = RawEmbreeOccludedThroughput(scene, segments);
-      nlohmann::json e;
-      e["segments"] = segments.size();
-      e["recorded_over_shots"] = st.shots;
-      e["raw_rtcOccluded1_rays_per_second"] = raw;
-      e["solver_rays_per_second"] = none_rate;
-      e["solver_fraction_of_raw"] = raw > 0 ? none_rate / raw : 0.0;
-      e["recording_run_rays_per_second"] = solver_rate;
-      scene_report["embree"] = e;
-    }
-    report["scenes"].push_back(scene_report);
-  }
-  if (show) std::fprintf(stderr, "\r%80s\r", "");
+  for (const std::string& path : scenes)
+    report["scenes"].push_back(BenchScene(setup, path, &result.agree));
+  if (setup.show) std::fprintf(stderr, "\r%80s\r", "");
   report["agree"] = result.agree;
   return result;
 }

@@ -1,7 +1,8 @@
 // radiosity/pipeline/bench_job.h — `beamrad bench`: every culling mode on the same mesh.
 //
-// For each scene the mesh, the Embree scene and the source samples (the seed)
-// are built once and shared by every mode, so the modes differ only in what
+// For each scene the stages of solve_pipeline.h run once, as for `beamrad
+// solve` (the scene and its luminaires, the mesh, the Embree scene; the seed
+// fixes the source samples), and are shared by every mode, so the modes differ only in what
 // they cull. Repeats are interleaved (none, beams, none, beams, …) so that a
 // slow spell of a shared machine hits every mode alike; the figure reported is
 // the median wall time of the solve, and the speedup is median(none) /
@@ -27,6 +28,7 @@
 #include "culling/culling.h"
 #include "io/scene_io.h"
 #include "mesh/mesh.h"
+#include "pipeline/solve_pipeline.h"
 #include "transport/solver.h"
 
 namespace beamrad {
@@ -42,6 +44,7 @@ struct BenchOptions {
   int threads = 0;
   bool progress = true;
   LoadOptions load;
+  LuminaireInputs luminaires;  ///< --luminaires / --luminaire, as for solve
   MeshOptions mesh;
   SolverOptions solver;
   CullOptions cull;

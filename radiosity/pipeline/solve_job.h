@@ -1,7 +1,10 @@
 // radiosity/pipeline/solve_job.h — the main job: load, mesh, solve, measure, write.
 //
 // `beamrad solve` fills SolveJobOptions from the command line and calls
-// RunSolveJob; tests and benchmarks call it directly. Every output goes
+// RunSolveJob; tests and benchmarks call it directly. It runs the shared
+// stages of solve_pipeline.h (load, mesh, solver) and adds the job's own:
+// stop rules, checkpoints, sensors and work planes, the display pass, the
+// statistics and the outputs. Every output goes
 // through an atomic rename, so a failed or interrupted job leaves no partial
 // file; bad input throws InputError, bad options UsageError (culling.h,
 // error.h), before any output is written.
@@ -28,6 +31,7 @@
 #include "display/render.h"
 #include "io/scene_io.h"
 #include "mesh/mesh.h"
+#include "pipeline/solve_pipeline.h"
 #include "transport/solver.h"
 #include "util/data_paths.h"  // DefaultScenePath
 #include "util/error.h"
@@ -55,9 +59,8 @@ struct SolveJobOptions {
   int threads = 0;           ///< 0: all hardware threads
   double exposure = 0;       ///< ≤ 0: automatic
   std::string sensors_in, sensors_out;
-  std::vector<std::string> luminaire_files;       ///< --luminaires FILE (luminaires.h), repeatable
-  std::vector<std::string> luminaire_statements;  ///< --luminaire 'FILE at X Y Z …', repeatable
-  bool workplane = false;         ///< --workplane: sensor grids over the floors (workplane.h)
+  LuminaireInputs luminaires;  ///< --luminaires FILE, --luminaire 'FILE at X Y Z …' (luminaires.h)
+  bool workplane = false;      ///< --workplane: sensor grids over the floors (workplane.h)
   double workplane_height = 0.8;  ///< m above each floor
   double workplane_spacing = 0;   ///< m; 0: EN 12464-1 p = 0.2·5^log10(d)
   std::string workplane_out;      ///< CSV of the work-plane points (needs workplane)
@@ -101,10 +104,6 @@ class Interrupted : public std::runtime_error {
  private:
   int signal_;
 };
-
-/// "the scene has no emitters …" with how to add one: Ke in the .mtl (OBJ), an emitting
-/// material (MGF), an --emit rule (PLY/OFF).
-InputError NoEmittersError(const std::string& scene_path);
 
 /// Runs the whole job and returns the statistics (also written to stats_path).
 nlohmann::json RunSolveJob(const SolveJobOptions& options);

@@ -579,7 +579,7 @@ TEST(PhotometryJob, SameAnswerWithEveryCullModeThreadCountAndAfterResume) {
   std::ofstream(dir / "pts.csv") << "x,y,z,nx,ny,nz\n2,1.75,0.8,0,0,1\n0.5,0.5,0.8,0,0,1\n";
   SolveJobOptions job;
   job.scene_path = (fs::path(BEAMRAD_SOURCE_DIR) / "scenes" / "office.obj").string();
-  job.luminaire_statements = {Path("examp1.ies") + " at 2 1.75 2.5"};
+  job.luminaires.statements = {Path("examp1.ies") + " at 2 1.75 2.5"};
   job.mesh.mesh_size = 0.5;
   job.mesh.patch_size = 1.0;
   job.solver.max_shots = 25;
@@ -626,7 +626,7 @@ TEST(PhotometryJob, SameAnswerWithEveryCullModeThreadCountAndAfterResume) {
   EXPECT_TRUE(Slurp(dir / "resumed.ply") + Slurp(dir / "resumed.csv") == reference);
   // Another luminaire position is another solve: the checkpoint is refused.
   SolveJobOptions moved = second;
-  moved.luminaire_statements = {Path("examp1.ies") + " at 2 1.7 2.5"};
+  moved.luminaires.statements = {Path("examp1.ies") + " at 2 1.7 2.5"};
   EXPECT_THROW(RunSolveJob(moved), InputError);
   fs::remove_all(dir);
 }
@@ -638,7 +638,7 @@ TEST(PhotometryJob, WorkedExampleOfTheReadme) {
   std::ofstream(dir / "pts.csv") << "x,y,z,nx,ny,nz\n0,0,0,0,0,1\n2,0,0,0,0,1\n";
   SolveJobOptions job;
   job.scene_path = Path("black_floor.obj");
-  job.luminaire_statements = {Path("wallwasher.ies") + " at 0 0 3"};
+  job.luminaires.statements = {Path("wallwasher.ies") + " at 0 0 3"};
   job.quiet = true;
   job.progress = false;
   job.sensors_in = (dir / "pts.csv").string();

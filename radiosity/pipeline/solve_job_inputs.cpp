@@ -1,0 +1,133 @@
+// radiosity/pipeline/solve_job_inputs.cpp — sensors in the scene's frame; the checkpoint
+// fingerprint of a job.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+#include "pipeline/solve_job_parts.h"
+#include "util/version.h"
+
+namespace beamrad {
+namespace solve_job {
+namespace {
+
+// The shortest of %.15g / %.17g that reads back as d: "0.4", not "0.40000000000000002".
+std::string Exact(double d) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.15g", d);
+  if (std::strtod(buffer, nullptr) != d) std::snprintf(buffer, sizeof buffer, "%.17g", d);
+  return buffer;
+}
+
+}  // namespace
+
+// --sensors go through --scale/--up like the geometry; a sensor outside the scene's box
+// (a model-frame CSV with another scale, …) reads 0 lx: one warning names the first few.
+std::vector<Sensor> SensorsInSceneFrame(const std::vector<Sensor>& in, const LoadOptions& load,
+                                        const Scene& scene, const std::string& path,
+                                        std::vector<std::string>* warnings) {
+  LoadOptions rotation = load;
+  rotation.scale = 1;
+  std::vector<Sensor> out = in;
+  for (Sensor& s : out) {
+    s.position = ToSceneFrame(load, s.position);
+    s.normal = glm::normalize(ToSceneFrame(rotation, s.normal));
+  }
+  const AABB box = scene.Bounds();
+  if (box.Empty() || out.empty()) return out;
+  const double slack = 1e-3 + 1e-6 * glm::length(box.hi - box.lo);
+  // The CSV line of each data row (sensors.cpp skips blank and '#' lines and the header).
+  std::vector<int> lines;
+  {
+    std::ifstream file(path);
+    std::string line;
+    int number = 0;
+    bool header = false;
+    while (std::getline(file, line)) {
+      ++number;
+      const size_t first = line.find_first_not_of(" \t\r");
+      if (first == std::string::npos || line[first] == '#') continue;
+      if (!header) {
+        header = true;
+        continue;
+      }
+      lines.push_back(number);
+    }
+  }
+  std::string where;
+  size_t outside = 0;
+  for (size_t i = 0; i < out.size(); ++i) {
+    const Vec3& p = out[i].position;
+    if (p.x >= box.lo.x - slack && p.y >= box.lo.y - slack && p.z >= box.lo.z - slack &&
+        p.x <= box.hi.x + slack && p.y <= box.hi.y + slack && p.z <= box.hi.z + slack)
+      continue;
+    if (++outside <= 3) {
+      char buffer[160];
+      std::snprintf(buffer, sizeof buffer, "%s%s:%d (%.4g, %.4g, %.4g m)",
+                    where.empty() ? "" : ", ", path.c_str(),
+                    i < lines.size() ? lines[i] : int(i) + 2, p.x, p.y, p.z);
+      where += buffer;
+    }
+  }
+  if (outside > 0) {
+    char box_text[160];
+    std::snprintf(box_text, sizeof box_text, "(%.4g, %.4g, %.4g) to (%.4g, %.4g, %.4g) m", box.lo.x,
+                  box.lo.y, box.lo.z, box.hi.x, box.hi.y, box.hi.z);
+    warnings->push_back("beamrad: warning: " + std::to_string(outside) + " of " +
+                        std::to_string(out.size()) +
+                        " sensors lie outside the scene's bounding box " + box_text +
+                        " and will read about 0 lx: " + where + (outside > 3 ? ", …" : "") +
+                        " (sensor points and normals go through --scale/--up like the scene)");
+  }
+  return out;
+}
+
+// Everything that determines the solver's result. The scene path and --cull
+// are recorded for messages only: a moved file, or another culling mode
+// (culling.h: never changes the answer), resumes to the same result.
+Fingerprint MakeFingerprint(const SolveJobOptions& o, const LoadedScene& loaded, const Mesh& mesh) {
+  const std::string& scene_path = loaded.path;
+  const Scene& scene = loaded.scene;
+  const LuminaireSet& luminaires = *loaded.luminaires;
+  std::string lum;  // every placed luminaire: where, how aimed, how bright
+  for (const PlacedLuminaire& l : luminaires.Luminaires()) {
+    lum += (lum.empty() ? "" : "; ") + l.photometry->file + " flux " + Exact(l.Flux()) + " at";
+    for (const Vec3& v : {l.position, l.axes[0], l.axes[1], l.axes[2]})
+      lum += " " + Exact(v.x) + "," + Exact(v.y) + "," + Exact(v.z);
+  }
+  std::error_code error;
+  const uintmax_t file_bytes = std::filesystem::file_size(scene_path, error);
+  std::string emit;
+  for (const EmitterRule& rule : o.load.emitters) emit += (emit.empty() ? "" : " ") + rule.text;
+  const SourceSamplingOptions& sampling = o.solver.sampling;
+  return {
+      {"scene", scene_path, false},
+      {"mesh_size_m", Exact(o.mesh.mesh_size)},
+      {"patch_size_m", Exact(o.mesh.patch_size)},
+      {"seed", std::to_string(o.solver.seed)},
+      {"converge", Exact(o.solver.converge)},
+      {"tolerance", Exact(ToleranceOf(o))},
+      {"max_shots", std::to_string(o.solver.max_shots)},
+      {"kappa", Exact(sampling.kappa)},
+      {"min_depth", std::to_string(sampling.min_depth)},
+      {"max_depth", std::to_string(sampling.max_depth)},
+      {"scale", Exact(o.load.scale)},
+      {"up", o.load.up},
+      {"emit", emit},
+      {"luminaires", lum},
+      {"visibility", o.visibility},
+      {"scene_file_bytes", error ? "?" : std::to_string(file_bytes)},
+      {"scene_file_hash", HashFileHex(scene_path)},
+      {"scene_hash", HashSceneHex(scene)},
+      {"patches", std::to_string(mesh.patches.size())},
+      {"elements", std::to_string(mesh.elements.size())},
+      {"vertices", std::to_string(mesh.vertices.size())},
+      {"mesh_hash", HashMeshHex(mesh)},
+      {"cull", CullModeName(o.cull), false},
+      {"version", Version(), false},
+  };
+}
+
+}  // namespace solve_job
+}  // namespace beamrad

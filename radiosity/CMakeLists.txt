@@ -89,7 +89,8 @@ beamrad_library(measure
   PRIVATE_LINK PkgConfig::STB)
 
 beamrad_library(display
-  SOURCES display/render.cpp display/vtk_view.cpp
+  SOURCES display/render.cpp display/render_beams.cpp display/render_shading.cpp
+          display/element_locator.cpp display/vtk_view.cpp
   USES measure transport culling formfactor visibility mesh io scene util
   PRIVATE_LINK ${VTK_LIBRARIES})
 

@@ -71,7 +71,7 @@ beamrad_library(formfactor
 
 beamrad_library(culling
   SOURCES culling/culling.cpp culling/beam_culler.cpp culling/pyramid_culler.cpp
-          culling/candidate_list.cpp
+          culling/pyramid_receivers.cpp culling/candidate_list.cpp
   USES formfactor visibility mesh scene util
   PUBLIC_LINK nlohmann_json::nlohmann_json TBB::tbb)
 

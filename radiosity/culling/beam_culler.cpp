@@ -84,24 +84,65 @@ class BeamCuller final : public ShotCuller {
     for (size_t v = 0; v < vertex_count_; ++v) hidden_stamp_[v].store(0, std::memory_order_relaxed);
   }
 
-  // Long on purpose: ALGORITHMS.md §3 in order (rank occluders, payoff model,
-  // build umbrae, walk voxels, stamp hidden vertices) over one shot's state.
+  // ALGORITHMS.md §3 in order: rank occluders, build umbrae, walk voxels and stamp the hidden
+  // vertices, payoff model.
   void BeginShot(uint32_t shooter_patch, uint64_t shot) override {
     const auto start = std::chrono::steady_clock::now();
     stamp_ = shot + 1;
     const Patch& shooter = mesh_.patches[shooter_patch];
-    const uint32_t shooter_surface = shooter.surface;
 
     // Adaptive count (deterministic: it depends on counts only). In scenes
     // where the umbrae hide little (one open room) they cost more than the
     // rays they save, so the count falls towards 1; in a building it stays
     // at --occluders.
     const int budget = std::max(1, std::min(options_.occluders, active_occluders_));
+    ChooseUmbrae(shooter, budget);
+    const int used = int(umbrae_.size());
+    const WalkCounts counts = WalkUmbrae(shooter);
+    voxels_visited_ += counts.voxels;
+    marked_ += counts.marked;
+    useful_marked_ += counts.useful;
+    AdaptOccluderCount(counts, budget, used);
+    active_sum_ += uint64_t(budget);
+    ++shots_;
+    occluders_used_ += uint64_t(used);
+    time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+
+  Verdict Classify(uint32_t vertex) const override {
+    return hidden_stamp_[vertex].load(std::memory_order_relaxed) == stamp_ ? Verdict::kHidden
+                                                                           : Verdict::kUnknown;
+  }
+
+  void AddStatistics(nlohmann::json* stats) const override {
+    (*stats)["time_beams_s"] = time_s_;
+    (*stats)["occluders_used"] = occluders_used_;
+    (*stats)["voxels_visited"] = voxels_visited_;
+    (*stats)["beam_vertices_marked"] = marked_;
+    (*stats)["beam_vertices_marked_useful"] = useful_marked_;
+    (*stats)["occluders_per_shot_mean"] = shots_ ? double(active_sum_) / double(shots_) : 0.0;
+    (*stats)["occluder_candidates"] = candidates_.size();
+    (*stats)["occluder_pieces_merged"] = merged_pieces_;
+    const auto& r = grid_.resolution();
+    (*stats)["grid_resolution"] = nlohmann::json::array({r[0], r[1], r[2]});
+    (*stats)["occluders_per_shot"] = options_.occluders;
+  }
+
+ private:
+  // What a shot's walks came to: voxels visited, vertices marked hidden (and of those, the ones
+  // the solver would have cast rays for), points tested in partial voxels.
+  struct WalkCounts {
+    uint64_t voxels = 0, marked = 0, useful = 0, partial_items = 0;
+  };
+
+  // The umbrae of this shot (umbrae_): at most `budget` of the ranked occluders, serially
+  // (deterministic).
+  void ChooseUmbrae(const Patch& shooter, int budget) {
+    const uint32_t shooter_surface = shooter.surface;
     OccluderRankOptions rank;
     rank.k = size_t(budget) * 2 + 4;  // spares for the ones skipped below
     rank.eps = plane_epsilon_;
     const std::vector<RankedOccluder> ranked = RankOccluders(shooter.polygon, candidates_, rank);
-    // Choose the umbrae serially (deterministic), walk them in parallel.
     umbrae_.clear();
     for (const RankedOccluder& r : ranked) {
       if (int(umbrae_.size()) >= budget) break;
@@ -119,6 +160,12 @@ class BeamCuller final : public ShotCuller {
           BuildUmbra(shooter.polygon, occluder.vertices, plane_epsilon_);
       if (umbra) umbrae_.push_back(std::move(*umbra));
     }
+  }
+
+  // Walks the voxels of every umbra of the shot (in parallel in large scenes) and stamps the
+  // vertices they hold.
+  WalkCounts WalkUmbrae(const Patch& shooter) {
+    const uint32_t shooter_surface = shooter.surface;
     const int used = int(umbrae_.size());
     // The union of the umbrae does not depend on the order of the walks, and
     // exactly one walk flips a vertex's stamp, so the counts are deterministic.
@@ -164,13 +211,19 @@ class BeamCuller final : public ShotCuller {
     } else {
       for (int u = 0; u < used; ++u) walk(u);
     }
-    voxels_visited_ += voxels;
-    marked_ += marked;
-    useful_marked_ += useful;
-    // Exponentially averaged payoff over the recent shots; halve or double.
-    const double saved = kSavedNsPerCulledVertex * double(useful.load());
-    const double cost = kNsPerVoxel * double(voxels.load()) +
-                        kNsPerPointTest * double(partial_items.load()) + kNsPerUmbra * double(used);
+    WalkCounts counts;
+    counts.voxels = voxels;
+    counts.marked = marked;
+    counts.useful = useful;
+    counts.partial_items = partial_items;
+    return counts;
+  }
+
+  // Exponentially averaged payoff over the recent shots; halve or double the umbra count.
+  void AdaptOccluderCount(const WalkCounts& counts, int budget, int used) {
+    const double saved = kSavedNsPerCulledVertex * double(counts.useful);
+    const double cost = kNsPerVoxel * double(counts.voxels) +
+                        kNsPerPointTest * double(counts.partial_items) + kNsPerUmbra * double(used);
     if (used > 0 && options_.adaptive) {
       payoff_saved_ = 0.8 * payoff_saved_ + 0.2 * saved;
       payoff_cost_ = 0.8 * payoff_cost_ + 0.2 * cost;
@@ -179,32 +232,8 @@ class BeamCuller final : public ShotCuller {
       else if (payoff_saved_ > 2 * payoff_cost_)
         active_occluders_ = std::min(options_.occluders, budget * 2);
     }
-    active_sum_ += uint64_t(budget);
-    ++shots_;
-    occluders_used_ += uint64_t(used);
-    time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
 
-  Verdict Classify(uint32_t vertex) const override {
-    return hidden_stamp_[vertex].load(std::memory_order_relaxed) == stamp_ ? Verdict::kHidden
-                                                                           : Verdict::kUnknown;
-  }
-
-  void AddStatistics(nlohmann::json* stats) const override {
-    (*stats)["time_beams_s"] = time_s_;
-    (*stats)["occluders_used"] = occluders_used_;
-    (*stats)["voxels_visited"] = voxels_visited_;
-    (*stats)["beam_vertices_marked"] = marked_;
-    (*stats)["beam_vertices_marked_useful"] = useful_marked_;
-    (*stats)["occluders_per_shot_mean"] = shots_ ? double(active_sum_) / double(shots_) : 0.0;
-    (*stats)["occluder_candidates"] = candidates_.size();
-    (*stats)["occluder_pieces_merged"] = merged_pieces_;
-    const auto& r = grid_.resolution();
-    (*stats)["grid_resolution"] = nlohmann::json::array({r[0], r[1], r[2]});
-    (*stats)["occluders_per_shot"] = options_.occluders;
-  }
-
- private:
   const Scene& scene_;
   const Mesh& mesh_;
   CullOptions options_;

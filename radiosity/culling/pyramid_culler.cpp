@@ -1,5 +1,8 @@
 // radiosity/culling/pyramid_culler.cpp — shadow pyramids, candidate lists, PYSHA (see
-// pyramid_culler.h).
+// pyramid_culler.h): the culler's setup, the steps of a shot and the payoff model that rests the
+// pyramids where they cost more than they save (the hybrid switch to Embree), the per-vertex
+// verdicts and ray back ends, the statistics. The per-receiver shafts and lists are in
+// pyramid_receivers.cpp (pyramid_culler_internal.h lists the parts).
 #include "culling/pyramid_culler.h"
 
 #include <tbb/enumerable_thread_specific.h>
@@ -9,651 +12,330 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <mutex>
-#include <optional>
 #include <vector>
 
-#include "beams/occluders.h"
 #include "beams/polytope.h"
-#include "beams/shaft.h"
-#include "beams/umbra.h"
-#include "beams/voxel_grid.h"
-#include "culling/candidate_list.h"
+#include "culling/pyramid_culler_internal.h"
 
 namespace beamrad {
-namespace {
+namespace pyramid_internal {
 
-// How many of a list's first candidates (largest f) are tried as umbra
-// occluders before the rays; each umbra is built once per shot and shared.
-constexpr size_t kUmbraCandidates = 2;
-// How many of a receiver surface's largest-f candidates each of its patches tries as umbrae
-// before building a shaft of its own (a patch hidden by one of them needs no shaft).
-constexpr size_t kSurfaceTopCandidates = 8;
-
-// Payoff model of the pyramids, in nanoseconds of one thread (calibrated with
-// `beamrad bench` on the office floor and the random cubes, docs/BENCHMARKS.md;
-// only the ratios matter): a vertex-shot decided without rays saves its form
-// factor and its rays; a list ray saves an Embree ray but costs a test per
-// candidate; a shaft costs its planes, a piece test its plane evaluations.
-// When the exponential average of the savings falls below that of the costs,
-// the pyramids rest for kRestShots shots (every ray to Embree), then measure
-// one shot again; each further loss doubles the rest, up to kMaxRestShots. Counts only: the same
-// decisions for any thread count.
-constexpr double kSavedNsPerDecidedVertex = 600, kRaysPerVertex = 6, kEmbreeRayNs = 150,
-                 kListTestNs = 8, kNsPerShaft = 1500, kNsPerItemTest = 15;
-constexpr int kRestShots = 8, kMaxRestShots = 512;
-// A measuring shot that follows a rest (and the first shot) probes: it builds the shafts of one
-// surface in kProbeStride only, and a win makes the next shot measure in full. On the random cubes
-// the measuring shots were 4 % of the solve; probing cuts that to about a sixth.
-constexpr uint32_t kProbeStride = 8;
-
-// A surface shaft listing more pieces than this is not used as a prefilter.
-constexpr size_t kSurfaceListLimit = 512;
-
-// surface_list_ok_ values: 0 no list, 1 list, and the two whole-surface verdicts.
-constexpr uint8_t kSurfaceVisible = 2, kSurfaceHidden = 3;
-
-// listable_ value of a piece lying in the shooter's plane (see ClassifyGroup).
-constexpr uint8_t kCoplanar = 2;
-
-// Per-patch verdicts of a shot.
-enum class GroupState : uint8_t {
-  kEmbree = 0,  ///< no shaft (or PYSHA said full-scene rays): the scene's back end
-  kVisible,     ///< empty candidate list
-  kHidden,      ///< inside one candidate's umbra
-  kList,        ///< rays against the candidate list
-};
-
-struct ThreadScratch {
-  Mailbox mailbox;
-  std::vector<uint32_t> found;
-  std::vector<std::pair<double, uint32_t>> ranked;
-  uint64_t items = 0;  ///< pieces tested against a shaft (for the payoff model)
-};
-
-// The patch's polygon with each edge line moved to the outermost ray origin
-// (origins are nudged off the patch's edges into their elements, some into the
-// next patch), at the origins' height over the patch: the tightest polygon with
-// the patch's edge directions that holds every origin, of as few vertices as the
-// patch, where the hull of the origins would have a dozen (and cost as many
-// supporting planes). Its edges keep the origins' nudge off the patch's edges, so
-// a wall standing on the patch's edge lies outside the shaft built on it (contact,
-// candidate_list.h). Falls back to the hull.
-std::vector<Vec3> EnclosingPolygon(const std::vector<Vec3>& polygon, const Vec3& n,
-                                   const std::vector<Vec3>& origins) {
-  if (origins.empty()) return {};
-  const size_t count = polygon.size();
-  if (count < 3) return ConvexHullOnPlane(origins, n);
-  double height = 0;
-  for (const Vec3& o : origins) height += Dot(n, o - polygon[0]);
-  height /= double(origins.size());
-  // Edge lines m·x ≥ c with inward unit normals m (in 3D, within the plane).
-  std::vector<Vec3> m(count);
-  std::vector<double> c(count);
-  for (size_t i = 0; i < count; ++i) {
-    const Vec3 edge = polygon[(i + 1) % count] - polygon[i];
-    const Vec3 inward = Cross(n, edge);
-    if (!(Length(inward) > 0)) return ConvexHullOnPlane(origins, n);
-    m[i] = Normalize(inward);
-    c[i] = INFINITY;
-    for (const Vec3& o : origins) c[i] = std::min(c[i], Dot(m[i], o));
-  }
-  // Corner i: the lines of edges i − 1 and i, solved in the plane.
-  std::vector<Vec3> out(count);
-  const Vec3 base = polygon[0] + height * n;
-  for (size_t i = 0; i < count; ++i) {
-    const size_t j = (i + count - 1) % count;
-    // x = base + a·u + b·v with u = m[j], v = n × m[j]; m[i]·x = c[i], m[j]·x = c[j].
-    const Vec3 u = m[j], v = Cross(n, m[j]);
-    const double a = c[j] - Dot(m[j], base);
-    const double mv = Dot(m[i], v);
-    if (!(std::fabs(mv) > 1e-9)) return ConvexHullOnPlane(origins, n);
-    const double b = (c[i] - Dot(m[i], base) - a * Dot(m[i], u)) / mv;
-    out[i] = base + a * u + b * v;
-  }
-  return out;
-}
-
-// Serial numbers of the pyramid cullers of this process (LocalList), from 1.
 uint64_t NextSerial() {
   static std::atomic<uint64_t> next{0};
   return ++next;
 }
 
-class PyramidCuller final : public ShotCuller {
- public:
-  PyramidCuller(const Scene& scene, const Mesh& mesh, const Visibility& exact,
-                const CullOptions& options, std::unique_ptr<ShotCuller> first)
-      : scene_(scene), mesh_(mesh), exact_(exact), options_(options), first_(std::move(first)) {
-    plane_epsilon_ = SceneEpsilon(scene);
-    inside_epsilon_ = std::max(options.ray_epsilon, plane_epsilon_);
-    // Margin of the list ray test: ~30 float ulps of the largest coordinate.
-    const AABB bounds = scene.Bounds();
-    margin_ = ListRayMargin(scene);
+PyramidCuller::PyramidCuller(const Scene& scene, const Mesh& mesh, const Visibility& exact,
+                             const CullOptions& options, std::unique_ptr<ShotCuller> first)
+    : scene_(scene), mesh_(mesh), exact_(exact), options_(options), first_(std::move(first)) {
+  plane_epsilon_ = SceneEpsilon(scene);
+  inside_epsilon_ = std::max(options.ray_epsilon, plane_epsilon_);
+  // Margin of the list ray test: ~30 float ulps of the largest coordinate.
+  const AABB bounds = scene.Bounds();
+  margin_ = ListRayMargin(scene);
 
-    AABB box = bounds;
-    for (const MeshVertex& v : mesh.vertices) box.Extend(v.ray_origin);
-    pieces_.Build(scene, box, options.grid, margin_);
+  AABB box = bounds;
+  for (const MeshVertex& v : mesh.vertices) box.Extend(v.ray_origin);
+  pieces_.Build(scene, box, options.grid, margin_);
 
-    // Each vertex belongs to the first patch (in element order) that uses it.
-    vertex_group_.assign(mesh.vertices.size(), UINT32_MAX);
-    group_vertices_.resize(mesh.patches.size());
-    for (const Element& e : mesh.elements)
-      for (int k = 0; k < e.count; ++k) {
-        const uint32_t v = e.v[k];
-        if (vertex_group_[v] != UINT32_MAX) continue;
-        vertex_group_[v] = e.patch;
-        group_vertices_[e.patch].push_back(v);
-      }
-    // Hulls of the ray origins, per patch and per surface (fixed for the run).
-    group_hull_.resize(mesh.patches.size());
-    std::vector<std::vector<Vec3>> surface_points(scene.surfaces.size());
-    // The contact rule (candidate_list.h) needs the origins themselves: the enclosing polygon's
-    // edges lie on the patch's, where a wall meeting the patch stands.
-    group_origins_.resize(mesh.patches.size());
-    std::vector<std::vector<Vec3>> surface_origins(scene.surfaces.size());
-    for (uint32_t g = 0; g < mesh.patches.size(); ++g) {
-      std::vector<Vec3> origins;
-      for (uint32_t v : group_vertices_[g]) origins.push_back(mesh.vertices[v].ray_origin);
-      const Vec3& n = scene.surfaces[mesh.patches[g].surface].normal;
-      group_hull_[g] = EnclosingPolygon(mesh.patches[g].polygon, n, origins);
-      group_origins_[g] = ConvexHullOnPlane(origins, n);
-      auto& sp = surface_points[mesh.patches[g].surface];
-      sp.insert(sp.end(), group_hull_[g].begin(), group_hull_[g].end());
-      auto& so = surface_origins[mesh.patches[g].surface];
-      so.insert(so.end(), origins.begin(), origins.end());
+  // Each vertex belongs to the first patch (in element order) that uses it.
+  vertex_group_.assign(mesh.vertices.size(), UINT32_MAX);
+  group_vertices_.resize(mesh.patches.size());
+  for (const Element& e : mesh.elements)
+    for (int k = 0; k < e.count; ++k) {
+      const uint32_t v = e.v[k];
+      if (vertex_group_[v] != UINT32_MAX) continue;
+      vertex_group_[v] = e.patch;
+      group_vertices_[e.patch].push_back(v);
     }
-    surface_hull_.resize(scene.surfaces.size());
-    surface_origins_.resize(scene.surfaces.size());
-    for (uint32_t s = 0; s < scene.surfaces.size(); ++s) {
-      surface_hull_[s] = ConvexHullOnPlane(surface_points[s], scene.surfaces[s].normal);
-      surface_origins_[s] = ConvexHullOnPlane(surface_origins[s], scene.surfaces[s].normal);
-    }
-    surface_list_.resize(scene.surfaces.size());
-    surface_top_.resize(scene.surfaces.size());
-    surface_list_ok_.assign(scene.surfaces.size(), 0);
-    group_state_.assign(mesh.patches.size(), GroupState::kEmbree);
-    group_list_.resize(mesh.patches.size());
+  // Hulls of the ray origins, per patch and per surface (fixed for the run).
+  group_hull_.resize(mesh.patches.size());
+  std::vector<std::vector<Vec3>> surface_points(scene.surfaces.size());
+  // The contact rule (candidate_list.h) needs the origins themselves: the enclosing polygon's
+  // edges lie on the patch's, where a wall meeting the patch stands.
+  group_origins_.resize(mesh.patches.size());
+  std::vector<std::vector<Vec3>> surface_origins(scene.surfaces.size());
+  for (uint32_t g = 0; g < mesh.patches.size(); ++g) {
+    std::vector<Vec3> origins;
+    for (uint32_t v : group_vertices_[g]) origins.push_back(mesh.vertices[v].ray_origin);
+    const Vec3& n = scene.surfaces[mesh.patches[g].surface].normal;
+    group_hull_[g] = EnclosingPolygon(mesh.patches[g].polygon, n, origins);
+    group_origins_[g] = ConvexHullOnPlane(origins, n);
+    auto& sp = surface_points[mesh.patches[g].surface];
+    sp.insert(sp.end(), group_hull_[g].begin(), group_hull_[g].end());
+    auto& so = surface_origins[mesh.patches[g].surface];
+    so.insert(so.end(), origins.begin(), origins.end());
   }
+  surface_hull_.resize(scene.surfaces.size());
+  surface_origins_.resize(scene.surfaces.size());
+  for (uint32_t s = 0; s < scene.surfaces.size(); ++s) {
+    surface_hull_[s] = ConvexHullOnPlane(surface_points[s], scene.surfaces[s].normal);
+    surface_origins_[s] = ConvexHullOnPlane(surface_origins[s], scene.surfaces[s].normal);
+  }
+  surface_list_.resize(scene.surfaces.size());
+  surface_top_.resize(scene.surfaces.size());
+  surface_list_ok_.assign(scene.surfaces.size(), 0);
+  group_state_.assign(mesh.patches.size(), GroupState::kEmbree);
+  group_list_.resize(mesh.patches.size());
+}
 
-  // Long on purpose: the steps of one shot in ALGORITHMS.md §4 order (payoff
-  // model, per-surface shafts, per-patch umbrae and shafts, verdicts), which
-  // share the shot's shafts and lists; each step is commented where it starts.
-  void BeginShot(uint32_t shooter_patch, uint64_t shot) override {
-    if (first_) first_->BeginShot(shooter_patch, shot);
-    const auto start = std::chrono::steady_clock::now();
-    shot_ = shot;
-    shooter_ = shooter_patch;
-    const Patch& shooter = mesh_.patches[shooter_patch];
-    const Vec3 shooter_normal = scene_.surfaces[shooter.surface].normal;
-    const Plane shooter_plane{shooter_normal, -Dot(shooter_normal, shooter.centroid)};
-    if (rest_shots_ > 0) {
-      // The payoff model says the shafts cost more than they save here:
-      // every ray goes to Embree for a few shots, then one shot measures again.
-      --rest_shots_;
-      ++shots_resting_;
-      std::fill(group_state_.begin(), group_state_.end(), GroupState::kEmbree);
-      for (ListRays& lv : lists_) lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot);
-      time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      return;
-    }
-    // Where the solver's samples of the shooter lie (the contact rule's source points).
-    shooter_region_ = SampledRegion(shooter.polygon, options_.edge_inset);
-    shooter_plane_ = shooter_plane;
-    source_rule_.Start(shooter.polygon, shooter_plane, shooter_region_, options_.ray_epsilon,
-                       margin_);
-    // A measuring shot after a rest (and the first shot) is a probe: only the surfaces with
-    // index ≡ shot (mod kProbeStride) and their patches get shafts, the rest go to Embree.
-    const bool probe = probe_;
-    // Umbrae of this shot are built on demand, once each.
-    umbrae_.Start(pieces_.size());
-    // Which pieces may be listed this shot.
-    listable_.assign(pieces_.size(), 1);
-    piece_front_.resize(pieces_.size());
-    piece_beside_.assign(pieces_.size(), 0);
-    for (uint32_t i = 0; i < pieces_.size(); ++i) {
-      const CandidatePiece& p = pieces_[i];
-      if (p.surface == shooter.surface) {
-        listable_[i] = 0;
-        continue;
-      }
-      double front = -INFINITY;
-      for (const Vec3& x : p.vertices) front = std::max(front, shooter_plane.Eval(x));
-      piece_front_[i] = front;
-      if (front < -margin_)
-        listable_[i] = 0;  // clearly behind the shooter's plane
-      else if (front <= plane_epsilon_)
-        listable_[i] = kCoplanar;  // in it
-      if (listable_[i] == kCoplanar) piece_beside_[i] = source_rule_.Beside(p);
-    }
-
-    std::atomic<uint64_t> surface_shafts{0};
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, scene_.surfaces.size(), 8),
-                      [&](const tbb::blocked_range<size_t>& range) {
-                        ThreadScratch& scratch = scratch_.local();
-                        scratch.mailbox.Resize(pieces_.size());
-                        uint64_t built = 0;
-                        for (size_t s = range.begin(); s != range.end(); ++s) {
-                          if (!InProbe(uint32_t(s), probe, shot)) {
-                            surface_list_ok_[s] = 0;
-                            continue;
-                          }
-                          built += ClassifySurface(uint32_t(s), shooter, shooter_normal,
-                                                   shooter_plane, &scratch);
-                        }
-                        surface_shafts += built;
-                      });
-    surface_shafts_this_shot_ = surface_shafts;
-    std::atomic<uint64_t> items{0}, list_work{0}, list_vertices{0};
-    std::atomic<uint64_t> lit{0}, hidden{0}, shafts{0}, candidates{0}, embree_groups{0};
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh_.patches.size(), 16),
-                      [&](const tbb::blocked_range<size_t>& range) {
-                        ThreadScratch& scratch = scratch_.local();
-                        scratch.mailbox.Resize(pieces_.size());
-                        uint64_t local_lit = 0, local_hidden = 0, local_shafts = 0,
-                                 local_candidates = 0, local_embree = 0, local_list_work = 0,
-                                 local_list_vertices = 0;
-                        for (size_t g = range.begin(); g != range.end(); ++g) {
-                          if (!InProbe(mesh_.patches[g].surface, probe, shot)) {
-                            group_state_[g] = GroupState::kEmbree;
-                            continue;
-                          }
-                          const GroupState state =
-                              ClassifyGroup(uint32_t(g), shooter, shooter_normal, shooter_plane,
-                                            &scratch, &local_shafts, &local_candidates);
-                          group_state_[g] = state;
-                          const uint64_t n = group_vertices_[g].size();
-                          if (state == GroupState::kVisible) local_lit += n;
-                          if (state == GroupState::kHidden) local_hidden += n;
-                          if (state == GroupState::kEmbree) local_embree += n;
-                          if (state == GroupState::kList)
-                            local_list_work += n * group_list_[g].size();
-                          if (state == GroupState::kList) local_list_vertices += n;
-                        }
-                        items += scratch.items;
-                        scratch.items = 0;
-                        list_work += local_list_work;
-                        list_vertices += local_list_vertices;
-                        lit += local_lit;
-                        hidden += local_hidden;
-                        shafts += local_shafts;
-                        candidates += local_candidates;
-                        embree_groups += local_embree;
-                      });
-    // Payoff (deterministic: counts only, like the beams' adaptive count); a probe's counts
-    // stand for kProbeStride times as many surfaces.
-    const double scale = probe ? double(kProbeStride) : 1.0;
-    const double saved = scale * (kSavedNsPerDecidedVertex * double(lit + hidden) +
-                                  kRaysPerVertex * (kEmbreeRayNs * double(list_vertices.load()) -
-                                                    kListTestNs * double(list_work.load())));
-    const double cost = scale * (kNsPerShaft * double(shafts.load() + surface_shafts_this_shot_) +
-                                 kNsPerItemTest * double(items.load()));
-    payoff_saved_ = shots_measured_ ? 0.8 * payoff_saved_ + 0.2 * saved : saved;
-    payoff_cost_ = shots_measured_ ? 0.8 * payoff_cost_ + 0.2 * cost : cost;
-    ++shots_measured_;
-    if (payoff_saved_ < payoff_cost_ && options_.adaptive) {
-      rest_shots_ = rest_length_;
-      rest_length_ = std::min(rest_length_ * 2, kMaxRestShots);  // back off while it keeps losing
-      probe_ = true;  // and measure on a sample of the surfaces when the rest ends
-    } else {
-      rest_length_ = kRestShots;
-      probe_ = false;
-    }
-    receivers_lit_ += lit;
-    receivers_hidden_ += hidden;
-    shafts_ += shafts;
-    candidates_ += candidates;
-    for (ListRays& lv : lists_) lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot);
+// The steps of one shot in ALGORITHMS.md §4 order: the payoff model's rest, the per-surface
+// shafts, the per-patch umbrae and shafts, the payoff of what they decided.
+void PyramidCuller::BeginShot(uint32_t shooter_patch, uint64_t shot) {
+  if (first_) first_->BeginShot(shooter_patch, shot);
+  const auto start = std::chrono::steady_clock::now();
+  shot_ = shot;
+  shooter_ = shooter_patch;
+  const Patch& shooter = mesh_.patches[shooter_patch];
+  const Vec3 shooter_normal = scene_.surfaces[shooter.surface].normal;
+  const Plane shooter_plane{shooter_normal, -Dot(shooter_normal, shooter.centroid)};
+  if (rest_shots_ > 0) {
+    RestShot(shot);
     time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return;
   }
+  StartShot(shooter, shooter_plane);
+  // A measuring shot after a rest (and the first shot) is a probe: only the surfaces with
+  // index ≡ shot (mod kProbeStride) and their patches get shafts, the rest go to Embree.
+  const bool probe = probe_;
+  surface_shafts_this_shot_ = ClassifySurfaces(shooter, shooter_normal, shooter_plane, probe, shot);
+  const ShotCounts counts = ClassifyGroups(shooter, shooter_normal, shooter_plane, probe, shot);
+  UpdatePayoff(counts, probe);
+  receivers_lit_ += counts.lit;
+  receivers_hidden_ += counts.hidden;
+  shafts_ += counts.shafts;
+  candidates_ += counts.candidates;
+  for (ListRays& lv : lists_) lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot);
+  time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
-  Verdict Classify(uint32_t vertex) const override {
-    if (verify_) return Verdict::kUnknown;
-    if (first_ && first_->Classify(vertex) == Verdict::kHidden) {
-      ++LocalList().first_hidden_;  // the beams' decision, counted as theirs (culled_by_beams)
-      return Verdict::kHidden;
+void PyramidCuller::RestShot(uint64_t shot) {
+  // The payoff model says the shafts cost more than they save here:
+  // every ray goes to Embree for a few shots, then one shot measures again.
+  --rest_shots_;
+  ++shots_resting_;
+  std::fill(group_state_.begin(), group_state_.end(), GroupState::kEmbree);
+  for (ListRays& lv : lists_) lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot);
+}
+
+void PyramidCuller::StartShot(const Patch& shooter, const Plane& shooter_plane) {
+  // Where the solver's samples of the shooter lie (the contact rule's source points).
+  shooter_region_ = SampledRegion(shooter.polygon, options_.edge_inset);
+  shooter_plane_ = shooter_plane;
+  source_rule_.Start(shooter.polygon, shooter_plane, shooter_region_, options_.ray_epsilon,
+                     margin_);
+  // Umbrae of this shot are built on demand, once each.
+  umbrae_.Start(pieces_.size());
+  // Which pieces may be listed this shot.
+  listable_.assign(pieces_.size(), 1);
+  piece_front_.resize(pieces_.size());
+  piece_beside_.assign(pieces_.size(), 0);
+  for (uint32_t i = 0; i < pieces_.size(); ++i) {
+    const CandidatePiece& p = pieces_[i];
+    if (p.surface == shooter.surface) {
+      listable_[i] = 0;
+      continue;
     }
-    const uint32_t g = vertex_group_[vertex];
-    if (g != UINT32_MAX) {
-      if (group_state_[g] == GroupState::kVisible) return Verdict::kVisible;
-      if (group_state_[g] == GroupState::kHidden) return Verdict::kHidden;
-    }
-    ListRays& lv = LocalList();
-    lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot_);
-    // The patch's contact bounds are those of its worst vertex (one near the shooter's plane);
-    // this vertex's own rays may reach none of the patch's candidates.
-    if (g != UINT32_MAX && group_state_[g] == GroupState::kList &&
-        VertexClearOfList(group_list_[g], mesh_.vertices[vertex].ray_origin)) {
-      ++lv.vertex_visible_;
-      return Verdict::kVisible;
-    }
-    // One of the thread's last blockers may hide the whole shooter from this vertex.
-    if (lv.HidesShooter(mesh_.vertices[vertex].ray_origin, mesh_.patches[shooter_].polygon)) {
-      ++lv.cache_hidden_;
-      return Verdict::kHidden;
-    }
-    return Verdict::kUnknown;
+    double front = -INFINITY;
+    for (const Vec3& x : p.vertices) front = std::max(front, shooter_plane.Eval(x));
+    piece_front_[i] = front;
+    if (front < -margin_)
+      listable_[i] = 0;  // clearly behind the shooter's plane
+    else if (front <= plane_epsilon_)
+      listable_[i] = kCoplanar;  // in it
+    if (listable_[i] == kCoplanar) piece_beside_[i] = source_rule_.Beside(p);
   }
+}
 
-  // Every ray of the shot goes through the thread's ListRays: the patch's candidate list
-  // when it has one, and Choi's last-occluder cache before Embree for all of them.
-  const Visibility* RayVisibility(uint32_t vertex) const override {
-    ListRays& lv = LocalList();
-    lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot_);
-    const uint32_t g = vertex_group_[vertex];
-    const bool listed = g != UINT32_MAX && group_state_[g] == GroupState::kList;
-    lv.BeginReceiver(listed ? &group_list_[g] : nullptr);
-    if (verify_) lv.verify_state_ = g == UINT32_MAX ? 0 : int(group_state_[g]);
-    return &lv;
+uint64_t PyramidCuller::ClassifySurfaces(const Patch& shooter, const Vec3& shooter_normal,
+                                         const Plane& shooter_plane, bool probe, uint64_t shot) {
+  std::atomic<uint64_t> surface_shafts{0};
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, scene_.surfaces.size(), 8),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      ThreadScratch& scratch = scratch_.local();
+                      scratch.mailbox.Resize(pieces_.size());
+                      uint64_t built = 0;
+                      for (size_t s = range.begin(); s != range.end(); ++s) {
+                        if (!InProbe(uint32_t(s), probe, shot)) {
+                          surface_list_ok_[s] = 0;
+                          continue;
+                        }
+                        built += ClassifySurface(uint32_t(s), shooter, shooter_normal,
+                                                 shooter_plane, &scratch);
+                      }
+                      surface_shafts += built;
+                    });
+  return surface_shafts;
+}
+
+ShotCounts PyramidCuller::ClassifyGroups(const Patch& shooter, const Vec3& shooter_normal,
+                                         const Plane& shooter_plane, bool probe, uint64_t shot) {
+  std::atomic<uint64_t> items{0}, list_work{0}, list_vertices{0};
+  std::atomic<uint64_t> lit{0}, hidden{0}, shafts{0}, candidates{0}, embree_groups{0};
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh_.patches.size(), 16),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      ThreadScratch& scratch = scratch_.local();
+                      scratch.mailbox.Resize(pieces_.size());
+                      uint64_t local_lit = 0, local_hidden = 0, local_shafts = 0,
+                               local_candidates = 0, local_embree = 0, local_list_work = 0,
+                               local_list_vertices = 0;
+                      for (size_t g = range.begin(); g != range.end(); ++g) {
+                        if (!InProbe(mesh_.patches[g].surface, probe, shot)) {
+                          group_state_[g] = GroupState::kEmbree;
+                          continue;
+                        }
+                        const GroupState state =
+                            ClassifyGroup(uint32_t(g), shooter, shooter_normal, shooter_plane,
+                                          &scratch, &local_shafts, &local_candidates);
+                        group_state_[g] = state;
+                        const uint64_t n = group_vertices_[g].size();
+                        if (state == GroupState::kVisible) local_lit += n;
+                        if (state == GroupState::kHidden) local_hidden += n;
+                        if (state == GroupState::kEmbree) local_embree += n;
+                        if (state == GroupState::kList)
+                          local_list_work += n * group_list_[g].size();
+                        if (state == GroupState::kList) local_list_vertices += n;
+                      }
+                      items += scratch.items;
+                      scratch.items = 0;
+                      list_work += local_list_work;
+                      list_vertices += local_list_vertices;
+                      lit += local_lit;
+                      hidden += local_hidden;
+                      shafts += local_shafts;
+                      candidates += local_candidates;
+                      embree_groups += local_embree;
+                    });
+  ShotCounts counts;
+  counts.lit = lit;
+  counts.hidden = hidden;
+  counts.shafts = shafts;
+  counts.candidates = candidates;
+  counts.embree = embree_groups;
+  counts.items = items;
+  counts.list_work = list_work;
+  counts.list_vertices = list_vertices;
+  return counts;
+}
+
+void PyramidCuller::UpdatePayoff(const ShotCounts& counts, bool probe) {
+  // Payoff (deterministic: counts only, like the beams' adaptive count); a probe's counts
+  // stand for kProbeStride times as many surfaces.
+  const double scale = probe ? double(kProbeStride) : 1.0;
+  const double saved = scale * (kSavedNsPerDecidedVertex * double(counts.lit + counts.hidden) +
+                                kRaysPerVertex * (kEmbreeRayNs * double(counts.list_vertices) -
+                                                  kListTestNs * double(counts.list_work)));
+  const double cost = scale * (kNsPerShaft * double(counts.shafts + surface_shafts_this_shot_) +
+                               kNsPerItemTest * double(counts.items));
+  payoff_saved_ = shots_measured_ ? 0.8 * payoff_saved_ + 0.2 * saved : saved;
+  payoff_cost_ = shots_measured_ ? 0.8 * payoff_cost_ + 0.2 * cost : cost;
+  ++shots_measured_;
+  if (payoff_saved_ < payoff_cost_ && options_.adaptive) {
+    rest_shots_ = rest_length_;
+    rest_length_ = std::min(rest_length_ * 2, kMaxRestShots);  // back off while it keeps losing
+    probe_ = true;  // and measure on a sample of the surfaces when the rest ends
+  } else {
+    rest_length_ = kRestShots;
+    probe_ = false;
   }
+}
 
-  void AddStatistics(nlohmann::json* stats) const override {
-    if (first_) first_->AddStatistics(stats);
-    uint64_t list_rays = 0, embree_rays = 0, ambiguous = 0, cache_hits = 0, embree_blocked = 0,
-             cache_hidden = 0, first_hidden = 0, vertex_visible = 0;
-    for (const ListRays& lv : lists_) {
-      cache_hits += lv.cache_hits_;
-      embree_blocked += lv.embree_blocked_;
-      cache_hidden += lv.cache_hidden_;
-      first_hidden += lv.first_hidden_;
-      vertex_visible += lv.vertex_visible_;
-      list_rays += lv.list_rays_;
-      embree_rays += lv.embree_rays_;
-      ambiguous += lv.ambiguous_rays_;
-    }
-    // --cull all: each stage counts its own decisions (vertex-shots).
-    if (first_) (*stats)["culled_by_beams"] = first_hidden;
-    (*stats)["receivers_fully_lit"] = receivers_lit_;
-    (*stats)["receivers_fully_hidden"] = receivers_hidden_;
-    (*stats)["rays_list_tested"] = list_rays;
-    // Rays the exact back end cast: all of them but those the lists decided.
-    if (stats->contains("rays_cast"))
-      (*stats)["rays_embree"] = (*stats)["rays_cast"].get<uint64_t>() - list_rays - cache_hits;
-    (*stats)["rays_cache_hits"] = cache_hits;
-    (*stats)["vertex_shots_hidden_by_cache"] = cache_hidden;
-    (*stats)["vertex_shots_visible_past_list"] = vertex_visible;
-    (*stats)["rays_cache_missed_blocked"] = embree_blocked;  // blocked, but not by a cached piece
-    (*stats)["rays_list_forwarded"] = embree_rays;
-    (*stats)["rays_list_ambiguous"] = ambiguous;
-    (*stats)["shafts_built"] = shafts_;
-    (*stats)["candidates_mean"] = shafts_ ? double(candidates_) / double(shafts_) : 0.0;
-    (*stats)["time_pyramids_s"] = time_s_;
-    (*stats)["pyramid_shots_resting"] = shots_resting_;
-    (*stats)["pyramid_pieces"] = pieces_.size();
-    (*stats)["pyramid_max_candidates"] = options_.pyramid_max_candidates;
-    (*stats)["pyramid_min_rays"] = options_.pyramid_min_rays;
-    const auto& r = pieces_.grid().resolution();
-    (*stats)["pyramid_grid_resolution"] = nlohmann::json::array({r[0], r[1], r[2]});
+Verdict PyramidCuller::Classify(uint32_t vertex) const {
+  if (verify_) return Verdict::kUnknown;
+  if (first_ && first_->Classify(vertex) == Verdict::kHidden) {
+    ++LocalList().first_hidden_;  // the beams' decision, counted as theirs (culled_by_beams)
+    return Verdict::kHidden;
   }
-
- private:
-  // Is surface `s` one of a probe's? (Every surface is, outside probes.)
-  static bool InProbe(uint32_t s, bool probe, uint64_t shot) {
-    return !probe || s % kProbeStride == shot % kProbeStride;
+  const uint32_t g = vertex_group_[vertex];
+  if (g != UINT32_MAX) {
+    if (group_state_[g] == GroupState::kVisible) return Verdict::kVisible;
+    if (group_state_[g] == GroupState::kHidden) return Verdict::kHidden;
   }
-
-  // The calling thread's ListRays. tbb's local() hashes the thread id; two lookups a
-  // vertex-shot cost a few percent of a shadow-heavy solve, so each thread keeps its pointer,
-  // keyed by this culler's serial number (never reused, unlike an address).
-  ListRays& LocalList() const {
-    thread_local uint64_t owner = 0;
-    thread_local ListRays* list = nullptr;
-    if (owner != serial_) {
-      list = &lists_.local();
-      owner = serial_;
-    }
-    return *list;
+  ListRays& lv = LocalList();
+  lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot_);
+  // The patch's contact bounds are those of its worst vertex (one near the shooter's plane);
+  // this vertex's own rays may reach none of the patch's candidates.
+  if (g != UINT32_MAX && group_state_[g] == GroupState::kList &&
+      VertexClearOfList(group_list_[g], mesh_.vertices[vertex].ray_origin)) {
+    ++lv.vertex_visible_;
+    return Verdict::kVisible;
   }
-
-  // Contact rules (1) and (2) of candidate_list.h for one ray origin against a patch's list:
-  // true when none of the listed pieces can meet a ray from `origin` to the shooter (a piece not
-  // listed cannot: the patch's shaft excluded it for all its origins).
-  bool VertexClearOfList(const std::vector<uint32_t>& list, const Vec3& origin) const {
-    double r2 = 0;
-    for (const Vec3& y : mesh_.patches[shooter_].polygon)
-      r2 = std::max(r2, LengthSquared(y - origin));
-    const double cos_bound =
-        std::max(shooter_plane_.Eval(origin), 0.0) / std::max(std::sqrt(r2), 1e-300);
-    for (uint32_t id : list)
-      if (!Unreachable(id, cos_bound) && !pieces_.Separated(id, shooter_region_, origin))
-        return false;
-    return true;
+  // One of the thread's last blockers may hide the whole shooter from this vertex.
+  if (lv.HidesShooter(mesh_.vertices[vertex].ray_origin, mesh_.patches[shooter_].polygon)) {
+    ++lv.cache_hidden_;
+    return Verdict::kHidden;
   }
+  return Verdict::kUnknown;
+}
 
-  // Contact rule (2) of candidate_list.h for piece `id` and receivers with this cosθ bound.
-  bool Unreachable(uint32_t id, double cos_bound) const {
-    return source_rule_.Unreachable(piece_front_[id], piece_beside_[id] != 0, cos_bound);
+const Visibility* PyramidCuller::RayVisibility(uint32_t vertex) const {
+  ListRays& lv = LocalList();
+  lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot_);
+  const uint32_t g = vertex_group_[vertex];
+  const bool listed = g != UINT32_MAX && group_state_[g] == GroupState::kList;
+  lv.BeginReceiver(listed ? &group_list_[g] : nullptr);
+  if (verify_) lv.verify_state_ = g == UINT32_MAX ? 0 : int(group_state_[g]);
+  return &lv;
+}
+
+bool PyramidCuller::VertexClearOfList(const std::vector<uint32_t>& list, const Vec3& origin) const {
+  double r2 = 0;
+  for (const Vec3& y : mesh_.patches[shooter_].polygon)
+    r2 = std::max(r2, LengthSquared(y - origin));
+  const double cos_bound =
+      std::max(shooter_plane_.Eval(origin), 0.0) / std::max(std::sqrt(r2), 1e-300);
+  for (uint32_t id : list)
+    if (!Unreachable(id, cos_bound) && !pieces_.Separated(id, shooter_region_, origin))
+      return false;
+  return true;
+}
+
+void PyramidCuller::AddStatistics(nlohmann::json* stats) const {
+  if (first_) first_->AddStatistics(stats);
+  uint64_t list_rays = 0, embree_rays = 0, ambiguous = 0, cache_hits = 0, embree_blocked = 0,
+           cache_hidden = 0, first_hidden = 0, vertex_visible = 0;
+  for (const ListRays& lv : lists_) {
+    cache_hits += lv.cache_hits_;
+    embree_blocked += lv.embree_blocked_;
+    cache_hidden += lv.cache_hidden_;
+    first_hidden += lv.first_hidden_;
+    vertex_visible += lv.vertex_visible_;
+    list_rays += lv.list_rays_;
+    embree_rays += lv.embree_rays_;
+    ambiguous += lv.ambiguous_rays_;
   }
+  // --cull all: each stage counts its own decisions (vertex-shots).
+  if (first_) (*stats)["culled_by_beams"] = first_hidden;
+  (*stats)["receivers_fully_lit"] = receivers_lit_;
+  (*stats)["receivers_fully_hidden"] = receivers_hidden_;
+  (*stats)["rays_list_tested"] = list_rays;
+  // Rays the exact back end cast: all of them but those the lists decided.
+  if (stats->contains("rays_cast"))
+    (*stats)["rays_embree"] = (*stats)["rays_cast"].get<uint64_t>() - list_rays - cache_hits;
+  (*stats)["rays_cache_hits"] = cache_hits;
+  (*stats)["vertex_shots_hidden_by_cache"] = cache_hidden;
+  (*stats)["vertex_shots_visible_past_list"] = vertex_visible;
+  (*stats)["rays_cache_missed_blocked"] = embree_blocked;  // blocked, but not by a cached piece
+  (*stats)["rays_list_forwarded"] = embree_rays;
+  (*stats)["rays_list_ambiguous"] = ambiguous;
+  (*stats)["shafts_built"] = shafts_;
+  (*stats)["candidates_mean"] = shafts_ ? double(candidates_) / double(shafts_) : 0.0;
+  (*stats)["time_pyramids_s"] = time_s_;
+  (*stats)["pyramid_shots_resting"] = shots_resting_;
+  (*stats)["pyramid_pieces"] = pieces_.size();
+  (*stats)["pyramid_max_candidates"] = options_.pyramid_max_candidates;
+  (*stats)["pyramid_min_rays"] = options_.pyramid_min_rays;
+  const auto& r = pieces_.grid().resolution();
+  (*stats)["pyramid_grid_resolution"] = nlohmann::json::array({r[0], r[1], r[2]});
+}
 
-  // Would the solver cast any ray from these points to the shooter? (Some
-  // point in front of the shooter's plane, and the shooter in front of theirs.)
-  static bool Faces(const std::vector<Vec3>& hull, const Vec3& normal, const Patch& shooter,
-                    const Plane& shooter_plane) {
-    bool in_front = false;
-    for (const Vec3& o : hull) in_front |= shooter_plane.Eval(o) > 0;
-    if (!in_front) return false;
-    bool shooter_in_front = false;
-    for (const Vec3& y : shooter.polygon) shooter_in_front |= Dot(normal, y - hull[0]) > 0;
-    return shooter_in_front;
-  }
-
-  bool MayTouch(uint32_t id, const Shaft& shaft) const { return pieces_.MayTouch(id, shaft); }
-
-  // Pieces of the grid not proven outside `shaft` (voxels first), appended to
-  // `out`; false when more than `limit` were found (the list is then useless).
-  // `origins`: a set whose hull holds the ray origins of the receivers (contact rule (1)).
-  // `cos_bound`: the receivers' SourceCosineBound, for contact rule (2).
-  bool GridCandidates(const Shaft& shaft, double cos_bound, size_t limit,
-                      const std::vector<Vec3>& origins, ThreadScratch* scratch,
-                      std::vector<uint32_t>* out) const {
-    return pieces_.Collect(
-        shaft, limit, &scratch->mailbox, &scratch->items,
-        [&](uint32_t id) { return listable_[id] && !Unreachable(id, cos_bound); },
-        [&](uint32_t id) { return pieces_.Separated(id, shooter_region_, origins); }, out);
-  }
-
-  // Sort key of Choi's shadow form factor f = (A/d)|N·P| (negated: ascending
-  // order puts the largest f first).
-  double ShadowFormFactorKey(uint32_t id, const Patch& shooter, const Shaft& shaft) const {
-    const CandidatePiece& p = pieces_[id];
-    const double d = std::max(Length(p.centroid - shooter.centroid), 1e-12);
-    return -ChoiShadowFactor(p.area, d, p.normal, shaft.axis);
-  }
-
-  // Does the umbra of one of the first kUmbraCandidates of `ranked` hold every
-  // point of `hull`? (Its vertices suffice: the umbra is convex.)
-  bool HiddenByTopCandidate(const std::vector<std::pair<double, uint32_t>>& ranked,
-                            const std::vector<Vec3>& hull, const Patch& shooter) {
-    for (size_t k = 0; k < std::min(ranked.size(), kUmbraCandidates); ++k) {
-      const ConvexPolytope* umbra = Umbra(ranked[k].second, shooter);
-      if (!umbra) continue;
-      bool all_inside = true;
-      for (const Vec3& o : hull)
-        all_inside = all_inside && ContainsPoint(*umbra, o, inside_epsilon_);
-      if (all_inside) return true;
-    }
-    return false;
-  }
-
-  // Phase 1 of a shot: one shaft per receiver surface, whose candidates the
-  // surface's patches then filter instead of walking the grid themselves.
-  bool ClassifySurface(uint32_t s, const Patch& shooter, const Vec3& shooter_normal,
-                       const Plane& shooter_plane, ThreadScratch* scratch) {
-    surface_list_ok_[s] = 0;
-    surface_list_[s].clear();
-    const std::vector<Vec3>& hull = surface_hull_[s];
-    if (s == shooter.surface || hull.size() < 1 || hull.size() > 64) return false;
-    // A surface of one or two patches gains nothing from a shaft of its own.
-    if (mesh_.surface_first_patch[s + 1] - mesh_.surface_first_patch[s] < 3) return false;
-    const Vec3& normal = scene_.surfaces[s].normal;
-    if (!Faces(hull, normal, shooter, shooter_plane)) return false;
-    const Shaft shaft = BuildPolygonShaft(shooter_region_, shooter_normal, hull, normal,
-                                          plane_epsilon_, plane_epsilon_);
-    if (!shaft.valid) return false;
-    const double cos_bound = SourceCosineBound(hull, shooter.polygon, shooter_plane);
-    if (!GridCandidates(shaft, cos_bound, kSurfaceListLimit, surface_origins_[s], scratch,
-                        &surface_list_[s]))
-      return true;
-    surface_list_ok_[s] = 1;
-    // The whole surface decided at once: nothing in its shaft (every patch of
-    // it sees the whole shooter), or inside the umbra of one of its largest-f
-    // candidates (the surface hull's vertices suffice: the umbra is convex).
-    if (surface_list_[s].empty()) {
-      surface_list_ok_[s] = kSurfaceVisible;
-      return true;
-    }
-    std::vector<std::pair<double, uint32_t>>& ranked = scratch->ranked;
-    ranked.clear();
-    for (uint32_t id : surface_list_[s])
-      ranked.push_back({ShadowFormFactorKey(id, shooter, shaft), id});
-    const size_t top = std::min(ranked.size(), kSurfaceTopCandidates);
-    std::partial_sort(ranked.begin(), ranked.begin() + top, ranked.end());
-    surface_top_[s].clear();
-    for (size_t k = 0; k < top; ++k) surface_top_[s].push_back(ranked[k].second);
-    if (HiddenByTopCandidate(ranked, hull, shooter)) surface_list_ok_[s] = kSurfaceHidden;
-    return true;
-  }
-
-  // Phase 2: the patch's own shaft, its candidates, its verdict.
-  GroupState ClassifyGroup(uint32_t g, const Patch& shooter, const Vec3& shooter_normal,
-                           const Plane& shooter_plane, ThreadScratch* scratch, uint64_t* shafts,
-                           uint64_t* candidate_count) {
-    const std::vector<uint32_t>& vertices = group_vertices_[g];
-    const std::vector<Vec3>& hull = group_hull_[g];
-    if (vertices.empty() || hull.empty() || hull.size() > 64) return GroupState::kEmbree;
-    const Patch& receiver = mesh_.patches[g];
-    if (receiver.surface == shooter.surface) return GroupState::kEmbree;  // all rejected anyway
-    const Vec3& normal = scene_.surfaces[receiver.surface].normal;
-    if (!Faces(hull, normal, shooter, shooter_plane)) return GroupState::kEmbree;
-    if (first_) {  // --cull all: nothing to do when the beams hid every vertex
-      bool any = false;
-      for (uint32_t v : vertices) any |= first_->Classify(v) != Verdict::kHidden;
-      if (!any) return GroupState::kEmbree;
-    }
-    if (surface_list_ok_[receiver.surface] == kSurfaceVisible) return GroupState::kVisible;
-    if (surface_list_ok_[receiver.surface] == kSurfaceHidden) return GroupState::kHidden;
-    // A patch inside the umbra of one of its surface's largest-f candidates is hidden without a
-    // shaft of its own (the umbra proves it whatever list the piece came from).
-    if (surface_list_ok_[receiver.surface] == 1) {
-      for (uint32_t id : surface_top_[receiver.surface]) {
-        const ConvexPolytope* umbra = Umbra(id, shooter);
-        if (!umbra) continue;
-        bool all_inside = true;
-        for (const Vec3& o : hull)
-          all_inside = all_inside && ContainsPoint(*umbra, o, inside_epsilon_);
-        if (all_inside) return GroupState::kHidden;
-      }
-    }
-    const Shaft shaft = BuildPolygonShaft(shooter_region_, shooter_normal, hull, normal,
-                                          plane_epsilon_, plane_epsilon_);
-    if (!shaft.valid) return GroupState::kEmbree;
-    // Every ray origin must be inside (it is, by construction; this guards the rounding).
-    for (const Vec3& o : hull)
-      if (!(MinEval(shaft.polytope, o) > 0)) return GroupState::kEmbree;
-    ++*shafts;
-    // A shortened ray ends ray_epsilon·cosθ in front of the shooter's plane: pieces lying less
-    // far in front of it, by more than the list margin, are out of every ray's reach (contact
-    // rule (2) of candidate_list.h). Nearer the plane, within float rounding, the exact back end
-    // may report a hit on a piece lying in the shooter's plane (a coplanar wall panel next to
-    // it): such pieces are listed, and their tests come out ambiguous and go to it too.
-    const double cos_bound = SourceCosineBound(hull, shooter.polygon, shooter_plane);
-
-    // Candidates: the surface's, filtered, or the grid's. PYSHA: past N_max
-    // candidates the rays go to Embree, so collecting stops there.
-    const size_t max_candidates = size_t(options_.pyramid_max_candidates);
-    std::vector<uint32_t>& found = scratch->found;
-    found.clear();
-    const uint32_t s = receiver.surface;
-    bool ok = true;
-    if (surface_list_ok_[s]) {
-      for (uint32_t id : surface_list_[s]) {
-        if (Unreachable(id, cos_bound)) continue;
-        ++scratch->items;
-        if (!MayTouch(id, shaft) || pieces_.Separated(id, shooter_region_, group_origins_[g]))
-          continue;
-        found.push_back(id);
-        if (found.size() > max_candidates) {
-          ok = false;
-          break;
-        }
-      }
-    } else {
-      ok = GridCandidates(shaft, cos_bound, max_candidates, group_origins_[g], scratch, &found);
-    }
-    *candidate_count += found.size();
-    if (!ok) return GroupState::kEmbree;
-    if (found.empty()) return GroupState::kVisible;
-    std::vector<std::pair<double, uint32_t>>& ranked = scratch->ranked;
-    ranked.clear();
-    for (uint32_t id : found) ranked.push_back({ShadowFormFactorKey(id, shooter, shaft), id});
-    std::sort(ranked.begin(), ranked.end());  // f descending, then id: deterministic
-    if (HiddenByTopCandidate(ranked, hull, shooter)) return GroupState::kHidden;
-
-    // PYSHA: receivers with few rays go to Embree.
-    const size_t rays_at_least = vertices.size() * 4;  // 4^min_depth samples per vertex
-    if (int(rays_at_least) < options_.pyramid_min_rays) return GroupState::kEmbree;
-    std::vector<uint32_t>& list = group_list_[g];
-    list.clear();
-    for (const auto& r : ranked) list.push_back(r.second);
-    return GroupState::kList;
-  }
-
-  // The umbra of piece `id` lit by the shooter, built once per shot (nullptr
-  // when degenerate or when the piece is too close to the shooter's plane for
-  // the rays' shortened ends, as in the beam culler).
-  const ConvexPolytope* Umbra(uint32_t id, const Patch& shooter) {
-    return umbrae_.Get(id, [&]() -> std::optional<ConvexPolytope> {
-      const CandidatePiece& p = pieces_[id];
-      const Plane plane{p.normal, -Dot(p.normal, p.vertices[0])};
-      for (const Vec3& y : shooter.polygon)
-        if (std::fabs(plane.Eval(y)) <= 4 * options_.ray_epsilon) return std::nullopt;
-      return BuildUmbra(shooter.polygon, p.vertices, plane_epsilon_);
-    });
-  }
-
-  const Scene& scene_;
-  const Mesh& mesh_;
-  const Visibility& exact_;
-  CullOptions options_;
-  std::unique_ptr<ShotCuller> first_;
-  double plane_epsilon_ = 0, inside_epsilon_ = 0, margin_ = 0;
-  CandidatePieces pieces_;  ///< the scene's convex pieces and their voxel grid
-  std::vector<uint32_t> vertex_group_;
-  std::vector<std::vector<uint32_t>> group_vertices_;
-  std::vector<GroupState> group_state_;
-  std::vector<std::vector<uint32_t>> group_list_;
-  std::vector<std::vector<Vec3>> group_hull_, surface_hull_;        ///< hulls of the ray origins
-  std::vector<std::vector<Vec3>> group_origins_, surface_origins_;  ///< the origins' own hulls
-  std::vector<Vec3> shooter_region_;                 ///< this shot's SampledRegion of the shooter
-  Plane shooter_plane_;                              ///< this shot's shooter's plane
-  SourcePlaneRule source_rule_;                      ///< contact rule (2) for this shot's shooter
-  std::vector<std::vector<uint32_t>> surface_list_;  ///< phase 1 candidates per surface
-  std::vector<std::vector<uint32_t>> surface_top_;   ///< their largest-f few, best first
-  std::vector<uint8_t> surface_list_ok_;
-  std::vector<uint8_t> listable_;
-  std::vector<uint8_t> piece_beside_;  ///< in the shooter's plane, beyond one of its edges
-  std::vector<double> piece_front_;  ///< largest plane value of a piece's vertices, shooter's plane
-  UmbraCache umbrae_;                ///< this shot's umbrae, by piece
-  tbb::enumerable_thread_specific<ThreadScratch> scratch_;
-  mutable tbb::enumerable_thread_specific<ListRays> lists_{ListRays(/*occluder_cache=*/true)};
-  const uint64_t serial_ = NextSerial();
-  uint64_t shot_ = 0;
-  uint32_t shooter_ = 0;
-  bool verify_ = getenv("BEAMRAD_PYRAMID_VERIFY") != nullptr;
-  uint64_t receivers_lit_ = 0, receivers_hidden_ = 0, shafts_ = 0, candidates_ = 0;
-  uint64_t surface_shafts_this_shot_ = 0, shots_measured_ = 0, shots_resting_ = 0;
-  double payoff_saved_ = 0, payoff_cost_ = 0;
-  int rest_shots_ = 0, rest_length_ = kRestShots;
-  bool probe_ = options_.adaptive;
-  double time_s_ = 0;
-};
-
-}  // namespace
+}  // namespace pyramid_internal
 
 std::unique_ptr<ShotCuller> MakePyramidCuller(const Scene& scene, const Mesh& mesh,
                                               const Visibility& exact, const CullOptions& options,
                                               std::unique_ptr<ShotCuller> first) {
-  return std::make_unique<PyramidCuller>(scene, mesh, exact, options, std::move(first));
+  return std::make_unique<pyramid_internal::PyramidCuller>(scene, mesh, exact, options,
+                                                           std::move(first));
 }
 
 }  // namespace beamrad

@@ -173,17 +173,25 @@ bool ProgressiveSolver::Shoot() {
   const uint32_t shooter = SelectShooter();
   if (shooter == UINT32_MAX) return false;
   const uint64_t shot = stats_.shots;
-  const Patch& patch = mesh_.patches[shooter];
 
   if (culler_) {
     const auto start = std::chrono::steady_clock::now();
     culler_->BeginShot(shooter, shot);
     stats_.time_culling_s += SecondsSince(start);
   }
-
-  // Per-vertex form factors, in parallel; each task writes only its own slots.
-  const auto start = std::chrono::steady_clock::now();
   const uint64_t shot_seed = HashCombine(options_.seed, shot);
+  ShotFormFactors(shooter, shot, shot_seed);
+  const Vec3 shot_radiosity = DistributeToVertices(shooter);
+  const double scale = GatherToPatches(shooter, shot_seed);
+  ReceiveShot(shooter, shot_radiosity, scale);
+  ++stats_.shots;
+  return true;
+}
+
+void ProgressiveSolver::ShotFormFactors(uint32_t shooter, uint64_t shot, uint64_t shot_seed) {
+  // Per-vertex form factors, in parallel; each task writes only its own slots.
+  const Patch& patch = mesh_.patches[shooter];
+  const auto start = std::chrono::steady_clock::now();
   const Vec3 shooter_normal = scene_.surfaces[patch.surface].normal;
   std::atomic<uint64_t> rays{0}, rejected{0}, hidden{0}, visible{0}, blocked{0};
   tbb::enumerable_thread_specific<std::vector<SourceSample>> scratch;
@@ -234,15 +242,17 @@ bool ProgressiveSolver::Shoot() {
   stats_.vertex_shots_hidden += hidden;
   stats_.vertex_shots_visible += visible;
   stats_.vertex_shots_blocked += blocked;
+}
 
-  // Distribute. Vertex irradiance keeps the emitted (direct) and reflected
-  // (indirect) parts of the shooter's unshot radiosity apart.
+Vec3 ProgressiveSolver::DistributeToVertices(uint32_t shooter) {
+  // Vertex irradiance keeps the emitted (direct) and reflected (indirect) parts of the
+  // shooter's unshot radiosity apart.
   const Vec3 shot_emitted = unshot_emitted_[shooter];
   const Vec3 shot_reflected = unshot_reflected_[shooter];
   const Vec3 shot_radiosity = shot_emitted + shot_reflected;
   const bool has_direct = shot_emitted.x > 0 || shot_emitted.y > 0 || shot_emitted.z > 0;
   const bool has_indirect = shot_reflected.x > 0 || shot_reflected.y > 0 || shot_reflected.z > 0;
-  for (size_t v = 0; v < vertex_count; ++v) {
+  for (size_t v = 0; v < mesh_.vertices.size(); ++v) {
     const double f = form_factor_[v];
     BEAMRAD_DCHECK(f >= 0 && std::isfinite(f), "a vertex-to-source form factor is finite and >= 0");
     if (f == 0) continue;
@@ -251,9 +261,13 @@ bool ProgressiveSolver::Shoot() {
   }
   unshot_emitted_[shooter] = Vec3(0.0);
   unshot_reflected_[shooter] = Vec3(0.0);
+  return shot_radiosity;
+}
 
+double ProgressiveSolver::GatherToPatches(uint32_t shooter, uint64_t shot_seed) {
   // Patch gather in a fixed order (ALGORITHMS.md §1): received irradiance
   // power R_p = A_p ΔB_s Σ_k w_pk F_k; ρ R_p becomes unshot, (1 − ρ) R_p is absorbed.
+  const Patch& patch = mesh_.patches[shooter];
   double booked_area = 0;  // Σ_p A_p F̄_p: A_s when the booking closes
   for (size_t p = 0; p < mesh_.patches.size(); ++p) {
     double gathered = 0;
@@ -275,6 +289,11 @@ bool ProgressiveSolver::Shoot() {
       stats_.closure_scale_max = std::max(stats_.closure_scale_max, scale);
     }
   }
+  return scale;
+}
+
+void ProgressiveSolver::ReceiveShot(uint32_t shooter, const Vec3& shot_radiosity, double scale) {
+  const Patch& patch = mesh_.patches[shooter];
   Vec3 received_total(0.0), absorbed_now(0.0);
   for (size_t p = 0; p < mesh_.patches.size(); ++p) {
     const double gathered = gathered_[p] * scale;
@@ -292,8 +311,6 @@ bool ProgressiveSolver::Shoot() {
         "received and absorbed power of a shot are finite and >= 0");
   absorbed_ += absorbed_now;
   escaped_ += shot_radiosity * patch.area - received_total;  // closed shots: rounding only
-  ++stats_.shots;
-  return true;
 }
 
 void ProgressiveSolver::ShootLuminaire(size_t k) {

@@ -192,6 +192,13 @@ class ProgressiveSolver {
   /// True when every hemisphere probe ray from the shooter hits a surface.
   bool ShooterEnclosed(uint32_t shooter, uint64_t shot_seed, uint64_t* rays) const;
   void ShootLuminaire(size_t k);
+  // The steps of a patch's shot (Shoot): the per-vertex form factors into form_factor_; the
+  // vertex irradiance (returns the shot's radiosity ΔB_s, and clears the shooter's unshot); the
+  // patch gather into gathered_ (returns the closure scale); the patches' received power.
+  void ShotFormFactors(uint32_t shooter, uint64_t shot, uint64_t shot_seed);
+  Vec3 DistributeToVertices(uint32_t shooter);
+  double GatherToPatches(uint32_t shooter, uint64_t shot_seed);
+  void ReceiveShot(uint32_t shooter, const Vec3& shot_radiosity, double scale);
   Vec3 LuminairesUnshot() const;  ///< W per channel of the luminaires not yet shot
 
   const Scene& scene_;
@@ -215,6 +222,12 @@ class ProgressiveSolver {
   mutable UnshotEstimate estimate_;
   mutable uint64_t estimate_shot_ = UINT64_MAX;
   void BuildPatchFactors() const;
+  // The steps of EstimateUnshot: the generations of the unshot light over the patch matrix
+  // (returns their count; `future`: per patch, the irradiance still to come), the patch values
+  // spread to the vertices shaped by the indirect light, the energy scaling to `target`.
+  int TransportUnshot(const Vec3& unshot_power, std::vector<Vec3>* future) const;
+  void SpreadToVertices(const std::vector<Vec3>& future, std::vector<Vec3>* irradiance) const;
+  void ScaleToTarget(const Vec3& target, UnshotEstimate* out) const;
   double probe_offset_ = 0, probe_length_ = 0;  ///< metres
   Vec3 emitted_power_{0.0}, absorbed_{0.0}, escaped_{0.0};
   double emitted_luminance_ = 0;

@@ -71,67 +71,88 @@ const UnshotEstimate& ProgressiveSolver::EstimateUnshot() const {
   out.escaped_fraction = shot > 0 ? std::clamp(Luminance709(escaped_) / shot, 0.0, 1.0) : 0.0;
   const Vec3 target = unshot_power * (1.0 - out.escaped_fraction);
 
-  // Per vertex absorbing area and the indirect light's shape inside each patch.
-  std::vector<double> patch_weight(nv, 0.0);  // Σ over the vertex's patches of gather weights
-  std::vector<Vec3> patch_indirect(np, Vec3(0.0));
-  for (size_t p = 0; p < np; ++p)
-    for (uint32_t k = mesh_.patch_gather_offset[p]; k < mesh_.patch_gather_offset[p + 1]; ++k)
-      patch_indirect[p] += mesh_.patch_gather_weight[k] * indirect_[mesh_.patch_gather_vertex[k]];
-
   if (np <= kUnshotTransportMaxPatches && Luminance709(unshot_power) > 0) {
     out.method = "patch transport";
     if (!patch_factor_built_) BuildPatchFactors();
-    // Generations: D = unshot radiosity in flight, G += F D, D = ρ F D.
-    std::vector<Vec3> in_flight(np), future(np, Vec3(0.0)), next(np);
-    for (size_t p = 0; p < np; ++p) in_flight[p] = PatchUnshot(uint32_t(p));
-    const double stop = 1e-6 * Luminance709(unshot_power);
-    for (out.generations = 0; out.generations < 200; ++out.generations) {
-      double power = 0;
-      for (size_t p = 0; p < np; ++p) power += Luminance709(in_flight[p]) * mesh_.patches[p].area;
-      if (!(power > stop)) break;
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, np, 64),
-                        [&](const tbb::blocked_range<size_t>& r) {
-                          for (size_t p = r.begin(); p != r.end(); ++p) {
-                            const float* row = &patch_factor_[p * np];
-                            Vec3 g(0.0);
-                            for (size_t q = 0; q < np; ++q)
-                              if (row[q] != 0.0f) g += double(row[q]) * in_flight[q];
-                            next[p] = g;
-                          }
-                        });
-      for (size_t p = 0; p < np; ++p) {
-        future[p] += next[p];
-        in_flight[p] = patch_reflectance_[p] * next[p];
-      }
-    }
-    // Patch values to vertices: the mean over the vertex's patches, shaped by the
-    // indirect light inside each (a dark corner of a patch stays darker).
-    std::vector<Vec3> sum(nv, Vec3(0.0));
-    for (size_t p = 0; p < np; ++p) {
-      for (uint32_t k = mesh_.patch_gather_offset[p]; k < mesh_.patch_gather_offset[p + 1]; ++k) {
-        const uint32_t v = mesh_.patch_gather_vertex[k];
-        const double w = mesh_.patch_gather_weight[k];
-        Vec3 shape(1.0);
-        for (int c = 0; c < 3; ++c)
-          if (patch_indirect[p][c] > 0)
-            shape[c] = std::min(3.0, indirect_[v][c] / patch_indirect[p][c]);
-        sum[v] += w * future[p] * shape;
-        patch_weight[v] += w;
-      }
-    }
-    for (size_t v = 0; v < nv; ++v)
-      if (patch_weight[v] > 0) out.irradiance[v] = sum[v] / patch_weight[v];
+    std::vector<Vec3> future;
+    out.generations = TransportUnshot(unshot_power, &future);
+    SpreadToVertices(future, &out.irradiance);
   } else {
     out.method = "indirect-shaped ambient";
     for (size_t v = 0; v < nv; ++v) out.irradiance[v] = indirect_[v];
   }
+  ScaleToTarget(target, &out);
+  estimate_ = std::move(out);
+  estimate_shot_ = stats_.shots;
+  return estimate_;
+}
 
+int ProgressiveSolver::TransportUnshot(const Vec3& unshot_power, std::vector<Vec3>* future) const {
+  // Generations: D = unshot radiosity in flight, G += F D, D = ρ F D.
+  const size_t np = mesh_.patches.size();
+  std::vector<Vec3> in_flight(np), next(np);
+  future->assign(np, Vec3(0.0));
+  for (size_t p = 0; p < np; ++p) in_flight[p] = PatchUnshot(uint32_t(p));
+  const double stop = 1e-6 * Luminance709(unshot_power);
+  int generations = 0;
+  for (; generations < 200; ++generations) {
+    double power = 0;
+    for (size_t p = 0; p < np; ++p) power += Luminance709(in_flight[p]) * mesh_.patches[p].area;
+    if (!(power > stop)) break;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, np, 64),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                        for (size_t p = r.begin(); p != r.end(); ++p) {
+                          const float* row = &patch_factor_[p * np];
+                          Vec3 g(0.0);
+                          for (size_t q = 0; q < np; ++q)
+                            if (row[q] != 0.0f) g += double(row[q]) * in_flight[q];
+                          next[p] = g;
+                        }
+                      });
+    for (size_t p = 0; p < np; ++p) {
+      (*future)[p] += next[p];
+      in_flight[p] = patch_reflectance_[p] * next[p];
+    }
+  }
+  return generations;
+}
+
+void ProgressiveSolver::SpreadToVertices(const std::vector<Vec3>& future,
+                                         std::vector<Vec3>* irradiance) const {
+  const size_t nv = mesh_.vertices.size(), np = mesh_.patches.size();
+  // The indirect light's shape inside each patch.
+  std::vector<Vec3> patch_indirect(np, Vec3(0.0));
+  for (size_t p = 0; p < np; ++p)
+    for (uint32_t k = mesh_.patch_gather_offset[p]; k < mesh_.patch_gather_offset[p + 1]; ++k)
+      patch_indirect[p] += mesh_.patch_gather_weight[k] * indirect_[mesh_.patch_gather_vertex[k]];
+  // Patch values to vertices: the mean over the vertex's patches, shaped by the
+  // indirect light inside each (a dark corner of a patch stays darker).
+  std::vector<double> patch_weight(nv, 0.0);  // Σ over the vertex's patches of gather weights
+  std::vector<Vec3> sum(nv, Vec3(0.0));
+  for (size_t p = 0; p < np; ++p) {
+    for (uint32_t k = mesh_.patch_gather_offset[p]; k < mesh_.patch_gather_offset[p + 1]; ++k) {
+      const uint32_t v = mesh_.patch_gather_vertex[k];
+      const double w = mesh_.patch_gather_weight[k];
+      Vec3 shape(1.0);
+      for (int c = 0; c < 3; ++c)
+        if (patch_indirect[p][c] > 0)
+          shape[c] = std::min(3.0, indirect_[v][c] / patch_indirect[p][c]);
+      sum[v] += w * future[p] * shape;
+      patch_weight[v] += w;
+    }
+  }
+  for (size_t v = 0; v < nv; ++v)
+    if (patch_weight[v] > 0) (*irradiance)[v] = sum[v] / patch_weight[v];
+}
+
+void ProgressiveSolver::ScaleToTarget(const Vec3& target, UnshotEstimate* out) const {
   // Energy: scale (per channel) so the surfaces absorb `target`; what the shape
   // cannot carry (no indirect light anywhere yet) goes uniformly (Cohen).
+  const size_t nv = mesh_.vertices.size();
   Vec3 absorbed_shape(0.0), absorbing_area(0.0);
   for (size_t v = 0; v < nv; ++v) {
     const Vec3 absorptance = Vec3(1.0) - vertex_reflectance_[v];
-    absorbed_shape += absorptance * out.irradiance[v] * vertex_area_[v];
+    absorbed_shape += absorptance * out->irradiance[v] * vertex_area_[v];
     absorbing_area += absorptance * vertex_area_[v];
   }
   Vec3 scale(0.0);
@@ -139,17 +160,14 @@ const UnshotEstimate& ProgressiveSolver::EstimateUnshot() const {
     if (absorbed_shape[c] > 0) {
       scale[c] = target[c] / absorbed_shape[c];
     } else if (absorbing_area[c] > 0) {
-      out.ambient[c] = target[c] / absorbing_area[c];
+      out->ambient[c] = target[c] / absorbing_area[c];
     }
   }
-  out.scale = scale;
+  out->scale = scale;
   for (size_t v = 0; v < nv; ++v) {
-    out.irradiance[v] = scale * out.irradiance[v] + out.ambient;
-    out.power += (Vec3(1.0) - vertex_reflectance_[v]) * out.irradiance[v] * vertex_area_[v];
+    out->irradiance[v] = scale * out->irradiance[v] + out->ambient;
+    out->power += (Vec3(1.0) - vertex_reflectance_[v]) * out->irradiance[v] * vertex_area_[v];
   }
-  estimate_ = std::move(out);
-  estimate_shot_ = stats_.shots;
-  return estimate_;
 }
 
 }  // namespace beamrad

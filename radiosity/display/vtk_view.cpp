@@ -54,54 +54,43 @@ const char* kXvfbAdvice =
     "beamrad view renders with VTK through an X server; run it under a virtual one: "
     "xvfb-run -a beamrad view SOLUTION.vtp -o FILE.png (Debian package xvfb)";
 
-void Render(const ViewOptions& options, vtkPolyData* polydata, vtkDataArray* array,
-            Display* display) {
-  vtkNew<vtkPolyDataMapper> mapper;
-  mapper->SetInputData(polydata);
-  mapper->ScalarVisibilityOn();
-  mapper->SetScalarModeToUsePointFieldData();
-  mapper->SelectColorArray(options.array.c_str());
-  vtkNew<vtkLookupTable> lut;
-  vtkNew<vtkScalarBarActor> bar;
+// The mapper's colours: the array's own RGB bytes, or the false-colour scale with its bar
+// (`lut` and `bar`, which the caller keeps). True for direct colours (no bar).
+bool MapColours(const ViewOptions& options, vtkDataArray* array, vtkPolyDataMapper* mapper,
+                vtkLookupTable* lut, vtkScalarBarActor* bar) {
   const bool direct =
       vtkUnsignedCharArray::SafeDownCast(array) && array->GetNumberOfComponents() == 3;
   if (direct) {
     mapper->SetColorModeToDirectScalars();
-  } else {
-    const int components = array->GetNumberOfComponents();
-    const double max = array->GetRange(components == 1 ? 0 : -1)[1];
-    const FalsecolorScale scale = MakeFalsecolorScale(max);
-    lut->SetNumberOfTableValues(256);
-    for (int i = 0; i < 256; ++i) {
-      const std::array<uint8_t, 3> c = FalseColor(i / 255.0);
-      lut->SetTableValue(i, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1.0);
-    }
-    lut->SetTableRange(0, scale.max);
-    if (components > 1) lut->SetVectorModeToMagnitude();
-    mapper->SetLookupTable(lut);
-    mapper->SetColorModeToMapScalars();
-    mapper->UseLookupTableScalarRangeOn();
-    mapper->InterpolateScalarsBeforeMappingOn();
-    bar->SetLookupTable(lut);
-    bar->SetTitle(options.array == "illuminance_lux" ? "lux" : options.array.c_str());
-    bar->SetNumberOfLabels(int(std::lround(scale.max / scale.step)) + 1);
-    bar->SetLabelFormat("%g");
-    bar->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    bar->GetPositionCoordinate()->SetValue(0.87, 0.08);
-    bar->SetWidth(0.11);
-    bar->SetHeight(0.84);
+    return true;
   }
-  vtkNew<vtkActor> actor;
-  actor->SetMapper(mapper);
-  actor->GetProperty()->SetAmbient(1.0);
-  actor->GetProperty()->SetDiffuse(0.0);
-  actor->GetProperty()->SetSpecular(0.0);
-  actor->GetProperty()->BackfaceCullingOn();
+  const int components = array->GetNumberOfComponents();
+  const double max = array->GetRange(components == 1 ? 0 : -1)[1];
+  const FalsecolorScale scale = MakeFalsecolorScale(max);
+  lut->SetNumberOfTableValues(256);
+  for (int i = 0; i < 256; ++i) {
+    const std::array<uint8_t, 3> c = FalseColor(i / 255.0);
+    lut->SetTableValue(i, c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, 1.0);
+  }
+  lut->SetTableRange(0, scale.max);
+  if (components > 1) lut->SetVectorModeToMagnitude();
+  mapper->SetLookupTable(lut);
+  mapper->SetColorModeToMapScalars();
+  mapper->UseLookupTableScalarRangeOn();
+  mapper->InterpolateScalarsBeforeMappingOn();
+  bar->SetLookupTable(lut);
+  bar->SetTitle(options.array == "illuminance_lux" ? "lux" : options.array.c_str());
+  bar->SetNumberOfLabels(int(std::lround(scale.max / scale.step)) + 1);
+  bar->SetLabelFormat("%g");
+  bar->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+  bar->GetPositionCoordinate()->SetValue(0.87, 0.08);
+  bar->SetWidth(0.11);
+  bar->SetHeight(0.84);
+  return false;
+}
 
-  vtkNew<vtkRenderer> renderer;
-  renderer->AddActor(actor);
-  if (!direct) renderer->AddActor2D(bar);
-  renderer->SetBackground(0.16, 0.16, 0.18);
+// The given camera, or one looking down at the model's box from a front-left corner.
+void PlaceCamera(const ViewOptions& options, vtkPolyData* polydata, vtkRenderer* renderer) {
   vtkCamera* camera = renderer->GetActiveCamera();
   camera->SetViewAngle(50);
   if (options.camera) {
@@ -120,13 +109,10 @@ void Render(const ViewOptions& options, vtkPolyData* polydata, vtkDataArray* arr
     renderer->ResetCamera();
   }
   renderer->ResetCameraClippingRange();
+}
 
-  vtkNew<vtkRenderWindow> window;
-  window->SetDisplayId(display);  // ours: VTK neither opens nor closes it
-  window->SetOffScreenRendering(1);
-  window->SetSize(options.width, options.height);
-  window->AddRenderer(renderer);
-  window->Render();
+// The window's picture to options.output (PNG, written atomically).
+void WritePng(const ViewOptions& options, vtkRenderWindow* window) {
   vtkNew<vtkWindowToImageFilter> grab;
   grab->SetInput(window);
   grab->SetInputBufferTypeToRGB();
@@ -143,6 +129,38 @@ void Render(const ViewOptions& options, vtkPolyData* polydata, vtkDataArray* arr
       throw std::runtime_error("cannot write '" + options.output + "': " +
                                vtkErrorCode::GetStringFromErrorCode(writer->GetErrorCode()));
   });
+}
+
+void Render(const ViewOptions& options, vtkPolyData* polydata, vtkDataArray* array,
+            Display* display) {
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputData(polydata);
+  mapper->ScalarVisibilityOn();
+  mapper->SetScalarModeToUsePointFieldData();
+  mapper->SelectColorArray(options.array.c_str());
+  vtkNew<vtkLookupTable> lut;
+  vtkNew<vtkScalarBarActor> bar;
+  const bool direct = MapColours(options, array, mapper, lut, bar);
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetAmbient(1.0);
+  actor->GetProperty()->SetDiffuse(0.0);
+  actor->GetProperty()->SetSpecular(0.0);
+  actor->GetProperty()->BackfaceCullingOn();
+
+  vtkNew<vtkRenderer> renderer;
+  renderer->AddActor(actor);
+  if (!direct) renderer->AddActor2D(bar);
+  renderer->SetBackground(0.16, 0.16, 0.18);
+  PlaceCamera(options, polydata, renderer);
+
+  vtkNew<vtkRenderWindow> window;
+  window->SetDisplayId(display);  // ours: VTK neither opens nor closes it
+  window->SetOffScreenRendering(1);
+  window->SetSize(options.width, options.height);
+  window->AddRenderer(renderer);
+  window->Render();
+  WritePng(options, window);
   window->Finalize();
 }
 

@@ -71,7 +71,7 @@ beamrad_library(formfactor
 
 beamrad_library(culling
   SOURCES culling/culling.cpp culling/beam_culler.cpp culling/pyramid_culler.cpp
-          culling/candidate_list.cpp
+          culling/pyramid_receivers.cpp culling/candidate_list.cpp
   USES formfactor visibility mesh scene util
   PUBLIC_LINK nlohmann_json::nlohmann_json TBB::tbb)
 
@@ -89,7 +89,8 @@ beamrad_library(measure
   PRIVATE_LINK PkgConfig::STB)
 
 beamrad_library(display
-  SOURCES display/render.cpp display/vtk_view.cpp
+  SOURCES display/render.cpp display/render_beams.cpp display/render_shading.cpp
+          display/element_locator.cpp display/vtk_view.cpp
   USES measure transport culling formfactor visibility mesh io scene util
   PRIVATE_LINK ${VTK_LIBRARIES})
 

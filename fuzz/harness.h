@@ -1,6 +1,6 @@
 // fuzz/harness.h — what the fuzz targets do with one input, shared by the
 // libFuzzer entry points (fuzz/*_fuzzer.cpp) and the regression test that
-// replays fuzz/regressions/ and fuzz/corpus/ (tests/fuzz_regress/).
+// replays fuzz/regressions/ and fuzz/corpus/ (tests/io/fuzz_regress_test.cpp).
 //
 // The readers take paths (they need the file name for their messages and its
 // folder for `mtllib` and MGF includes), so each target writes the input to a
@@ -96,7 +96,7 @@ inline void FuzzObj(const uint8_t* data, size_t size) {
   static const ScratchDir dir = [] {
     ScratchDir d("obj");
     d.CopyFrom(std::string(BEAMRAD_SOURCE_DIR) + "/scenes", ".mtl");
-    d.CopyFrom(std::string(BEAMRAD_SOURCE_DIR) + "/tests/badinput/corpus", ".mtl");
+    d.CopyFrom(std::string(BEAMRAD_SOURCE_DIR) + "/tests/io/badinput/corpus", ".mtl");
     d.CopyFrom(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/cornell", ".mtl");
     return d;
   }();

@@ -12,7 +12,7 @@ thick partition wall at x in [4, 4.15] with an open doorway (0.9 x 2.1 m, no
 door leaf) to a second room (3.0 x 3.5 m, x in [4.15, 7.15]) that has no
 light of its own: it is lit only through the doorway.
 
-Conventions (checked by assertions below and by tests/output/scenes_test.cpp):
+Conventions (checked by assertions below and by tests/io/scenes_test.cpp):
   * every face is a planar convex polygon, counter-clockwise seen from its
     front, and its front (normal) faces the air space of a room;
   * the exterior shell is modelled by its inner faces only: nothing outside

@@ -10,7 +10,7 @@
 # finding (still one fuzzing process at a time); without it a target stops at
 # its first finding. Per target, under out/fuzz/<target>/: corpus/ (the
 # growing corpus, kept between runs), seeds/ (copied from the repository's
-# scenes (the bundled MGF scenes and libraries and the Cornell box included), tests/badinput/corpus and fuzz/corpus/<target>),
+# scenes (the bundled MGF scenes and libraries and the Cornell box included), tests/io/badinput/corpus and fuzz/corpus/<target>),
 # the findings (crash-*, timeout-*, oom-*, leak-*) and fuzz-<date>.log.
 # Replay one finding: build-fuzz/fuzz/<target>_fuzzer FILE.
 # BEAMRAD_FUZZ_JOBS sets the build parallelism (default: all cores).
@@ -97,7 +97,7 @@ for t in "${targets[@]}"; do
   out="out/fuzz/$t"
   mkdir -p "$out/corpus" "$out/seeds"
   ext=$(extension "$t")
-  for dir in scenes tests/badinput/corpus "fuzz/corpus/$t"; do
+  for dir in scenes tests/io/badinput/corpus "fuzz/corpus/$t"; do
     [ -d "$dir" ] || continue
     find "$dir" -type f -name "*.$ext" -size -64k -exec cp -f {} "$out/seeds/" \;
   done

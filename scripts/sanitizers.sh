@@ -7,7 +7,7 @@
 #               suite, the beamrad binary the CLI tests run included.
 #   TSan        build-tsan (or $BEAMRAD_TSAN_BUILD_DIR), BEAMRAD_TSAN=ON: the
 #               parallel solver, culling and display-pass tests (ctest labels
-#               physics, culling and render: the solver's TBB loops, the beam
+#               formfactor, transport, culling and display: the solver's TBB loops, the beam
 #               walks, the render tiles, determinism across thread counts),
 #               with tests/tsan/tbb standing in for the
 #               TBB headers (tests/tsan/README.md) and scripts/tsan.supp for
@@ -45,8 +45,11 @@ stage "ASan+UBSan: Xvfb tests" env ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" \
   ctest --test-dir "$asan" --output-on-failure --timeout 900 -R "$xvfb_tests" --no-tests=error
 
 stage "TSan: build" bash -c 'cmake -S . -B "$1" "${@:3}" -DBEAMRAD_SANITIZE=OFF -DBEAMRAD_TSAN=ON >/dev/null &&
-  cmake --build "$1" -j"$2" --target physics_tests culling_tests render_tests' _ "$tsan" "$jobs" "${configure[@]}"
+  cmake --build "$1" -j"$2" --target formfactor_tests transport_tests culling_tests display_tests' _ "$tsan" "$jobs" "${configure[@]}"
 # The generated office floor and the bundled-scene sweeps run the same parallel
-# code as the small scenes, on meshes that cost TSan three minutes more.
+# code as the small scenes, on meshes that cost TSan three minutes more; the
+# checkpoint and robustness tests of transport/ (whole solves through the
+# binary or on sliver scenes) add no parallel code of their own.
 stage "TSan: solver, culling and render tests" ctest --test-dir "$tsan" --output-on-failure -j"$jobs" --timeout 900 \
-  -L '^(physics|culling|render)$' -E 'GeneratedOfficeFloor|BundledScenes' --no-tests=error
+  -L '^(formfactor|transport|culling|display)$' -E 'GeneratedOfficeFloor|BundledScenes|^Checkpoint|^Robustness' \
+  --no-tests=error

@@ -26,8 +26,9 @@ function(beamrad_test_area area)
                        LABELS ${area})
 endfunction()
 
-beamrad_test_area(badinput
-  bad_input_test.cpp)
+# One area per library, in the libraries' order (radiosity/CMakeLists.txt):
+# tests/<lib>/ tests radiosity/<lib>/ (beams/: tests/beams/; apps/: the tool
+# run as a user runs it). tests/common/ holds what several areas share.
 beamrad_test_area(beams
   occluders_test.cpp
   polytope_test.cpp
@@ -35,54 +36,52 @@ beamrad_test_area(beams
   umbra_test.cpp
   view_pyramid_test.cpp
   voxel_grid_test.cpp)
-beamrad_test_area(checkpoint
-  checkpoint_test.cpp)
-beamrad_test_area(cli
-  cli_test.cpp
-  first_hour_test.cpp
-  memory_budget_test.cpp)
+beamrad_test_area(util
+  atomic_file_test.cpp
+  parse_test.cpp)
+beamrad_test_area(photometry
+  photometry_test.cpp)
+beamrad_test_area(scene
+  polygon_cuts_test.cpp
+  polygon_test.cpp)
+beamrad_test_area(io
+  badinput/bad_input_test.cpp
+  fuzz_regress_test.cpp
+  image_io_test.cpp
+  mesh_writers_test.cpp
+  mgf_reader_test.cpp
+  obj_reader_test.cpp
+  ply_reader_test.cpp
+  scenes_test.cpp
+  tonemap_test.cpp)
+beamrad_test_area(formfactor
+  form_factor_test.cpp)
 beamrad_test_area(culling
   beams_equivalence_test.cpp
   contact_test.cpp
   list_ray_agreement_test.cpp)
-beamrad_test_area(fuzz_regress
-  fuzz_regress_test.cpp)
+beamrad_test_area(transport
+  checkpoint_test.cpp
+  closed_room_test.cpp
+  robustness_test.cpp
+  solver_test.cpp)
+beamrad_test_area(measure
+  room_direct_test.cpp
+  workplane_test.cpp)
+beamrad_test_area(display
+  render_test.cpp)
+beamrad_test_area(pipeline
+  memory_budget_test.cpp)
 beamrad_test_area(generators
   scene_generators_test.cpp)
-beamrad_test_area(io
-  obj_reader_test.cpp
-  ply_reader_test.cpp
-  polygon_cuts_test.cpp
-  polygon_test.cpp)
-beamrad_test_area(mgf
-  mgf_reader_test.cpp)
-beamrad_test_area(output
-  atomic_file_test.cpp
-  image_io_test.cpp
-  mesh_writers_test.cpp
-  scenes_test.cpp
-  tonemap_test.cpp)
-beamrad_test_area(photometry
-  photometry_test.cpp)
-beamrad_test_area(physics
-  closed_room_test.cpp
-  form_factor_test.cpp
-  solver_test.cpp)
-beamrad_test_area(render
-  render_test.cpp)
-beamrad_test_area(robustness
-  robustness_test.cpp)
-beamrad_test_area(util
-  parse_test.cpp)
-beamrad_test_area(validation
-  room_direct_test.cpp)
-beamrad_test_area(workplane
-  workplane_test.cpp)
+beamrad_test_area(apps
+  cli_test.cpp
+  first_hour_test.cpp)
 
-# tests/output reads the files back with the libraries that wrote them (VTK,
+# tests/io reads the files back with the libraries that wrote them (VTK,
 # OpenMesh) and stb_image; beamrad_radiosity links those PRIVATE.
-if(TARGET output_tests)
-  target_link_libraries(output_tests PRIVATE ${VTK_LIBRARIES} OpenMeshCore PkgConfig::STB)
+if(TARGET io_tests)
+  target_link_libraries(io_tests PRIVATE ${VTK_LIBRARIES} OpenMeshCore PkgConfig::STB)
 endif()
 
 # The installed tree: `cmake --install` into a temporary prefix, the default

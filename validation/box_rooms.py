@@ -21,7 +21,7 @@ writes into OUTDIR:
                           corner points 0.25 m from two walls on the floor and
                           the ceiling, points behind the partitions
 
-Every room is watertight: the tests (tests/physics/closed_room_test.cpp) build
+Every room is watertight: the tests (tests/transport/closed_room_test.cpp) build
 the same geometry in C++ and require escaped power < 1e-5 of the emitted.
 """
 import os

@@ -6,12 +6,12 @@
 
 #include <filesystem>
 
-#include "../physics/test_scenes.h"
 #include "culling/culling.h"
 #include "formfactor/form_factor.h"
 #include "generators/scene_generators.h"
 #include "io/scene_io.h"
 #include "mesh/mesh.h"
+#include "tests/common/test_scenes.h"
 #include "transport/solver.h"
 #include "visibility/visibility.h"
 

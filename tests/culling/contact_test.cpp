@@ -12,7 +12,6 @@
 #include <filesystem>
 #include <random>
 
-#include "../physics/test_scenes.h"
 #include "beams/shaft.h"
 #include "culling/candidate_list.h"
 #include "culling/culling.h"
@@ -20,6 +19,7 @@
 #include "generators/scene_generators.h"
 #include "io/scene_io.h"
 #include "mesh/mesh.h"
+#include "tests/common/test_scenes.h"
 #include "transport/solver.h"
 #include "visibility/visibility.h"
 

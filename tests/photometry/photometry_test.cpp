@@ -29,10 +29,10 @@
 #include <string>
 #include <vector>
 
-#include "../physics/test_scenes.h"
 #include "io/scene_io.h"
 #include "mesh/mesh.h"
 #include "pipeline/solve_job.h"
+#include "tests/common/test_scenes.h"
 #include "transport/luminaires.h"
 #include "transport/solver.h"
 #include "util/error.h"
@@ -43,7 +43,7 @@ namespace {
 
 namespace fs = std::filesystem;
 const fs::path kLuminaires = fs::path(BEAMRAD_SOURCE_DIR) / "scenes" / "luminaires";
-const fs::path kCorpus = fs::path(BEAMRAD_SOURCE_DIR) / "tests" / "badinput" / "corpus";
+const fs::path kCorpus = fs::path(BEAMRAD_SOURCE_DIR) / "tests" / "io" / "badinput" / "corpus";
 constexpr double kDeg = M_PI / 180;
 
 std::string Path(const char* name) {

@@ -1,4 +1,4 @@
-// tests/output/scenes_test.cpp — sanity of the committed scenes (scenes/*.obj, *.mtl).
+// tests/io/scenes_test.cpp — sanity of the committed scenes (scenes/*.obj, *.mtl).
 //
 // A deliberately trivial OBJ/MTL line parser (v, f, g, usemtl, mtllib, newmtl,
 // Kd, Ke), independent of beamrad's scene readers, so that the data can be

@@ -1,4 +1,4 @@
-// tests/io/polygon_cuts_test.cpp — MeshPolygonCDTWithCuts on the inputs that
+// tests/scene/polygon_cuts_test.cpp — MeshPolygonCDTWithCuts on the inputs that
 // broke it: cuts ending on slanted outline edges, cuts 1e-15 m apart, cuts
 // overlapping the outline. Each must terminate, cover the polygon exactly
 // (to the snapping tolerance), give only proper, counter-clockwise triangles,

@@ -10,7 +10,7 @@
 #include "formfactor/form_factor.h"
 #include "mesh/mesh.h"
 #include "solve_helpers.h"
-#include "test_scenes.h"
+#include "tests/common/test_scenes.h"
 #include "visibility/visibility.h"
 
 namespace beamrad {

@@ -1,4 +1,4 @@
-// tests/output/tonemap_test.cpp — the sRGB curve and auto exposure (radiosity/tonemap.h).
+// tests/io/tonemap_test.cpp — the sRGB curve and auto exposure (radiosity/tonemap.h).
 #include "io/tonemap.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// tests/output/atomic_file_test.cpp — all-or-nothing writes (radiosity/atomic_file.h).
+// tests/util/atomic_file_test.cpp — all-or-nothing writes (radiosity/atomic_file.h).
 #include "util/atomic_file.h"
 
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "tests/output/output_test_util.h"
+#include "tests/io/output_test_util.h"
 
 namespace beamrad {
 namespace {

@@ -1,4 +1,4 @@
-// tests/fuzz_regress/fuzz_regress_test.cpp — replays the fuzzers' findings.
+// tests/io/fuzz_regress_test.cpp — replays the fuzzers' findings.
 //
 // Every file under fuzz/regressions/<target>/ (a minimised input that once
 // crashed, hung or tripped a sanitizer; docs/FUZZING.md says what each was)

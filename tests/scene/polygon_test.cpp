@@ -1,4 +1,4 @@
-// tests/io/polygon_test.cpp — FinishSurface / FinishPolygon and MeshPolygonCDT.
+// tests/scene/polygon_test.cpp — FinishSurface / FinishPolygon and MeshPolygonCDT.
 #include "scene/polygon.h"
 
 #include <gtest/gtest.h>

@@ -11,7 +11,7 @@
 #include "beams/epsilon.h"
 #include "mesh/mesh.h"
 #include "solve_helpers.h"
-#include "test_scenes.h"
+#include "tests/common/test_scenes.h"
 #include "transport/solver.h"
 #include "visibility/visibility.h"
 

@@ -1,8 +1,8 @@
-// tests/workplane/workplane_test.cpp — issue 7: work-plane grids (EN 12464-1
+// tests/measure/workplane_test.cpp — issue 7: work-plane grids (EN 12464-1
 // spacing, the floor rule, E at every point against a closed form, the grid
 // statistics), the --falsecolor plan image and `beamrad view`.
 //
-// The closed-form room is tests/validation/room_direct_test.cpp's: 5 × 4 × 3 m,
+// The closed-form room is tests/measure/room_direct_test.cpp's: 5 × 4 × 3 m,
 // every surface ρ = 0, a 1.2 × 0.6 m ceiling panel (x ∈ [1.0, 2.2],
 // y ∈ [2.2, 2.8], z = 2.99) with Ke = 20 facing down. Nothing reflects, so the
 // illuminance on the work plane is the direct part, π·Ke·F with F from Howell
@@ -24,7 +24,7 @@
 #include <string>
 #include <vector>
 
-#include "../common/cli_util.h"
+#include "tests/common/cli_util.h"
 
 #define STB_IMAGE_STATIC
 #define STB_IMAGE_IMPLEMENTATION

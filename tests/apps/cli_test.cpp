@@ -14,7 +14,7 @@
 #include <sstream>
 #include <string>
 
-#include "../common/cli_util.h"
+#include "tests/common/cli_util.h"
 
 namespace {
 

@@ -1,5 +1,5 @@
-// tests/physics/solve_helpers.h — one scene meshed, given a visibility back end
-// and solved, for the tests of tests/physics/ (each file sets its own solver
+// tests/transport/solve_helpers.h — one scene meshed, given a visibility back end
+// and solved, for the tests of tests/transport/ (each file sets its own solver
 // options).
 #pragma once
 

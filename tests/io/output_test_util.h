@@ -1,4 +1,4 @@
-// tests/output/output_test_util.h — helpers shared by the output tests.
+// tests/io/output_test_util.h — helpers shared by the output tests.
 #pragma once
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// tests/cli/first_hour_test.cpp — issue 19, "a newcomer's first hour": the usual
+// tests/apps/first_hour_test.cpp — issue 19, "a newcomer's first hour": the usual
 // modelling and usage mistakes are caught before any work with advice that fixes
 // them, the tool says what it did, and the outputs carry names.
 #include <gtest/gtest.h>
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "../common/cli_util.h"
+#include "tests/common/cli_util.h"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// tests/physics/test_scenes.h — small scenes built in code for the physics tests.
+// tests/common/test_scenes.h — small scenes built in code for the physics tests.
 #pragma once
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
-// tests/badinput/bad_input_test.cpp — the bad-input corpus (issue 8, requirement 1).
+// tests/io/badinput/bad_input_test.cpp — the bad-input corpus (issue 8, requirement 1).
 //
 // Runs the beamrad binary (BEAMRAD_BINARY) on every case of the table below:
-// the files under tests/badinput/corpus/ plus a few generated here (binary
+// the files under tests/io/badinput/corpus/ plus a few generated here (binary
 // junk, binary PLY, directories), each with
 //   -o T/out.vtp -o T/out.ply --stats T/out.json
 // into an empty folder T. Every case must: exit 1 (bad input) or 2 (bad usage),
@@ -27,13 +27,13 @@
 #include <string>
 #include <vector>
 
-#include "../common/cli_util.h"
+#include "tests/common/cli_util.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kCorpus = fs::path(BEAMRAD_SOURCE_DIR) / "tests" / "badinput" / "corpus";
+const fs::path kCorpus = fs::path(BEAMRAD_SOURCE_DIR) / "tests" / "io" / "badinput" / "corpus";
 
 struct Case {
   std::string name;

@@ -1,4 +1,4 @@
-// tests/output/mesh_writers_test.cpp — .vtp and .ply read back by the libraries
+// tests/io/mesh_writers_test.cpp — .vtp and .ply read back by the libraries
 // ParaView and mesh viewers use (radiosity/vtp_writer.h, radiosity/ply_writer.h).
 #include <gtest/gtest.h>
 
@@ -32,7 +32,7 @@
 
 #include "io/ply_writer.h"
 #include "io/vtp_writer.h"
-#include "tests/output/output_test_util.h"
+#include "tests/io/output_test_util.h"
 
 namespace beamrad {
 namespace {

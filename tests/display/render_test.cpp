@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "../physics/test_scenes.h"
 #include "io/scene_io.h"
 #include "pipeline/solve_job.h"
+#include "tests/common/test_scenes.h"
 #include "util/error.h"
 
 namespace beamrad {

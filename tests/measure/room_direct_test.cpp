@@ -1,4 +1,4 @@
-// tests/validation/room_direct_test.cpp — requirement 11, the CI part: the
+// tests/measure/room_direct_test.cpp — requirement 11, the CI part: the
 // validation room of validation/room.py, solved by the beamrad executable.
 //
 // The room: 5 × 4 × 3 m (x ∈ [0,5], y ∈ [0,4], z ∈ [0,3], +Z up), every
@@ -31,7 +31,7 @@
 #include <string>
 #include <vector>
 
-#include "../common/cli_util.h"
+#include "tests/common/cli_util.h"
 
 namespace {
 

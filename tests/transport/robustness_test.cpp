@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "../physics/test_scenes.h"
 #include "culling/culling.h"
 #include "mesh/mesh.h"
+#include "tests/common/test_scenes.h"
 #include "transport/solver.h"
 #include "visibility/visibility.h"
 

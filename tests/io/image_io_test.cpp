@@ -1,4 +1,4 @@
-// tests/output/image_io_test.cpp — PNG, PFM and HDR written and read back (radiosity/image_io.h).
+// tests/io/image_io_test.cpp — PNG, PFM and HDR written and read back (radiosity/image_io.h).
 #include "io/image_io.h"
 
 #include <gtest/gtest.h>
@@ -15,7 +15,7 @@
 #include <sstream>
 
 #include "io/tonemap.h"
-#include "tests/output/output_test_util.h"
+#include "tests/io/output_test_util.h"
 #include "util/error.h"
 
 namespace beamrad {

@@ -1,4 +1,4 @@
-// tests/mgf/mgf_reader_test.cpp — the MGF reader (radiosity/mgf_reader.h): each
+// tests/io/mgf_reader_test.cpp — the MGF reader (radiosity/mgf_reader.h): each
 // construct of the MGF specification on a small hand-written file, the errors,
 // and the public MGF scenes in scenes/mgf (copied from the MGF distribution).
 #include "io/mgf/mgf_reader.h"

@@ -36,7 +36,7 @@ beamrad_library(util
 target_compile_definitions(beamrad_util PUBLIC BEAMRAD_VERSION="${PROJECT_VERSION}")
 
 beamrad_library(scene
-  SOURCES scene/polygon.cpp
+  SOURCES scene/polygon.cpp scene/polygon_finish.cpp
   USES util
   PRIVATE_LINK CGAL::CGAL)
 
@@ -46,7 +46,9 @@ beamrad_library(photometry
   USES util)
 
 beamrad_library(io
-  SOURCES io/scene_io.cpp io/obj_reader.cpp io/ply_reader.cpp io/mgf/mgf_reader.cpp
+  SOURCES io/scene_io.cpp io/obj_reader.cpp io/ply_reader.cpp io/ply_check.cpp io/off_reader.cpp
+          io/mgf/mgf_reader.cpp io/mgf/mgf_contexts.cpp io/mgf/mgf_transform.cpp
+          io/mgf/mgf_faces.cpp io/mgf/mgf_primitives.cpp
           io/image_io.cpp io/tonemap.cpp io/vtp_writer.cpp io/ply_writer.cpp
   USES scene util
   PRIVATE_LINK tinyobjloader::tinyobjloader_double OpenMeshCore ${VTK_LIBRARIES} PkgConfig::STB)
@@ -99,7 +101,8 @@ beamrad_library(pipeline
   PUBLIC_LINK nlohmann_json::nlohmann_json)
 
 beamrad_library(generators
-  SOURCES generators/scene_generators.cpp
+  SOURCES generators/scene_generators.cpp generators/office_floor.cpp generators/cubes.cpp
+          generators/city.cpp generators/box_faces.cpp generators/obj_text.cpp
   USES scene util)
 
 vtk_module_autoinit(TARGETS beamrad_io beamrad_display MODULES ${VTK_LIBRARIES})

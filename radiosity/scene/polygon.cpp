@@ -1,12 +1,12 @@
-// radiosity/scene/polygon.cpp — FinishSurface / FinishPolygon and MeshPolygonCDT.
+// radiosity/scene/polygon.cpp — everything that uses CGAL: the constrained
+// triangulation of a non-convex outline for FinishPolygon (TriangulateOutline,
+// polygon_internal.h; the checks around it are in polygon_finish.cpp), and the
+// size-bounded meshes MeshPolygonCDT and MeshPolygonCDTWithCuts (polygon.h).
+// Errors: InputError (self-intersecting outlines, refinement beyond its
+// budget), std::invalid_argument for bad arguments.
 //
-// Reads: one raw polygon (Surface::polygon, metres, scene frame) as produced by
-// a reader. Decisions and tolerances are documented in polygon.h. Errors:
-// InputError whose message starts with Surface::source ("file:line"); dropped
-// polygons are reported through PolygonReport (FinishSurface: return false and
-// *why) so the loader can count them as warnings.
-//
-// This is the only translation unit that includes CGAL (≈ 20 s to compile).
+// This is the only translation unit that includes CGAL (≈ 20 s to compile):
+// keep code that needs no CGAL out of it.
 #include "scene/polygon.h"
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
@@ -24,17 +24,19 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <list>
 #include <map>
 #include <set>
 #include <stdexcept>
 
+#include "scene/polygon_internal.h"
 #include "util/error.h"
 
 namespace beamrad {
 namespace {
+
+using polygon_internal::Diameter;
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point2 = K::Point_2;
@@ -201,29 +203,6 @@ std::vector<typename Tri::Vertex_handle> InsertOutline(Tri* cdt, const std::vect
   return vh;
 }
 
-double Cross2(const Vec2& a, const Vec2& b) {
-  return a.x * b.y - a.y * b.x;
-}
-
-double Diameter(const std::vector<Vec3>& poly) {
-  if (poly.size() > 512) {
-    AABB box;
-    for (const Vec3& p : poly) box.Extend(p);
-    return box.Diagonal();
-  }
-  double d2 = 0;
-  for (size_t i = 0; i < poly.size(); ++i)
-    for (size_t j = i + 1; j < poly.size(); ++j)
-      d2 = std::max(d2, LengthSquared(poly[i] - poly[j]));
-  return std::sqrt(d2);
-}
-
-std::string Metres(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3g m", x);
-  return buf;
-}
-
 // Mean width 2A/D below max_edge / kSliverWidthFraction: Delaunay refinement
 // would shrink its triangles to the width all along it (D / width of them: a
 // 2 m face 1e-5 m wide took hours), so a sliver's outline edges are split to
@@ -284,147 +263,25 @@ size_t RefinementBudget(const std::vector<Vec3>& polygon, double max_edge, size_
 
 }  // namespace
 
-void PlaneFrame(const Vec3& normal, Vec3* u, Vec3* v) {
-  // The coordinate axis least aligned with n gives a well-conditioned u.
-  const Vec3 a = glm::abs(normal);
-  Vec3 axis(0.0);
-  if (a.x <= a.y && a.x <= a.z)
-    axis.x = 1;
-  else if (a.y <= a.z)
-    axis.y = 1;
-  else
-    axis.z = 1;
-  *u = Normalize(Cross(axis, normal));
-  *v = Cross(normal, *u);
-}
+namespace polygon_internal {
 
-// Long on purpose: the checks run in a fixed order (duplicate points,
-// planarity, the 2-D frame, convexity, triangulation of a concave outline),
-// each reported in the PolygonReport the readers turn into counted warnings.
-PolygonReport FinishPolygon(Surface* surface, double scene_epsilon) {
-  const double eps = scene_epsilon;
-  if (!(eps > 0) || !std::isfinite(eps))
-    throw std::invalid_argument("FinishPolygon: scene_epsilon must be positive and finite");
-  PolygonReport report;
-  const std::string& source = surface->source;
-
-  for (const Vec3& p : surface->polygon) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, ": non-finite vertex coordinate (%g %g %g)", p.x, p.y, p.z);
-      throw InputError(source + buf);
-    }
-  }
-
-  // Merge consecutive duplicates (cyclically).
-  std::vector<Vec3> poly;
-  poly.reserve(surface->polygon.size());
-  for (const Vec3& p : surface->polygon) {
-    if (!poly.empty() && Length(p - poly.back()) <= eps) {
-      ++report.merged_duplicates;
-      continue;
-    }
-    poly.push_back(p);
-  }
-  while (poly.size() > 1 && Length(poly.back() - poly.front()) <= eps) {
-    poly.pop_back();
-    ++report.merged_duplicates;
-  }
-  if (poly.size() < 3) {
-    report.outcome = PolygonReport::Outcome::kTooFewVertices;
-    report.why = "fewer than 3 distinct vertices (" + std::to_string(poly.size()) + ")";
-    return report;
-  }
-
-  const Vec3 newell = NewellNormal(poly);
-  const double area = 0.5 * Length(newell);
-  const double diameter = Diameter(poly);
-  if (!(area > 0) || 2 * area / diameter <= eps) {
-    report.outcome = PolygonReport::Outcome::kZeroArea;
-    char buf[128];
-    std::snprintf(buf, sizeof buf, "zero-area polygon (area %.3g m², width %.3g m)", area,
-                  area > 0 ? 2 * area / diameter : 0.0);
-    report.why = buf;
-    return report;
-  }
-  const Vec3 n = newell / (2 * area);
-
-  // Planarity.
-  const Vec3 centroid = PolygonCentroidOfVertices(poly);
-  double deviation = 0;
-  for (const Vec3& p : poly) deviation = std::max(deviation, std::abs(Dot(p - centroid, n)));
-  report.deviation = deviation;
-  if (deviation > kPlanarityErrorTolerance * diameter + eps)
-    throw InputError(source + ": non-planar polygon (deviation " + Metres(deviation) +
-                     " over a diameter of " + Metres(diameter) + ")");
-  if (deviation > kPlanarityKeepTolerance * diameter + eps) {
-    for (Vec3& p : poly) p -= Dot(p - centroid, n) * n;
-    report.flattened = true;
-  }
-
-  // 2D frame: u × v = n, so counter-clockwise in (u, v) is counter-clockwise seen from n.
-  Vec3 u, v;
-  PlaneFrame(n, &u, &v);
-  const size_t count = poly.size();
-  std::vector<Vec2> p2(count);
-  for (size_t i = 0; i < count; ++i)
-    p2[i] = Vec2(Dot(poly[i] - poly[0], u), Dot(poly[i] - poly[0], v));
-
-  // Convexity: every turn left or straight (within ε of the chord), total turning 2π.
-  bool any_reflex = false, any_straight = false;
-  double turning = 0;
-  for (size_t i = 0; i < count; ++i) {
-    const Vec2& prev = p2[(i + count - 1) % count];
-    const Vec2& next = p2[(i + 1) % count];
-    const Vec2 e1 = p2[i] - prev, e2 = next - p2[i];
-    const double c = Cross2(e1, e2);
-    const double chord = glm::length(next - prev);
-    if (chord <= eps || c < -eps * chord)
-      any_reflex = true;
-    else if (c <= eps * chord)
-      any_straight = true;
-    turning += std::atan2(c, glm::dot(e1, e2));
-  }
-  const bool convex = !any_reflex && std::abs(turning - 2 * M_PI) < 1e-6;
-
+std::vector<std::array<uint32_t, 3>> TriangulateOutline(const std::vector<Vec2>& outline,
+                                                        const std::string& source) {
+  std::vector<Point2> pts(outline.size());
+  for (size_t i = 0; i < outline.size(); ++i) pts[i] = Point2(outline[i].x, outline[i].y);
+  Cdt cdt;
+  InsertOutline(&cdt, pts, source);
+  MarkDomains(cdt);
   std::vector<std::array<uint32_t, 3>> triangles;
-  if (convex && !any_straight) {
-    for (uint32_t i = 1; i + 1 < count; ++i) triangles.push_back({0, i, i + 1});
-  } else {
-    std::vector<Point2> pts(count);
-    for (size_t i = 0; i < count; ++i) pts[i] = Point2(p2[i].x, p2[i].y);
-    Cdt cdt;
-    InsertOutline(&cdt, pts, source);
-    MarkDomains(cdt);
-    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-      if (!f->info().InDomain()) continue;
-      triangles.push_back(
-          {f->vertex(0)->info().index, f->vertex(1)->info().index, f->vertex(2)->info().index});
-    }
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (!f->info().InDomain()) continue;
+    triangles.push_back(
+        {f->vertex(0)->info().index, f->vertex(1)->info().index, f->vertex(2)->info().index});
   }
-
-  // A simple outline is tiled exactly by its triangles; anything else overlaps itself.
-  double tiled = 0;
-  for (const auto& t : triangles) tiled += 0.5 * Cross2(p2[t[1]] - p2[t[0]], p2[t[2]] - p2[t[0]]);
-  if (std::abs(tiled - area) > 1e-9 * area + eps * diameter)
-    throw InputError(source + ": self-intersecting polygon (triangulated area " +
-                     std::to_string(tiled) + " m² differs from its area " + std::to_string(area) +
-                     " m²)");
-
-  surface->polygon = std::move(poly);
-  surface->normal = n;
-  surface->area = area;
-  surface->convex = convex;
-  surface->triangles = std::move(triangles);
-  return report;
+  return triangles;
 }
 
-bool FinishSurface(Surface* surface, double scene_epsilon, std::string* why) {
-  PolygonReport report = FinishPolygon(surface, scene_epsilon);
-  if (report.outcome == PolygonReport::Outcome::kKept) return true;
-  if (why) *why = report.why;
-  return false;
-}
+}  // namespace polygon_internal
 
 void MeshPolygonCDT(const std::vector<Vec3>& polygon, const Vec3& normal, double max_edge,
                     std::vector<Vec3>* points, std::vector<std::array<uint32_t, 3>>* triangles) {

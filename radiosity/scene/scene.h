@@ -95,7 +95,7 @@ void ForEachConvexPiece(const Scene& scene, F&& f) {
 /// Computes normal, area, convexity and triangulation of a freshly read polygon.
 /// Returns false (and leaves *why filled) when the polygon must be dropped:
 /// fewer than 3 distinct vertices or zero area. Throws InputError for NaN/inf.
-/// Implemented in polygon.cpp (CGAL for concave polygons).
+/// Implemented in polygon_finish.cpp (concave polygons: CGAL, in polygon.cpp).
 bool FinishSurface(Surface* surface, double scene_epsilon, std::string* why);
 
 }  // namespace beamrad

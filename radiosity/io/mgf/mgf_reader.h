@@ -1,5 +1,6 @@
 // radiosity/io/mgf/mgf_reader.h — MGF (Materials and Geometry Format) scenes; see
-// mgf_reader.cpp for what is read and how it maps to beamrad's units.
+// mgf_reader.cpp (and the files of io/mgf/ its comment names) for what is read
+// and how it maps to beamrad's units.
 #pragma once
 
 #include <cstddef>

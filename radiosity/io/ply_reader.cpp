@@ -161,38 +161,94 @@ class QuietOpenMesh {
   bool err_, log_, out_;
 };
 
-void ReadWithOpenMesh(const std::string& path, const char* format, const LoadOptions& options,
-                      Scene* scene, LoadWarnings* warnings) {
+/// The file's vertices, faces and colours: our pre-pass, then OpenMesh's
+/// reader (but for ASCII OFF, which ReadAsciiOff has read), checked against
+/// the counts the header declares.
+void ReadIntoImporter(const std::string& path, const char* format, CollectingImporter* importer) {
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw InputError(path, 0, "cannot open " + std::string(format) + " file");
   }
-  CollectingImporter importer;
   const bool ply = std::string(format) == "PLY";
   bool ascii_off = false;  // read by ReadAsciiOff, not by OpenMesh
   if (ply)
     PrecheckPly(path);
-  else if (!(ascii_off = ReadAsciiOff(path, &importer)))
+  else if (!(ascii_off = ReadAsciiOff(path, importer)))
     CheckBinaryOff(path);
   OM::IO::Options opt = OM::IO::Options::VertexColor | OM::IO::Options::FaceColor;
   QuietOpenMesh quiet;
-  if (!ascii_off && !OM::IO::IOManager().read(path, importer, opt))
+  if (!ascii_off && !OM::IO::IOManager().read(path, *importer, opt))
     throw InputError(path, 0,
                      std::string("OpenMesh could not read this ") + format +
                          " file (malformed, truncated or not " + format + ")");
   long declared_vertices, declared_faces;
   if (!ascii_off && DeclaredCounts(path, ply, &declared_vertices, &declared_faces) &&
-      (size_t(declared_vertices) != importer.points.size() ||
-       size_t(declared_faces) != importer.faces.size()))
+      (size_t(declared_vertices) != importer->points.size() ||
+       size_t(declared_faces) != importer->faces.size()))
     throw InputError(path, 0,
                      "truncated or malformed " + std::string(format) +
                          " file: its header declares " + std::to_string(declared_vertices) +
                          " vertices and " + std::to_string(declared_faces) + " faces, " +
-                         std::to_string(importer.points.size()) + " and " +
-                         std::to_string(importer.faces.size()) + " could be read");
-  if (!importer.error.empty()) throw InputError(path, 0, importer.error);
+                         std::to_string(importer->points.size()) + " and " +
+                         std::to_string(importer->faces.size()) + " could be read");
+  if (!importer->error.empty()) throw InputError(path, 0, importer->error);
+}
 
-  std::map<std::tuple<int, int, int, int>, uint32_t> material_of;  // (r, g, b or -1, rule)
+/// Face f's own colour, else the rounded mean of its vertex colours when every
+/// vertex has one, else none.
+std::optional<Colour8> FaceColour(const CollectingImporter& importer, size_t f) {
+  std::optional<Colour8> colour = importer.face_colours[f];
+  if (!colour) {
+    int sum[3] = {0, 0, 0}, count = 0;
+    for (int vi : importer.faces[f]) {
+      if (!importer.vertex_colours[vi]) continue;
+      for (int c = 0; c < 3; ++c) sum[c] += (*importer.vertex_colours[vi])[c];
+      ++count;
+    }
+    if (count == int(importer.faces[f].size()) && count > 0)
+      colour = Colour8{uint8_t((sum[0] + count / 2) / count), uint8_t((sum[1] + count / 2) / count),
+                       uint8_t((sum[2] + count / 2) / count)};
+  }
+  return colour;
+}
+
+/// (r, g, b or -1, --emit rule or -1) → Scene::materials index.
+using MaterialIndex = std::map<std::tuple<int, int, int, int>, uint32_t>;
+
+/// The material of a colour (none: default grey) and an --emit rule (-1:
+/// none), added to the scene on first use.
+uint32_t MaterialOf(const std::optional<Colour8>& colour, int rule, const LoadOptions& options,
+                    Scene* scene, MaterialIndex* material_of) {
+  auto key = colour ? std::make_tuple(int((*colour)[0]), int((*colour)[1]), int((*colour)[2]), rule)
+                    : std::make_tuple(-1, -1, -1, rule);
+  auto it = material_of->find(key);
+  if (it == material_of->end()) {
+    Material m;
+    char name[64];
+    if (colour) {
+      std::snprintf(name, sizeof name, "#%02x%02x%02x", (*colour)[0], (*colour)[1], (*colour)[2]);
+      m.reflectance = Vec3((*colour)[0], (*colour)[1], (*colour)[2]) / 255.0;
+    } else {
+      std::snprintf(name, sizeof name, "default");
+      m.reflectance = Vec3(0.5);
+    }
+    m.name = name;
+    if (rule >= 0) {
+      m.emission = options.emitters[rule].emission;
+      m.name += " emit '" + options.emitters[rule].text + "'";
+    }
+    it = material_of->emplace(key, uint32_t(scene->materials.size())).first;
+    scene->materials.push_back(m);
+  }
+  return it->second;
+}
+
+void ReadWithOpenMesh(const std::string& path, const char* format, const LoadOptions& options,
+                      Scene* scene, LoadWarnings* warnings) {
+  CollectingImporter importer;
+  ReadIntoImporter(path, format, &importer);
+
+  MaterialIndex material_of;
   std::vector<int> rule_hits(options.emitters.size(), 0);
   for (size_t f = 0; f < importer.faces.size(); ++f) {
     Surface s;
@@ -200,19 +256,7 @@ void ReadWithOpenMesh(const std::string& path, const char* format, const LoadOpt
     for (int vi : importer.faces[f])
       s.polygon.push_back(ToSceneFrame(options, importer.points[vi]));
 
-    std::optional<Colour8> colour = importer.face_colours[f];
-    if (!colour) {
-      int sum[3] = {0, 0, 0}, count = 0;
-      for (int vi : importer.faces[f]) {
-        if (!importer.vertex_colours[vi]) continue;
-        for (int c = 0; c < 3; ++c) sum[c] += (*importer.vertex_colours[vi])[c];
-        ++count;
-      }
-      if (count == int(importer.faces[f].size()) && count > 0)
-        colour =
-            Colour8{uint8_t((sum[0] + count / 2) / count), uint8_t((sum[1] + count / 2) / count),
-                    uint8_t((sum[2] + count / 2) / count)};
-    }
+    const std::optional<Colour8> colour = FaceColour(importer, f);
     if (!colour)
       warnings->Add("gave {count} faces without a colour the default grey (reflectance 0.5)",
                     s.source);
@@ -226,30 +270,7 @@ void ReadWithOpenMesh(const std::string& path, const char* format, const LoadOpt
         break;
       }
     }
-
-    auto key = colour
-                   ? std::make_tuple(int((*colour)[0]), int((*colour)[1]), int((*colour)[2]), rule)
-                   : std::make_tuple(-1, -1, -1, rule);
-    auto it = material_of.find(key);
-    if (it == material_of.end()) {
-      Material m;
-      char name[64];
-      if (colour) {
-        std::snprintf(name, sizeof name, "#%02x%02x%02x", (*colour)[0], (*colour)[1], (*colour)[2]);
-        m.reflectance = Vec3((*colour)[0], (*colour)[1], (*colour)[2]) / 255.0;
-      } else {
-        std::snprintf(name, sizeof name, "default");
-        m.reflectance = Vec3(0.5);
-      }
-      m.name = name;
-      if (rule >= 0) {
-        m.emission = options.emitters[rule].emission;
-        m.name += " emit '" + options.emitters[rule].text + "'";
-      }
-      it = material_of.emplace(key, uint32_t(scene->materials.size())).first;
-      scene->materials.push_back(m);
-    }
-    s.material = it->second;
+    s.material = MaterialOf(colour, rule, options, scene, &material_of);
     scene->surfaces.push_back(std::move(s));
   }
   for (size_t r = 0; r < options.emitters.size(); ++r)

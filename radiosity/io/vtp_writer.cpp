@@ -97,9 +97,7 @@ vtkNew<vtkIntArray> MakeIntArray(const char* name, const std::vector<int32_t>& v
   return array;
 }
 
-vtkNew<vtkPolyData> BuildPolyData(const ExportMesh& mesh) {
-  vtkNew<vtkPolyData> poly;
-
+vtkNew<vtkPoints> MakePoints(const ExportMesh& mesh) {
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
   points->SetNumberOfPoints(static_cast<vtkIdType>(mesh.positions.size()));
@@ -107,8 +105,10 @@ vtkNew<vtkPolyData> BuildPolyData(const ExportMesh& mesh) {
     const Vec3& p = mesh.positions[i];
     points->SetPoint(static_cast<vtkIdType>(i), p.x, p.y, p.z);
   }
-  poly->SetPoints(points);
+  return points;
+}
 
+vtkNew<vtkCellArray> MakeCells(const ExportMesh& mesh) {
   vtkNew<vtkCellArray> polys;
   polys->AllocateExact(static_cast<vtkIdType>(mesh.cells.size()),
                        static_cast<vtkIdType>(4 * mesh.cells.size()));
@@ -118,9 +118,11 @@ vtkNew<vtkPolyData> BuildPolyData(const ExportMesh& mesh) {
     for (int k = 0; k < n; ++k) ids[k] = static_cast<vtkIdType>(mesh.cells[c][k]);
     polys->InsertNextCell(n, ids);
   }
-  poly->SetPolys(polys);
+  return polys;
+}
 
-  vtkPointData* point_data = poly->GetPointData();
+/// The per-point arrays, in the order of the file layout (vtp_writer.h).
+void AddPointArrays(const ExportMesh& mesh, vtkPointData* point_data) {
   if (!mesh.colors.empty()) {
     vtkNew<vtkUnsignedCharArray> colors;
     colors->SetName("Colors");
@@ -155,8 +157,9 @@ vtkNew<vtkPolyData> BuildPolyData(const ExportMesh& mesh) {
   add_scalar("illuminance_lux_shot", mesh.illuminance_lux_shot);
   if (!mesh.unshot_irradiance.empty())
     point_data->AddArray(MakeVec3Array("unshot_irradiance", mesh.unshot_irradiance));
+}
 
-  vtkCellData* cell_data = poly->GetCellData();
+void AddCellArrays(const ExportMesh& mesh, vtkCellData* cell_data) {
   if (!mesh.cell_surface_id.empty()) {
     cell_data->AddArray(MakeIntArray("surface_id", mesh.cell_surface_id));
   }
@@ -166,7 +169,10 @@ vtkNew<vtkPolyData> BuildPolyData(const ExportMesh& mesh) {
   if (!mesh.cell_reflectance.empty()) {
     cell_data->AddArray(MakeVec3Array("reflectance", mesh.cell_reflectance));
   }
+}
 
+/// ExportMesh::field_data as one-string arrays, then the name tables.
+vtkNew<vtkFieldData> MakeFieldData(const ExportMesh& mesh) {
   vtkNew<vtkFieldData> field_data;
   for (const auto& [key, value] : mesh.field_data) {
     vtkNew<vtkStringArray> entry;
@@ -185,7 +191,16 @@ vtkNew<vtkPolyData> BuildPolyData(const ExportMesh& mesh) {
     for (const std::string& n : names) table->InsertNextValue(n);
     field_data->AddArray(table);
   }
-  poly->SetFieldData(field_data);
+  return field_data;
+}
+
+vtkNew<vtkPolyData> BuildPolyData(const ExportMesh& mesh) {
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(MakePoints(mesh));
+  poly->SetPolys(MakeCells(mesh));
+  AddPointArrays(mesh, poly->GetPointData());
+  AddCellArrays(mesh, poly->GetCellData());
+  poly->SetFieldData(MakeFieldData(mesh));
   return poly;
 }
 

@@ -89,22 +89,24 @@ class Lines {
   std::vector<std::string> lines_;
 };
 
-}  // namespace
+/// What the fixed lines declare, as the rest of the file needs it.
+struct LdtHeader {
+  long isym = 0, mc = 0, ng = 0;
+  double conversion = 1, flux = 0;
+  double area_length = 0, area_width = 0, area_height = 0;  ///< metres
+  size_t direct_ratios = 0;  ///< line of the first of the 10 direct ratios
+};
 
-Photometry ReadEulumdat(const std::string& path) {
-  Lines in(path, photometry_internal::ReadTextLines(path, "EULUMDAT photometric file"));
-  Photometry p;
-  p.file = path;
-  p.format = "EULUMDAT";
-  p.type = PhotometricType::kC;
+/// Lines 2–7: Ityp, Isym, Mc, Dc, Ng, Dg.
+void ReadCounts(const Lines& in, const std::string& path, LdtHeader* h) {
   const long ityp = in.Int(2, "the type indicator Ityp");
   if (ityp < 0 || ityp > 3)
     throw InputError(path, 2, "type indicator Ityp " + std::to_string(ityp) + " (must be 0 to 3)");
-  const long isym = in.Int(3, "the symmetry indicator Isym");
+  const long isym = h->isym = in.Int(3, "the symmetry indicator Isym");
   if (isym < 0 || isym > 4)
     throw InputError(path, 3,
                      "symmetry indicator Isym " + std::to_string(isym) + " (must be 0 to 4)");
-  const long mc = in.Int(4, "the number of C-planes Mc");
+  const long mc = h->mc = in.Int(4, "the number of C-planes Mc");
   if (mc < 1 || mc > 100000)
     throw InputError(path, 4, std::to_string(mc) + " C-planes (must be 1 to 100000)");
   if ((isym == 2 || isym == 3) && mc % 2 != 0)
@@ -114,7 +116,7 @@ Photometry ReadEulumdat(const std::string& path) {
   if (isym == 4 && mc % 4 != 0)
     throw InputError(path, 4, std::to_string(mc) + " C-planes: Isym 4 needs a multiple of 4");
   in.Number(5, "the C-plane spacing Dc");
-  const long ng = in.Int(6, "the number of intensities per plane Ng");
+  const long ng = h->ng = in.Int(6, "the number of intensities per plane Ng");
   if (ng < 2 || ng > 100000)
     throw InputError(path, 6, std::to_string(ng) + " intensities per plane (must be 2 to 100000)");
   if (mc * ng > 10'000'000)
@@ -122,68 +124,73 @@ Photometry ReadEulumdat(const std::string& path) {
         path, 6,
         std::to_string(mc) + " × " + std::to_string(ng) + " intensities (more than 10 million)");
   in.Number(7, "the intensity spacing Dg");
-  p.name = in.Text(9, "the luminaire name");
-  const double area_length = in.NonNegative(16, "luminous-area length") / 1000.0;
-  const double area_width = in.NonNegative(17, "luminous-area width") / 1000.0;
+}
+
+/// Lines 9 and 16–25: the name, the luminous area, LORL, the conversion factor.
+void ReadLuminaire(const Lines& in, const std::string& path, LdtHeader* h, Photometry* p) {
+  p->name = in.Text(9, "the luminaire name");
+  h->area_length = in.NonNegative(16, "luminous-area length") / 1000.0;
+  h->area_width = in.NonNegative(17, "luminous-area width") / 1000.0;
   double area_height = 0;
   for (size_t n = 18; n <= 21; ++n)
     area_height = std::max(area_height, in.NonNegative(n, "luminous-area height") / 1000.0);
+  h->area_height = area_height;
   in.NonNegative(22, "downward flux fraction");
   const double lorl = in.NonNegative(23, "light output ratio LORL");
-  p.stated_lor = lorl / 100.0;
-  const double conversion = in.Number(24, "the intensity conversion factor");
+  p->stated_lor = lorl / 100.0;
+  const double conversion = h->conversion = in.Number(24, "the intensity conversion factor");
   if (!(conversion > 0))
     throw InputError(path, 24,
                      "intensity conversion factor " + Format(conversion) + " (must be > 0)");
   in.Number(25, "the measurement tilt");
+}
+
+/// Line 26 and the lamp-set blocks after it, then the 10 direct ratios.
+void ReadLampSets(const Lines& in, const std::string& path, LdtHeader* h, Photometry* p) {
   const long sets = in.Int(26, "the number of lamp sets");
   if (sets < 1 || sets > 1000)
     throw InputError(path, 26, std::to_string(sets) + " lamp sets (must be 1 to 1000)");
   const size_t base = 26;
   const long lamps = in.Int(base + 1, "the number of lamps");
   if (lamps == 0) throw InputError(path, int(base + 1), "0 lamps in the first lamp set");
-  const double flux = in.NonNegative(base + 2 * size_t(sets) + 1, "total lamp flux");
+  const double flux = h->flux = in.NonNegative(base + 2 * size_t(sets) + 1, "total lamp flux");
   if (!(flux > 0)) throw InputError(path, int(base + 2 * sets + 1), "total lamp flux must be > 0");
-  p.input_watts = 0;
+  p->input_watts = 0;
   for (long s = 0; s < sets; ++s) {
     in.Int(base + 1 + size_t(s), "the number of lamps");
     in.NonNegative(base + 2 * size_t(sets) + 1 + size_t(s), "total lamp flux");
     in.NonNegative(base + 5 * size_t(sets) + 1 + size_t(s), "lamp watts");
   }
-  p.input_watts = in.NonNegative(base + 5 * size_t(sets) + 1, "lamp watts");
-  p.lamps = int(std::labs(lamps));
-  p.lamp_lumens = lamps > 0 ? flux : 0.0;  // negative count: absolute photometry
-  const size_t direct_ratios = base + 6 * size_t(sets) + 1;
-  for (size_t k = 0; k < 10; ++k) in.Number(direct_ratios + k, "direct ratio");
+  p->input_watts = in.NonNegative(base + 5 * size_t(sets) + 1, "lamp watts");
+  p->lamps = int(std::labs(lamps));
+  p->lamp_lumens = lamps > 0 ? flux : 0.0;  // negative count: absolute photometry
+  h->direct_ratios = base + 6 * size_t(sets) + 1;
+  for (size_t k = 0; k < 10; ++k) in.Number(h->direct_ratios + k, "direct ratio");
+}
 
-  // Angles and intensities: one number a line, read as a stream of numbers.
-  std::vector<std::string>& raw = in.Raw();
-  for (size_t k = direct_ratios + 9; k < raw.size(); ++k)
-    for (char& c : raw[k])
-      if (c == ',') c = '.';
-  NumberStream num(path, raw, direct_ratios + 9);
-  std::vector<double> c_angles, g_angles;
-  for (long k = 0; k < mc; ++k) {
-    const double c = num.Next("C-angle " + std::to_string(k + 1) + " of " + std::to_string(mc));
-    if (c < 0 || c >= 360)
-      throw InputError(path, num.Line(), "C-angle " + Format(c) + " outside [0, 360)");
-    if (!c_angles.empty() && !(c > c_angles.back()))
+/// `count` ascending angles in [0, max) (or [0, max] where `max_included`),
+/// named `what` ("C-angle") in the errors.
+std::vector<double> ReadAngles(NumberStream* num, const std::string& path, long count,
+                               const std::string& what, double max, bool max_included) {
+  std::vector<double> angles;
+  for (long k = 0; k < count; ++k) {
+    const double a = num->Next(what + " " + std::to_string(k + 1) + " of " + std::to_string(count));
+    if (a < 0 || (max_included ? a > max : a >= max))
       throw InputError(
-          path, num.Line(),
-          "C-angles not ascending (" + Format(c) + " after " + Format(c_angles.back()) + ")");
-    c_angles.push_back(c);
-  }
-  for (long k = 0; k < ng; ++k) {
-    const double g = num.Next("γ-angle " + std::to_string(k + 1) + " of " + std::to_string(ng));
-    if (g < 0 || g > 180)
-      throw InputError(path, num.Line(), "γ-angle " + Format(g) + " outside [0, 180]");
-    if (!g_angles.empty() && !(g > g_angles.back()))
+          path, num->Line(),
+          what + " " + Format(a) + " outside [0, " + Format(max) + (max_included ? "]" : ")"));
+    if (!angles.empty() && !(a > angles.back()))
       throw InputError(
-          path, num.Line(),
-          "γ-angles not ascending (" + Format(g) + " after " + Format(g_angles.back()) + ")");
-    g_angles.push_back(g);
+          path, num->Line(),
+          what + "s not ascending (" + Format(a) + " after " + Format(angles.back()) + ")");
+    angles.push_back(a);
   }
-  const int angles_line = num.Line();
+  return angles;
+}
+
+/// The C-planes the file gives for Isym (photometry.h: horizontal angles).
+std::vector<double> GivenPlanes(const std::string& path, long isym, long mc,
+                                const std::vector<double>& c_angles) {
   size_t first = 0, count = size_t(mc);
   if (isym == 1) count = 1;
   if (isym == 2) count = size_t(mc / 2 + 1);
@@ -191,55 +198,95 @@ Photometry ReadEulumdat(const std::string& path) {
   if (isym == 4) count = size_t(mc / 4 + 1);
   if (isym == 3 && mc % 4 != 0)
     throw InputError(path, 4, std::to_string(mc) + " C-planes: Isym 3 needs a multiple of 4");
-  p.horizontal.clear();
+  std::vector<double> horizontal;
   for (size_t k = 0; k < count; ++k) {
     const size_t index = first + k;
     if (index >= c_angles.size())
       throw InputError(
           path, 4,
           "Isym " + std::to_string(isym) + " needs more C-planes than " + std::to_string(mc));
-    p.horizontal.push_back(isym == 1 ? 0.0 : c_angles[index]);
+    horizontal.push_back(isym == 1 ? 0.0 : c_angles[index]);
   }
-  p.vertical = g_angles;
-  const double factor = conversion * flux / 1000.0;
+  return horizontal;
+}
+
+/// Ng intensities per given plane, in candela; then nothing may follow.
+void ReadIntensities(NumberStream* num, const std::string& path, const LdtHeader& h,
+                     Photometry* p) {
+  const long isym = h.isym, ng = h.ng;
+  const size_t count = p->horizontal.size();
+  const double factor = h.conversion * h.flux / 1000.0;
   for (size_t k = 0; k < count; ++k)
     for (long g = 0; g < ng; ++g) {
       const double v =
-          num.Next("intensity " + std::to_string(g + 1) + " of " + std::to_string(ng) +
-                   " of C-plane " + Format(p.horizontal[k]) + " (" + std::to_string(count) +
-                   " planes expected for Isym " + std::to_string(isym) + ")");
-      if (v < 0) throw InputError(path, num.Line(), "negative intensity " + Format(v));
+          num->Next("intensity " + std::to_string(g + 1) + " of " + std::to_string(ng) +
+                    " of C-plane " + Format(p->horizontal[k]) + " (" + std::to_string(count) +
+                    " planes expected for Isym " + std::to_string(isym) + ")");
+      if (v < 0) throw InputError(path, num->Line(), "negative intensity " + Format(v));
       if (!std::isfinite(v * factor))
-        throw InputError(path, num.Line(),
+        throw InputError(path, num->Line(),
                          "intensity " + Format(v) + " × the factors " + Format(factor) +
                              " is not a finite number");
-      p.candela.push_back(v * factor);
+      p->candela.push_back(v * factor);
     }
-  if (!num.AtEnd()) {
-    num.Next("trailing data");
-    throw InputError(path, num.Line(),
-                     "numbers after the intensities: Mc " + std::to_string(mc) + ", Ng " +
+  if (!num->AtEnd()) {
+    num->Next("trailing data");
+    throw InputError(path, num->Line(),
+                     "numbers after the intensities: Mc " + std::to_string(h.mc) + ", Ng " +
                          std::to_string(ng) + ", Isym " + std::to_string(isym) +
                          " do not match the data");
   }
-  // Symmetry by Isym, checked against the planes given.
-  const double lo = p.horizontal.front(), hi = p.horizontal.back();
+}
+
+/// Symmetry by Isym, checked against the planes given, then expanded.
+void ApplySymmetry(const std::string& path, long isym, int angles_line, Photometry* p) {
+  const double lo = p->horizontal.front(), hi = p->horizontal.back();
   const bool ok = (isym == 0 && lo == 0) || isym == 1 || (isym == 2 && lo == 0 && hi == 180) ||
                   (isym == 3 && lo == 90 && hi == 270) || (isym == 4 && lo == 0 && hi == 90);
   if (!ok)
     throw InputError(path, angles_line,
                      "the C-angles do not fit Isym " + std::to_string(isym) + " (planes from " +
                          Format(lo) + " to " + Format(hi) + ")");
-  photometry_internal::ExpandSymmetry(&p, path + ":" + std::to_string(angles_line));
+  photometry_internal::ExpandSymmetry(p, path + ":" + std::to_string(angles_line));
+}
 
-  if (area_length == 0 && area_width == 0) {
-    p.opening = {LuminousOpening::Shape::kPoint, 0, 0, area_height};
-    if (area_height > 0) p.opening.shape = LuminousOpening::Shape::kRectangle;
-  } else if (area_width == 0) {
-    p.opening = {LuminousOpening::Shape::kDisc, area_length, area_length, area_height};
-  } else {
-    p.opening = {LuminousOpening::Shape::kRectangle, area_length, area_width, area_height};
+LuminousOpening Opening(const LdtHeader& h) {
+  if (h.area_length == 0 && h.area_width == 0) {
+    LuminousOpening o{LuminousOpening::Shape::kPoint, 0, 0, h.area_height};
+    if (h.area_height > 0) o.shape = LuminousOpening::Shape::kRectangle;
+    return o;
   }
+  if (h.area_width == 0)
+    return {LuminousOpening::Shape::kDisc, h.area_length, h.area_length, h.area_height};
+  return {LuminousOpening::Shape::kRectangle, h.area_length, h.area_width, h.area_height};
+}
+
+}  // namespace
+
+Photometry ReadEulumdat(const std::string& path) {
+  Lines in(path, photometry_internal::ReadTextLines(path, "EULUMDAT photometric file"));
+  Photometry p;
+  p.file = path;
+  p.format = "EULUMDAT";
+  p.type = PhotometricType::kC;
+  LdtHeader h;
+  ReadCounts(in, path, &h);
+  ReadLuminaire(in, path, &h, &p);
+  ReadLampSets(in, path, &h, &p);
+
+  // Angles and intensities: one number a line, read as a stream of numbers.
+  std::vector<std::string>& raw = in.Raw();
+  for (size_t k = h.direct_ratios + 9; k < raw.size(); ++k)
+    for (char& c : raw[k])
+      if (c == ',') c = '.';
+  NumberStream num(path, raw, h.direct_ratios + 9);
+  const std::vector<double> c_angles = ReadAngles(&num, path, h.mc, "C-angle", 360, false);
+  p.vertical = ReadAngles(&num, path, h.ng, "γ-angle", 180, true);
+  const int angles_line = num.Line();
+  p.horizontal = GivenPlanes(path, h.isym, h.mc, c_angles);
+  ReadIntensities(&num, path, h, &p);
+  ApplySymmetry(path, h.isym, angles_line, &p);
+  p.opening = Opening(h);
   photometry_internal::CheckFlux(p);
   return p;
 }

@@ -88,25 +88,25 @@ void ReadTilt(NumberStream& in, const std::string& file, TiltTable* tilt) {
   }
 }
 
-}  // namespace
-
-Photometry ReadIes(const std::string& path) {
-  const std::vector<std::string> lines =
-      photometry_internal::ReadTextLines(path, "IES photometric file");
-  Photometry p;
-  p.file = path;
-  size_t i = 0;
+/// The lines before TILT=: the version line and the keywords.
+struct IesKeywords {
   std::string version = "LM-63-1986";
-  bool old_format = true;  // 1986 and 1991: the ballast-lamp factor is a factor
+  bool old_format = true;  ///< 1986 and 1991: the ballast-lamp factor is a factor
+  std::string name;        ///< [LUMINAIRE], else [LUMCAT]
+  size_t tilt_line = 0;    ///< index of the TILT= line
+};
+
+IesKeywords ReadKeywords(const std::vector<std::string>& lines, const std::string& path) {
+  IesKeywords k;
+  size_t i = 0;
   if (!lines.empty()) {
     const std::string first = Trim(lines[0]);
     if (StartsWith(first, "IESNA") || StartsWith(first, "IES:LM-63")) {
-      version = first;
-      old_format = first == "IESNA91";
+      k.version = first;
+      k.old_format = first == "IESNA91";
       i = 1;
     }
   }
-  p.format = "IES " + version;
   std::string luminaire, lumcat;
   size_t tilt_line = lines.size();
   for (; i < lines.size(); ++i) {
@@ -121,12 +121,18 @@ Photometry ReadIes(const std::string& path) {
   if (tilt_line == lines.size())
     throw InputError(path, int(std::max<size_t>(lines.size(), 1)),
                      "no TILT= line (not an IES LM-63 photometric file?)");
-  p.name = !luminaire.empty() ? luminaire : lumcat;
+  k.name = !luminaire.empty() ? luminaire : lumcat;
+  k.tilt_line = tilt_line;
+  return k;
+}
+
+/// TILT=NONE, TILT=INCLUDE (the table follows in `in`) or TILT=<file>.
+void ReadTiltSpec(const std::vector<std::string>& lines, const std::string& path, size_t tilt_line,
+                  NumberStream& in, TiltTable* tilt) {
   const std::string tilt_text = Trim(lines[tilt_line]);
   const std::string tilt_spec = Trim(tilt_text.substr(tilt_text.find('=') + 1));
-  NumberStream in(path, lines, tilt_line + 1);
   if (tilt_spec == "INCLUDE") {
-    ReadTilt(in, path, &p.tilt);
+    ReadTilt(in, path, tilt);
   } else if (tilt_spec != "NONE") {
     if (tilt_spec.empty())
       throw InputError(path, int(tilt_line) + 1, "TILT= names no file (NONE, INCLUDE or a file)");
@@ -139,23 +145,37 @@ Photometry ReadIes(const std::string& path) {
       throw InputError(path, int(tilt_line) + 1, std::string("TILT file: ") + e.what());
     }
     NumberStream tin(tilt_path, tilt_lines, 0);
-    ReadTilt(tin, tilt_path, &p.tilt);
+    ReadTilt(tin, tilt_path, tilt);
   }
+}
 
-  const long lamps = in.NextInt("the number of lamps");
+/// The numbers after the tilt that the table needs.
+struct IesCounts {
+  long lamps = 0;
+  double lumens_per_lamp = 0;
+  long nv = 0, nh = 0;
+  double w = 0, l = 0, h = 0;  ///< luminous width, length, height, metres
+};
+
+/// The first line of numbers: lamps, lumens per lamp, the candela
+/// multiplier, the angle counts, the photometric and units types and the
+/// luminous dimensions.
+IesCounts ReadLampLine(NumberStream& in, const std::string& path, Photometry* p) {
+  IesCounts c;
+  const long lamps = c.lamps = in.NextInt("the number of lamps");
   if (lamps < 1) throw InputError(path, in.Line(), std::to_string(lamps) + " lamps (must be ≥ 1)");
-  const double lumens_per_lamp = in.Next("lumens per lamp");
+  const double lumens_per_lamp = c.lumens_per_lamp = in.Next("lumens per lamp");
   if (!(lumens_per_lamp > 0) && lumens_per_lamp != -1)
     throw InputError(path, in.Line(),
                      "lumens per lamp " + Format(lumens_per_lamp) +
                          " (must be > 0, or -1 for absolute photometry)");
-  p.multiplier = in.Next("the candela multiplier");
-  if (!(p.multiplier > 0))
+  p->multiplier = in.Next("the candela multiplier");
+  if (!(p->multiplier > 0))
     throw InputError(path, in.Line(),
-                     "candela multiplier " + Format(p.multiplier) + " (must be > 0)");
-  const long nv = in.NextInt("the number of vertical angles");
+                     "candela multiplier " + Format(p->multiplier) + " (must be > 0)");
+  const long nv = c.nv = in.NextInt("the number of vertical angles");
   const int nv_line = in.Line();
-  const long nh = in.NextInt("the number of horizontal angles");
+  const long nh = c.nh = in.NextInt("the number of horizontal angles");
   const int nh_line = in.Line();
   if (nv < 2 || nv > 100000)
     throw InputError(path, nv_line, std::to_string(nv) + " vertical angles (must be 2 to 100000)");
@@ -172,63 +192,71 @@ Photometry ReadIes(const std::string& path) {
   if (type != 1 && type != 2)
     throw InputError(path, in.Line(),
                      "unknown photometric type " + std::to_string(type) + " (1 = C, 2 = B, 3 = A)");
-  p.type = type == 1 ? PhotometricType::kC : PhotometricType::kB;
+  p->type = type == 1 ? PhotometricType::kC : PhotometricType::kB;
   const long units = in.NextInt("the units type");
   if (units != 1 && units != 2)
     throw InputError(path, in.Line(),
                      "unknown units type " + std::to_string(units) + " (1 = feet, 2 = metres)");
   const double to_m = units == 1 ? 0.3048 : 1.0;
-  const double w = in.Next("the luminous width") * to_m;
-  const double l = in.Next("the luminous length") * to_m;
-  const double h = in.Next("the luminous height") * to_m;
-  p.ballast_factor = in.Next("the ballast factor");
-  if (!(p.ballast_factor > 0))
+  c.w = in.Next("the luminous width") * to_m;
+  c.l = in.Next("the luminous length") * to_m;
+  c.h = in.Next("the luminous height") * to_m;
+  return c;
+}
+
+/// The second line: ballast factor, ballast-lamp factor (a future-use field
+/// since 1995), input watts. Returns the ballast-lamp factor.
+double ReadBallastLine(NumberStream& in, const std::string& path, bool old_format, Photometry* p) {
+  p->ballast_factor = in.Next("the ballast factor");
+  if (!(p->ballast_factor > 0))
     throw InputError(path, in.Line(),
-                     "ballast factor " + Format(p.ballast_factor) + " (must be > 0)");
+                     "ballast factor " + Format(p->ballast_factor) + " (must be > 0)");
   const double ballast_lamp =
       in.Next(old_format ? "the ballast-lamp photometric factor" : "the future-use field");
   if (old_format && !(ballast_lamp > 0))
     throw InputError(path, in.Line(),
                      "ballast-lamp photometric factor " + Format(ballast_lamp) + " (must be > 0)");
-  p.input_watts = in.Next("the input watts");
-  if (p.input_watts < 0)
-    throw InputError(path, in.Line(), "negative input watts " + Format(p.input_watts));
+  p->input_watts = in.Next("the input watts");
+  if (p->input_watts < 0)
+    throw InputError(path, in.Line(), "negative input watts " + Format(p->input_watts));
+  return ballast_lamp;
+}
 
-  const bool type_c = p.type == PhotometricType::kC;
-  const auto read_angles = [&](long n, const char* what, double lo, double hi,
-                               std::vector<double>* out) {
-    for (long k = 0; k < n; ++k) {
-      const double a = in.Next(std::string(what) + " angle " + std::to_string(k + 1) + " of " +
-                               std::to_string(n));
-      if (a < lo || a > hi)
-        throw InputError(path, in.Line(),
-                         std::string(what) + " angle " + Format(a) + " outside [" + Format(lo) +
-                             ", " + Format(hi) + "]");
-      if (!out->empty() && !(a > out->back()))
-        throw InputError(path, in.Line(),
-                         std::string(what) + " angles not ascending (" + Format(a) + " after " +
-                             Format(out->back()) + ")");
-      out->push_back(a);
-    }
-  };
-  read_angles(nv, "vertical", type_c ? 0 : -90, type_c ? 180 : 90, &p.vertical);
-  read_angles(nh, "horizontal", type_c ? 0 : -90, type_c ? 360 : 90, &p.horizontal);
-  const int horizontal_line = in.Line();
-  const double factor = p.multiplier * p.ballast_factor * (old_format ? ballast_lamp : 1.0);
-  p.candela.reserve(
+/// n ascending angles in [lo, hi], named `what` ("vertical") in the errors.
+void ReadAngles(NumberStream& in, const std::string& path, long n, const char* what, double lo,
+                double hi, std::vector<double>* out) {
+  for (long k = 0; k < n; ++k) {
+    const double a =
+        in.Next(std::string(what) + " angle " + std::to_string(k + 1) + " of " + std::to_string(n));
+    if (a < lo || a > hi)
+      throw InputError(path, in.Line(),
+                       std::string(what) + " angle " + Format(a) + " outside [" + Format(lo) +
+                           ", " + Format(hi) + "]");
+    if (!out->empty() && !(a > out->back()))
+      throw InputError(path, in.Line(),
+                       std::string(what) + " angles not ascending (" + Format(a) + " after " +
+                           Format(out->back()) + ")");
+    out->push_back(a);
+  }
+}
+
+/// nv × nh candela values, times `factor`; then nothing may follow.
+void ReadCandela(NumberStream& in, const std::string& path, long nv, long nh, double factor,
+                 Photometry* p) {
+  p->candela.reserve(
       std::min<size_t>(size_t(nv * nh), 1u << 16));  // a lying count fails before it fills
   for (long hh = 0; hh < nh; ++hh)
     for (long vv = 0; vv < nv; ++vv) {
       const double cd =
           in.Next("candela value " + std::to_string(vv + 1) + " of " + std::to_string(nv) +
-                  " for horizontal angle " + Format(p.horizontal[size_t(hh)]) + " (" +
+                  " for horizontal angle " + Format(p->horizontal[size_t(hh)]) + " (" +
                   std::to_string(nv) + " × " + std::to_string(nh) + " expected)");
       if (cd < 0) throw InputError(path, in.Line(), "negative candela value " + Format(cd));
       if (!std::isfinite(cd * factor))
         throw InputError(path, in.Line(),
                          "candela value " + Format(cd) + " × the factors " + Format(factor) +
                              " is not a finite number");
-      p.candela.push_back(cd * factor);
+      p->candela.push_back(cd * factor);
     }
   if (!in.AtEnd()) {
     in.Next("trailing data");
@@ -237,18 +265,47 @@ Photometry ReadIes(const std::string& path) {
                          " vertical × " + std::to_string(nh) +
                          " horizontal) do not match the data");
   }
-  p.lamps = int(lamps);
-  p.lamp_lumens = lumens_per_lamp > 0 ? double(lamps) * lumens_per_lamp : 0.0;
+}
 
-  // Luminous opening (LM-63-2002 §"luminous dimensions").
+/// Luminous opening (LM-63-2002 §"luminous dimensions").
+LuminousOpening Opening(double w, double l, double h) {
+  LuminousOpening o;
   if (w == 0 && l == 0 && h == 0) {
-    p.opening.shape = LuminousOpening::Shape::kPoint;
+    o.shape = LuminousOpening::Shape::kPoint;
   } else if (w >= 0 && l >= 0 && h >= 0) {
-    p.opening = {LuminousOpening::Shape::kRectangle, l, w, h};
+    o = {LuminousOpening::Shape::kRectangle, l, w, h};
   } else {
     const double dw = std::fabs(w), dl = std::fabs(l);
-    p.opening = {LuminousOpening::Shape::kDisc, dl > 0 ? dl : dw, dw > 0 ? dw : dl, std::fabs(h)};
+    o = {LuminousOpening::Shape::kDisc, dl > 0 ? dl : dw, dw > 0 ? dw : dl, std::fabs(h)};
   }
+  return o;
+}
+
+}  // namespace
+
+Photometry ReadIes(const std::string& path) {
+  const std::vector<std::string> lines =
+      photometry_internal::ReadTextLines(path, "IES photometric file");
+  Photometry p;
+  p.file = path;
+  const IesKeywords keywords = ReadKeywords(lines, path);
+  p.format = "IES " + keywords.version;
+  p.name = keywords.name;
+  NumberStream in(path, lines, keywords.tilt_line + 1);
+  ReadTiltSpec(lines, path, keywords.tilt_line, in, &p.tilt);
+  const IesCounts c = ReadLampLine(in, path, &p);
+  const double ballast_lamp = ReadBallastLine(in, path, keywords.old_format, &p);
+
+  const bool type_c = p.type == PhotometricType::kC;
+  ReadAngles(in, path, c.nv, "vertical", type_c ? 0 : -90, type_c ? 180 : 90, &p.vertical);
+  ReadAngles(in, path, c.nh, "horizontal", type_c ? 0 : -90, type_c ? 360 : 90, &p.horizontal);
+  const int horizontal_line = in.Line();
+  const double factor =
+      p.multiplier * p.ballast_factor * (keywords.old_format ? ballast_lamp : 1.0);
+  ReadCandela(in, path, c.nv, c.nh, factor, &p);
+  p.lamps = int(c.lamps);
+  p.lamp_lumens = c.lumens_per_lamp > 0 ? double(c.lamps) * c.lumens_per_lamp : 0.0;
+  p.opening = Opening(c.w, c.l, c.h);
   photometry_internal::ExpandSymmetry(&p, path + ":" + std::to_string(horizontal_line));
   photometry_internal::CheckFlux(p);
   return p;

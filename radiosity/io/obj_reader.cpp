@@ -281,6 +281,78 @@ ObjScan ScanObj(const std::string& path, const std::string& text) {
   return scan;
 }
 
+/// The materials tinyobjloader read, with Kd and Ke as our pre-pass read them
+/// where the MTL gives them; returns the Scene::materials index of the first.
+uint32_t AddMaterials(const std::vector<tinyobj::material_t>& mats,
+                      const std::map<std::string, MtlValues>& mtl_values, Scene* scene) {
+  const uint32_t first_material = uint32_t(scene->materials.size());
+  for (const tinyobj::material_t& m : mats) {
+    Material mat;
+    mat.name = m.name;
+    auto it = mtl_values.find(m.name);
+    mat.reflectance = it != mtl_values.end() && it->second.has_kd
+                          ? it->second.kd
+                          : Vec3(m.diffuse[0], m.diffuse[1], m.diffuse[2]);
+    mat.emission = it != mtl_values.end() && it->second.has_ke
+                       ? it->second.ke
+                       : Vec3(m.emission[0], m.emission[1], m.emission[2]);
+    scene->materials.push_back(mat);
+  }
+  return first_material;
+}
+
+/// One Surface per face tinyobjloader read, in file order, named by its shape
+/// and sourced at its f statement's line; faces without a material get the
+/// default grey (made on first use, counted).
+void AddSurfaces(const std::string& path, const LoadOptions& options, const ObjScan& scan,
+                 const tinyobj::ObjReader& reader, uint32_t first_material, Scene* scene,
+                 LoadWarnings* warnings) {
+  const tinyobj::attrib_t& attrib = reader.GetAttrib();
+  const size_t materials = reader.GetMaterials().size();
+  int default_material = -1;
+  size_t face = 0;
+  for (const tinyobj::shape_t& shape : reader.GetShapes()) {
+    const tinyobj::mesh_t& mesh = shape.mesh;
+    size_t index = 0;
+    for (size_t f = 0; f < mesh.num_face_vertices.size(); ++f, ++face) {
+      if (face >= scan.face_lines.size())
+        throw InputError(path, 0, "tinyobjloader read more faces than the file's f statements");
+      Surface s;
+      s.name = shape.name;
+      s.source = path + ":" + std::to_string(scan.face_lines[face]);
+      const int n = mesh.num_face_vertices[f];
+      for (int k = 0; k < n; ++k, ++index) {
+        const int vi = mesh.indices[index].vertex_index;
+        if (vi < 0 || 3 * size_t(vi) + 2 >= attrib.vertices.size())
+          throw InputError(s.source + ": face vertex index out of range");
+        const Vec3 p(attrib.vertices[3 * vi], attrib.vertices[3 * vi + 1],
+                     attrib.vertices[3 * vi + 2]);
+        s.polygon.push_back(ToSceneFrame(options, p));
+      }
+      const int mid = f < mesh.material_ids.size() ? mesh.material_ids[f] : -1;
+      if (mid >= 0 && size_t(mid) < materials) {
+        s.material = first_material + uint32_t(mid);
+      } else {
+        if (default_material < 0) {
+          Material grey;
+          grey.name = "default";
+          grey.reflectance = Vec3(0.5);
+          default_material = int(scene->materials.size());
+          scene->materials.push_back(grey);
+        }
+        s.material = uint32_t(default_material);
+        warnings->Add("gave {count} faces without a material the default grey (reflectance 0.5)",
+                      s.source);
+      }
+      scene->surfaces.push_back(std::move(s));
+    }
+  }
+  if (face != scan.face_lines.size())
+    throw InputError(path, 0,
+                     "tinyobjloader read " + std::to_string(face) + " faces but the file has " +
+                         std::to_string(scan.face_lines.size()) + " f statements");
+}
+
 }  // namespace
 
 void ReadObj(const std::string& path, const LoadOptions& options, Scene* scene,
@@ -302,7 +374,6 @@ void ReadObj(const std::string& path, const LoadOptions& options, Scene* scene,
   if (!reader.ParseFromFile(path, config))
     throw InputError(path, 0, "tinyobjloader: " + reader.Error());
 
-  const tinyobj::attrib_t& attrib = reader.GetAttrib();
   const std::vector<tinyobj::material_t>& mats = reader.GetMaterials();
   std::map<std::string, int> by_name;
   for (size_t i = 0; i < mats.size(); ++i) by_name.emplace(mats[i].name, int(i));
@@ -310,63 +381,8 @@ void ReadObj(const std::string& path, const LoadOptions& options, Scene* scene,
     if (!by_name.count(name))
       throw InputError(path, line,
                        "unknown material '" + name + "' (not defined by any mtllib file)");
-
-  const uint32_t first_material = uint32_t(scene->materials.size());
-  for (const tinyobj::material_t& m : mats) {
-    Material mat;
-    mat.name = m.name;
-    auto it = mtl_values.find(m.name);
-    mat.reflectance = it != mtl_values.end() && it->second.has_kd
-                          ? it->second.kd
-                          : Vec3(m.diffuse[0], m.diffuse[1], m.diffuse[2]);
-    mat.emission = it != mtl_values.end() && it->second.has_ke
-                       ? it->second.ke
-                       : Vec3(m.emission[0], m.emission[1], m.emission[2]);
-    scene->materials.push_back(mat);
-  }
-  int default_material = -1;
-
-  size_t face = 0;
-  for (const tinyobj::shape_t& shape : reader.GetShapes()) {
-    const tinyobj::mesh_t& mesh = shape.mesh;
-    size_t index = 0;
-    for (size_t f = 0; f < mesh.num_face_vertices.size(); ++f, ++face) {
-      if (face >= scan.face_lines.size())
-        throw InputError(path, 0, "tinyobjloader read more faces than the file's f statements");
-      Surface s;
-      s.name = shape.name;
-      s.source = path + ":" + std::to_string(scan.face_lines[face]);
-      const int n = mesh.num_face_vertices[f];
-      for (int k = 0; k < n; ++k, ++index) {
-        const int vi = mesh.indices[index].vertex_index;
-        if (vi < 0 || 3 * size_t(vi) + 2 >= attrib.vertices.size())
-          throw InputError(s.source + ": face vertex index out of range");
-        const Vec3 p(attrib.vertices[3 * vi], attrib.vertices[3 * vi + 1],
-                     attrib.vertices[3 * vi + 2]);
-        s.polygon.push_back(ToSceneFrame(options, p));
-      }
-      const int mid = f < mesh.material_ids.size() ? mesh.material_ids[f] : -1;
-      if (mid >= 0 && size_t(mid) < mats.size()) {
-        s.material = first_material + uint32_t(mid);
-      } else {
-        if (default_material < 0) {
-          Material grey;
-          grey.name = "default";
-          grey.reflectance = Vec3(0.5);
-          default_material = int(scene->materials.size());
-          scene->materials.push_back(grey);
-        }
-        s.material = uint32_t(default_material);
-        warnings->Add("gave {count} faces without a material the default grey (reflectance 0.5)",
-                      s.source);
-      }
-      scene->surfaces.push_back(std::move(s));
-    }
-  }
-  if (face != scan.face_lines.size())
-    throw InputError(path, 0,
-                     "tinyobjloader read " + std::to_string(face) + " faces but the file has " +
-                         std::to_string(scan.face_lines.size()) + " f statements");
+  const uint32_t first_material = AddMaterials(mats, mtl_values, scene);
+  AddSurfaces(path, options, scan, reader, first_material, scene, warnings);
 }
 
 }  // namespace beamrad

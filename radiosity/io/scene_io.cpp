@@ -236,17 +236,11 @@ std::vector<std::string> LoadWarnings::Lines(const std::string& file) const {
 
 // --- LoadScene ---------------------------------------------------------------
 
-Scene LoadScene(const std::string& path, const LoadOptions& options) {
-  return LoadScene(path, options, nullptr);
-}
+namespace {
 
-Scene LoadScene(const std::string& path, const LoadOptions& options,
-                std::vector<std::string>* warning_lines) {
-  ValidateLoadOptions(options);
-  Scene scene;
-  scene.name = Stem(path);
-  LoadWarnings warnings;
-
+/// The reader of the file's extension appends its raw surfaces and materials.
+void ReadByExtension(const std::string& path, const LoadOptions& options, Scene* scene,
+                     LoadWarnings* warnings) {
   std::error_code error;  // a directory opens as an empty file
   if (std::filesystem::is_directory(path, error))
     throw InputError(path, 0, "is a directory, not a scene file");
@@ -257,23 +251,25 @@ Scene LoadScene(const std::string& path, const LoadOptions& options,
           "--emit applies to PLY and OFF scenes only; an OBJ scene's emitters are "
           "its MTL materials with Ke > 0 (" +
           path + ")");
-    ReadObj(path, options, &scene, &warnings);
+    ReadObj(path, options, scene, warnings);
   } else if (ext == ".ply") {
-    ReadPly(path, options, &scene, &warnings);
+    ReadPly(path, options, scene, warnings);
   } else if (ext == ".off") {
-    ReadOff(path, options, &scene, &warnings);
+    ReadOff(path, options, scene, warnings);
   } else if (ext == ".mgf") {
     if (!options.emitters.empty())
       throw UsageError(
           "--emit applies to PLY and OFF scenes only; an MGF scene's emitters are "
           "its materials with ed > 0 (" +
           path + ")");
-    ReadMgf(path, options, &scene, &warnings);
+    ReadMgf(path, options, scene, warnings);
   } else {
     throw InputError(path, 0,
                      "unknown scene format '" + ext + "' (expected .obj, .mgf, .ply or .off)");
   }
+}
 
+void CheckMaterials(const Scene& scene, const std::string& path) {
   for (const Material& m : scene.materials) {
     for (int c = 0; c < 3; ++c) {
       if (!(m.reflectance[c] >= 0 && m.reflectance[c] <= 1))
@@ -282,8 +278,10 @@ Scene LoadScene(const std::string& path, const LoadOptions& options,
         throw InputError(path, 0, "material '" + m.name + "': emission negative or not finite");
     }
   }
+}
 
-  // Beyond ±1e9 m (a wrong --scale, or junk) areas and the scene epsilon overflow.
+/// Beyond ±1e9 m (a wrong --scale, or junk) areas and the scene epsilon overflow.
+void CheckCoordinates(const Scene& scene) {
   for (const Surface& s : scene.surfaces)
     for (const Vec3& p : s.polygon)
       if (std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)}) > kMaxCoordinate &&
@@ -294,27 +292,33 @@ Scene LoadScene(const std::string& path, const LoadOptions& options,
                       p.x, p.y, p.z, kMaxCoordinate);
         throw InputError(s.source + buf);
       }
+}
 
-  // Scene epsilon from the finite vertices (non-finite ones are FinishPolygon's errors).
+/// Scene epsilon from the finite vertices (non-finite ones are FinishPolygon's errors).
+double SceneEpsilonOf(const Scene& scene) {
   AABB box;
   for (const Surface& s : scene.surfaces)
     for (const Vec3& p : s.polygon)
       if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) box.Extend(p);
-  const double eps = std::max(1e-6 * box.Diagonal(), 1e-9);
+  return std::max(1e-6 * box.Diagonal(), 1e-9);
+}
 
-  const size_t read = scene.surfaces.size();
+/// FinishPolygon on every surface; drops degenerate faces and repeats of an
+/// earlier face (the same vertex cycle), counted in *warnings.
+void FinishSurfaces(const std::string& path, double eps, Scene* scene, LoadWarnings* warnings) {
+  const size_t read = scene->surfaces.size();
   std::vector<Surface> kept;
   kept.reserve(read);
   std::unordered_multimap<uint64_t, size_t> cycles;  // HashCycle → index in kept
-  for (Surface& s : scene.surfaces) {
+  for (Surface& s : scene->surfaces) {
     PolygonReport r = FinishPolygon(&s, eps);
-    warnings.Add("merged {count} duplicate consecutive vertices", s.source, r.merged_duplicates);
+    warnings->Add("merged {count} duplicate consecutive vertices", s.source, r.merged_duplicates);
     if (r.outcome == PolygonReport::Outcome::kTooFewVertices) {
-      warnings.Add("dropped {count} faces with fewer than 3 distinct vertices", s.source);
+      warnings->Add("dropped {count} faces with fewer than 3 distinct vertices", s.source);
       continue;
     }
     if (r.outcome == PolygonReport::Outcome::kZeroArea) {
-      warnings.Add("dropped {count} zero-area faces", s.source);
+      warnings->Add("dropped {count} zero-area faces", s.source);
       continue;
     }
     const std::vector<std::array<double, 3>> cycle = VertexCycle(s.polygon);
@@ -323,22 +327,40 @@ Scene LoadScene(const std::string& path, const LoadOptions& options,
     for (auto [it, end] = cycles.equal_range(hash); it != end && !duplicate; ++it)
       duplicate = VertexCycle(kept[it->second].polygon) == cycle;
     if (duplicate) {
-      warnings.Add(
+      warnings->Add(
           "dropped {count} duplicate faces (the vertices of an earlier face, in its order)",
           s.source);
       continue;
     }
     cycles.emplace(hash, kept.size());
     if (r.flattened)
-      warnings.Add("flattened {count} slightly non-planar faces onto their plane", s.source);
+      warnings->Add("flattened {count} slightly non-planar faces onto their plane", s.source);
     kept.push_back(std::move(s));
   }
-  scene.surfaces = std::move(kept);
-  if (scene.surfaces.empty()) {
+  scene->surfaces = std::move(kept);
+  if (scene->surfaces.empty()) {
     if (read == 0) throw InputError(path, 0, "no faces in the scene");
     throw InputError(path, 0,
                      "no faces left after dropping " + std::to_string(read) + " degenerate ones");
   }
+}
+
+}  // namespace
+
+Scene LoadScene(const std::string& path, const LoadOptions& options) {
+  return LoadScene(path, options, nullptr);
+}
+
+Scene LoadScene(const std::string& path, const LoadOptions& options,
+                std::vector<std::string>* warning_lines) {
+  ValidateLoadOptions(options);
+  Scene scene;
+  scene.name = Stem(path);
+  LoadWarnings warnings;
+  ReadByExtension(path, options, &scene, &warnings);
+  CheckMaterials(scene, path);
+  CheckCoordinates(scene);
+  FinishSurfaces(path, SceneEpsilonOf(scene), &scene, &warnings);
 
   scene.warnings = warnings.Total();
   std::vector<std::string> lines = warnings.Lines(path);

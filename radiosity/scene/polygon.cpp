@@ -438,41 +438,38 @@ void BuildCutCdt(const GridSegments& outline, const GridSegments& cuts, double p
     f->set_in_domain(!cdt->is_infinite(f) && f->info().InDomain());
 }
 
-}  // namespace
+using GridPoint = std::pair<int64_t, int64_t>;
+using GridSegment = std::pair<GridPoint, GridPoint>;
 
-void MeshPolygonCDTWithCuts(const std::vector<Vec3>& polygon, const Vec3& normal, double max_edge,
-                            const std::vector<std::pair<Vec3, Vec3>>& cuts,
-                            std::vector<Vec3>* points,
-                            std::vector<std::array<uint32_t, 3>>* triangles) {
-  if (cuts.empty()) {
-    MeshPolygonCDT(polygon, normal, max_edge, points, triangles);
-    return;
-  }
-  if (!(max_edge > 0) || !std::isfinite(max_edge))
-    throw std::invalid_argument("MeshPolygonCDTWithCuts: max_edge must be positive and finite");
-  if (polygon.size() < 3)
-    throw std::invalid_argument("MeshPolygonCDTWithCuts: fewer than 3 vertices");
-  Vec3 u, v;
-  PlaneFrame(normal, &u, &v);
-  const Vec3 origin = polygon[0];
-  auto to2 = [&](const Vec3& p) { return SrPoint(Dot(p - origin, u), Dot(p - origin, v)); };
+/// The polygon's own 2D frame for the cut mesh: origin at its first vertex.
+struct CutFrame {
+  Vec3 origin, u, v;
+  SrPoint To2(const Vec3& p) const { return SrPoint(Dot(p - origin, u), Dot(p - origin, v)); }
+};
 
-  // Snap rounding (Hobby; iterated, Halperin & Packer): the outline and the
-  // cuts are rounded together to a grid of pixel `pixel`, every segment routed
-  // through the centres of the pixels that hold an end point or an
-  // intersection. Afterwards no vertex lies closer than pixel/2 to an edge it
-  // does not belong to. Without it, cut ends computed from different faces of
-  // one object (rounding apart), cuts 1e-15 m apart from touching boxes, or a
-  // cut end within rounding of a slanted outline edge make Delaunay refinement
-  // cascade down to that scale (a hang) or construct a NaN circumcentre (a
-  // crash in the exact predicates). The mesh moves by at most pixel/√2.
-  const double pixel = 1e-6 * Diameter(polygon);
+// Snap rounding (Hobby; iterated, Halperin & Packer): the outline and the
+// cuts are rounded together to a grid of pixel `pixel`, every segment routed
+// through the centres of the pixels that hold an end point or an
+// intersection. Afterwards no vertex lies closer than pixel/2 to an edge it
+// does not belong to. Without it, cut ends computed from different faces of
+// one object (rounding apart), cuts 1e-15 m apart from touching boxes, or a
+// cut end within rounding of a slanted outline edge make Delaunay refinement
+// cascade down to that scale (a hang) or construct a NaN circumcentre (a
+// crash in the exact predicates). The mesh moves by at most pixel/√2.
+// Grid points become triangulation vertices; grid segments are deduplicated,
+// so overlapping cuts (a wall flush with the floor's edge) become one
+// constraint, and a cut along the outline is the outline's.
+void SnapOutlineAndCuts(const std::vector<Vec3>& polygon,
+                        const std::vector<std::pair<Vec3, Vec3>>& cuts, const CutFrame& frame,
+                        double pixel, std::set<GridSegment>* outline_segments_snapped,
+                        std::set<GridSegment>* cut_segments_snapped) {
   std::list<SrSegment> segments;
   const size_t outline_segments = polygon.size();
   for (size_t i = 0; i < polygon.size(); ++i)
-    segments.push_back(SrSegment(to2(polygon[i]), to2(polygon[(i + 1) % polygon.size()])));
+    segments.push_back(
+        SrSegment(frame.To2(polygon[i]), frame.To2(polygon[(i + 1) % polygon.size()])));
   for (const auto& [a, b] : cuts) {
-    const SrPoint pa = to2(a), pb = to2(b);
+    const SrPoint pa = frame.To2(a), pb = frame.To2(b);
     if (pa != pb) segments.push_back(SrSegment(pa, pb));
   }
   std::list<std::list<SrPoint>> polylines;  // one per input segment, in order; integer grid
@@ -480,15 +477,10 @@ void MeshPolygonCDTWithCuts(const std::vector<Vec3>& polygon, const Vec3& normal
                         std::list<std::list<SrPoint>>>(segments.begin(), segments.end(), polylines,
                                                        SrKernel::FT(pixel), true, true, 1);
 
-  // Grid points → triangulation vertices; grid segments deduplicated, so
-  // overlapping cuts (a wall flush with the floor's edge) become one constraint.
-  using GridPoint = std::pair<int64_t, int64_t>;
-  using GridSegment = std::pair<GridPoint, GridPoint>;
   auto grid_point = [](const SrPoint& p) {
     return GridPoint(int64_t(std::llround(CGAL::to_double(p.x()))),
                      int64_t(std::llround(CGAL::to_double(p.y()))));
   };
-  std::set<GridSegment> outline_segments_snapped, cut_segments_snapped;
   size_t segment_index = 0;
   for (const auto& polyline : polylines) {
     std::vector<GridPoint> chain;
@@ -496,45 +488,56 @@ void MeshPolygonCDTWithCuts(const std::vector<Vec3>& polygon, const Vec3& normal
       const GridPoint g = grid_point(p);
       if (chain.empty() || chain.back() != g) chain.push_back(g);
     }
-    auto& into = segment_index < outline_segments ? outline_segments_snapped : cut_segments_snapped;
+    auto& into =
+        segment_index < outline_segments ? *outline_segments_snapped : *cut_segments_snapped;
     for (size_t k = 0; k + 1 < chain.size(); ++k) into.insert(std::minmax(chain[k], chain[k + 1]));
     ++segment_index;
   }
-  for (const GridSegment& e : outline_segments_snapped) cut_segments_snapped.erase(e);
+  for (const GridSegment& e : *outline_segments_snapped) cut_segments_snapped->erase(e);
+}
 
+/// The refined cut mesh, or where refinement wants a point far outside the
+/// polygon, the unrefined one.
+void BuildRefinedCutCdt(const std::vector<Vec3>& polygon, const CutFrame& frame,
+                        const std::set<GridSegment>& outline, const std::set<GridSegment>& cuts,
+                        size_t cut_count, double pixel, double max_edge, CutCdt* cdt) {
   const bool sliver = IsSliver(polygon, max_edge);
   CutMeshGuard guard;
   std::vector<Point2> corners;
-  for (const Vec3& p : polygon) corners.push_back(Point2(Dot(p - origin, u), Dot(p - origin, v)));
+  for (const Vec3& p : polygon)
+    corners.push_back(Point2(Dot(p - frame.origin, frame.u), Dot(p - frame.origin, frame.v)));
   const AABB2 box = BoundingBox2(corners);
   guard.min_x = box.min_x - box.Diagonal();
   guard.min_y = box.min_y - box.Diagonal();
   guard.max_x = box.max_x + box.Diagonal();
   guard.max_y = box.max_y + box.Diagonal();
-  CutCdt cdt;
   try {
     CutMeshGuard::Scope scope(&guard);
-    BuildCutCdt(outline_segments_snapped, cut_segments_snapped, pixel, sliver, max_edge, &cdt);
+    BuildCutCdt(outline, cuts, pixel, sliver, max_edge, cdt);
     if (!sliver)
-      RefineWithBudget(&cdt, CutCriteria(0.125, max_edge),
-                       RefinementBudget(polygon, max_edge, cuts.size()));
+      RefineWithBudget(cdt, CutCriteria(0.125, max_edge),
+                       RefinementBudget(polygon, max_edge, cut_count));
   } catch (const CutMeshGuard::Failure&) {
     // Refinement wanted a point far outside the polygon (a flat triangle that
     // the quality criterion cannot fix): keep the constrained triangulation,
     // its edges split to ≤ max_edge, unrefined: valid, only less shapely.
-    cdt.clear();
-    BuildCutCdt(outline_segments_snapped, cut_segments_snapped, pixel, true, max_edge, &cdt);
+    cdt->clear();
+    BuildCutCdt(outline, cuts, pixel, true, max_edge, cdt);
   }
+}
 
-  // Every vertex is a snapped one, polygon corners included (they moved by
-  // at most pixel/√2), numbered in the triangulation's deterministic order.
+/// Every vertex is a snapped one, polygon corners included (they moved by at
+/// most pixel/√2), numbered in the triangulation's deterministic order.
+/// Returns the meshed area.
+double ExtractCutMesh(CutCdt& cdt, const CutFrame& frame, double pixel, std::vector<Vec3>* points,
+                      std::vector<std::array<uint32_t, 3>>* triangles) {
   points->clear();
   triangles->clear();
   double meshed_area = 0;
   for (auto vit = cdt.finite_vertices_begin(); vit != cdt.finite_vertices_end(); ++vit) {
     vit->info().index = uint32_t(points->size());
     const Point2& p = vit->point();
-    points->push_back(origin + p.x() * u + p.y() * v);
+    points->push_back(frame.origin + p.x() * frame.u + p.y() * frame.v);
   }
   for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
     if (!f->is_in_domain()) continue;
@@ -549,6 +552,35 @@ void MeshPolygonCDTWithCuts(const std::vector<Vec3>& polygon, const Vec3& normal
         {f->vertex(0)->info().index, f->vertex(1)->info().index, f->vertex(2)->info().index});
     meshed_area += 0.5 * doubled_area;
   }
+  return meshed_area;
+}
+
+}  // namespace
+
+void MeshPolygonCDTWithCuts(const std::vector<Vec3>& polygon, const Vec3& normal, double max_edge,
+                            const std::vector<std::pair<Vec3, Vec3>>& cuts,
+                            std::vector<Vec3>* points,
+                            std::vector<std::array<uint32_t, 3>>* triangles) {
+  if (cuts.empty()) {
+    MeshPolygonCDT(polygon, normal, max_edge, points, triangles);
+    return;
+  }
+  if (!(max_edge > 0) || !std::isfinite(max_edge))
+    throw std::invalid_argument("MeshPolygonCDTWithCuts: max_edge must be positive and finite");
+  if (polygon.size() < 3)
+    throw std::invalid_argument("MeshPolygonCDTWithCuts: fewer than 3 vertices");
+  CutFrame frame;
+  PlaneFrame(normal, &frame.u, &frame.v);
+  frame.origin = polygon[0];
+
+  const double pixel = 1e-6 * Diameter(polygon);
+  std::set<GridSegment> outline_segments_snapped, cut_segments_snapped;
+  SnapOutlineAndCuts(polygon, cuts, frame, pixel, &outline_segments_snapped, &cut_segments_snapped);
+  CutCdt cdt;
+  BuildRefinedCutCdt(polygon, frame, outline_segments_snapped, cut_segments_snapped, cuts.size(),
+                     pixel, max_edge, &cdt);
+  const double meshed_area = ExtractCutMesh(cdt, frame, pixel, points, triangles);
+
   // The snapped outline encloses the polygon's area to pixel × perimeter; a
   // different meshed area means the inside/outside marking went wrong.
   double perimeter = 0;

@@ -54,6 +54,146 @@ bool HasSeam(const std::vector<Vec3>& poly, double tol) {
   return false;
 }
 
+/// The slab decomposition of one outline for SplitAtSeams: the outline in its
+/// own plane, the slab boundaries through its vertices (merged within tol) and
+/// the edges that cross slabs.
+class SeamSplitter {
+ public:
+  struct Piece {
+    size_t bottom, top;  ///< edge indices
+    int left, right;     ///< boundary indices
+  };
+
+  /// `normal`: the outline's unit Newell normal.
+  SeamSplitter(const std::vector<Vec3>& poly, const Vec3& normal, double tol)
+      : poly_(poly), tol_(tol) {
+    Vec3 u, v;
+    PlaneFrame(normal, &u, &v);  // u × v = n: the outline turns counter-clockwise
+    const size_t count = poly.size();
+    q_.resize(count);
+    for (size_t i = 0; i < count; ++i)
+      q_[i] = Vec2(Dot(poly[i] - poly[0], u), Dot(poly[i] - poly[0], v));
+
+    // Slab boundaries: the vertices' u, merged within tol.
+    std::vector<double> us;
+    for (const Vec2& p : q_) us.push_back(p.x);
+    std::sort(us.begin(), us.end());
+    for (double x : us)
+      if (cuts_.empty() || x - cuts_.back() > tol) cuts_.push_back(x);
+    at_.resize(count);
+    for (size_t i = 0; i < count; ++i) {
+      const size_t k =
+          size_t(std::upper_bound(cuts_.begin(), cuts_.end(), q_[i].x + tol) - cuts_.begin());
+      at_[i] = int(k) - 1;
+    }
+    for (size_t i = 0; i < count; ++i) {
+      const size_t j = (i + 1) % count;
+      if (at_[i] == at_[j]) continue;  // along a boundary: bounds no slab
+      edges_.push_back(
+          {i, j, std::min(at_[i], at_[j]), std::max(at_[i], at_[j]), at_[j] > at_[i] ? 1 : -1});
+    }
+  }
+
+  /// Slab by slab, the trapezoids between an edge where the winding number
+  /// becomes non-zero and the one where it returns to zero; a trapezoid
+  /// between the same two edges as one in the previous slab extends it.
+  std::vector<Piece> Sweep() const {
+    std::vector<Piece> made;
+    std::map<std::pair<size_t, size_t>, size_t> open;  // (bottom, top) → piece reaching boundary k
+    for (int k = 0; k + 1 < int(cuts_.size()); ++k) {
+      const std::vector<Crossing> xs = Crossings(k);
+      std::map<std::pair<size_t, size_t>, size_t> next_open;
+      int winding = 0;
+      size_t bottom = 0;
+      for (size_t i = 0; i < xs.size();) {
+        // Coincident edges (a seam, or a side traversed twice) cross as one.
+        size_t j = i;
+        int dir = 0;
+        while (j < xs.size() && std::abs(xs[j].left - xs[i].left) <= tol_ &&
+               std::abs(xs[j].right - xs[i].right) <= tol_)
+          dir += xs[j++].dir;
+        const int after = winding + dir;
+        if (winding == 0 && after != 0) bottom = xs[i].edge;
+        if (winding != 0 && after == 0) {
+          const auto key = std::make_pair(bottom, xs[i].edge);
+          auto it = open.find(key);
+          size_t index;
+          if (it != open.end()) {
+            index = it->second;
+            made[index].right = k + 1;
+          } else {
+            index = made.size();
+            made.push_back({bottom, xs[i].edge, k, k + 1});
+          }
+          next_open[key] = index;
+        }
+        winding = after;
+        i = j;
+      }
+      open = std::move(next_open);
+    }
+    return made;
+  }
+
+  /// The corners of a piece, repeats removed (fewer than 3: a sliver to skip).
+  std::vector<Vec3> Corners(const Piece& piece) const {
+    Vec3 bl, br, tr, tl;
+    PointOn(edges_[piece.bottom], piece.left, &bl);
+    PointOn(edges_[piece.bottom], piece.right, &br);
+    PointOn(edges_[piece.top], piece.right, &tr);
+    PointOn(edges_[piece.top], piece.left, &tl);
+    return WithoutRepeats({bl, br, tr, tl}, tol_);
+  }
+
+ private:
+  struct Edge {
+    size_t a, b;
+    int lo, hi;  ///< boundary indices spanned
+    int dir;     ///< +1 towards +u
+  };
+  struct Crossing {
+    double mid, left, right;
+    size_t edge;
+    int dir;
+  };
+
+  /// The point of edge e on boundary k (its own vertex where it has one
+  /// there) in *p3; returns its v coordinate.
+  double PointOn(const Edge& e, int k, Vec3* p3) const {
+    for (size_t end : {e.a, e.b}) {
+      if (at_[end] == k) {
+        *p3 = poly_[end];
+        return q_[end].y;
+      }
+    }
+    const double t = std::clamp((cuts_[k] - q_[e.a].x) / (q_[e.b].x - q_[e.a].x), 0.0, 1.0);
+    *p3 = poly_[e.a] + t * (poly_[e.b] - poly_[e.a]);
+    return q_[e.a].y + t * (q_[e.b].y - q_[e.a].y);
+  }
+
+  /// The edges crossing slab k (between boundaries k and k + 1), bottom to top.
+  std::vector<Crossing> Crossings(int k) const {
+    std::vector<Crossing> xs;
+    for (size_t e = 0; e < edges_.size(); ++e) {
+      if (edges_[e].lo > k || edges_[e].hi < k + 1) continue;
+      Vec3 dummy;
+      const double l = PointOn(edges_[e], k, &dummy), r = PointOn(edges_[e], k + 1, &dummy);
+      xs.push_back({0.5 * (l + r), l, r, e, edges_[e].dir});
+    }
+    std::sort(xs.begin(), xs.end(), [](const Crossing& a, const Crossing& b) {
+      return a.mid != b.mid ? a.mid < b.mid : a.edge < b.edge;
+    });
+    return xs;
+  }
+
+  const std::vector<Vec3>& poly_;
+  const double tol_;
+  std::vector<Vec2> q_;       ///< the outline in the plane's (u, v) frame
+  std::vector<double> cuts_;  ///< slab boundaries along u, ascending
+  std::vector<int> at_;       ///< the boundary each vertex lies on
+  std::vector<Edge> edges_;   ///< the edges that cross at least one slab
+};
+
 /// Cuts a planar outline with seams into trapezoids (file comment, "Faces").
 /// Returns false if their area differs from the outline's (a crossing outline).
 bool SplitAtSeams(const std::vector<Vec3>& poly, double tol,
@@ -64,112 +204,10 @@ bool SplitAtSeams(const std::vector<Vec3>& poly, double tol,
     pieces->push_back(poly);
     return true;
   }
-  Vec3 u, v;
-  PlaneFrame(newell / (2 * area), &u, &v);  // u × v = n: the outline turns counter-clockwise
-  const size_t count = poly.size();
-  std::vector<Vec2> q(count);
-  for (size_t i = 0; i < count; ++i)
-    q[i] = Vec2(Dot(poly[i] - poly[0], u), Dot(poly[i] - poly[0], v));
-
-  // Slab boundaries: the vertices' u, merged within tol.
-  std::vector<double> us;
-  for (const Vec2& p : q) us.push_back(p.x);
-  std::sort(us.begin(), us.end());
-  std::vector<double> cuts;
-  for (double x : us)
-    if (cuts.empty() || x - cuts.back() > tol) cuts.push_back(x);
-  auto slab_of = [&](double x) {
-    size_t k = size_t(std::upper_bound(cuts.begin(), cuts.end(), x + tol) - cuts.begin());
-    return int(k) - 1;
-  };
-  std::vector<int> at(count);
-  for (size_t i = 0; i < count; ++i) at[i] = slab_of(q[i].x);
-
-  struct Edge {
-    size_t a, b;
-    int lo, hi;  ///< boundary indices spanned
-    int dir;     ///< +1 towards +u
-  };
-  std::vector<Edge> edges;
-  for (size_t i = 0; i < count; ++i) {
-    const size_t j = (i + 1) % count;
-    if (at[i] == at[j]) continue;  // along a boundary: bounds no slab
-    edges.push_back({i, j, std::min(at[i], at[j]), std::max(at[i], at[j]), at[j] > at[i] ? 1 : -1});
-  }
-  // The point of edge e on boundary k (its own vertex where it has one there).
-  auto point = [&](const Edge& e, int k, Vec3* p3) -> double {
-    for (size_t end : {e.a, e.b}) {
-      if (at[end] == k) {
-        *p3 = poly[end];
-        return q[end].y;
-      }
-    }
-    const double t = std::clamp((cuts[k] - q[e.a].x) / (q[e.b].x - q[e.a].x), 0.0, 1.0);
-    *p3 = poly[e.a] + t * (poly[e.b] - poly[e.a]);
-    return q[e.a].y + t * (q[e.b].y - q[e.a].y);
-  };
-
-  struct Piece {
-    size_t bottom, top;  ///< edge indices
-    int left, right;     ///< boundary indices
-  };
-  std::vector<Piece> made;
-  std::map<std::pair<size_t, size_t>, size_t> open;  // (bottom, top) → piece reaching this boundary
-  struct Crossing {
-    double mid, left, right;
-    size_t edge;
-    int dir;
-  };
-  for (int k = 0; k + 1 < int(cuts.size()); ++k) {
-    std::vector<Crossing> xs;
-    for (size_t e = 0; e < edges.size(); ++e) {
-      if (edges[e].lo > k || edges[e].hi < k + 1) continue;
-      Vec3 dummy;
-      const double l = point(edges[e], k, &dummy), r = point(edges[e], k + 1, &dummy);
-      xs.push_back({0.5 * (l + r), l, r, e, edges[e].dir});
-    }
-    std::sort(xs.begin(), xs.end(), [](const Crossing& a, const Crossing& b) {
-      return a.mid != b.mid ? a.mid < b.mid : a.edge < b.edge;
-    });
-    std::map<std::pair<size_t, size_t>, size_t> next_open;
-    int winding = 0;
-    size_t bottom = 0;
-    for (size_t i = 0; i < xs.size();) {
-      // Coincident edges (a seam, or a side traversed twice) cross as one.
-      size_t j = i;
-      int dir = 0;
-      while (j < xs.size() && std::abs(xs[j].left - xs[i].left) <= tol &&
-             std::abs(xs[j].right - xs[i].right) <= tol)
-        dir += xs[j++].dir;
-      const int after = winding + dir;
-      if (winding == 0 && after != 0) bottom = xs[i].edge;
-      if (winding != 0 && after == 0) {
-        const auto key = std::make_pair(bottom, xs[i].edge);
-        auto it = open.find(key);
-        size_t index;
-        if (it != open.end()) {
-          index = it->second;
-          made[index].right = k + 1;
-        } else {
-          index = made.size();
-          made.push_back({bottom, xs[i].edge, k, k + 1});
-        }
-        next_open[key] = index;
-      }
-      winding = after;
-      i = j;
-    }
-    open = std::move(next_open);
-  }
-
+  const SeamSplitter splitter(poly, newell / (2 * area), tol);
   double tiled = 0;
-  for (const Piece& piece : made) {
-    Vec3 bl, br, tr, tl;
-    point(edges[piece.bottom], piece.left, &bl);
-    point(edges[piece.bottom], piece.right, &br);
-    point(edges[piece.top], piece.right, &tr);
-    point(edges[piece.top], piece.left, &tl);
-    std::vector<Vec3> corners = WithoutRepeats({bl, br, tr, tl}, tol);
+  for (const SeamSplitter::Piece& piece : splitter.Sweep()) {
+    std::vector<Vec3> corners = splitter.Corners(piece);
     if (corners.size() < 3) continue;
     tiled += PolygonArea(corners);
     pieces->push_back(std::move(corners));

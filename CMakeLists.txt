@@ -102,10 +102,11 @@ get_property(beamrad_libraries GLOBAL PROPERTY BEAMRAD_LIBRARIES)
 install(TARGETS beamrad_beams ${beamrad_libraries} EXPORT beamradTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/beamrad)
+# *_internal.h are private to their library's .cpp files: not installed.
 install(DIRECTORY radiosity/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/beamrad
-        FILES_MATCHING PATTERN "*.h")
+        FILES_MATCHING PATTERN "*.h" PATTERN "*_internal.h" EXCLUDE)
 install(DIRECTORY beams DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/beamrad
-        FILES_MATCHING PATTERN "*.h")
+        FILES_MATCHING PATTERN "*.h" PATTERN "*_internal.h" EXCLUDE)
 install(EXPORT beamradTargets NAMESPACE beamrad::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/beamrad)
 include(CMakePackageConfigHelpers)

@@ -15,7 +15,7 @@
 #include "io/vtp_writer.h"
 #include "measure/export_builder.h"
 #include "measure/falsecolor.h"
-#include "pipeline/solve_job_parts.h"
+#include "pipeline/solve_job_internal.h"
 #include "util/atomic_file.h"
 #include "util/progress.h"
 #include "util/timer.h"

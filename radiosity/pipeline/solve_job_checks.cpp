@@ -7,7 +7,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "pipeline/solve_job_parts.h"
+#include "pipeline/solve_job_internal.h"
 #include "util/data_paths.h"
 #include "util/error.h"
 

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "pipeline/solve_job_parts.h"
+#include "pipeline/solve_job_internal.h"
 #include "util/version.h"
 
 namespace beamrad {

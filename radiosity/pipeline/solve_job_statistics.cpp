@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <limits>
 
-#include "pipeline/solve_job_parts.h"
+#include "pipeline/solve_job_internal.h"
 #include "util/version.h"
 
 namespace beamrad {

@@ -1,4 +1,4 @@
-// radiosity/pipeline/solve_job_parts.h — private to RunSolveJob's files (solve_job*.cpp).
+// radiosity/pipeline/solve_job_internal.h — private to RunSolveJob's files (solve_job*.cpp).
 //
 // RunSolveJob (solve_job.cpp) runs the stages of solve_pipeline.h and the
 // job's own steps; the steps that are long but simple live in their own files:

@@ -295,6 +295,18 @@ void WriteOutputs(const SolveJobOptions& options, const LoadedScene& loaded,
   if (!options.outputs.empty()) (*stats)["tonemap_exposure"] = mesh_exposure;
 }
 
+// --resume: the checkpoint's state into the solver; returns the shots it had done (0: none).
+uint64_t Resume(const SolveJobOptions& options, Checkpoint* resume, ProgressiveSolver* solver) {
+  if (options.resume_path.empty()) return 0;
+  const uint64_t shots = resume->state.stats.shots;
+  try {
+    solver->RestoreState(std::move(resume->state));
+  } catch (const std::invalid_argument& e) {
+    throw InputError(options.resume_path, 0, e.what());
+  }
+  return shots;
+}
+
 }  // namespace
 
 nlohmann::json RunSolveJob(const SolveJobOptions& options) {
@@ -331,14 +343,7 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   SolverStack stack = SolverStage(loaded, meshed, options.visibility, options.cull,
                                   options.cull_options, options.solver);
   ProgressiveSolver& solver = *stack.solver;
-  const uint64_t resumed_from_shot = options.resume_path.empty() ? 0 : resume.state.stats.shots;
-  if (!options.resume_path.empty()) {
-    try {
-      solver.RestoreState(std::move(resume.state));
-    } catch (const std::invalid_argument& e) {
-      throw InputError(options.resume_path, 0, e.what());
-    }
-  }
+  const uint64_t resumed_from_shot = Resume(options, &resume, &solver);
   const auto save_checkpoint = [&] {
     CreateParentDirectories(options.checkpoint_path);
     WriteCheckpoint(options.checkpoint_path, Checkpoint{fingerprint, solver.State()});

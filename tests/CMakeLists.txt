@@ -2,6 +2,8 @@
 # registered with CTest through gtest_discover_tests; the label is the area,
 # so that a stage can pick areas (scripts/sanitizers.sh: ctest -L).
 include(GoogleTest)
+set(BEAMRAD_TEST_TMPDIR ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+file(MAKE_DIRECTORY ${BEAMRAD_TEST_TMPDIR})
 # Per-test limit: the instrumented builds run the same tests 3-10x slower.
 if(BEAMRAD_SANITIZE OR BEAMRAD_TSAN)
   set(BEAMRAD_TEST_TIMEOUT 900)
@@ -22,8 +24,11 @@ function(beamrad_test_area area)
     # 3x slower to compile; the library under test keeps the build type's -O.
     target_compile_options(${area}_tests PRIVATE -O0)
   endif()
-  gtest_discover_tests(${area}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${BEAMRAD_TEST_TIMEOUT}
-                       LABELS ${area})
+  # TEST_TMPDIR (::testing::TempDir()): scratch folders under this build tree, so that
+  # two trees' suites running at once (CI beside a developer's build) never share one.
+  gtest_discover_tests(${area}_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT ${BEAMRAD_TEST_TIMEOUT} LABELS ${area}
+                                  ENVIRONMENT "TEST_TMPDIR=${BEAMRAD_TEST_TMPDIR}")
 endfunction()
 
 # One area per library, in the libraries' order (radiosity/CMakeLists.txt):

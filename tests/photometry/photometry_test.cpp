@@ -246,7 +246,7 @@ TEST(Photometry, FluxIsTheFilesPhotometricLumens) {
 
 TEST(Photometry, TypeBFluxAndAxes) {
   // A uniform 100 cd type B table over H, V ∈ [−90, 90] covers the front hemisphere: 200π lm.
-  const fs::path dir = fs::temp_directory_path() / "beamrad-photometry-typeb";
+  const fs::path dir = fs::path(::testing::TempDir()) / "beamrad-photometry-typeb";
   fs::create_directories(dir);
   std::ofstream(dir / "b.ies") << "IESNA:LM-63-2002\nTILT=NONE\n1 -1 1 3 3 2 2 0 0 0\n1 1 0\n"
                                   "-90 0 90\n0 45 90\n100 100 100\n100 100 100\n100 50 100\n";
@@ -496,7 +496,7 @@ TEST(PhotometrySolver, NearFieldStaysFiniteAndMatchesTheOpeningIntegral) {
 // --- placement -------------------------------------------------------------------------------
 
 TEST(LuminairePlacement, FileWithGridAndAim) {
-  const fs::path dir = fs::temp_directory_path() / "beamrad-placement-test";
+  const fs::path dir = fs::path(::testing::TempDir()) / "beamrad-placement-test";
   fs::create_directories(dir);
   std::ofstream(dir / "plan.txt")
       << "# office\n"
@@ -537,7 +537,7 @@ TEST(LuminairePlacement, FileWithGridAndAim) {
 }
 
 TEST(LuminairePlacement, MgfIesEntityWithMultiplierAndTransforms) {
-  const fs::path dir = fs::temp_directory_path() / "beamrad-mgf-ies-test";
+  const fs::path dir = fs::path(::testing::TempDir()) / "beamrad-mgf-ies-test";
   fs::create_directories(dir);
   fs::copy_file(Path("examp1.ies"), dir / "examp1.ies", fs::copy_options::overwrite_existing);
   std::ofstream(dir / "room.mgf") << "m white =\n  c\n  rd 0.5\n"
@@ -573,7 +573,7 @@ std::string Slurp(const fs::path& p) {
 
 TEST(PhotometryJob, SameAnswerWithEveryCullModeThreadCountAndAfterResume) {
   // The office (its own ceiling emitter) plus a luminaire: shot first, then the patches.
-  const fs::path dir = fs::temp_directory_path() / "beamrad-photometry-job";
+  const fs::path dir = fs::path(::testing::TempDir()) / "beamrad-photometry-job";
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "pts.csv") << "x,y,z,nx,ny,nz\n2,1.75,0.8,0,0,1\n0.5,0.5,0.8,0,0,1\n";
@@ -633,7 +633,7 @@ TEST(PhotometryJob, SameAnswerWithEveryCullModeThreadCountAndAfterResume) {
 
 TEST(PhotometryJob, WorkedExampleOfTheReadme) {
   // README, Luminaires: the wall-washer 3 m above the black floor.
-  const fs::path dir = fs::temp_directory_path() / "beamrad-photometry-readme";
+  const fs::path dir = fs::path(::testing::TempDir()) / "beamrad-photometry-readme";
   fs::create_directories(dir);
   std::ofstream(dir / "pts.csv") << "x,y,z,nx,ny,nz\n0,0,0,0,0,1\n2,0,0,0,0,1\n";
   SolveJobOptions job;
@@ -665,7 +665,7 @@ TEST(PhotometryJob, WorkedExampleOfTheReadme) {
 
 TEST(PhotometryJob, CommandLineOptionsTakeOneValueEach) {
   // `--luminaire SPEC SCENE`: the scene after the option stays the scene.
-  const fs::path dir = fs::temp_directory_path() / "beamrad-photometry-cli";
+  const fs::path dir = fs::path(::testing::TempDir()) / "beamrad-photometry-cli";
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "plan.txt") << "grid " << Path("asymmetric.ldt")

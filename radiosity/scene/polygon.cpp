@@ -234,19 +234,20 @@ void InsertSplitConstraint(Tri* cdt, typename Tri::Vertex_handle a, typename Tri
   if (a != b) cdt->insert_constraint(a, b);
 }
 
-// Delaunay refinement with a budget: a thin part of a polygon makes refinement
-// shrink triangles to its width all along it; beyond max_vertices that is a
-// degenerate input, not an hour of meshing. Same result as refine_Delaunay_mesh_2.
+// Delaunay refinement with a budget: a thin part of a polygon (a wedge where a
+// cut meets an edge at a grazing angle, a face that nearly folds onto itself)
+// makes refinement shrink triangles to its width all along it; beyond
+// max_vertices it throws RefinementBudgetExceeded and the caller keeps the
+// unrefined constrained triangulation instead of meshing for an hour. Same
+// result as refine_Delaunay_mesh_2 otherwise.
+struct RefinementBudgetExceeded {};
 template <class Tri, class Criteria>
 void RefineWithBudget(Tri* cdt, const Criteria& criteria, size_t max_vertices) {
   CGAL::Delaunay_mesher_2<Tri, Criteria> mesher(*cdt, criteria);
   mesher.init(true);  // our in-domain marks
   while (!mesher.is_refinement_done()) {
     mesher.step_by_step_refine_mesh();
-    if (cdt->number_of_vertices() > max_vertices)
-      throw InputError("meshing needs more than " + std::to_string(max_vertices) +
-                       " points for this face (edges or cuts that nearly touch: a sliver, a very "
-                       "thin part?)");
+    if (cdt->number_of_vertices() > max_vertices) throw RefinementBudgetExceeded{};
   }
 }
 
@@ -295,28 +296,39 @@ void MeshPolygonCDT(const std::vector<Vec3>& polygon, const Vec3& normal, double
   for (size_t i = 0; i < polygon.size(); ++i)
     pts[i] = Point2(Dot(polygon[i] - origin, u), Dot(polygon[i] - origin, v));
 
+  // The outline as constraints: for refinement (split: false), or, for a sliver or a
+  // polygon whose refinement ran over its budget, split to ≤ max_edge and left unrefined.
+  const auto build = [&](MeshCdt* cdt, bool split) {
+    if (!split) {
+      InsertOutline(cdt, pts, "MeshPolygonCDT");
+    } else {
+      std::vector<MeshCdt::Vertex_handle> vh(pts.size());
+      for (size_t i = 0; i < pts.size(); ++i) {
+        vh[i] = cdt->insert(pts[i]);
+        if (vh[i]->info().index == kNoIndex) vh[i]->info().index = uint32_t(i);
+      }
+      try {
+        for (size_t i = 0; i < pts.size(); ++i)
+          InsertSplitConstraint(cdt, vh[i], vh[(i + 1) % pts.size()], true, max_edge);
+      } catch (const MeshCdt::Intersection_of_constraints_exception&) {
+        throw InputError("MeshPolygonCDT: self-intersecting polygon (its edges cross)");
+      }
+    }
+    MarkDomains(*cdt);
+    for (auto f = cdt->all_faces_begin(); f != cdt->all_faces_end(); ++f)
+      f->set_in_domain(!cdt->is_infinite(f) && f->info().InDomain());
+  };
   MeshCdt cdt;
   const bool sliver = IsSliver(polygon, max_edge);
+  build(&cdt, sliver);
   if (!sliver) {
-    InsertOutline(&cdt, pts, "MeshPolygonCDT");
-  } else {
-    std::vector<MeshCdt::Vertex_handle> vh(pts.size());
-    for (size_t i = 0; i < pts.size(); ++i) {
-      vh[i] = cdt.insert(pts[i]);
-      if (vh[i]->info().index == kNoIndex) vh[i]->info().index = uint32_t(i);
-    }
     try {
-      for (size_t i = 0; i < pts.size(); ++i)
-        InsertSplitConstraint(&cdt, vh[i], vh[(i + 1) % pts.size()], true, max_edge);
-    } catch (const MeshCdt::Intersection_of_constraints_exception&) {
-      throw InputError("MeshPolygonCDT: self-intersecting polygon (its edges cross)");
+      RefineWithBudget(&cdt, MeshCriteria(0.125, max_edge), RefinementBudget(polygon, max_edge, 0));
+    } catch (const RefinementBudgetExceeded&) {
+      cdt.clear();
+      build(&cdt, true);
     }
   }
-  MarkDomains(cdt);
-  for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f)
-    f->set_in_domain(!cdt.is_infinite(f) && f->info().InDomain());
-  if (!sliver)
-    RefineWithBudget(&cdt, MeshCriteria(0.125, max_edge), RefinementBudget(polygon, max_edge, 0));
 
   points->assign(polygon.begin(), polygon.end());
   triangles->clear();
@@ -521,6 +533,9 @@ void BuildRefinedCutCdt(const std::vector<Vec3>& polygon, const CutFrame& frame,
     // Refinement wanted a point far outside the polygon (a flat triangle that
     // the quality criterion cannot fix): keep the constrained triangulation,
     // its edges split to ≤ max_edge, unrefined: valid, only less shapely.
+    cdt->clear();
+    BuildCutCdt(outline, cuts, pixel, true, max_edge, cdt);
+  } catch (const RefinementBudgetExceeded&) {  // a thin wedge between a cut and an edge: the same
     cdt->clear();
     BuildCutCdt(outline, cuts, pixel, true, max_edge, cdt);
   }

@@ -8,6 +8,7 @@
 
 #include "io/scene_io.h"
 #include "io_test_util.h"
+#include "mesh/mesh.h"
 #include "util/error.h"
 
 namespace beamrad {
@@ -183,6 +184,25 @@ TEST(ObjReader, CornellBox) {
       EXPECT_NEAR(s.normal.z, 1.0, 1e-12);
     }
   }
+}
+
+// The flattened left wall meets the floor, ceiling and back wall 0.1-5 mm off its edges: the
+// cuts leave wedges thinner than Delaunay refinement can fill within its budget. Such a face
+// keeps its unrefined constrained triangulation (it used to fail: "meshing needs more than
+// 12316 points for this face", line 62), and the mesh covers every surface exactly.
+TEST(ObjReader, CornellBoxOriginalMeshesWithItsWholeArea) {
+  LoadOptions options;
+  options.up = "y";
+  const Scene scene =
+      LoadScene(BEAMRAD_SOURCE_DIR "/scenes/cornell/CornellBox-Original.obj", options, nullptr);
+  MeshOptions mesh_options;  // the defaults: 0.25 m elements, 1 m patches
+  const Mesh mesh = BuildMesh(scene, mesh_options, RayEpsilon(scene));
+  std::vector<double> meshed(scene.surfaces.size(), 0.0);
+  for (const Element& e : mesh.elements) meshed[e.surface] += e.area;
+  // Snap rounding moves a cut face's outline by at most 1e-6 of its diameter.
+  for (size_t s = 0; s < scene.surfaces.size(); ++s)
+    EXPECT_NEAR(meshed[s], scene.surfaces[s].area, 1e-5 * scene.surfaces[s].area)
+        << scene.surfaces[s].name;
 }
 
 TEST(ObjReader, ZeroAreaFaceIsDroppedWithAWarning) {

@@ -51,7 +51,11 @@ or SIGTERM stops the solve after the current shot, writes FILE, writes no other
 output and exits with 130 (SIGINT) or 143 (SIGTERM); a second Ctrl-C kills at
 once. The same command plus --resume FILE continues to exactly the result of an
 uninterrupted run; a checkpoint from another scene, mesh or solver setting is
-refused (exit 1).
+refused (exit 1) before the scene is loaded. The stopping rule may change on
+resume: --converge 0.05 (or --max-shots) after a Ctrl-C writes the outputs
+at once when it is already met. SIGUSR1 (kill -USR1 PID) stops after the
+current shot and writes every output as it is (not converged; the checkpoint
+too, so it can still be resumed).
 
 Memory: before meshing and again before the solver allocates, the memory the
 solve needs (mesh, solver state, culling grid, Embree, outputs) is estimated;
@@ -251,14 +255,15 @@ class SolveCommand final : public Command {
                  100 * stats["unshot_fraction"].get<double>(), light.c_str());
     if (!stats["converged"].get<bool>()) {
       const uint64_t max_shots = stats["max_shots"].get<uint64_t>();
-      std::fprintf(
-          stderr,
-          "beamrad: warning: not converged: the solve stopped after %d shots%s with "
-          "%.3g%% of the emitted power unshot (--converge %g), so the results are too "
-          "dark; raise --max-shots (0: no limit) or loosen --converge\n",
-          stats["shots"].get<int>(),
-          max_shots > 0 ? (" (--max-shots " + std::to_string(max_shots) + ")").c_str() : "",
-          100 * stats["unshot_fraction"].get<double>(), stats["converge"].get<double>());
+      std::fprintf(stderr,
+                   "beamrad: warning: not converged: the solve stopped after %d shots%s with "
+                   "%.3g%% of the emitted power unshot (--converge %g), so the results are too "
+                   "dark; raise --max-shots (0: no limit) or loosen --converge\n",
+                   stats["shots"].get<int>(),
+                   stats["stopped_by"] == "SIGUSR1" ? " (SIGUSR1)"
+                   : max_shots > 0 ? (" (--max-shots " + std::to_string(max_shots) + ")").c_str()
+                                   : "",
+                   100 * stats["unshot_fraction"].get<double>(), stats["converge"].get<double>());
     }
     std::string phases = "load " + Seconds(stats["time_load_s"]) + ", mesh " +
                          Seconds(stats["time_mesh_s"]) + ", solve " +

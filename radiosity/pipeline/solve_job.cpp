@@ -34,7 +34,7 @@ extern "C" void OnStopSignal(int signal) {
   g_stop_signal.store(signal);
 }
 
-// Catches SIGINT and SIGTERM while it lives. SA_RESETHAND: a second signal
+// Catches SIGINT, SIGTERM and SIGUSR1 while it lives. SA_RESETHAND: a second signal
 // acts as if there were no handler (kills). A signal the process was started
 // with ignored (nohup, background jobs) stays ignored.
 class StopSignals {
@@ -45,21 +45,23 @@ class StopSignals {
     action.sa_handler = OnStopSignal;
     sigemptyset(&action.sa_mask);
     action.sa_flags = SA_RESTART | SA_RESETHAND;
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < kCount; ++i) {
       sigaction(kSignals[i], nullptr, &old_[i]);
       if (old_[i].sa_handler != SIG_IGN) sigaction(kSignals[i], &action, nullptr);
     }
   }
   ~StopSignals() {
-    for (int i = 0; i < 2; ++i) sigaction(kSignals[i], &old_[i], nullptr);
+    for (int i = 0; i < kCount; ++i) sigaction(kSignals[i], &old_[i], nullptr);
   }
   StopSignals(const StopSignals&) = delete;
   StopSignals& operator=(const StopSignals&) = delete;
   int Pending() const { return g_stop_signal.load(); }
 
  private:
-  static constexpr int kSignals[2] = {SIGINT, SIGTERM};
-  struct sigaction old_[2];
+  // SIGUSR1: stop after the current shot and write the outputs (RunSolveJob).
+  static constexpr int kCount = 3;
+  static constexpr int kSignals[kCount] = {SIGINT, SIGTERM, SIGUSR1};
+  struct sigaction old_[kCount];
 };
 
 // The points a job measures, read and placed before the mesh: bad input fails early.
@@ -315,13 +317,17 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   const double tolerance = ToleranceOf(options);
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   tbb::global_control thread_limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
-  Checkpoint resume;  // a bad checkpoint fails before the long load
-  if (!options.resume_path.empty()) resume = ReadCheckpoint(options.resume_path);
+  const std::string scene_path =
+      options.scene_path.empty() ? DefaultScenePath() : options.scene_path;
+  Checkpoint resume;  // a bad checkpoint, or one of other settings, fails before the long load
+  if (!options.resume_path.empty()) {
+    resume = ReadCheckpoint(options.resume_path);
+    CheckFingerprint(options.resume_path, resume.fingerprint,
+                     solve_job::SettingsFingerprint(options, scene_path));
+  }
 
   auto t = Clock::now();
-  LoadedScene loaded =
-      LoadStage(options.scene_path.empty() ? DefaultScenePath() : options.scene_path, options.load,
-                options.luminaires);
+  LoadedScene loaded = LoadStage(scene_path, options.load, options.luminaires);
   const PointSets points = ReadPointSets(options, &loaded);
   const uint64_t max_memory = options.max_memory > 0 ? options.max_memory : DefaultMaxMemory();
   const MemoryOptions memory = JobMemoryOptions(options, threads);
@@ -350,8 +356,14 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   };
   PointFields fields(options, loaded, meshed, stack, points);
   LoopOutcome loop = RunShots(options, tolerance, &solver, &fields, save_checkpoint);
-  if (loop.stop_signal != 0)
+  if (loop.stop_signal == SIGUSR1) {
+    // "Stop now and write the outputs": the light so far (with its unshot estimate), and the
+    // checkpoint, so that the solve can still be resumed to the end.
+    loop.stopped_by = "SIGUSR1";
+    if (!options.checkpoint_path.empty()) save_checkpoint();
+  } else if (loop.stop_signal != 0) {
     ThrowInterrupted(options, loop.stop_signal, solver.Shots(), save_checkpoint);
+  }
 
   t = Clock::now();
   std::vector<SensorReading> readings;

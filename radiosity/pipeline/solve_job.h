@@ -17,8 +17,15 @@
 // every checkpoint_every seconds, between shots. While the solve runs, SIGINT
 // and SIGTERM only set a flag; the loop stops before the next shot, writes the
 // checkpoint (if any) and throws Interrupted. A second signal kills as usual.
+// SIGUSR1 stops the solve the same way but then measures and writes every
+// output as usual (stopped_by "SIGUSR1", not converged; the checkpoint too,
+// if any), so a long solve can be cut short without losing it.
 // resume_path continues from a checkpoint whose fingerprint matches this
-// job's scene, mesh and solver settings, to bitwise the same result.
+// job's scene, mesh and solver settings, to bitwise the same result. The
+// settings the options alone give (and the scene file's hash) are checked
+// before the scene is loaded; the stopping rule (--converge, --tolerance,
+// --max-shots) may differ: the solve continues, or, when the new rule is
+// already met, stops at once and writes the outputs.
 #pragma once
 
 #include <cstdint>

@@ -86,16 +86,7 @@ std::vector<Sensor> SensorsInSceneFrame(const std::vector<Sensor>& in, const Loa
 // Everything that determines the solver's result. The scene path and --cull
 // are recorded for messages only: a moved file, or another culling mode
 // (culling.h: never changes the answer), resumes to the same result.
-Fingerprint MakeFingerprint(const SolveJobOptions& o, const LoadedScene& loaded, const Mesh& mesh) {
-  const std::string& scene_path = loaded.path;
-  const Scene& scene = loaded.scene;
-  const LuminaireSet& luminaires = *loaded.luminaires;
-  std::string lum;  // every placed luminaire: where, how aimed, how bright
-  for (const PlacedLuminaire& l : luminaires.Luminaires()) {
-    lum += (lum.empty() ? "" : "; ") + l.photometry->file + " flux " + Exact(l.Flux()) + " at";
-    for (const Vec3& v : {l.position, l.axes[0], l.axes[1], l.axes[2]})
-      lum += " " + Exact(v.x) + "," + Exact(v.y) + "," + Exact(v.z);
-  }
+Fingerprint SettingsFingerprint(const SolveJobOptions& o, const std::string& scene_path) {
   std::error_code error;
   const uintmax_t file_bytes = std::filesystem::file_size(scene_path, error);
   std::string emit;
@@ -106,27 +97,43 @@ Fingerprint MakeFingerprint(const SolveJobOptions& o, const LoadedScene& loaded,
       {"mesh_size_m", Exact(o.mesh.mesh_size)},
       {"patch_size_m", Exact(o.mesh.patch_size)},
       {"seed", std::to_string(o.solver.seed)},
-      {"converge", Exact(o.solver.converge)},
-      {"tolerance", Exact(ToleranceOf(o))},
-      {"max_shots", std::to_string(o.solver.max_shots)},
+      // The stopping rule decides when the solve stops, not what a shot does: a resumed
+      // solve may loosen or tighten it (and, when it is already met, stops at once).
+      {"converge", Exact(o.solver.converge), false},
+      {"tolerance", Exact(ToleranceOf(o)), false},
+      {"max_shots", std::to_string(o.solver.max_shots), false},
       {"kappa", Exact(sampling.kappa)},
       {"min_depth", std::to_string(sampling.min_depth)},
       {"max_depth", std::to_string(sampling.max_depth)},
       {"scale", Exact(o.load.scale)},
       {"up", o.load.up},
       {"emit", emit},
-      {"luminaires", lum},
       {"visibility", o.visibility},
       {"scene_file_bytes", error ? "?" : std::to_string(file_bytes)},
       {"scene_file_hash", HashFileHex(scene_path)},
-      {"scene_hash", HashSceneHex(scene)},
-      {"patches", std::to_string(mesh.patches.size())},
-      {"elements", std::to_string(mesh.elements.size())},
-      {"vertices", std::to_string(mesh.vertices.size())},
-      {"mesh_hash", HashMeshHex(mesh)},
       {"cull", CullModeName(o.cull), false},
       {"version", Version(), false},
   };
+}
+
+Fingerprint MakeFingerprint(const SolveJobOptions& o, const LoadedScene& loaded, const Mesh& mesh) {
+  Fingerprint fingerprint = SettingsFingerprint(o, loaded.path);
+  std::string lum;  // every placed luminaire: where, how aimed, how bright
+  for (const PlacedLuminaire& l : loaded.luminaires->Luminaires()) {
+    lum += (lum.empty() ? "" : "; ") + l.photometry->file + " flux " + Exact(l.Flux()) + " at";
+    for (const Vec3& v : {l.position, l.axes[0], l.axes[1], l.axes[2]})
+      lum += " " + Exact(v.x) + "," + Exact(v.y) + "," + Exact(v.z);
+  }
+  for (FingerprintField field : Fingerprint{
+           {"luminaires", lum},
+           {"scene_hash", HashSceneHex(loaded.scene)},
+           {"patches", std::to_string(mesh.patches.size())},
+           {"elements", std::to_string(mesh.elements.size())},
+           {"vertices", std::to_string(mesh.vertices.size())},
+           {"mesh_hash", HashMeshHex(mesh)},
+       })
+    fingerprint.push_back(field);
+  return fingerprint;
 }
 
 }  // namespace solve_job

@@ -36,7 +36,11 @@ std::vector<Sensor> SensorsInSceneFrame(const std::vector<Sensor>& in, const Loa
                                         const Scene& scene, const std::string& path,
                                         std::vector<std::string>* warnings);
 
-/// Everything that determines the solver's result (checkpoint.h).
+/// What of the fingerprint the options and the scene file alone give: checked against a
+/// --resume checkpoint before the scene is loaded and meshed.
+Fingerprint SettingsFingerprint(const SolveJobOptions& o, const std::string& scene_path);
+/// Everything that determines the solver's result (checkpoint.h): the settings, the
+/// luminaires, the scene and the mesh.
 Fingerprint MakeFingerprint(const SolveJobOptions& o, const LoadedScene& loaded, const Mesh& mesh);
 
 /// How the shot loop ended.

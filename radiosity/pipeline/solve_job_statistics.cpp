@@ -72,7 +72,7 @@ void AddStopStatistics(const JobRecord& r, nlohmann::json* stats) {
   // The stop rule was met: --converge, or --tolerance before it.
   s["converged"] = solver.Converged() || r.loop.stopped_by == "tolerance";
   s["tolerance"] = r.tolerance;
-  s["stopped_by"] = r.loop.stop_signal != 0 ? "signal"
+  s["stopped_by"] = r.loop.stopped_by == "SIGUSR1" ? "SIGUSR1"
                     : (o.max_shots > 0 && solver.Shots() >= o.max_shots &&
                        r.loop.stopped_by == "converge" && !solver.Converged())
                         ? "max_shots"

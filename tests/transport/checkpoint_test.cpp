@@ -286,6 +286,29 @@ TEST_F(CheckpointCli, StopResumeAndMismatch) {
   EXPECT_TRUE(Slurp(dir_ / "a.ply") == Slurp(dir_ / "whole.ply")) << "PLY bytes differ";
   EXPECT_NE(Slurp(dir_ / "a.json").find("\"resumed_from_shot\": 5"), std::string::npos);
 
+  // The settings are checked before the scene is loaded and meshed: a mesh size that would
+  // also exceed the memory budget is reported as the mismatch, not as the budget.
+  EXPECT_EQ(Beamrad(dir_,
+                    "solve \"" + kOffice + "\" --mesh-size 0.001 --max-memory 1M -q -o " +
+                        Path("b.ply") + " --resume " + Path("a.ckpt"),
+                    &err),
+            1);
+  EXPECT_NE(err.find("mesh_size_m"), std::string::npos) << err;
+  EXPECT_EQ(err.find("memory"), std::string::npos) << err;
+
+  // A looser stopping rule on resume: already met after the 5 shots, so the outputs are
+  // written at once from the checkpoint's state.
+  EXPECT_EQ(Beamrad(dir_,
+                    "solve \"" + kOffice + "\" --mesh-size 0.5 --converge 0.9 -q -o " +
+                        Path("loose.ply") + " --stats " + Path("loose.json") + " --resume " +
+                        Path("a.ckpt"),
+                    &err),
+            0)
+      << err;
+  EXPECT_TRUE(fs::exists(dir_ / "loose.ply"));
+  EXPECT_NE(Slurp(dir_ / "loose.json").find("\"shots\": 5,"), std::string::npos)
+      << Slurp(dir_ / "loose.json");
+
   // Without --checkpoint an interrupted solve still writes nothing.
   EXPECT_EQ(Beamrad(dir_, base + " -o " + Path("c.ply") + " --stop-after-shots 2", &err), 130);
   EXPECT_NE(err.find("nothing written"), std::string::npos) << err;
@@ -366,6 +389,67 @@ void SignalAndResume(const fs::path& dir, int signal, int expected_exit) {
   ASSERT_EQ(Beamrad(dir, quoted + " -o \"" + (dir / "whole.ply").string() + "\""), 0);
   EXPECT_TRUE(Slurp(dir / "s.ply") == Slurp(dir / "whole.ply")) << "PLY bytes differ";
   EXPECT_NE(Slurp(dir / "s.json").find("resumed_from_shot"), std::string::npos);
+}
+
+// SIGUSR1: the solve stops after the current shot and writes every output (exit 0, not
+// converged) and the checkpoint; resumed from it, it ends where an uninterrupted run does.
+TEST_F(CheckpointCli, RealSigusr1WritesTheOutputsThenResumes) {
+  const std::vector<std::string> common = {"solve",      kOffice, "--mesh-size", "0.2",
+                                           "--converge", "0.002", "-q"};
+  const fs::path ckpt = dir_ / "u.ckpt";
+  std::vector<std::string> args = common;
+  for (const std::string& a : {std::string("-o"), (dir_ / "u.ply").string(), std::string("--stats"),
+                               (dir_ / "u.json").string(), std::string("--checkpoint"),
+                               ckpt.string(), std::string("--checkpoint-every"), std::string("0")})
+    args.push_back(a);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int null = open("/dev/null", O_RDWR);
+    dup2(null, 0);
+    dup2(null, 1);
+    dup2(null, 2);
+    std::vector<char*> argv = {const_cast<char*>(BEAMRAD_BINARY)};
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(BEAMRAD_BINARY, argv.data());
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  int status = 0;
+  bool exited = false;
+  while (!fs::exists(ckpt) && std::chrono::steady_clock::now() < deadline) {
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (!exited) {
+    kill(pid, SIGUSR1);
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  }
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  ASSERT_EQ(WEXITSTATUS(status), 0);
+  const std::string stats = Slurp(dir_ / "u.json");
+  if (stats.find("\"stopped_by\": \"converge\"") != std::string::npos)
+    GTEST_SKIP() << "the solve finished before the signal";
+  EXPECT_NE(stats.find("\"stopped_by\": \"SIGUSR1\""), std::string::npos) << stats;
+  EXPECT_NE(stats.find("\"converged\": false"), std::string::npos) << stats;
+  EXPECT_TRUE(fs::exists(dir_ / "u.ply"));
+  ASSERT_TRUE(fs::exists(ckpt));
+
+  std::string quoted;
+  for (const std::string& a : common) quoted += " \"" + a + "\"";
+  std::string err;
+  ASSERT_EQ(Beamrad(dir_,
+                    quoted + " -o \"" + (dir_ / "u.ply").string() + "\" --resume \"" +
+                        ckpt.string() + "\"",
+                    &err),
+            0)
+      << err;
+  ASSERT_EQ(Beamrad(dir_, quoted + " -o \"" + (dir_ / "whole.ply").string() + "\""), 0);
+  EXPECT_TRUE(Slurp(dir_ / "u.ply") == Slurp(dir_ / "whole.ply")) << "PLY bytes differ";
 }
 
 TEST_F(CheckpointCli, RealSigtermThenResume) {

@@ -43,7 +43,8 @@ beamrad_test_area(beams
   voxel_grid_test.cpp)
 beamrad_test_area(util
   atomic_file_test.cpp
-  parse_test.cpp)
+  parse_test.cpp
+  progress_test.cpp)
 beamrad_test_area(photometry
   photometry_test.cpp)
 beamrad_test_area(scene

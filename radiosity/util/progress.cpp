@@ -31,14 +31,50 @@ void BarAndEta(double progress, double elapsed, std::string* bar, char (&eta)[32
 
 }  // namespace
 
+double EstimateSecondsLeft(const std::vector<ProgressSample>& samples, double target) {
+  if (samples.size() < 8 || !(target > 0)) return -1;
+  const ProgressSample& last = samples.back();
+  if (last.unshot <= target) return 0;
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0;
+  const ProgressSample* first = nullptr;
+  for (const ProgressSample& s : samples) {
+    if (s.shots < 0.5 * last.shots || !(s.unshot > 0)) continue;
+    if (!first) first = &s;
+    const double x = s.shots, y = std::log(s.unshot);
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+    n += 1;
+  }
+  if (n < 4 || !first || !(last.shots > first->shots)) return -1;
+  const double denominator = n * sxx - sx * sx;
+  if (!(denominator > 0)) return -1;
+  const double rate = (n * sxy - sx * sy) / denominator;  // d log(unshot) / d shot
+  if (!(rate < -1e-12)) return -1;                        // no decay to speak of
+  const double shots_left = (std::log(target) - std::log(last.unshot)) / rate;
+  const double seconds_per_shot = (last.seconds - first->seconds) / (last.shots - first->shots);
+  const double left = std::max(0.0, shots_left) * seconds_per_shot;
+  return std::isfinite(left) ? left : -1;
+}
+
 void ProgressBar::Update(double unshot_fraction, double target, uint64_t shots) {
   if (!enabled_) return;
   const auto now = std::chrono::steady_clock::now();
   if (start_fraction_ < 0) start_fraction_ = std::max(unshot_fraction, target * 1.0000001);
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  if (samples_.empty() || double(shots) > samples_.back().shots) {
+    samples_.push_back({double(shots), unshot_fraction, elapsed});
+    if (samples_.size() > 1024) {  // keep every other one: the fit needs the shape, not all
+      std::vector<ProgressSample> thinned;
+      for (size_t i = 0; i < samples_.size(); i += 2) thinned.push_back(samples_[i]);
+      if (thinned.back().shots != samples_.back().shots) thinned.push_back(samples_.back());
+      samples_ = std::move(thinned);
+    }
+  }
   if (drawn_ && now - last_draw_ < std::chrono::milliseconds(100)) return;
   last_draw_ = now;
   drawn_ = true;
-  const double elapsed = std::chrono::duration<double>(now - start_).count();
   // Progress on a log scale: unshot power decays roughly exponentially with shots.
   double progress = 0;
   const double span = std::log(start_fraction_) - std::log(target);
@@ -48,7 +84,12 @@ void ProgressBar::Update(double unshot_fraction, double target, uint64_t shots) 
     progress = 1;
   std::string bar;
   char eta[32];
-  BarAndEta(progress, elapsed, &bar, eta);
+  BarAndEta(progress, elapsed, &bar, eta);  // the bar; the ETA from the decay model:
+  const double left = EstimateSecondsLeft(samples_, target);
+  if (left >= 0)
+    std::snprintf(eta, sizeof eta, "%.0fs", left);
+  else
+    std::snprintf(eta, sizeof eta, "--");
   std::fprintf(stderr, "\r%s [%s] unshot %6.3f%% | %6.1f shots/s | ETA %s   ", label_.c_str(),
                bar.c_str(), 100 * unshot_fraction, elapsed > 0 ? shots / elapsed : 0.0, eta);
   std::fflush(stderr);

@@ -1,9 +1,9 @@
 // radiosity/util/progress.h — a terminal progress bar for long solves.
 //
 // Shows the unshot fraction on a log scale between its start and the
-// convergence target, shots per second and an ETA extrapolated from the
-// recent exponential decay of the unshot power (or, for the display pass, the
-// fraction of tiles rendered and a linear ETA). Draws to stderr only when
+// convergence target, shots per second and an ETA (EstimateSecondsLeft: the
+// recent exponential decay rate of the unshot power; or, for the display
+// pass, the fraction of tiles rendered and a linear ETA). Draws to stderr only when
 // stderr is a terminal and the caller did not ask for quiet; redraws at most
 // ten times a second.
 #pragma once
@@ -11,8 +11,22 @@
 #include <chrono>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace beamrad {
+
+struct ProgressSample {
+  double shots = 0, unshot = 0, seconds = 0;
+};
+
+/// Seconds until the unshot fraction reaches `target`, from samples in the order taken:
+/// log(unshot) fitted as a straight line in the shots over the most recent half of them (the
+/// recent decay rate), extrapolated to `target`, at the recent seconds per shot. Progressive
+/// refinement's decay slows as the unshot light spreads over more patches: extrapolating
+/// the average rate since the start (the first shots, of the emitters, are the steepest)
+/// promises too early an end and keeps growing; the recent rate does much less so. Negative
+/// when it cannot tell yet (too few shots, or no decay).
+double EstimateSecondsLeft(const std::vector<ProgressSample>& samples, double target);
 
 class ProgressBar {
  public:
@@ -31,6 +45,7 @@ class ProgressBar {
   std::chrono::steady_clock::time_point start_, last_draw_;
   double start_fraction_ = -1;
   bool drawn_ = false;
+  std::vector<ProgressSample> samples_;  ///< one per new shot count, thinned to ≤ 1024
 };
 
 }  // namespace beamrad

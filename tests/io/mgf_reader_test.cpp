@@ -637,6 +637,34 @@ TEST(MgfReader, MalformedEntitiesNameFileAndLine) {
   }
 }
 
+// Value errors (a reflectance out of range, a degenerate primitive, a bad colour, in the file
+// or in one it includes) do not stop the reader: one error names every such line, so a user
+// fixes them all in one run. A structural error (an undefined vertex) still stops at once.
+TEST(MgfReader, EveryValueErrorIsReportedInOneRun) {
+  Write("sub/lamps.mgf", "m lamp =\n  ed -2\n");
+  const std::string error = LoadError("many_bad.mgf",
+                                      "m wall =\n"
+                                      "  rd 1.5\n"  // line 2
+                                      "c odd =\n"
+                                      "  cxy 0.9 0.4\n"  // line 4
+                                      "i sub/lamps.mgf\n"
+                                      "v c =\n"
+                                      "  p 0 0 0\n"
+                                      "sph c 0\n"  // line 8
+                                      "m floor =\n"
+                                      "  sides 7\n");  // line 10
+  EXPECT_CONTAINS(error, "many_bad.mgf:2: diffuse reflectance rd 1.5 outside [0, 1]");
+  EXPECT_CONTAINS(error, "many_bad.mgf:4: chromaticity (0.9, 0.4) is not a colour");
+  EXPECT_CONTAINS(error, "sub/lamps.mgf:2: diffuse emittance ed -2 is negative (included from ");
+  EXPECT_CONTAINS(error, "many_bad.mgf:5)");
+  EXPECT_CONTAINS(error, "many_bad.mgf:8: sphere radius is zero");
+  EXPECT_CONTAINS(error, "many_bad.mgf:10: sides must be 1 or 2");
+  EXPECT_CONTAINS(error, "(5 statements to fix)");
+  EXPECT_EQ(error.find('\n'), std::string::npos) << "one line";
+  // An undefined name is not a value: the reader stops there.
+  EXPECT_CONTAINS(LoadError("stop.mgf", "m x =\n rd 2\nf a b c\n"), "stop.mgf:3: undefined vertex");
+}
+
 // --- the public MGF scenes --------------------------------------------------------------------
 
 struct EmitterSummary {

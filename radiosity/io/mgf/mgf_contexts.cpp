@@ -147,9 +147,11 @@ MgfMaterial& Reader::ChangeMaterial() {
 // --- colours --------------------------------------------------------------------
 
 Chromaticity Reader::CheckedXy(double x, double y) {
-  if (!(x >= 0 && y >= 0 && x + y <= 1 + 1e-9))
-    Fail("chromaticity (" + Num(x) + ", " + Num(y) +
-         ") is not a colour (needs x ≥ 0, y ≥ 0, x + y ≤ 1)");
+  if (!(x >= 0 && y >= 0 && x + y <= 1 + 1e-9)) {
+    Reject("chromaticity (" + Num(x) + ", " + Num(y) +
+           ") is not a colour (needs x ≥ 0, y ≥ 0, x + y ≤ 1)");
+    return {};
+  }
   if (y == 0) {
     Warn(
         "read {count} chromaticities with y = 0 (legal in MGF, but without luminance) as "
@@ -196,13 +198,13 @@ void Reader::Colour(const Statement& s) {
   } else if (key == "cct") {
     ExpectArgs(s, 1, 1, "cct temperature");
     const double t = Number(s, 1);
-    if (!(t > 0)) Fail("cct temperature must be positive (kelvin), got " + s.tok[1]);
+    if (!(t > 0)) return Reject("cct temperature must be positive (kelvin), got " + s.tok[1]);
     auto planck = [t](double l) {
       return 1.0 / (std::pow(l * 1e-3, 5) * std::expm1(1.4388e7 / (l * t)));
     };
     Chromaticity xy;
     if (!ChromaticityOfSpectrum(planck, &xy))
-      Fail("cct temperature " + s.tok[1] + " K emits no visible light");
+      return Reject("cct temperature " + s.tok[1] + " K emits no visible light");
     colours_.current->xy = xy;
   } else {  // cmix w1 c1 w2 c2 ...
     ExpectArgs(s, 2, size_t(-1), "cmix w1 c1 w2 c2 ...");
@@ -210,14 +212,14 @@ void Reader::Colour(const Statement& s) {
     Vec3 xyz(0.0);
     for (size_t i = 1; i + 1 < s.tok.size(); i += 2) {
       const double w = Number(s, i);
-      if (w < 0) Fail("cmix weight " + s.tok[i] + " is negative");
+      if (w < 0) return Reject("cmix weight " + s.tok[i] + " is negative");
       auto it = colours_.named.find(s.tok[i + 1]);
       if (it == colours_.named.end()) Fail("undefined colour '" + s.tok[i + 1] + "'");
       const Chromaticity& c = it->second.xy;
       xyz += w * Vec3(c.x / c.y, 1.0, (1.0 - c.x - c.y) / c.y);
     }
     const double sum = xyz.x + xyz.y + xyz.z;
-    if (!(sum > 0)) Fail("cmix weights are all zero");
+    if (!(sum > 0)) return Reject("cmix weights are all zero");
     colours_.current->xy = {xyz.x / sum, xyz.y / sum};
   }
 }
@@ -229,19 +231,19 @@ void Reader::MaterialValue(const Statement& s) {
   if (key == "rd") {
     ExpectArgs(s, 1, 1, "rd rho_d");
     const double rd = Number(s, 1);
-    if (rd < 0 || rd > 1) Fail("diffuse reflectance rd " + s.tok[1] + " outside [0, 1]");
+    if (rd < 0 || rd > 1) return Reject("diffuse reflectance rd " + s.tok[1] + " outside [0, 1]");
     MgfMaterial& m = ChangeMaterial();
     m.rd = rd;
     m.rd_colour = colours_.current->xy;
   } else if (key == "ed") {
     ExpectArgs(s, 1, 1, "ed epsilon_d (lm/m^2)");
     const double ed = Number(s, 1);
-    if (ed < 0) Fail("diffuse emittance ed " + s.tok[1] + " is negative");
+    if (ed < 0) return Reject("diffuse emittance ed " + s.tok[1] + " is negative");
     // The sun's disc emits about 5e9 lm/m²; far beyond it is junk, and
     // powers, radiosities and their sums would overflow towards inf.
     if (ed > kMaxEmittance)
-      Fail("diffuse emittance ed " + s.tok[1] + " is absurd (more than " + Num(kMaxEmittance) +
-           " lm/m², 200 times the sun's)");
+      return Reject("diffuse emittance ed " + s.tok[1] + " is absurd (more than " +
+                    Num(kMaxEmittance) + " lm/m², 200 times the sun's)");
     MgfMaterial& m = ChangeMaterial();
     m.ed = ed;
     m.ed_colour = colours_.current->xy;
@@ -262,7 +264,8 @@ void Reader::MaterialValue(const Statement& s) {
     Warn("ignored {count} index of refraction (ir) entities: beamrad is diffuse-only");
   } else {  // sides
     ExpectArgs(s, 1, 1, "sides 1|2");
-    if (s.tok[1] != "1" && s.tok[1] != "2") Fail("sides must be 1 or 2, got '" + s.tok[1] + "'");
+    if (s.tok[1] != "1" && s.tok[1] != "2")
+      return Reject("sides must be 1 or 2, got '" + s.tok[1] + "'");
     Warn(
         "ignored {count} sides entities: beamrad's surfaces are one-sided (front = "
         "counter-clockwise side)");

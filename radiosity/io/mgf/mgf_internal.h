@@ -120,6 +120,9 @@ class Reader {
   }
 
   void ReadTop(const std::string& path);
+  /// After ReadTop: InputError at the first rejected statement's file:line (Reject), naming
+  /// every one; none: nothing.
+  void ThrowRejected() const;
 
  private:
   struct FileFrame {
@@ -134,6 +137,11 @@ class Reader {
     return files_.back().path + ":" + std::to_string(files_.back().line);
   }
   [[noreturn]] void Fail(const std::string& message) const;
+  /// A value error after which reading can go on (a reflectance out of range, a sphere of
+  /// radius zero, …): recorded, the statement skipped; ThrowRejected reports them all at the
+  /// end in one error, so a user fixes every such line in one run, not one line a run.
+  void Reject(const std::string& message);
+  std::string IncludeChain() const;
   void Warn(const std::string& what) { warnings_->Add(what, Where()); }
 
   // --- arguments (mgf_reader.cpp) ---
@@ -195,6 +203,12 @@ class Reader {
   const size_t first_surface_;  ///< scene surfaces before this file
   size_t executed_ = 0;         ///< statements executed, re-reads and includes counted
   std::vector<FileFrame> files_;
+  struct Rejected {
+    std::string path;  ///< as named
+    int line = 0;
+    std::string message;  ///< with the include chain
+  };
+  std::vector<Rejected> rejected_;
   std::vector<XfFrame> xf_;  ///< [0]: the identity
   std::map<std::string, std::shared_ptr<const Statements>> cache_;
   Contexts<MgfVertex> vertices_;

@@ -28,9 +28,9 @@ std::vector<Vec3> Reader::Circle(const Vec3& centre, const Vec3& u, const Vec3& 
 
 void Reader::Cone(const Vec3& p1, double r1, const Vec3& p2, double r2) {
   if ((r1 < 0 && r2 > 0) || (r1 > 0 && r2 < 0))
-    Fail("cone radii " + Num(r1) + " and " + Num(r2) + " have opposite signs");
-  if (r1 == 0 && r2 == 0) Fail("cone radii are both zero");
-  if (!(Length(p2 - p1) > 0)) Fail("cone end points coincide");
+    return Reject("cone radii " + Num(r1) + " and " + Num(r2) + " have opposite signs");
+  if (r1 == 0 && r2 == 0) return Reject("cone radii are both zero");
+  if (!(Length(p2 - p1) > 0)) return Reject("cone end points coincide");
   const bool inward = r1 < 0 || r2 < 0;
   const Vec3 axis = Normalize(p2 - p1);
   Vec3 u, w;
@@ -51,7 +51,7 @@ void Reader::Cone(const Vec3& p1, double r1, const Vec3& p2, double r2) {
 }
 
 void Reader::Sphere(const Vec3& c, double r) {
-  if (r == 0) Fail("sphere radius is zero");
+  if (r == 0) return Reject("sphere radius is zero");
   const bool inward = r < 0;
   r = std::abs(r);
   const int bands = segments_ / 2;
@@ -73,9 +73,9 @@ void Reader::Sphere(const Vec3& c, double r) {
 }
 
 void Reader::Ring(const MgfVertex& centre, const std::string& id, double rmin, double rmax) {
-  if (!(Length(centre.n) > 0)) Fail("ring centre vertex '" + id + "' has no normal (n)");
+  if (!(Length(centre.n) > 0)) return Reject("ring centre vertex '" + id + "' has no normal (n)");
   if (!(rmin >= 0 && rmin < rmax))
-    Fail("ring radii need 0 ≤ rmin < rmax, got " + Num(rmin) + " and " + Num(rmax));
+    return Reject("ring radii need 0 ≤ rmin < rmax, got " + Num(rmin) + " and " + Num(rmax));
   Vec3 u, w;
   PlaneFrame(Normalize(centre.n), &u, &w);
   const std::vector<Vec3> outer = Circle(centre.p, u, w, rmax);
@@ -91,15 +91,15 @@ void Reader::Ring(const MgfVertex& centre, const std::string& id, double rmin, d
 }
 
 void Reader::Torus(const MgfVertex& centre, const std::string& id, double rmin, double rmax) {
-  if (!(Length(centre.n) > 0)) Fail("torus centre vertex '" + id + "' has no normal (n)");
+  if (!(Length(centre.n) > 0)) return Reject("torus centre vertex '" + id + "' has no normal (n)");
   bool inward = false;
   if (rmax < 0 && rmin <= 0) {
     inward = true;
     rmin = -rmin, rmax = -rmax;
   }
   if (!(rmin >= 0 && rmin < rmax))
-    Fail("torus radii need 0 ≤ rmin < rmax (or rmax < 0, rmin ≤ 0 inward), got " + Num(rmin) +
-         " and " + Num(rmax));
+    return Reject("torus radii need 0 ≤ rmin < rmax (or rmax < 0, rmin ≤ 0 inward), got " +
+                  Num(rmin) + " and " + Num(rmax));
   const double big = 0.5 * (rmin + rmax), tube = 0.5 * (rmax - rmin);
   Vec3 u, w;
   const Vec3 n = Normalize(centre.n);
@@ -122,11 +122,11 @@ void Reader::Torus(const MgfVertex& centre, const std::string& id, double rmin, 
 void Reader::Prism(const Statement& s) {
   ExpectArgs(s, 4, size_t(-1), "prism v1 v2 v3 ... length");
   const double length = Number(s, s.tok.size() - 1);
-  if (length == 0) Fail("prism length is zero");
+  if (length == 0) return Reject("prism length is zero");
   std::vector<Vec3> end;
   for (size_t i = 1; i + 1 < s.tok.size(); ++i) end.push_back(Vertex(s.tok[i]).p);
   const Vec3 newell = NewellNormal(end);
-  if (!(Length(newell) > 0)) Fail("prism end face has zero area");
+  if (!(Length(newell) > 0)) return Reject("prism end face has zero area");
   const Vec3 offset = -length * Normalize(newell);
   const size_t n = end.size();
   std::vector<Vec3> moved(n);

@@ -94,13 +94,36 @@ void Reader::ReadTop(const std::string& path) {
 
 // --- messages and arguments ---------------------------------------------------
 
-void Reader::Fail(const std::string& message) const {
+// " (included from a.mgf:3, from b.mgf:9)" for the files under the current one.
+std::string Reader::IncludeChain() const {
   std::string chain;
   for (size_t i = files_.size() - 1; i-- > 0;)
     chain += (chain.empty() ? " (included from " : ", from ") + files_[i].path + ":" +
              std::to_string(files_[i].line);
   if (!chain.empty()) chain += ")";
-  throw InputError(files_.back().path, files_.back().line, message + chain);
+  return chain;
+}
+
+void Reader::Fail(const std::string& message) const {
+  throw InputError(files_.back().path, files_.back().line, message + IncludeChain());
+}
+
+void Reader::Reject(const std::string& message) {
+  rejected_.push_back({files_.back().path, files_.back().line, message + IncludeChain()});
+}
+
+void Reader::ThrowRejected() const {
+  if (rejected_.empty()) return;
+  constexpr size_t kListed = 20;
+  std::string message = rejected_[0].message;
+  for (size_t i = 1; i < rejected_.size() && i < kListed; ++i)
+    message += (i == 1 ? "; also " : "; ") + rejected_[i].path + ":" +
+               std::to_string(rejected_[i].line) + ": " + rejected_[i].message;
+  if (rejected_.size() > kListed)
+    message += "; and " + std::to_string(rejected_.size() - kListed) + " more";
+  if (rejected_.size() > 1)
+    message += " (" + std::to_string(rejected_.size()) + " statements to fix)";
+  throw InputError(rejected_[0].path, rejected_[0].line, message);
 }
 
 void Reader::ExpectArgs(const Statement& s, size_t lo, size_t hi, const char* usage) const {
@@ -337,6 +360,7 @@ void ReadMgf(const std::string& path, const LoadOptions& options, Scene* scene,
              LoadWarnings* warnings, const MgfOptions& mgf) {
   mgf_internal::Reader reader(options, mgf, scene, warnings);
   reader.ReadTop(path);
+  reader.ThrowRejected();
 }
 
 }  // namespace beamrad

@@ -92,7 +92,7 @@ beamrad_library(measure
 
 beamrad_library(display
   SOURCES display/render.cpp display/render_beams.cpp display/render_shading.cpp
-          display/element_locator.cpp display/vtk_view.cpp
+          display/element_locator.cpp display/auto_camera.cpp display/vtk_view.cpp
   USES measure transport culling formfactor visibility mesh io scene util
   PRIVATE_LINK ${VTK_LIBRARIES})
 

@@ -75,6 +75,7 @@ beamrad_test_area(measure
   room_direct_test.cpp
   workplane_test.cpp)
 beamrad_test_area(display
+  auto_camera_test.cpp
   render_test.cpp)
 beamrad_test_area(pipeline
   memory_budget_test.cpp)

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "display/auto_camera.h"
 #include "io/export_mesh.h"
 #include "io/image_io.h"
 #include "io/ply_writer.h"
@@ -220,7 +221,8 @@ LoopOutcome RunShots(const SolveJobOptions& options, double tolerance, Progressi
   throw Interrupted(signal, message);
 }
 
-// The display pass (render.h). Camera: --camera, else the scene's "# camera:", else automatic;
+// The display pass (render.h). Camera: --camera, else the scene's "# camera:", else inside the
+// largest room (auto_camera.h);
 // field of view: --fov, else the scene's "# fov:", else 50° (the automatic camera's own 60°).
 RenderOutcome Render(const SolveJobOptions& options, const LoadedScene& loaded,
                      const MeshedScene& meshed, const SolverStack& stack) {
@@ -231,7 +233,7 @@ RenderOutcome Render(const SolveJobOptions& options, const LoadedScene& loaded,
   } else if (!FindSceneCamera(
                  loaded.path, [&](const Vec3& p) { return ToSceneFrame(options.load, p); },
                  &out.camera)) {
-    out.camera = AutomaticCamera(loaded.scene.Bounds());
+    out.camera = AutomaticInteriorCamera(loaded.scene, *MakeEmbreeIntersector(loaded.scene));
     automatic = true;
   }
   double fov = options.fov_deg;

@@ -331,21 +331,14 @@ TEST_F(CheckpointCli, BadUsage) {
   EXPECT_EQ(help.find("--stop-after-shots"), std::string::npos) << "test-only option shown";
 }
 
-// A real signal: start a slow solve, wait for its first checkpoint, send
-// SIGTERM (and in a second run SIGINT), then resume. Robust to a slow machine:
-// the signal only goes out once the solve is known to be running.
-void SignalAndResume(const fs::path& dir, int signal, int expected_exit) {
-  const std::string scene = kOffice;
-  const std::vector<std::string> common = {"solve",      scene,   "--mesh-size", "0.2",
-                                           "--converge", "0.002", "-q"};
-  const fs::path ckpt = dir / "s.ckpt";
-  std::vector<std::string> args = common;
-  for (const char* a : {"-o", "", "--checkpoint", "", "--checkpoint-every", "0"}) args.push_back(a);
-  args[common.size() + 1] = (dir / "s.ply").string();
-  args[common.size() + 3] = ckpt.string();
-
+// Starts beamrad with `args`, waits until `ckpt` exists (the solve is running and has
+// checkpointed), then sends `signal`; returns the wait status (the solve may also have
+// finished on its own first). Robust to a slow machine.
+int SignalOnceCheckpointed(const std::vector<std::string>& arguments, const fs::path& ckpt,
+                           int signal) {
+  std::vector<std::string> args = arguments;
   const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
+  if (pid < 0) return -1;
   if (pid == 0) {
     const int null = open("/dev/null", O_RDWR);
     dup2(null, 0);
@@ -359,18 +352,30 @@ void SignalAndResume(const fs::path& dir, int signal, int expected_exit) {
   }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   int status = 0;
-  bool exited = false;
-  while (!fs::exists(ckpt) && std::chrono::steady_clock::now() < deadline) {
-    if (waitpid(pid, &status, WNOHANG) == pid) {
-      exited = true;
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  if (!exited) {
-    kill(pid, signal);
-    ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  }
+  while (!fs::exists(ckpt) && std::chrono::steady_clock::now() < deadline)
+    if (waitpid(pid, &status, WNOHANG) == pid)
+      return status;
+    else
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(pid, signal);
+  waitpid(pid, &status, 0);
+  return status;
+}
+
+// A real signal: start a slow solve, wait for its first checkpoint, send
+// SIGTERM (and in a second run SIGINT), then resume. Robust to a slow machine:
+// the signal only goes out once the solve is known to be running.
+void SignalAndResume(const fs::path& dir, int signal, int expected_exit) {
+  const std::string scene = kOffice;
+  const std::vector<std::string> common = {"solve",      scene,   "--mesh-size", "0.2",
+                                           "--converge", "0.002", "-q"};
+  const fs::path ckpt = dir / "s.ckpt";
+  std::vector<std::string> args = common;
+  for (const char* a : {"-o", "", "--checkpoint", "", "--checkpoint-every", "0"}) args.push_back(a);
+  args[common.size() + 1] = (dir / "s.ply").string();
+  args[common.size() + 3] = ckpt.string();
+
+  const int status = SignalOnceCheckpointed(args, ckpt, signal);
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
   if (WEXITSTATUS(status) == 0) GTEST_SKIP() << "the solve finished before the signal";
   ASSERT_EQ(WEXITSTATUS(status), expected_exit);
@@ -402,33 +407,7 @@ TEST_F(CheckpointCli, RealSigusr1WritesTheOutputsThenResumes) {
                                (dir_ / "u.json").string(), std::string("--checkpoint"),
                                ckpt.string(), std::string("--checkpoint-every"), std::string("0")})
     args.push_back(a);
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const int null = open("/dev/null", O_RDWR);
-    dup2(null, 0);
-    dup2(null, 1);
-    dup2(null, 2);
-    std::vector<char*> argv = {const_cast<char*>(BEAMRAD_BINARY)};
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(BEAMRAD_BINARY, argv.data());
-    _exit(127);
-  }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  int status = 0;
-  bool exited = false;
-  while (!fs::exists(ckpt) && std::chrono::steady_clock::now() < deadline) {
-    if (waitpid(pid, &status, WNOHANG) == pid) {
-      exited = true;
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  if (!exited) {
-    kill(pid, SIGUSR1);
-    ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  }
+  const int status = SignalOnceCheckpointed(args, ckpt, SIGUSR1);
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
   ASSERT_EQ(WEXITSTATUS(status), 0);
   const std::string stats = Slurp(dir_ / "u.json");

@@ -98,15 +98,4 @@ inline Vec3 PolygonCentroidOfVertices(const std::vector<Vec3>& poly) {
   return poly.empty() ? c : c / double(poly.size());
 }
 
-/// Rec. 709 luminance weights: ordering and stopping only (ALGORITHMS.md §1).
-inline double Luminance709(const Vec3& rgb) {
-  return 0.2126 * rgb.x + 0.7152 * rgb.y + 0.0722 * rgb.z;
-}
-
-/// Radiance's photometric convention: lux = 179 · (0.265 R + 0.670 G + 0.065 B),
-/// applied to irradiance in W/m² per channel.
-inline double IlluminanceLux(const Vec3& irradiance_rgb) {
-  return 179.0 * (0.265 * irradiance_rgb.x + 0.670 * irradiance_rgb.y + 0.065 * irradiance_rgb.z);
-}
-
 }  // namespace beamrad

@@ -153,7 +153,7 @@ void Renderer::SupersampleTile(int px0, int py0, int px1, int py1, ThreadScratch
   const int n = leaves_;
   for (int py = py0; py < py1; ++py)
     for (int px = px0; px < px1; ++px) {
-      Vec3 sum(0.0);
+      Rgb sum(0.0);
       for (int j = 0; j < n; ++j)
         for (int i = 0; i < n; ++i) {
           const uint64_t sample = uint64_t(j) * n + i;
@@ -268,10 +268,10 @@ void ParseRenderCrop(const std::string& text, RenderOptions* options) {
   options->crop_y1 = y + h;
 }
 
-Vec3 ParseBackground(const std::string& text) {
+Rgb ParseBackground(const std::string& text) {
   const std::vector<double> v = ParseNumberList(text, "--background", true);
   if (v.size() != 3) throw UsageError("--background '" + text + "': expected R,G,B (3 numbers)");
-  return Vec3(v[0], v[1], v[2]);
+  return Rgb(v[0], v[1], v[2]);
 }
 
 RenderMode ParseRenderMode(const std::string& text) {

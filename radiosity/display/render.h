@@ -69,7 +69,7 @@ bool FindSceneFov(const std::string& scene_path, double* fov_deg);
 Camera AutomaticCamera(const AABB& bounds);
 
 /// "r,g,b" radiance, each finite and ≥ 0 (UsageError naming --background otherwise).
-Vec3 ParseBackground(const std::string& text);
+Rgb ParseBackground(const std::string& text);
 
 enum class RenderMode { kBeams, kSupersample };
 RenderMode ParseRenderMode(const std::string& text);  ///< "beams" | "supersample", else UsageError
@@ -79,7 +79,7 @@ struct RenderOptions {
   int width = 800, height = 600;
   int aa_depth = 3;  ///< levels below the pixel: leaves of 1/2^D pixel per side (3: 8 × 8)
   RenderMode mode = RenderMode::kBeams;
-  Vec3 background{0.0};    ///< radiance where no surface is seen
+  Rgb background{0.0};     ///< radiance where no surface is seen
   bool wireframe = false;  ///< darken the element edges (about one pixel wide)
   bool jitter = true;      ///< supersample: jitter inside each cell (false: cell centres; tests)
   /// Render only the pixels [x0, x1) × [y0, y1) (the others stay black); all zero: the whole image.

@@ -234,7 +234,7 @@ void Renderer::BeamLeaf(const Region& r, const std::vector<uint32_t>& kept, Pixe
   const Vec3 x = eye_ + best * d;
   const uint32_t s = pieces_[hit].surface;
   if (!(Dot(scene_.surfaces[s].normal, eye_ - x) > 0)) {
-    AddToPixels(r, Vec3(0.0));
+    AddToPixels(r, Rgb(0.0));
     return;
   }
   ShadowStates fallback;

@@ -38,7 +38,7 @@ struct Emitter {
   SourcePlaneRule rule;       ///< contact rule (2) (candidate_list.h)
   Vec3 centroid{0.0}, normal{0.0};
   Plane plane;
-  Vec3 exitance{0.0};  ///< π·Ke, W/m²
+  Rgb exitance{0.0};  ///< π·Ke, W/m²
 };
 
 // What one emitter does for a region's section (a quadrilateral of a visible piece).
@@ -148,8 +148,8 @@ class Renderer {
 
   // Radiance leaving point x of surface s towards the eye. `states` (one per emitter) or, when
   // null, Embree shadow rays for every emitter (supersample). `seed` picks the source samples.
-  Vec3 Shade(const Vec3& x, uint32_t s, const ShadowStates* states, uint64_t seed,
-             ThreadScratch* local) const;
+  Rgb Shade(const Vec3& x, uint32_t s, const ShadowStates* states, uint64_t seed,
+            ThreadScratch* local) const;
 
   // --- shadow pyramids per region (render_shading.cpp) ---------------------------------------
 
@@ -196,7 +196,7 @@ class Renderer {
 
   void BeamTile(int px0, int py0, int px1, int py1, ThreadScratch* local);
 
-  void AddToPixels(const Region& r, const Vec3& radiance) {
+  void AddToPixels(const Region& r, const Rgb& radiance) {
     // A region inside one pixel: weight = its area / the pixel's.
     const int px = r.x0 / leaves_, py = r.y0 / leaves_;
     const double weight = double(r.x1 - r.x0) * double(r.y1 - r.y0) / double(leaves_ * leaves_);
@@ -248,7 +248,7 @@ class Renderer {
   SourceSamplingOptions penumbra_sampling_;
   int leaves_ = 8;
   double plane_eps_ = 0, ray_epsilon_ = 0, inside_eps_ = 0, margin_ = 0;
-  std::vector<Vec3> unshot_;  ///< per vertex, the estimate of the light still unshot
+  std::vector<Rgb> unshot_;  ///< per vertex, the estimate of the light still unshot
   Vec3 eye_{0.0}, forward_{0.0}, right_{0.0}, up_{0.0};
   double half_w_ = 1, half_h_ = 1;
   ImageRGB image_;

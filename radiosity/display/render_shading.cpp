@@ -19,14 +19,14 @@
 
 namespace beamrad::render_internal {
 
-Vec3 Renderer::Shade(const Vec3& x, uint32_t s, const ShadowStates* states, uint64_t seed,
-                     ThreadScratch* local) const {
+Rgb Renderer::Shade(const Vec3& x, uint32_t s, const ShadowStates* states, uint64_t seed,
+                    ThreadScratch* local) const {
   const Surface& surface = scene_.surfaces[s];
   const Vec3& n = surface.normal;
-  if (!(Dot(n, eye_ - x) > 0)) return Vec3(0.0);  // a back face: single-sided surfaces are black
+  if (!(Dot(n, eye_ - x) > 0)) return Rgb(0.0);  // a back face: single-sided surfaces are black
   const Material& material = scene_.materials[surface.material];
   const Vec3 origin = x + ray_epsilon_ * n;
-  Vec3 direct(0.0);
+  Rgb direct(0.0);
   for (size_t k = 0; k < emitters_.size(); ++k) {
     const Emitter& e = emitters_[k];
     if (e.surface == s) continue;
@@ -56,18 +56,18 @@ Vec3 Renderer::Shade(const Vec3& x, uint32_t s, const ShadowStates* states, uint
     for (const PlacedLuminaire& l : *luminaires) {  // exact per pixel, plain shadow rays
       uint64_t rays = 0;
       direct +=
-          Vec3(LuminaireIlluminance(l, x, origin, n, options_.sampling.kappa, &visibility_, &rays) /
-               kLumensPerWatt);
+          Rgb(LuminaireIlluminance(l, x, origin, n, options_.sampling.kappa, &visibility_, &rays) /
+              kLumensPerWatt);
     }
   uint32_t element = 0;
   double w[4];
-  Vec3 indirect(0.0);
+  Rgb indirect(0.0);
   if (locator_.Locate(s, x, &element, w)) {
     const Element& el = mesh_.elements[element];
     for (int k = 0; k < el.count; ++k)
       indirect += w[k] * (solver_.IndirectIrradiance()[el.v[k]] + unshot_[el.v[k]]);
   }
-  Vec3 radiance = material.emission + material.reflectance * (direct + indirect) / M_PI;
+  Rgb radiance = material.emission + material.reflectance * (direct + indirect) / M_PI;
   if (options_.wireframe && locator_.Locate(s, x, &element, w)) {
     // About one pixel at x's distance.
     const double footprint = Length(x - eye_) * 2.0 * half_h_ / options_.height;

@@ -67,13 +67,13 @@ void WriteCity(const GeneratorOptions& options, ObjBuilder* obj, std::vector<std
              "200 m up: the virtual city of Hasenfratz & Ghazanfarpour 1998. Mesh it coarsely",
              "(e.g. --patch-size 8 --mesh-size 2).",
              CameraLine(Vec3(-0.1 * size, -0.1 * size, 120), Vec3(centre, centre, 0))};
-  *materials = {{"street", Vec3(0.1)},
-                {"pavement", Vec3(0.3)},
-                {"facade_a", Vec3(0.45, 0.42, 0.38)},
-                {"facade_b", Vec3(0.35, 0.35, 0.37)},
-                {"facade_c", Vec3(0.55, 0.5, 0.44)},
-                {"roof", Vec3(0.2)},
-                {"sky", Vec3(0.0), Vec3(kSkyKe)}};
+  *materials = {{"street", Rgb(0.1)},
+                {"pavement", Rgb(0.3)},
+                {"facade_a", Rgb(0.45, 0.42, 0.38)},
+                {"facade_b", Rgb(0.35, 0.35, 0.37)},
+                {"facade_c", Rgb(0.55, 0.5, 0.44)},
+                {"roof", Rgb(0.2)},
+                {"sky", Rgb(0.0), Rgb(kSkyKe)}};
 }
 
 }  // namespace beamrad::generator_internal

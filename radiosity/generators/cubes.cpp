@@ -37,7 +37,7 @@ void WriteCubes(const GeneratorOptions& options, ObjBuilder* obj, std::vector<st
              "Metres, Z up. Random axis-aligned cubes (edge 0.2-1.2 m) in a closed 30 x 30 x 15 m",
              "room (inner faces): the random-cubes scene of Hasenfratz & Ghazanfarpour 1998.",
              CameraLine(Vec3(1, 1, 7.5), Vec3(15, 15, 7.5))};
-  *materials = {{"room", Vec3(0.6)}, {"cube", Vec3(0.5)}, {"cube_light", Vec3(0.8), Vec3(kCubeKe)}};
+  *materials = {{"room", Rgb(0.6)}, {"cube", Rgb(0.5)}, {"cube_light", Rgb(0.8), Rgb(kCubeKe)}};
 }
 
 }  // namespace beamrad::generator_internal

@@ -15,6 +15,7 @@
 
 #include "beams/math.h"
 #include "generators/scene_generators.h"
+#include "util/rgb.h"
 
 namespace beamrad::generator_internal {
 
@@ -83,8 +84,8 @@ std::string FormatNumber(double x);
 
 struct MaterialSpec {
   std::string name;
-  Vec3 kd;
-  Vec3 ke{0.0};
+  Rgb kd;
+  Rgb ke{0.0};
 };
 
 class ObjBuilder {

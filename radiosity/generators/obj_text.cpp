@@ -52,11 +52,11 @@ std::string MtlText(const std::string& title, const std::vector<MaterialSpec>& m
                     "W sr^-1 m^-2 per channel.\n\n";
   for (const MaterialSpec& m : materials) {
     out += "newmtl " + m.name + "\n";
-    out += "Kd " + FormatNumber(m.kd.x) + " " + FormatNumber(m.kd.y) + " " + FormatNumber(m.kd.z) +
+    out += "Kd " + FormatNumber(m.kd.r) + " " + FormatNumber(m.kd.g) + " " + FormatNumber(m.kd.b) +
            "\n";
-    if (m.ke.x > 0 || m.ke.y > 0 || m.ke.z > 0)
-      out += "Ke " + FormatNumber(m.ke.x) + " " + FormatNumber(m.ke.y) + " " +
-             FormatNumber(m.ke.z) + "\n";
+    if (m.ke.r > 0 || m.ke.g > 0 || m.ke.b > 0)
+      out += "Ke " + FormatNumber(m.ke.r) + " " + FormatNumber(m.ke.g) + " " +
+             FormatNumber(m.ke.b) + "\n";
     out += "\n";
   }
   return out;

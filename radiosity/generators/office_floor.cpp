@@ -389,14 +389,14 @@ void WriteOfficeFloor(const GeneratorOptions& options, ObjBuilder* obj,
              std::to_string(plan.doors.size()) + " doors, " +
                  std::to_string(plan.luminaires.size()) + " luminaires.",
              CameraLine(first.lo + Vec3(0.3, 0.3, 1.65), first.lo + Vec3(3.2, 2.3, 0.95))};
-  *materials = {{"walls", Vec3(0.6)},
-                {"floor", Vec3(0.2)},
-                {"ceiling", Vec3(0.7)},
-                {"desk", Vec3(0.55, 0.38, 0.22)},
-                {"chair", Vec3(0.15, 0.2, 0.35)},
-                {"cabinet", Vec3(0.5)},
-                {"acoustic_panel", Vec3(0.8)},
-                {"luminaire", Vec3(0.8), Vec3(kLumKe)}};
+  *materials = {{"walls", Rgb(0.6)},
+                {"floor", Rgb(0.2)},
+                {"ceiling", Rgb(0.7)},
+                {"desk", Rgb(0.55, 0.38, 0.22)},
+                {"chair", Rgb(0.15, 0.2, 0.35)},
+                {"cabinet", Rgb(0.5)},
+                {"acoustic_panel", Rgb(0.8)},
+                {"luminaire", Rgb(0.8), Rgb(kLumKe)}};
 }
 
 }  // namespace generator_internal

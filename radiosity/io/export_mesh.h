@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "beams/math.h"
+#include "util/rgb.h"
 
 namespace beamrad {
 
@@ -22,21 +23,21 @@ struct ExportMesh {
   std::vector<Vec3> normals;
   // The light arrays include the estimate of the light still unshot X_v
   // (solver.h UnshotEstimate); the *_shot arrays are what the shots delivered.
-  std::vector<Vec3> radiosity;          ///< B = E + ρ(H + X), W/m²
-  std::vector<Vec3> irradiance;         ///< H + X, W/m²
-  std::vector<Vec3> direct_irradiance;  ///< first bounce from emitters (shot), W/m²
-  std::vector<float> illuminance_lux;   ///< 179·(0.265,0.670,0.065)·(H + X)
-  std::vector<Vec3> radiosity_shot;     ///< E + ρH, W/m²
-  std::vector<Vec3> irradiance_shot;    ///< H, W/m²
+  std::vector<Rgb> radiosity;          ///< B = E + ρ(H + X), W/m²
+  std::vector<Rgb> irradiance;         ///< H + X, W/m²
+  std::vector<Rgb> direct_irradiance;  ///< first bounce from emitters (shot), W/m²
+  std::vector<float> illuminance_lux;  ///< 179·(0.265,0.670,0.065)·(H + X)
+  std::vector<Rgb> radiosity_shot;     ///< E + ρH, W/m²
+  std::vector<Rgb> irradiance_shot;    ///< H, W/m²
   std::vector<float> illuminance_lux_shot;
-  std::vector<Vec3> unshot_irradiance;         ///< X, W/m²
+  std::vector<Rgb> unshot_irradiance;          ///< X, W/m²
   std::vector<std::array<uint8_t, 3>> colors;  ///< display: tone-mapped sRGB of B/π (B with X)
   // Cells: triangles or quads (count 3 or 4, unused index ignored).
   std::vector<std::array<uint32_t, 4>> cells;
   std::vector<uint8_t> cell_sizes;
   std::vector<int32_t> cell_surface_id;
   std::vector<int32_t> cell_material_id;
-  std::vector<Vec3> cell_reflectance;
+  std::vector<Rgb> cell_reflectance;
   /// Names indexed by cell_surface_id / cell_material_id (the .vtp's field data
   /// surface_names / material_names; "" where the input gave none).
   std::vector<std::string> surface_names, material_names;

@@ -72,7 +72,7 @@ void WritePfm(const std::string& path, const ImageRGB& image) {
   data.reserve(data.size() + 12 * image.pixels.size());
   for (int y = image.height - 1; y >= 0; --y) {  // PFM rows run bottom to top
     for (int x = 0; x < image.width; ++x) {
-      const Vec3& p = image.At(x, y);
+      const Rgb& p = image.At(x, y);
       for (int c = 0; c < 3; ++c) AppendFloatLE(static_cast<float>(p[c]), &data);
     }
   }

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "beams/math.h"
+#include "util/rgb.h"
 
 namespace beamrad {
 
@@ -27,15 +28,15 @@ namespace beamrad {
 struct ImageRGB {
   int width = 0;
   int height = 0;
-  std::vector<Vec3> pixels;  ///< linear radiance, row 0 = top, pixels[y * width + x]
+  std::vector<Rgb> pixels;  ///< linear radiance, row 0 = top, pixels[y * width + x]
 
   /// A w × h image of zero radiance (an empty one if w or h ≤ 0).
   static ImageRGB Black(int w, int h) {
     if (w <= 0 || h <= 0) return ImageRGB{};
-    return ImageRGB{w, h, std::vector<Vec3>(size_t(w) * size_t(h), Vec3(0.0))};
+    return ImageRGB{w, h, std::vector<Rgb>(size_t(w) * size_t(h), Rgb(0.0))};
   }
-  Vec3& At(int x, int y) { return pixels[size_t(y) * width + x]; }
-  const Vec3& At(int x, int y) const { return pixels[size_t(y) * width + x]; }
+  Rgb& At(int x, int y) { return pixels[size_t(y) * width + x]; }
+  const Rgb& At(int x, int y) const { return pixels[size_t(y) * width + x]; }
 };
 
 void WritePng(const std::string& path, const ImageRGB& image, double exposure);

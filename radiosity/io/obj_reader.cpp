@@ -115,7 +115,7 @@ void ForEachLine(const std::string& text, const std::string& file, const char* k
 }
 
 struct MtlValues {
-  Vec3 kd{0.0}, ke{0.0};
+  Rgb kd{0.0}, ke{0.0};
   bool has_kd = false, has_ke = false;
   std::string where;  ///< "file:line" of newmtl
 };
@@ -151,7 +151,7 @@ void ScanMtl(const std::string& path, std::map<std::string, MtlValues>* out) {
       if (!ParseDecimal(tok[i], &c[i - 1]))
         throw InputError(path, line_no, key + " value '" + tok[i] + "' is not a finite number");
     if (tok.size() == 2) c[1] = c[2] = c[0];
-    const Vec3 value(c[0], c[1], c[2]);
+    const Rgb value(c[0], c[1], c[2]);
     if (key == "Kd") {
       for (double x : c)
         if (x < 0 || x > 1)
@@ -292,10 +292,10 @@ uint32_t AddMaterials(const std::vector<tinyobj::material_t>& mats,
     auto it = mtl_values.find(m.name);
     mat.reflectance = it != mtl_values.end() && it->second.has_kd
                           ? it->second.kd
-                          : Vec3(m.diffuse[0], m.diffuse[1], m.diffuse[2]);
+                          : Rgb(m.diffuse[0], m.diffuse[1], m.diffuse[2]);
     mat.emission = it != mtl_values.end() && it->second.has_ke
                        ? it->second.ke
-                       : Vec3(m.emission[0], m.emission[1], m.emission[2]);
+                       : Rgb(m.emission[0], m.emission[1], m.emission[2]);
     scene->materials.push_back(mat);
   }
   return first_material;
@@ -336,7 +336,7 @@ void AddSurfaces(const std::string& path, const LoadOptions& options, const ObjS
         if (default_material < 0) {
           Material grey;
           grey.name = "default";
-          grey.reflectance = Vec3(0.5);
+          grey.reflectance = Rgb(0.5);
           default_material = int(scene->materials.size());
           scene->materials.push_back(grey);
         }

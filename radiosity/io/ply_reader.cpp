@@ -227,10 +227,10 @@ uint32_t MaterialOf(const std::optional<Colour8>& colour, int rule, const LoadOp
     char name[64];
     if (colour) {
       std::snprintf(name, sizeof name, "#%02x%02x%02x", (*colour)[0], (*colour)[1], (*colour)[2]);
-      m.reflectance = Vec3((*colour)[0], (*colour)[1], (*colour)[2]) / 255.0;
+      m.reflectance = Rgb((*colour)[0], (*colour)[1], (*colour)[2]) / 255.0;
     } else {
       std::snprintf(name, sizeof name, "default");
-      m.reflectance = Vec3(0.5);
+      m.reflectance = Rgb(0.5);
     }
     m.name = name;
     if (rule >= 0) {

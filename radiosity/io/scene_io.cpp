@@ -140,8 +140,8 @@ EmitterRule ParseEmitterRule(const std::string& text_in) {
   }
   if (ke.size() == 1) ke.assign(3, ke[0]);
   if (ke.size() != 3) throw fail("radiance needs 1 or 3 values, got " + std::to_string(ke.size()));
-  rule.emission = Vec3(ke[0], ke[1], ke[2]);
-  if (!(rule.emission.x > 0 || rule.emission.y > 0 || rule.emission.z > 0))
+  rule.emission = Rgb(ke[0], ke[1], ke[2]);
+  if (!(rule.emission.r > 0 || rule.emission.g > 0 || rule.emission.b > 0))
     throw fail("radiance is zero in every channel");
 
   // Selector.

@@ -65,7 +65,7 @@ struct EmitterRule {
   int axis = 2;                              ///< kCoordinate: 0 = x, 1 = y, 2 = z
   Op op = Op::kGreater;                      ///< kCoordinate
   double threshold = 0;                      ///< kCoordinate, metres
-  Vec3 emission{0.0};                        ///< Ke, W·sr⁻¹·m⁻²
+  Rgb emission{0.0};                         ///< Ke, W·sr⁻¹·m⁻²
   std::string text;                          ///< the rule as given, for messages
 
   /// `colour` is null for a face without colour.

@@ -9,7 +9,7 @@
 
 namespace beamrad {
 
-double AutoExposure(const std::vector<Vec3>& radiance, const std::vector<double>& weights) {
+double AutoExposure(const std::vector<Rgb>& radiance, const std::vector<double>& weights) {
   if (!weights.empty() && weights.size() != radiance.size()) {
     throw std::invalid_argument("AutoExposure: " + std::to_string(weights.size()) +
                                 " weights for " + std::to_string(radiance.size()) + " values");
@@ -54,7 +54,7 @@ double SrgbToLinear(double srgb) {
   return std::pow((srgb + 0.055) / 1.055, 2.4);
 }
 
-std::array<uint8_t, 3> ToSrgb8(const Vec3& radiance, double exposure) {
+std::array<uint8_t, 3> ToSrgb8(const Rgb& radiance, double exposure) {
   std::array<uint8_t, 3> out;
   for (int c = 0; c < 3; ++c) {
     const double s = LinearToSrgb(exposure * radiance[c]);

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "beams/math.h"
+#include "util/rgb.h"
 
 namespace beamrad {
 
@@ -45,7 +46,7 @@ constexpr double kAutoExposureQuantile = 0.95;
 /// weights; otherwise it must have radiance.size() entries
 /// (std::invalid_argument). Returns 1 when nothing is left or Lq ≤ 0
 /// (e.g. an all-black solution).
-double AutoExposure(const std::vector<Vec3>& radiance, const std::vector<double>& weights);
+double AutoExposure(const std::vector<Rgb>& radiance, const std::vector<double>& weights);
 
 /// The sRGB transfer function (step 3 above) of a linear value, clamped to [0, 1] first.
 double LinearToSrgb(double linear);
@@ -54,9 +55,9 @@ double LinearToSrgb(double linear);
 double SrgbToLinear(double srgb);
 
 /// Steps 1–4 for one RGB radiance.
-std::array<uint8_t, 3> ToSrgb8(const Vec3& radiance, double exposure);
+std::array<uint8_t, 3> ToSrgb8(const Rgb& radiance, double exposure);
 
-inline std::array<uint8_t, 3> ToSrgb8(const Vec3& radiance, const ToneMap& tone_map) {
+inline std::array<uint8_t, 3> ToSrgb8(const Rgb& radiance, const ToneMap& tone_map) {
   return ToSrgb8(radiance, tone_map.exposure);
 }
 

@@ -28,17 +28,17 @@ ExportMesh BuildExportMesh(const Scene& scene, const Mesh& mesh, const Progressi
   if (include_unshot) {
     unshot = solver.EstimateUnshot();
   } else {
-    unshot.irradiance.assign(n, Vec3(0.0));
+    unshot.irradiance.assign(n, Rgb(0.0));
     unshot.method = "none";
   }
-  std::vector<Vec3> display_radiance(n);
+  std::vector<Rgb> display_radiance(n);
   std::vector<double> weights(n, 0.0);
   for (size_t v = 0; v < n; ++v) {
     const Surface& surface = scene.surfaces[mesh.vertices[v].surface];
     const Material& material = scene.materials[surface.material];
     out.positions[v] = mesh.vertices[v].position;
     out.normals[v] = surface.normal;
-    const Vec3& x = unshot.irradiance[v];
+    const Rgb& x = unshot.irradiance[v];
     out.radiosity_shot[v] = solver.VertexRadiosity(uint32_t(v));
     out.direct_irradiance[v] = solver.DirectIrradiance()[v];
     out.irradiance_shot[v] = solver.DirectIrradiance()[v] + solver.IndirectIrradiance()[v];
@@ -87,14 +87,14 @@ ExportMesh BuildExportMesh(const Scene& scene, const Mesh& mesh, const Progressi
   out.field_data["colors"] = "sRGB of display radiance radiosity/pi times exposure, clamped";
   std::snprintf(buffer, sizeof buffer, "%.9g", used_exposure);
   out.field_data["tonemap_exposure"] = buffer;
-  std::snprintf(buffer, sizeof buffer, "%.9g %.9g %.9g", unshot.ambient.x, unshot.ambient.y,
-                unshot.ambient.z);
+  std::snprintf(buffer, sizeof buffer, "%.9g %.9g %.9g", unshot.ambient.r, unshot.ambient.g,
+                unshot.ambient.b);
   out.field_data["unshot_ambient_w_m2"] = buffer;
-  std::snprintf(buffer, sizeof buffer, "%.9g %.9g %.9g", unshot.scale.x, unshot.scale.y,
-                unshot.scale.z);
+  std::snprintf(buffer, sizeof buffer, "%.9g %.9g %.9g", unshot.scale.r, unshot.scale.g,
+                unshot.scale.b);
   out.field_data["unshot_scale"] = buffer;
-  std::snprintf(buffer, sizeof buffer, "%.9g %.9g %.9g", unshot.power.x, unshot.power.y,
-                unshot.power.z);
+  std::snprintf(buffer, sizeof buffer, "%.9g %.9g %.9g", unshot.power.r, unshot.power.g,
+                unshot.power.b);
   out.field_data["unshot_power_added_w"] = buffer;
   const SolverOptions& o = solver.Options();
   std::snprintf(buffer, sizeof buffer, "converge=%g max_shots=%llu seed=%llu kappa=%g", o.converge,

@@ -51,7 +51,7 @@ class Canvas {
   void Set(int x, int y, Rgb8 c) {
     if (x < 0 || y < 0 || x >= image_.width || y >= image_.height) return;
     image_.At(x, y) =
-        Vec3(SrgbToLinear(c[0] / 255.0), SrgbToLinear(c[1] / 255.0), SrgbToLinear(c[2] / 255.0));
+        Rgb(SrgbToLinear(c[0] / 255.0), SrgbToLinear(c[1] / 255.0), SrgbToLinear(c[2] / 255.0));
   }
   void Fill(int x0, int y0, int x1, int y1, Rgb8 c) {  // [x0, x1) × [y0, y1)
     for (int y = y0; y < y1; ++y)

@@ -85,13 +85,13 @@ std::vector<Sensor> ReadSensors(const std::string& path) {
   return sensors;
 }
 
-Vec3 SensorGrowthBound(const Scene& scene, const Mesh& mesh, const ProgressiveSolver& solver) {
-  Vec3 rho_max(0.0), unshot_max(0.0);
+Rgb SensorGrowthBound(const Scene& scene, const Mesh& mesh, const ProgressiveSolver& solver) {
+  Rgb rho_max(0.0), unshot_max(0.0);
   for (const Surface& s : scene.surfaces)
-    rho_max = glm::max(rho_max, scene.materials[s.material].reflectance);
+    rho_max = Max(rho_max, scene.materials[s.material].reflectance);
   for (uint32_t p = 0; p < mesh.patches.size(); ++p)
-    unshot_max = glm::max(unshot_max, solver.PatchUnshot(p));
-  Vec3 bound(0.0);
+    unshot_max = Max(unshot_max, solver.PatchUnshot(p));
+  Rgb bound(0.0);
   for (int c = 0; c < 3; ++c) {
     if (!(unshot_max[c] > 0) || !(rho_max[c] > 0)) continue;
     bound[c] = rho_max[c] < 1 ? rho_max[c] * unshot_max[c] / (1 - rho_max[c])
@@ -100,7 +100,7 @@ Vec3 SensorGrowthBound(const Scene& scene, const Mesh& mesh, const ProgressiveSo
   return bound;
 }
 
-void FinishReading(const Vec3& growth_bound, SensorReading* r) {
+void FinishReading(const Rgb& growth_bound, SensorReading* r) {
   r->lux = IlluminanceLux(r->irradiance);
   r->lux_shot = IlluminanceLux(r->irradiance_shot);
   r->unshot_lux = r->lux - r->lux_shot;
@@ -154,7 +154,7 @@ SensorField::SensorField(const Scene& scene, const Mesh& mesh, const Visibility&
     element_centre[e] = PolygonCentroidOfVertices(element_polygon[e]);
   }
 
-  direct_.assign(sensors.size(), Vec3(0.0));
+  direct_.assign(sensors.size(), Rgb(0.0));
   std::vector<std::vector<std::pair<uint32_t, double>>> lists(sensors.size());
   tbb::parallel_for(size_t(0), sensors.size(), [&](size_t i) {
     const Sensor& sensor = sensors[i];
@@ -162,7 +162,7 @@ SensorField::SensorField(const Scene& scene, const Mesh& mesh, const Visibility&
     std::vector<SourceSample> samples;
     uint64_t rays = 0;
     const uint64_t sensor_seed = HashCombine(seed ^ 0x5e4507ull, i);
-    Vec3 direct(0.0);
+    Rgb direct(0.0);
     for (uint32_t p = 0; p < mesh.patches.size(); ++p) {
       const Patch& patch = mesh.patches[p];
       const Surface& surface = scene.surfaces[patch.surface];
@@ -175,9 +175,9 @@ SensorField::SensorField(const Scene& scene, const Mesh& mesh, const Visibility&
     }
     if (luminaires)
       for (const PlacedLuminaire& l : *luminaires)
-        direct += Vec3(LuminaireIlluminance(l, sensor.position, origin, sensor.normal,
-                                            direct_sampling.kappa, &visibility, &rays) /
-                       kLumensPerWatt);
+        direct += Rgb(LuminaireIlluminance(l, sensor.position, origin, sensor.normal,
+                                           direct_sampling.kappa, &visibility, &rays) /
+                      kLumensPerWatt);
     direct_[i] = direct;
     // Indirect light: every element of a reflecting surface. (A patch-level
     // shortcut — the patch's own rays first, its elements' rays only where some
@@ -187,8 +187,8 @@ SensorField::SensorField(const Scene& scene, const Mesh& mesh, const Visibility&
     for (size_t e = 0; e < mesh.elements.size(); ++e) {
       const Element& el = mesh.elements[e];
       const Surface& surface = scene.surfaces[el.surface];
-      const Vec3& rho = scene.materials[surface.material].reflectance;
-      if (!(rho.x > 0 || rho.y > 0 || rho.z > 0)) continue;
+      const Rgb& rho = scene.materials[surface.material].reflectance;
+      if (!(rho.r > 0 || rho.g > 0 || rho.b > 0)) continue;
       const double f = EstimateFormFactor(origin, origin, sensor.normal, element_polygon[e],
                                           element_centre[e], surface.normal, indirect_sampling,
                                           HashCombine(sensor_seed, ~uint64_t(e)), visibility,
@@ -213,8 +213,8 @@ std::vector<SensorReading> SensorField::Read(const Scene& scene, const Mesh& mes
   // average for linear triangles and bilinear parallelograms, §1), and what the
   // light still unshot adds to it, ρ_v X_v (solver.h UnshotEstimate).
   const UnshotEstimate& unshot = solver.EstimateUnshot();
-  std::vector<Vec3> element_radiosity(mesh.elements.size(), Vec3(0.0));
-  std::vector<Vec3> element_unshot(mesh.elements.size(), Vec3(0.0));
+  std::vector<Rgb> element_radiosity(mesh.elements.size(), Rgb(0.0));
+  std::vector<Rgb> element_unshot(mesh.elements.size(), Rgb(0.0));
   for (size_t e = 0; e < mesh.elements.size(); ++e) {
     const Element& el = mesh.elements[e];
     for (int k = 0; k < el.count; ++k) {
@@ -224,10 +224,10 @@ std::vector<SensorReading> SensorField::Read(const Scene& scene, const Mesh& mes
     element_radiosity[e] /= double(el.count);
     element_unshot[e] /= double(el.count);
   }
-  const Vec3 growth_bound = SensorGrowthBound(scene, mesh, solver);
+  const Rgb growth_bound = SensorGrowthBound(scene, mesh, solver);
   std::vector<SensorReading> readings(direct_.size());
   tbb::parallel_for(size_t(0), direct_.size(), [&](size_t i) {
-    Vec3 indirect(0.0), future(0.0);
+    Rgb indirect(0.0), future(0.0);
     for (size_t k = offset_[i]; k < offset_[i + 1]; ++k) {
       indirect += element_radiosity[element_[k]] * factor_[k];
       future += element_unshot[element_[k]] * factor_[k];
@@ -261,7 +261,7 @@ void WriteSensors(const std::string& path, const std::vector<Sensor>& sensors,
     std::snprintf(line, sizeof line,
                   "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
                   s.position.x, s.position.y, s.position.z, s.normal.x, s.normal.y, s.normal.z,
-                  r.irradiance.x, r.irradiance.y, r.irradiance.z, r.lux, r.lux_shot, r.unshot_lux,
+                  r.irradiance.r, r.irradiance.g, r.irradiance.b, r.lux, r.lux_shot, r.unshot_lux,
                   r.error_estimate_lux, r.error_bound_lux);
     out += line;
   }

@@ -31,6 +31,7 @@
 #include "mesh/mesh.h"
 #include "scene/scene.h"
 #include "transport/solver.h"
+#include "util/rgb.h"
 #include "visibility/visibility.h"
 
 namespace beamrad {
@@ -41,9 +42,9 @@ struct Sensor {
 };
 
 struct SensorReading {
-  Vec3 irradiance{0.0};           ///< total with the unshot estimate, W/m²
-  Vec3 direct_irradiance{0.0};    ///< from emitters, W/m²
-  Vec3 irradiance_shot{0.0};      ///< without the unshot estimate, W/m²
+  Rgb irradiance{0.0};            ///< total with the unshot estimate, W/m²
+  Rgb direct_irradiance{0.0};     ///< from emitters, W/m²
+  Rgb irradiance_shot{0.0};       ///< without the unshot estimate, W/m²
   double lux = 0;                 ///< of irradiance
   double lux_shot = 0;            ///< of irradiance_shot
   double unshot_lux = 0;          ///< lux − lux_shot: the estimated remaining change
@@ -60,7 +61,7 @@ constexpr double kErrorEstimateFactor = 0.25;
 
 /// §8.2's worst-case growth of any sensor's irradiance, W/m² per channel:
 /// ρ_max · max_p ΔB_p / (1 − ρ_max) (infinite when ρ_max ≥ 1 and light is unshot).
-Vec3 SensorGrowthBound(const Scene& scene, const Mesh& mesh, const ProgressiveSolver& solver);
+Rgb SensorGrowthBound(const Scene& scene, const Mesh& mesh, const ProgressiveSolver& solver);
 
 /// The geometry of a set of sensors, gathered once: each point's direct
 /// irradiance (emitters' exitance is fixed) and its form factor to every
@@ -80,7 +81,7 @@ class SensorField {
   size_t Entries() const { return element_.size(); }
 
  private:
-  std::vector<Vec3> direct_;       ///< per point, W/m²
+  std::vector<Rgb> direct_;        ///< per point, W/m²
   std::vector<size_t> offset_;     ///< per point, into element_/factor_
   std::vector<uint32_t> element_;  ///< elements the point faces with F > 0
   std::vector<double> factor_;     ///< F(point → element)
@@ -113,7 +114,7 @@ std::vector<SensorReading> MeasureSensors(const Scene& scene, const Mesh& mesh,
 
 /// Fills lux, lux_shot, unshot_lux and error_bound_lux from the irradiances and
 /// the growth bound D (W/m² per channel).
-void FinishReading(const Vec3& growth_bound, SensorReading* reading);
+void FinishReading(const Rgb& growth_bound, SensorReading* reading);
 
 /// Writes the output CSV atomically.
 void WriteSensors(const std::string& path, const std::vector<Sensor>& sensors,

@@ -257,7 +257,7 @@ void WriteWorkplaneCsv(const std::string& path, const std::vector<WorkplaneGrid>
       std::snprintf(line, sizeof line,
                     "%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
                     g, s.position.x, s.position.y, s.position.z, s.normal.x, s.normal.y, s.normal.z,
-                    r.irradiance.x, r.irradiance.y, r.irradiance.z, r.lux, r.lux_shot, r.unshot_lux,
+                    r.irradiance.r, r.irradiance.g, r.irradiance.b, r.lux, r.lux_shot, r.unshot_lux,
                     r.error_estimate_lux, r.error_bound_lux);
       out += line;
     }
@@ -296,9 +296,9 @@ std::vector<PlanTriangle> FloorPlan(const Scene& scene, const Mesh& mesh,
     return PolygonCentroidOfVertices(scene.surfaces[a].polygon).z <
            PolygonCentroidOfVertices(scene.surfaces[b].polygon).z;
   });
-  const std::vector<Vec3>& direct = solver.DirectIrradiance();
-  const std::vector<Vec3>& indirect = solver.IndirectIrradiance();
-  const std::vector<Vec3>& unshot = solver.EstimateUnshot().irradiance;  // as the .vtp's
+  const std::vector<Rgb>& direct = solver.DirectIrradiance();
+  const std::vector<Rgb>& indirect = solver.IndirectIrradiance();
+  const std::vector<Rgb>& unshot = solver.EstimateUnshot().irradiance;  // as the .vtp's
   auto lux = [&](uint32_t v) { return IlluminanceLux(direct[v] + indirect[v] + unshot[v]); };
   std::vector<PlanTriangle> plan;
   for (uint32_t s : order) {

@@ -46,6 +46,7 @@
 #include <vector>
 
 #include "beams/math.h"
+#include "util/rgb.h"
 
 namespace beamrad {
 
@@ -134,7 +135,7 @@ struct PlacedLuminaire {
   }
   double Flux() const { return multiplier * photometry->Flux(); }  ///< lumens
   /// Emitted power per RGB channel, W (white light, kLumensPerWatt).
-  Vec3 Power() const { return Vec3(Flux() / kLumensPerWatt); }
+  Rgb Power() const { return Rgb(Flux() / kLumensPerWatt); }
   /// Tilt of the photometric axis from straight down (−Z of the scene), degrees.
   double TiltDeg() const;
 };

@@ -65,7 +65,7 @@ struct ModeRun {
   std::vector<double> visibility_s;  ///< the ray loop's time in each repeat
   SolverStatistics stats;
   nlohmann::json culler_stats;
-  std::vector<Vec3> radiosity;
+  std::vector<Rgb> radiosity;
   bool converged = false;
 };
 

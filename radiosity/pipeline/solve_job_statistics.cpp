@@ -10,16 +10,16 @@ namespace beamrad {
 namespace solve_job {
 namespace {
 
-nlohmann::json ToJson(const Vec3& v) {
-  return nlohmann::json::array({v.x, v.y, v.z});
+nlohmann::json ToJson(const Rgb& v) {
+  return nlohmann::json::array({v.r, v.g, v.b});
 }
 
 // The illuminance range of the scene (summary line): min / area-weighted mean / max of the
 // vertex illuminance over the elements of non-emitting surfaces.
 nlohmann::json SceneIlluminance(const Scene& scene, const Mesh& mesh,
                                 const ProgressiveSolver& solver) {
-  const std::vector<Vec3>& direct = solver.DirectIrradiance();
-  const std::vector<Vec3>& indirect = solver.IndirectIrradiance();
+  const std::vector<Rgb>& direct = solver.DirectIrradiance();
+  const std::vector<Rgb>& indirect = solver.IndirectIrradiance();
   double lo = std::numeric_limits<double>::infinity(), hi = -lo, sum = 0, area = 0;
   for (const Element& e : mesh.elements) {
     if (scene.materials[scene.surfaces[e.surface].material].IsEmitter()) continue;

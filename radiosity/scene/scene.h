@@ -17,17 +17,18 @@
 #include <vector>
 
 #include "beams/math.h"
+#include "util/rgb.h"
 
 namespace beamrad {
 
 struct Material {
   std::string name;
-  Vec3 reflectance{0.5};
-  Vec3 emission{0.0};  ///< radiance Ke, W·sr⁻¹·m⁻²
+  Rgb reflectance{0.5};
+  Rgb emission{0.0};  ///< radiance Ke, W·sr⁻¹·m⁻²
 
-  bool IsEmitter() const { return emission.x > 0 || emission.y > 0 || emission.z > 0; }
+  bool IsEmitter() const { return emission.r > 0 || emission.g > 0 || emission.b > 0; }
   /// Emitted exitance (W/m² per channel) of a Lambertian emitter: π · Ke.
-  Vec3 Exitance() const { return M_PI * emission; }
+  Rgb Exitance() const { return M_PI * emission; }
 };
 
 /// One planar input polygon with one material.

@@ -47,10 +47,10 @@ class Writer {
     for (int i = 0; i < 8; ++i) U8(uint8_t(v >> (8 * i)));
   }
   void F64(double v) { U64(Bits(v)); }
-  void V3(const Vec3& v) {
-    F64(v.x);
-    F64(v.y);
-    F64(v.z);
+  void Colour(const Rgb& c) {
+    F64(c.r);
+    F64(c.g);
+    F64(c.b);
   }
   void Str(const std::string& s) {
     U32(uint32_t(s.size()));
@@ -88,12 +88,12 @@ class Reader {
     std::memcpy(&d, &u, sizeof d);
     return d;
   }
-  Vec3 V3() {
-    Vec3 v;
-    v.x = F64();
-    v.y = F64();
-    v.z = F64();
-    return v;
+  Rgb Colour() {
+    Rgb c;
+    c.r = F64();
+    c.g = F64();
+    c.b = F64();
+    return c;
   }
   std::string Str() {
     const uint32_t size = U32();
@@ -132,6 +132,11 @@ class Hasher {
     Add(v.y);
     Add(v.z);
   }
+  void Add(const Rgb& c) {
+    Add(c.r);
+    Add(c.g);
+    Add(c.b);
+  }
   std::string HexValue() const { return Hex(h_); }
 
  private:
@@ -157,14 +162,14 @@ void WriteCheckpoint(const std::string& path, const Checkpoint& checkpoint) {
     w.U64(v);
   w.F64(st.time_visibility_s);
   w.F64(st.time_culling_s);
-  w.V3(s.absorbed);
-  w.V3(s.escaped);
+  w.Colour(s.absorbed);
+  w.Colour(s.escaped);
   w.U64(s.unshot_emitted.size());
-  for (const Vec3& v : s.unshot_emitted) w.V3(v);
-  for (const Vec3& v : s.unshot_reflected) w.V3(v);
+  for (const Rgb& v : s.unshot_emitted) w.Colour(v);
+  for (const Rgb& v : s.unshot_reflected) w.Colour(v);
   w.U64(s.direct.size());
-  for (const Vec3& v : s.direct) w.V3(v);
-  for (const Vec3& v : s.indirect) w.V3(v);
+  for (const Rgb& v : s.direct) w.Colour(v);
+  for (const Rgb& v : s.indirect) w.Colour(v);
   for (double f : s.form_factor) w.F64(f);
   w.U64(Fnv1a(w.Bytes().data(), w.Bytes().size()));
   WriteStringAtomically(path, w.Bytes());
@@ -211,19 +216,19 @@ Checkpoint ReadCheckpoint(const std::string& path) {
     *v = r.U64();
   st.time_visibility_s = r.F64();
   st.time_culling_s = r.F64();
-  s.absorbed = r.V3();
-  s.escaped = r.V3();
+  s.absorbed = r.Colour();
+  s.escaped = r.Colour();
   const uint64_t patches = r.Count(2 * 24);
   s.unshot_emitted.resize(patches);
   s.unshot_reflected.resize(patches);
-  for (Vec3& v : s.unshot_emitted) v = r.V3();
-  for (Vec3& v : s.unshot_reflected) v = r.V3();
+  for (Rgb& v : s.unshot_emitted) v = r.Colour();
+  for (Rgb& v : s.unshot_reflected) v = r.Colour();
   const uint64_t vertices = r.Count(2 * 24 + 8);
   s.direct.resize(vertices);
   s.indirect.resize(vertices);
   s.form_factor.resize(vertices);
-  for (Vec3& v : s.direct) v = r.V3();
-  for (Vec3& v : s.indirect) v = r.V3();
+  for (Rgb& v : s.direct) v = r.Colour();
+  for (Rgb& v : s.indirect) v = r.Colour();
   for (double& f : s.form_factor) f = r.F64();
   if (!r.AtEnd()) r.Corrupt();
   return checkpoint;

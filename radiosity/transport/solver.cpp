@@ -20,7 +20,7 @@
 namespace beamrad {
 namespace {
 
-Vec3 Multiply(const Vec3& a, const Vec3& b) {
+Rgb Multiply(const Rgb& a, const Rgb& b) {
   return a * b;
 }
 
@@ -43,14 +43,14 @@ ProgressiveSolver::ProgressiveSolver(const Scene& scene, const Mesh& mesh,
   vertex_area_.assign(vertex_count, 0.0);
   for (const Element& e : mesh.elements)
     for (int k = 0; k < e.count; ++k) vertex_area_[e.v[k]] += e.area / e.count;
-  direct_.assign(vertex_count, Vec3(0.0));
-  indirect_.assign(vertex_count, Vec3(0.0));
+  direct_.assign(vertex_count, Rgb(0.0));
+  indirect_.assign(vertex_count, Rgb(0.0));
   form_factor_.assign(vertex_count, 0.0);
 
   const size_t patch_count = mesh.patches.size();
   patch_reflectance_.resize(patch_count);
   unshot_emitted_.resize(patch_count);
-  unshot_reflected_.assign(patch_count, Vec3(0.0));
+  unshot_reflected_.assign(patch_count, Rgb(0.0));
   for (size_t p = 0; p < patch_count; ++p) {
     const Material& m = scene.materials[scene.surfaces[mesh.patches[p].surface].material];
     patch_reflectance_[p] = m.reflectance;
@@ -114,8 +114,8 @@ void ProgressiveSolver::SetLuminaires(const std::vector<PlacedLuminaire>* lumina
   emitted_luminance_ = Luminance709(emitted_power_);
 }
 
-Vec3 ProgressiveSolver::LuminairesUnshot() const {
-  Vec3 unshot(0.0);
+Rgb ProgressiveSolver::LuminairesUnshot() const {
+  Rgb unshot(0.0);
   if (luminaires_)
     for (size_t k = size_t(stats_.shots); k < luminaires_->size(); ++k)
       unshot += (*luminaires_)[k].Power();
@@ -181,7 +181,7 @@ bool ProgressiveSolver::Shoot() {
   }
   const uint64_t shot_seed = HashCombine(options_.seed, shot);
   ShotFormFactors(shooter, shot, shot_seed);
-  const Vec3 shot_radiosity = DistributeToVertices(shooter);
+  const Rgb shot_radiosity = DistributeToVertices(shooter);
   const double scale = GatherToPatches(shooter, shot_seed);
   ReceiveShot(shooter, shot_radiosity, scale);
   ++stats_.shots;
@@ -244,14 +244,14 @@ void ProgressiveSolver::ShotFormFactors(uint32_t shooter, uint64_t shot, uint64_
   stats_.vertex_shots_blocked += blocked;
 }
 
-Vec3 ProgressiveSolver::DistributeToVertices(uint32_t shooter) {
+Rgb ProgressiveSolver::DistributeToVertices(uint32_t shooter) {
   // Vertex irradiance keeps the emitted (direct) and reflected (indirect) parts of the
   // shooter's unshot radiosity apart.
-  const Vec3 shot_emitted = unshot_emitted_[shooter];
-  const Vec3 shot_reflected = unshot_reflected_[shooter];
-  const Vec3 shot_radiosity = shot_emitted + shot_reflected;
-  const bool has_direct = shot_emitted.x > 0 || shot_emitted.y > 0 || shot_emitted.z > 0;
-  const bool has_indirect = shot_reflected.x > 0 || shot_reflected.y > 0 || shot_reflected.z > 0;
+  const Rgb shot_emitted = unshot_emitted_[shooter];
+  const Rgb shot_reflected = unshot_reflected_[shooter];
+  const Rgb shot_radiosity = shot_emitted + shot_reflected;
+  const bool has_direct = shot_emitted.r > 0 || shot_emitted.g > 0 || shot_emitted.b > 0;
+  const bool has_indirect = shot_reflected.r > 0 || shot_reflected.g > 0 || shot_reflected.b > 0;
   for (size_t v = 0; v < mesh_.vertices.size(); ++v) {
     const double f = form_factor_[v];
     BEAMRAD_DCHECK(f >= 0 && std::isfinite(f), "a vertex-to-source form factor is finite and >= 0");
@@ -259,8 +259,8 @@ Vec3 ProgressiveSolver::DistributeToVertices(uint32_t shooter) {
     if (has_direct) direct_[v] += shot_emitted * f;
     if (has_indirect) indirect_[v] += shot_reflected * f;
   }
-  unshot_emitted_[shooter] = Vec3(0.0);
-  unshot_reflected_[shooter] = Vec3(0.0);
+  unshot_emitted_[shooter] = Rgb(0.0);
+  unshot_reflected_[shooter] = Rgb(0.0);
   return shot_radiosity;
 }
 
@@ -292,17 +292,17 @@ double ProgressiveSolver::GatherToPatches(uint32_t shooter, uint64_t shot_seed) 
   return scale;
 }
 
-void ProgressiveSolver::ReceiveShot(uint32_t shooter, const Vec3& shot_radiosity, double scale) {
+void ProgressiveSolver::ReceiveShot(uint32_t shooter, const Rgb& shot_radiosity, double scale) {
   const Patch& patch = mesh_.patches[shooter];
-  Vec3 received_total(0.0), absorbed_now(0.0);
+  Rgb received_total(0.0), absorbed_now(0.0);
   for (size_t p = 0; p < mesh_.patches.size(); ++p) {
     const double gathered = gathered_[p] * scale;
     if (gathered == 0) continue;
-    const Vec3 irradiance = shot_radiosity * gathered;
-    const Vec3 received = irradiance * mesh_.patches[p].area;
+    const Rgb irradiance = shot_radiosity * gathered;
+    const Rgb received = irradiance * mesh_.patches[p].area;
     unshot_reflected_[p] += Multiply(patch_reflectance_[p], irradiance);
     received_total += received;
-    absorbed_now += Multiply(Vec3(1.0) - patch_reflectance_[p], received);
+    absorbed_now += Multiply(Rgb(1.0) - patch_reflectance_[p], received);
   }
   // Energy is never negative: received and absorbed power, per channel.
   for (int c = 0; c < 3; ++c)
@@ -340,44 +340,44 @@ void ProgressiveSolver::ShootLuminaire(size_t k) {
   stats_.vertex_shots += vertex_count;
   stats_.vertex_shots_rejected += rejected;
   for (size_t v = 0; v < vertex_count; ++v)
-    if (form_factor_[v] != 0) direct_[v] += Vec3(form_factor_[v]);
+    if (form_factor_[v] != 0) direct_[v] += Rgb(form_factor_[v]);
 
   // Patch gather as in Shoot(), with the irradiance itself in form_factor_.
-  Vec3 received_total(0.0), absorbed_now(0.0);
+  Rgb received_total(0.0), absorbed_now(0.0);
   for (size_t p = 0; p < mesh_.patches.size(); ++p) {
     double gathered = 0;
     for (uint32_t i = mesh_.patch_gather_offset[p]; i < mesh_.patch_gather_offset[p + 1]; ++i)
       gathered += mesh_.patch_gather_weight[i] * form_factor_[mesh_.patch_gather_vertex[i]];
     if (gathered == 0) continue;
-    const Vec3 irradiance(gathered);
-    const Vec3 received = irradiance * mesh_.patches[p].area;
+    const Rgb irradiance(gathered);
+    const Rgb received = irradiance * mesh_.patches[p].area;
     unshot_reflected_[p] += Multiply(patch_reflectance_[p], irradiance);
     received_total += received;
-    absorbed_now += Multiply(Vec3(1.0) - patch_reflectance_[p], received);
+    absorbed_now += Multiply(Rgb(1.0) - patch_reflectance_[p], received);
   }
   absorbed_ += absorbed_now;
   escaped_ += luminaire.Power() - received_total;
   ++stats_.shots;
 }
 
-Vec3 ProgressiveSolver::VertexReflected(uint32_t v) const {
+Rgb ProgressiveSolver::VertexReflected(uint32_t v) const {
   return Multiply(vertex_reflectance_[v], direct_[v] + indirect_[v]);
 }
 
-Vec3 ProgressiveSolver::VertexRadiosity(uint32_t v) const {
+Rgb ProgressiveSolver::VertexRadiosity(uint32_t v) const {
   return vertex_emission_[v] + VertexReflected(v);
 }
 
-Vec3 ProgressiveSolver::Ambient() const {
+Rgb ProgressiveSolver::Ambient() const {
   // §1.3: ambient = Σ ΔB_p A_p / Σ A_p (1 − ρ_p), per channel.
-  Vec3 unshot_power(0.0), absorbing_area(0.0);
+  Rgb unshot_power(0.0), absorbing_area(0.0);
   for (size_t p = 0; p < mesh_.patches.size(); ++p) {
     const double area = mesh_.patches[p].area;
     unshot_power += PatchUnshot(uint32_t(p)) * area;
-    absorbing_area += (Vec3(1.0) - patch_reflectance_[p]) * area;
+    absorbing_area += (Rgb(1.0) - patch_reflectance_[p]) * area;
   }
   unshot_power += LuminairesUnshot();
-  Vec3 ambient(0.0);
+  Rgb ambient(0.0);
   for (int c = 0; c < 3; ++c)
     ambient[c] = absorbing_area[c] > 0 ? unshot_power[c] / absorbing_area[c] : 0.0;
   return ambient;

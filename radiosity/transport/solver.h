@@ -75,18 +75,18 @@ struct SolverOptions {
 /// matrix would pass 64 MB) fall back to Cohen's ambient shaped by the indirect
 /// light: X_v = α H_ind,v + β (method "indirect-shaped ambient").
 struct UnshotEstimate {
-  std::vector<Vec3> irradiance;  ///< X_v, per vertex, W/m²
-  std::string method;            ///< "patch transport" or "indirect-shaped ambient"
-  Vec3 scale{0.0};               ///< the energy scale applied to the shape (transport: ≈ 1)
-  Vec3 ambient{0.0};             ///< a uniform part (only when no shape carries light), W/m²
-  Vec3 power{0.0};               ///< Σ_v a_v (1 − ρ_v) X_v, W per channel
-  double escaped_fraction = 0;   ///< f_escaped: escaped / (absorbed + escaped) so far
-  int generations = 0;           ///< bounces carried (transport)
+  std::vector<Rgb> irradiance;  ///< X_v, per vertex, W/m²
+  std::string method;           ///< "patch transport" or "indirect-shaped ambient"
+  Rgb scale{0.0};               ///< the energy scale applied to the shape (transport: ≈ 1)
+  Rgb ambient{0.0};             ///< a uniform part (only when no shape carries light), W/m²
+  Rgb power{0.0};               ///< Σ_v a_v (1 − ρ_v) X_v, W per channel
+  double escaped_fraction = 0;  ///< f_escaped: escaped / (absorbed + escaped) so far
+  int generations = 0;          ///< bounces carried (transport)
 };
 constexpr size_t kUnshotTransportMaxPatches = 4096;
 
 struct EnergyBalance {
-  Vec3 emitted{0.0}, absorbed{0.0}, unshot{0.0}, escaped{0.0};  ///< watts per channel
+  Rgb emitted{0.0}, absorbed{0.0}, unshot{0.0}, escaped{0.0};  ///< watts per channel
 };
 
 struct SolverStatistics {
@@ -116,10 +116,10 @@ constexpr double kClosureTolerance = 0.25;
 /// solver built from the same scene, mesh and options continues the solve
 /// bitwise: a shot depends only on this state and its index (stats.shots).
 struct SolverState {
-  std::vector<Vec3> unshot_emitted, unshot_reflected;  ///< per patch, W/m²
-  std::vector<Vec3> direct, indirect;                  ///< per vertex, W/m²
-  std::vector<double> form_factor;                     ///< per vertex, last shot
-  Vec3 absorbed{0.0}, escaped{0.0};                    ///< watts per channel
+  std::vector<Rgb> unshot_emitted, unshot_reflected;  ///< per patch, W/m²
+  std::vector<Rgb> direct, indirect;                  ///< per vertex, W/m²
+  std::vector<double> form_factor;                    ///< per vertex, last shot
+  Rgb absorbed{0.0}, escaped{0.0};                    ///< watts per channel
   SolverStatistics stats;
 };
 
@@ -153,22 +153,22 @@ class ProgressiveSolver {
   uint64_t Shots() const { return stats_.shots; }
   const SolverOptions& Options() const { return options_; }
 
-  const std::vector<Vec3>& DirectIrradiance() const { return direct_; }
-  const std::vector<Vec3>& IndirectIrradiance() const { return indirect_; }
+  const std::vector<Rgb>& DirectIrradiance() const { return direct_; }
+  const std::vector<Rgb>& IndirectIrradiance() const { return indirect_; }
   /// B_v = E_v + ρ_v (H_direct + H_indirect), W/m² (no ambient term).
-  Vec3 VertexRadiosity(uint32_t v) const;
+  Rgb VertexRadiosity(uint32_t v) const;
   /// Reflected part ρ_v (H_direct + H_indirect): what a vertex re-emits.
-  Vec3 VertexReflected(uint32_t v) const;
+  Rgb VertexReflected(uint32_t v) const;
   /// Cohen's ambient radiosity (§1.3), W/m² per channel.
-  Vec3 Ambient() const;
+  Rgb Ambient() const;
   /// The per-vertex estimate of the light still unshot (UnshotEstimate above).
   /// Cached until the next shot; the first call builds the patch matrix.
   const UnshotEstimate& EstimateUnshot() const;
   /// The area each vertex stands for (Σ over its elements of A_e / n_e), m².
   const std::vector<double>& VertexArea() const { return vertex_area_; }
-  const Vec3& VertexReflectance(uint32_t v) const { return vertex_reflectance_[v]; }
+  const Rgb& VertexReflectance(uint32_t v) const { return vertex_reflectance_[v]; }
   /// Unshot radiosity per patch (emitted part + reflected part), W/m².
-  Vec3 PatchUnshot(uint32_t p) const { return unshot_emitted_[p] + unshot_reflected_[p]; }
+  Rgb PatchUnshot(uint32_t p) const { return unshot_emitted_[p] + unshot_reflected_[p]; }
 
   EnergyBalance Energy() const;
   const SolverStatistics& Statistics() const { return stats_; }
@@ -196,10 +196,10 @@ class ProgressiveSolver {
   // vertex irradiance (returns the shot's radiosity ΔB_s, and clears the shooter's unshot); the
   // patch gather into gathered_ (returns the closure scale); the patches' received power.
   void ShotFormFactors(uint32_t shooter, uint64_t shot, uint64_t shot_seed);
-  Vec3 DistributeToVertices(uint32_t shooter);
+  Rgb DistributeToVertices(uint32_t shooter);
   double GatherToPatches(uint32_t shooter, uint64_t shot_seed);
-  void ReceiveShot(uint32_t shooter, const Vec3& shot_radiosity, double scale);
-  Vec3 LuminairesUnshot() const;  ///< W per channel of the luminaires not yet shot
+  void ReceiveShot(uint32_t shooter, const Rgb& shot_radiosity, double scale);
+  Rgb LuminairesUnshot() const;  ///< W per channel of the luminaires not yet shot
 
   const Scene& scene_;
   const Mesh& mesh_;
@@ -208,13 +208,14 @@ class ProgressiveSolver {
   ShotCuller* culler_ = nullptr;
   const std::vector<PlacedLuminaire>* luminaires_ = nullptr;
 
-  std::vector<Vec3> vertex_reflectance_, vertex_emission_, vertex_normal_;
+  std::vector<Rgb> vertex_reflectance_, vertex_emission_;
+  std::vector<Vec3> vertex_normal_;
   std::vector<double> vertex_area_;
-  std::vector<Vec3> patch_reflectance_;
-  std::vector<Vec3> unshot_emitted_, unshot_reflected_;  ///< per patch, W/m²
-  std::vector<Vec3> direct_, indirect_;                  ///< per vertex, W/m²
-  std::vector<double> form_factor_;                      ///< per vertex, last shot
-  std::vector<double> gathered_;                         ///< per patch, scratch of a shot
+  std::vector<Rgb> patch_reflectance_;
+  std::vector<Rgb> unshot_emitted_, unshot_reflected_;  ///< per patch, W/m²
+  std::vector<Rgb> direct_, indirect_;                  ///< per vertex, W/m²
+  std::vector<double> form_factor_;                     ///< per vertex, last shot
+  std::vector<double> gathered_;                        ///< per patch, scratch of a shot
   // Unshot estimate caches (unshot_estimate.cpp): the patch matrix (geometry
   // only) and the estimate of shot `estimate_shot_`.
   mutable std::vector<float> patch_factor_;  ///< P × P, row p = receiver
@@ -225,11 +226,11 @@ class ProgressiveSolver {
   // The steps of EstimateUnshot: the generations of the unshot light over the patch matrix
   // (returns their count; `future`: per patch, the irradiance still to come), the patch values
   // spread to the vertices shaped by the indirect light, the energy scaling to `target`.
-  int TransportUnshot(const Vec3& unshot_power, std::vector<Vec3>* future) const;
-  void SpreadToVertices(const std::vector<Vec3>& future, std::vector<Vec3>* irradiance) const;
-  void ScaleToTarget(const Vec3& target, UnshotEstimate* out) const;
+  int TransportUnshot(const Rgb& unshot_power, std::vector<Rgb>* future) const;
+  void SpreadToVertices(const std::vector<Rgb>& future, std::vector<Rgb>* irradiance) const;
+  void ScaleToTarget(const Rgb& target, UnshotEstimate* out) const;
   double probe_offset_ = 0, probe_length_ = 0;  ///< metres
-  Vec3 emitted_power_{0.0}, absorbed_{0.0}, escaped_{0.0};
+  Rgb emitted_power_{0.0}, absorbed_{0.0}, escaped_{0.0};
   double emitted_luminance_ = 0;
   SolverStatistics stats_;
 };

@@ -63,18 +63,18 @@ const UnshotEstimate& ProgressiveSolver::EstimateUnshot() const {
   if (estimate_shot_ == stats_.shots) return estimate_;
   UnshotEstimate out;
   const size_t nv = mesh_.vertices.size(), np = mesh_.patches.size();
-  out.irradiance.assign(nv, Vec3(0.0));
-  Vec3 unshot_power(0.0);
+  out.irradiance.assign(nv, Rgb(0.0));
+  Rgb unshot_power(0.0);
   for (size_t p = 0; p < np; ++p) unshot_power += PatchUnshot(uint32_t(p)) * mesh_.patches[p].area;
   // Only what will not escape (the share of the shot power that escaped so far).
   const double shot = Luminance709(absorbed_ + escaped_);
   out.escaped_fraction = shot > 0 ? std::clamp(Luminance709(escaped_) / shot, 0.0, 1.0) : 0.0;
-  const Vec3 target = unshot_power * (1.0 - out.escaped_fraction);
+  const Rgb target = unshot_power * (1.0 - out.escaped_fraction);
 
   if (np <= kUnshotTransportMaxPatches && Luminance709(unshot_power) > 0) {
     out.method = "patch transport";
     if (!patch_factor_built_) BuildPatchFactors();
-    std::vector<Vec3> future;
+    std::vector<Rgb> future;
     out.generations = TransportUnshot(unshot_power, &future);
     SpreadToVertices(future, &out.irradiance);
   } else {
@@ -87,11 +87,11 @@ const UnshotEstimate& ProgressiveSolver::EstimateUnshot() const {
   return estimate_;
 }
 
-int ProgressiveSolver::TransportUnshot(const Vec3& unshot_power, std::vector<Vec3>* future) const {
+int ProgressiveSolver::TransportUnshot(const Rgb& unshot_power, std::vector<Rgb>* future) const {
   // Generations: D = unshot radiosity in flight, G += F D, D = ρ F D.
   const size_t np = mesh_.patches.size();
-  std::vector<Vec3> in_flight(np), next(np);
-  future->assign(np, Vec3(0.0));
+  std::vector<Rgb> in_flight(np), next(np);
+  future->assign(np, Rgb(0.0));
   for (size_t p = 0; p < np; ++p) in_flight[p] = PatchUnshot(uint32_t(p));
   const double stop = 1e-6 * Luminance709(unshot_power);
   int generations = 0;
@@ -103,7 +103,7 @@ int ProgressiveSolver::TransportUnshot(const Vec3& unshot_power, std::vector<Vec
                       [&](const tbb::blocked_range<size_t>& r) {
                         for (size_t p = r.begin(); p != r.end(); ++p) {
                           const float* row = &patch_factor_[p * np];
-                          Vec3 g(0.0);
+                          Rgb g(0.0);
                           for (size_t q = 0; q < np; ++q)
                             if (row[q] != 0.0f) g += double(row[q]) * in_flight[q];
                           next[p] = g;
@@ -117,23 +117,23 @@ int ProgressiveSolver::TransportUnshot(const Vec3& unshot_power, std::vector<Vec
   return generations;
 }
 
-void ProgressiveSolver::SpreadToVertices(const std::vector<Vec3>& future,
-                                         std::vector<Vec3>* irradiance) const {
+void ProgressiveSolver::SpreadToVertices(const std::vector<Rgb>& future,
+                                         std::vector<Rgb>* irradiance) const {
   const size_t nv = mesh_.vertices.size(), np = mesh_.patches.size();
   // The indirect light's shape inside each patch.
-  std::vector<Vec3> patch_indirect(np, Vec3(0.0));
+  std::vector<Rgb> patch_indirect(np, Rgb(0.0));
   for (size_t p = 0; p < np; ++p)
     for (uint32_t k = mesh_.patch_gather_offset[p]; k < mesh_.patch_gather_offset[p + 1]; ++k)
       patch_indirect[p] += mesh_.patch_gather_weight[k] * indirect_[mesh_.patch_gather_vertex[k]];
   // Patch values to vertices: the mean over the vertex's patches, shaped by the
   // indirect light inside each (a dark corner of a patch stays darker).
   std::vector<double> patch_weight(nv, 0.0);  // Σ over the vertex's patches of gather weights
-  std::vector<Vec3> sum(nv, Vec3(0.0));
+  std::vector<Rgb> sum(nv, Rgb(0.0));
   for (size_t p = 0; p < np; ++p) {
     for (uint32_t k = mesh_.patch_gather_offset[p]; k < mesh_.patch_gather_offset[p + 1]; ++k) {
       const uint32_t v = mesh_.patch_gather_vertex[k];
       const double w = mesh_.patch_gather_weight[k];
-      Vec3 shape(1.0);
+      Rgb shape(1.0);
       for (int c = 0; c < 3; ++c)
         if (patch_indirect[p][c] > 0)
           shape[c] = std::min(3.0, indirect_[v][c] / patch_indirect[p][c]);
@@ -145,17 +145,17 @@ void ProgressiveSolver::SpreadToVertices(const std::vector<Vec3>& future,
     if (patch_weight[v] > 0) (*irradiance)[v] = sum[v] / patch_weight[v];
 }
 
-void ProgressiveSolver::ScaleToTarget(const Vec3& target, UnshotEstimate* out) const {
+void ProgressiveSolver::ScaleToTarget(const Rgb& target, UnshotEstimate* out) const {
   // Energy: scale (per channel) so the surfaces absorb `target`; what the shape
   // cannot carry (no indirect light anywhere yet) goes uniformly (Cohen).
   const size_t nv = mesh_.vertices.size();
-  Vec3 absorbed_shape(0.0), absorbing_area(0.0);
+  Rgb absorbed_shape(0.0), absorbing_area(0.0);
   for (size_t v = 0; v < nv; ++v) {
-    const Vec3 absorptance = Vec3(1.0) - vertex_reflectance_[v];
+    const Rgb absorptance = Rgb(1.0) - vertex_reflectance_[v];
     absorbed_shape += absorptance * out->irradiance[v] * vertex_area_[v];
     absorbing_area += absorptance * vertex_area_[v];
   }
-  Vec3 scale(0.0);
+  Rgb scale(0.0);
   for (int c = 0; c < 3; ++c) {
     if (absorbed_shape[c] > 0) {
       scale[c] = target[c] / absorbed_shape[c];
@@ -166,7 +166,7 @@ void ProgressiveSolver::ScaleToTarget(const Vec3& target, UnshotEstimate* out) c
   out->scale = scale;
   for (size_t v = 0; v < nv; ++v) {
     out->irradiance[v] = scale * out->irradiance[v] + out->ambient;
-    out->power += (Vec3(1.0) - vertex_reflectance_[v]) * out->irradiance[v] * vertex_area_[v];
+    out->power += (Rgb(1.0) - vertex_reflectance_[v]) * out->irradiance[v] * vertex_area_[v];
   }
 }
 

@@ -11,7 +11,7 @@ namespace beamrad::testing {
 
 class SceneBuilder {
  public:
-  uint32_t AddMaterial(const std::string& name, Vec3 reflectance, Vec3 emission = Vec3(0.0)) {
+  uint32_t AddMaterial(const std::string& name, Rgb reflectance, Rgb emission = Rgb(0.0)) {
     scene_.materials.push_back({name, reflectance, emission});
     return uint32_t(scene_.materials.size() - 1);
   }
@@ -68,9 +68,9 @@ class SceneBuilder {
 /// common way architects model it (the classic leak at the wall's foot).
 inline Scene TwoRoomsSharingAWall() {
   SceneBuilder b;
-  const uint32_t wall = b.AddMaterial("wall", Vec3(0.6));
-  const uint32_t floor = b.AddMaterial("floor", Vec3(0.3));
-  const uint32_t light = b.AddMaterial("light", Vec3(0.0), Vec3(10.0));
+  const uint32_t wall = b.AddMaterial("wall", Rgb(0.6));
+  const uint32_t floor = b.AddMaterial("floor", Rgb(0.3));
+  const uint32_t light = b.AddMaterial("light", Rgb(0.0), Rgb(10.0));
   const double h = 2.5;
   b.AddRect(2, 0.0, Vec3(0, 0, 0), Vec3(8.2, 3, 0), +1, floor, "floor");  // through both rooms
   // Room A: x ∈ [0, 4]

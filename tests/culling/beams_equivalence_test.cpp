@@ -19,7 +19,7 @@ namespace beamrad {
 namespace {
 
 struct Result {
-  std::vector<Vec3> radiosity;
+  std::vector<Rgb> radiosity;
   SolverStatistics stats;
   nlohmann::json culler_stats;
 };

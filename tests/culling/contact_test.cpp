@@ -133,8 +133,8 @@ Tally CheckShots(const Setup& s, CullMode mode, uint32_t stride, bool emitters_o
 // wall y = 0, standing on the floor, reaching the ceiling) when px > 0; `gap` lifts its foot.
 Scene FlushRoom(double ceiling_drop = 0, double px = 0, double py = 0, double gap = 0) {
   SceneBuilder b;
-  const uint32_t wall = b.AddMaterial("wall", Vec3(0.6));
-  const uint32_t light = b.AddMaterial("light", Vec3(0.8), Vec3(10.0));
+  const uint32_t wall = b.AddMaterial("wall", Rgb(0.6));
+  const uint32_t light = b.AddMaterial("light", Rgb(0.8), Rgb(10.0));
   const double sx = 5, sy = 4, h = 2.8, lx0 = 2, lx1 = 3, ly0 = 1.5, ly1 = 2.5;
   b.AddRect(2, 0.0, Vec3(0, 0, 0), Vec3(sx, sy, 0), +1, wall, "floor");
   b.AddRect(0, 0.0, Vec3(0, 0, 0), Vec3(0, sy, h), +1, wall, "west");
@@ -239,7 +239,7 @@ TEST(ContactCulling, PieceInAShaftBoundaryPlaneIsSeparatedAndOneMillimetreInIsNo
   // origins' height, so its west face is the plane x = 1 and a fin lying in it passes the strict
   // test; no ray reaches it (contact). The same fin 1 mm inside the shaft blocks rays.
   SceneBuilder b;
-  const uint32_t m = b.AddMaterial("m", Vec3(0.5));
+  const uint32_t m = b.AddMaterial("m", Rgb(0.5));
   b.AddRect(0, 1.0, Vec3(1, 0.2, 0.5), Vec3(1, 0.8, 1.5), +1, m, "fin in the boundary plane");
   b.AddRect(0, 1.001, Vec3(1.001, 0.2, 0.5), Vec3(1.001, 0.8, 1.5), +1, m, "fin 1 mm in");
   const Scene& scene = b.scene();

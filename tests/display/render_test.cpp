@@ -74,8 +74,8 @@ const Vec3 kStripEye(0, -5, 1);
 // before an emitting wall at y = 0 (Ke = 1, ρ = 0: radiance exactly 1 wherever it is seen).
 Scene StripScene(double width, double x_center) {
   SceneBuilder b;
-  const uint32_t wall = b.AddMaterial("wall", Vec3(0.0), Vec3(1.0));
-  const uint32_t black = b.AddMaterial("black", Vec3(0.0));
+  const uint32_t wall = b.AddMaterial("wall", Rgb(0.0), Rgb(1.0));
+  const uint32_t black = b.AddMaterial("black", Rgb(0.0));
   b.AddRect(1, 0.0, Vec3(-10, 0, -10), Vec3(10, 0, 12), -1, wall, "wall");
   b.AddRect(1, -2.0, Vec3(x_center - 0.5 * width, -2, -10), Vec3(x_center + 0.5 * width, -2, 12),
             -1, black, "strip");
@@ -86,7 +86,7 @@ Scene StripScene(double width, double x_center) {
 std::vector<double> RowCoverage(const ImageRGB& image) {
   std::vector<double> rows(image.height, 0.0);
   for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x) rows[y] += 1.0 - image.At(x, y).x;
+    for (int x = 0; x < image.width; ++x) rows[y] += 1.0 - image.At(x, y).r;
   return rows;
 }
 
@@ -133,9 +133,9 @@ TEST(RenderPole, StripNarrowerThanAQuarterPixelIsInEveryRow) {
 // along y, `width` m wide: its shadow is 1.5·width wide around x = 0.75 from every emitter point.
 Scene RodScene(double width, double emitter_size, bool with_rod) {
   SceneBuilder b;
-  const uint32_t floor = b.AddMaterial("floor", Vec3(0.5));
-  const uint32_t black = b.AddMaterial("black", Vec3(0.0));
-  const uint32_t light = b.AddMaterial("light", Vec3(0.0), Vec3(1e5));
+  const uint32_t floor = b.AddMaterial("floor", Rgb(0.5));
+  const uint32_t black = b.AddMaterial("black", Rgb(0.0));
+  const uint32_t light = b.AddMaterial("light", Rgb(0.0), Rgb(1e5));
   b.AddRect(2, 0.0, Vec3(-3, -3, 0), Vec3(3, 3, 0), +1, floor, "floor");
   const double e = 0.5 * emitter_size;
   b.AddRect(2, 3.0, Vec3(-1.5 - e, -e, 3), Vec3(-1.5 + e, e, 3), -1, light, "light");
@@ -164,7 +164,7 @@ TEST(RenderPole, ShadowNarrowerThanAQuarterPixelIsInEveryRow) {
       const ImageRGB with = Render(*lit, camera, options), without = Render(*open, camera, options);
       std::vector<double> rows(h, 0.0);
       for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) rows[y] += 1.0 - with.At(x, y).x / without.At(x, y).x;
+        for (int x = 0; x < w; ++x) rows[y] += 1.0 - with.At(x, y).r / without.At(x, y).r;
       return rows;
     };
     RenderOptions beams;
@@ -276,8 +276,8 @@ double RelativeRmse(const ImageRGB& a, const ImageRGB& b) {
 // pyramids, and penumbra splits inherit what their parent region decided.
 TEST(RenderBeams, SeveralEmittersUniformPixelsEqualBruteForceRays) {
   SceneBuilder b;
-  const uint32_t white = b.AddMaterial("white", Vec3(0.6));
-  const uint32_t light = b.AddMaterial("light", Vec3(0.0), Vec3(5.0));
+  const uint32_t white = b.AddMaterial("white", Rgb(0.6));
+  const uint32_t light = b.AddMaterial("light", Rgb(0.0), Rgb(5.0));
   b.AddBox(Vec3(0, 0, 0), Vec3(4, 3, 2.5), /*inward=*/true, white, "room");
   b.AddBox(Vec3(1.5, 1.0, 0), Vec3(2.3, 1.8, 0.8), /*inward=*/false, white, "block");
   for (double x : {1.0, 3.0})

@@ -463,7 +463,7 @@ TEST_P(OfficeFloor, IsWellFormedWithOneSealedLitRoom) {
       const double gamma = std::acos(std::clamp(Dot(a, b) / (Length(a) * Length(b)), -1.0, 1.0));
       form_factor += gamma * Normalize(Cross(a, b)).z;
     }
-    lux += 179 * scene.materials[s.material].Exitance().y * std::abs(form_factor) / (2 * M_PI);
+    lux += 179 * scene.materials[s.material].Exitance().g * std::abs(form_factor) / (2 * M_PI);
   }
   EXPECT_NEAR(lux, 335, 2);
   for (const OfficeDoor& d : plan.doors) {

@@ -29,10 +29,10 @@ ImageRGB TestImage() {
   ImageRGB image = ImageRGB::Black(3, 2);
   for (int y = 0; y < 2; ++y) {
     for (int x = 0; x < 3; ++x) {
-      image.At(x, y) = Vec3(0.1 + 0.3 * x, 0.05 + 0.5 * (1 - y), 0.02 * (x + 1) * (y + 1));
+      image.At(x, y) = Rgb(0.1 + 0.3 * x, 0.05 + 0.5 * (1 - y), 0.02 * (x + 1) * (y + 1));
     }
   }
-  image.At(2, 0) = Vec3(40.0, 0.001, 12.5);  // above display white
+  image.At(2, 0) = Rgb(40.0, 0.001, 12.5);  // above display white
   return image;
 }
 
@@ -61,7 +61,7 @@ TEST(ImageIo, PngHoldsToneMappedSrgb) {
 
 TEST(ImageIo, OnePixelPngOfHalfLinearIs188) {
   ScratchDir dir;
-  const ImageRGB image{1, 1, {Vec3(0.25, 0.5, 1.0)}};
+  const ImageRGB image{1, 1, {Rgb(0.25, 0.5, 1.0)}};
   WritePng(dir.File("one.png"), image, 2.0);
   int w = 0, h = 0, channels = 0;
   stbi_uc* data = stbi_load(dir.File("one.png").c_str(), &w, &h, &channels, 3);
@@ -131,9 +131,9 @@ TEST(ImageIo, HdrHoldsLinearRadianceToRgbePrecision) {
   EXPECT_EQ(h, 2);
   for (int y = 0; y < 2; ++y) {
     for (int x = 0; x < 3; ++x) {
-      const Vec3& p = image.At(x, y);
+      const Rgb& p = image.At(x, y);
       // RGBE shares one exponent: each channel is exact to 1/256 of the largest.
-      const double tolerance = std::max({p.x, p.y, p.z}) / 128.0;
+      const double tolerance = std::max({p.r, p.g, p.b}) / 128.0;
       for (int c = 0; c < 3; ++c) {
         EXPECT_NEAR(data[3 * (y * 3 + x) + c], p[c], tolerance) << x << "," << y << "," << c;
       }

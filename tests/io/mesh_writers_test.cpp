@@ -50,9 +50,9 @@ ExportMesh SmallMesh() {
   for (size_t i = 0; i < m.positions.size(); ++i) {
     const double t = double(i);
     m.normals.push_back(Normalize(Vec3(0.1 * t, -0.05, 1.0)));
-    m.radiosity.push_back(Vec3(1.5 + t, 2.25 * t, 0.1 + t));
-    m.irradiance.push_back(Vec3(10 + t, 20 + t, 30 + t));
-    m.direct_irradiance.push_back(Vec3(5 + t, 6 + t, 7 + t));
+    m.radiosity.push_back(Rgb(1.5 + t, 2.25 * t, 0.1 + t));
+    m.irradiance.push_back(Rgb(10 + t, 20 + t, 30 + t));
+    m.direct_irradiance.push_back(Rgb(5 + t, 6 + t, 7 + t));
     m.illuminance_lux.push_back(float(100.5 * t));
     m.colors.push_back({uint8_t(10 * i), uint8_t(255 - 20 * i), uint8_t(3 * i + 1)});
   }
@@ -60,7 +60,7 @@ ExportMesh SmallMesh() {
   m.cell_sizes = {4, 4, 3};
   m.cell_surface_id = {7, 7, 9};
   m.cell_material_id = {0, 2, 1};
-  m.cell_reflectance = {Vec3(0.725, 0.71, 0.68), Vec3(0.63, 0.065, 0.05), Vec3(0.14, 0.45, 0.091)};
+  m.cell_reflectance = {Rgb(0.725, 0.71, 0.68), Rgb(0.63, 0.065, 0.05), Rgb(0.14, 0.45, 0.091)};
   m.field_data = {
       {"units.radiosity", "W/m^2"}, {"exposure", "0.25"}, {"solver", "shooting; eps 1e-3"}};
   return m;
@@ -74,7 +74,9 @@ vtkSmartPointer<vtkPolyData> ReadVtp(const std::string& path) {
   return out;
 }
 
-void ExpectVec3Array(vtkDataArray* array, const std::vector<Vec3>& expected, const char* name) {
+/// A three-component float array: positions and normals (Vec3) or colours (Rgb).
+template <typename Triple>
+void ExpectVec3Array(vtkDataArray* array, const std::vector<Triple>& expected, const char* name) {
   ASSERT_NE(array, nullptr) << name;
   EXPECT_TRUE(vtkFloatArray::SafeDownCast(array) != nullptr) << name << " is not float";
   ASSERT_EQ(array->GetNumberOfComponents(), 3) << name;

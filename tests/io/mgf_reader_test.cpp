@@ -81,7 +81,13 @@ void ExpectVec(const Vec3& a, const Vec3& b, double tol) {
   EXPECT_NEAR(a.z, b.z, tol);
 }
 
-double Lum(const Vec3& rgb) {
+void ExpectRgb(const Rgb& a, const Rgb& b, double tol) {
+  EXPECT_NEAR(a.r, b.r, tol);
+  EXPECT_NEAR(a.g, b.g, tol);
+  EXPECT_NEAR(a.b, b.b, tol);
+}
+
+double Lum(const Rgb& rgb) {
   return IlluminanceLux(rgb) / 179.0;
 }
 
@@ -149,10 +155,10 @@ TEST(MgfReader, ContextsAreValuesAtUse) {
   const Material& first = l.scene.materials[l.scene.surfaces[0].material];
   const Material& second = l.scene.materials[l.scene.surfaces[1].material];
   const Material& third = l.scene.materials[l.scene.surfaces[2].material];
-  ExpectVec(first.reflectance, Vec3(0.5), 1e-9);
-  ExpectVec(second.reflectance, Vec3(0.25), 1e-9);
+  ExpectRgb(first.reflectance, Rgb(0.5), 1e-9);
+  ExpectRgb(second.reflectance, Rgb(0.25), 1e-9);
   EXPECT_EQ(second.name, "grey");
-  ExpectVec(third.reflectance, Vec3(0.0), 0);
+  ExpectRgb(third.reflectance, Rgb(0.0), 0);
   EXPECT_EQ(third.name, "(unnamed)");
   EXPECT_EQ(l.scene.surfaces[0].polygon[0].x, 0.0);
   EXPECT_EQ(l.scene.surfaces[1].polygon[0].x, -1.0);
@@ -166,7 +172,7 @@ TEST(MgfReader, ContextsAreValuesAtUse) {
                                             "f b c d\n");
   ASSERT_EQ(t.scene.surfaces.size(), 2u);
   EXPECT_EQ(t.scene.materials[t.scene.surfaces[0].material].name, "dim");
-  ExpectVec(t.scene.materials[t.scene.surfaces[0].material].reflectance, Vec3(0.5), 1e-9);
+  ExpectRgb(t.scene.materials[t.scene.surfaces[0].material].reflectance, Rgb(0.5), 1e-9);
   EXPECT_EQ(t.scene.materials[t.scene.surfaces[1].material].name, "dark");
   EXPECT_TRUE(t.warnings.empty()) << t.warnings[0];
 }
@@ -198,22 +204,22 @@ TEST(MgfReader, ScaleAndUpOptions) {
 
 TEST(MgfColour, ChromaticityToRgb) {
   bool clipped = true;
-  ExpectVec(MgfChromaticityToRgb(1.0 / 3, 1.0 / 3, &clipped), Vec3(1.0), 2e-3);  // neutral
+  ExpectRgb(MgfChromaticityToRgb(1.0 / 3, 1.0 / 3, &clipped), Rgb(1.0), 2e-3);  // neutral
   EXPECT_FALSE(clipped);
   // Radiance's primaries are the RGB axes.
-  const Vec3 red = MgfChromaticityToRgb(0.640, 0.330, &clipped);
-  EXPECT_NEAR(red.y, 0, 1e-9);
-  EXPECT_NEAR(red.z, 0, 1e-9);
-  EXPECT_NEAR(red.x, 1 / 0.265, 1e-9);
-  const Vec3 green = MgfChromaticityToRgb(0.290, 0.600, &clipped);
-  EXPECT_NEAR(green.x, 0, 1e-9);
-  EXPECT_NEAR(green.z, 0, 1e-9);
+  const Rgb red = MgfChromaticityToRgb(0.640, 0.330, &clipped);
+  EXPECT_NEAR(red.g, 0, 1e-9);
+  EXPECT_NEAR(red.b, 0, 1e-9);
+  EXPECT_NEAR(red.r, 1 / 0.265, 1e-9);
+  const Rgb green = MgfChromaticityToRgb(0.290, 0.600, &clipped);
+  EXPECT_NEAR(green.r, 0, 1e-9);
+  EXPECT_NEAR(green.b, 0, 1e-9);
   // Always luminance 1 in beamrad's weights.
   EXPECT_NEAR(Lum(MgfChromaticityToRgb(0.45, 0.41)), 1.0, 1e-12);
   // Outside the gamut: a clipped channel, luminance still 1.
-  const Vec3 spectral = MgfChromaticityToRgb(0.0, 0.38, &clipped);
+  const Rgb spectral = MgfChromaticityToRgb(0.0, 0.38, &clipped);
   EXPECT_TRUE(clipped);
-  EXPECT_EQ(spectral.x, 0.0);
+  EXPECT_EQ(spectral.r, 0.0);
   EXPECT_NEAR(Lum(spectral), 1.0, 1e-12);
 }
 
@@ -232,19 +238,19 @@ TEST(MgfReader, MaterialsRdAndEdWithColour) {
                         "xf -t 0 0 4\nf a b c\nxf\n");
   ASSERT_EQ(l.scene.surfaces.size(), 5u);
   auto mat = [&](int i) { return l.scene.materials[l.scene.surfaces[i].material]; };
-  ExpectVec(mat(0).reflectance, Vec3(0.6), 1e-4);
-  ExpectVec(mat(0).emission, Vec3(0.0), 0);
+  ExpectRgb(mat(0).reflectance, Rgb(0.6), 1e-4);
+  ExpectRgb(mat(0).emission, Rgb(0.0), 0);
   // ed 1000 lm/m² neutral: Ke = 1000 / (179 π) W·sr⁻¹·m⁻² per channel.
-  ExpectVec(mat(1).emission, Vec3(1000 / (179 * M_PI)), 3e-3);
-  ExpectVec(mat(1).reflectance, Vec3(0.0), 0);  // a material without rd absorbs
+  ExpectRgb(mat(1).emission, Rgb(1000 / (179 * M_PI)), 3e-3);
+  ExpectRgb(mat(1).reflectance, Rgb(0.0), 0);  // a material without rd absorbs
   // Coloured: photometric rd and ed are the luminances.
   EXPECT_NEAR(Lum(mat(2).reflectance), 0.4, 1e-9);
-  EXPECT_GT(mat(2).reflectance.x, mat(2).reflectance.z);
-  ExpectVec(mat(2).emission, Vec3(500 / (179 * M_PI)), 2e-3);  // ed took the neutral colour
+  EXPECT_GT(mat(2).reflectance.r, mat(2).reflectance.b);
+  ExpectRgb(mat(2).emission, Rgb(500 / (179 * M_PI)), 2e-3);  // ed took the neutral colour
   EXPECT_NEAR(Lum(mat(3).emission) * 179 * M_PI, 2000, 1e-6);
-  EXPECT_GT(mat(3).emission.x, mat(3).emission.z);
+  EXPECT_GT(mat(3).emission.r, mat(3).emission.b);
   // Clamped to 1 per channel, counted.
-  EXPECT_EQ(mat(4).reflectance.x, 1.0);
+  EXPECT_EQ(mat(4).reflectance.r, 1.0);
   EXPECT_CONTAINS(Warning(l, "clamped"), "clamped the reflectance of 1 materials");
 }
 
@@ -261,18 +267,18 @@ TEST(MgfReader, SpectraTemperaturesAndMixes) {
                         "xf -t 0 0 2\nf a b c\nxf\n");
   ASSERT_EQ(l.scene.surfaces.size(), 3u);
   auto mat = [&](int i) { return l.scene.materials[l.scene.surfaces[i].material]; };
-  ExpectVec(mat(0).reflectance, Vec3(0.5), 0.01);  // the fitted CMFs are ~1 % off
-  const Vec3 a = mat(1).reflectance;
-  EXPECT_GT(a.x, a.y);
-  EXPECT_GT(a.y, a.z);
+  ExpectRgb(mat(0).reflectance, Rgb(0.5), 0.01);  // the fitted CMFs are ~1 % off
+  const Rgb a = mat(1).reflectance;
+  EXPECT_GT(a.r, a.g);
+  EXPECT_GT(a.g, a.b);
   EXPECT_NEAR(Lum(a), 0.5, 1e-9);
   // Illuminant A is xy = (0.4476, 0.4074).
-  const Vec3 expected_a = 0.5 * MgfChromaticityToRgb(0.4476, 0.4074);
-  ExpectVec(a, expected_a, 0.01);
+  const Rgb expected_a = 0.5 * MgfChromaticityToRgb(0.4476, 0.4074);
+  ExpectRgb(a, expected_a, 0.01);
   // Mixing the R and G primaries by their luminance shares: R = G, B = 0.
-  const Vec3 m = mat(2).reflectance;
-  EXPECT_NEAR(m.x, m.y, 1e-3);  // the weights are the rounded luminance row
-  EXPECT_NEAR(m.z, 0, 1e-6);
+  const Rgb m = mat(2).reflectance;
+  EXPECT_NEAR(m.r, m.g, 1e-3);  // the weights are the rounded luminance row
+  EXPECT_NEAR(m.b, 0, 1e-6);
 }
 
 // --- transforms ---------------------------------------------------------------------
@@ -589,7 +595,7 @@ TEST(MgfReader, NonDiffuseEntitiesAreCountedWarnings) {
   EXPECT_CONTAINS(Warning(l, "unknown"),
                   "ignored 1 unknown MGF entities (first at " + Dir() + "ignored.mgf:18)");
   EXPECT_EQ(l.scene.warnings, 7);  // ies places a luminaire (tests/photometry)
-  ExpectVec(l.scene.materials[0].reflectance, Vec3(0.5), 1e-4);  // rs not folded in
+  ExpectRgb(l.scene.materials[0].reflectance, Rgb(0.5), 1e-4);  // rs not folded in
 }
 
 TEST(MgfReader, MalformedEntitiesNameFileAndLine) {
@@ -841,7 +847,7 @@ TEST(MgfLibraries, DegenerateButLegalColoursWarnOncePerKind) {
   for (const Material& m : l.scene.materials)
     if (m.name == "grey") {
       found = true;
-      EXPECT_NEAR(m.reflectance.x, m.reflectance.z, 1e-9);
+      EXPECT_NEAR(m.reflectance.r, m.reflectance.b, 1e-9);
       EXPECT_NEAR(Lum(m.reflectance), 0.5, 1e-9);
     }
   EXPECT_TRUE(found);

@@ -72,13 +72,13 @@ TEST(ObjReader, QuadRoomWithMaterials) {
   ASSERT_EQ(scene.materials.size(), 2u);
   const Material& wall = scene.materials[scene.surfaces[0].material];
   EXPECT_EQ(wall.name, "wall");
-  EXPECT_EQ(wall.reflectance, Vec3(0.8, 0.7, 0.6));
+  EXPECT_EQ(wall.reflectance, Rgb(0.8, 0.7, 0.6));
   EXPECT_FALSE(wall.IsEmitter());
   const Surface& lamp = scene.surfaces[6];
   const Material& lamp_mat = scene.materials[lamp.material];
   EXPECT_EQ(lamp_mat.name, "lamp");
-  EXPECT_EQ(lamp_mat.emission, Vec3(10, 9, 8));
-  EXPECT_EQ(lamp_mat.reflectance, Vec3(0.0));  // "Kd 0": one value means grey
+  EXPECT_EQ(lamp_mat.emission, Rgb(10, 9, 8));
+  EXPECT_EQ(lamp_mat.reflectance, Rgb(0.0));  // "Kd 0": one value means grey
   EXPECT_TRUE(scene.HasEmitters());
 
   EXPECT_EQ(scene.surfaces[0].name, "floor");
@@ -126,7 +126,7 @@ TEST(ObjReader, ScaleAndUpY) {
   // The no-material face got the default grey, with one counted warning.
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_CONTAINS(warnings[0], "gave 1 faces without a material the default grey");
-  EXPECT_EQ(scene.materials[s.material].reflectance, Vec3(0.5));
+  EXPECT_EQ(scene.materials[s.material].reflectance, Rgb(0.5));
   EXPECT_EQ(scene.warnings, 1);
 
   for (const char* up : {"x", "-x", "-y", "-z", "z", "y"}) {
@@ -168,7 +168,7 @@ TEST(ObjReader, CornellBox) {
     if (!m.IsEmitter()) continue;
     ++emitters;
     EXPECT_EQ(m.name, "light");
-    EXPECT_EQ(m.emission, Vec3(17, 12, 4));
+    EXPECT_EQ(m.emission, Rgb(17, 12, 4));
     EXPECT_EQ(s.name, "light");
     EXPECT_NEAR(s.area, 0.47 * 0.38, 1e-9);
     EXPECT_NEAR(s.normal.z, -1.0, 1e-12);  // shines down after Y-up → Z-up

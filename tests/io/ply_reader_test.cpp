@@ -56,11 +56,11 @@ TEST(PlyReader, FaceColoursAndColourEmitterRule) {
   EXPECT_NEAR(floor.normal.z, 1.0, 1e-12);
   EXPECT_NEAR(panel.normal.z, -1.0, 1e-12);
   EXPECT_NEAR(wall.normal.y, 1.0, 1e-12);
-  EXPECT_EQ(scene.materials[floor.material].reflectance, Vec3(200.0 / 255));
+  EXPECT_EQ(scene.materials[floor.material].reflectance, Rgb(200.0 / 255));
   EXPECT_FALSE(scene.materials[floor.material].IsEmitter());
-  EXPECT_EQ(scene.materials[panel.material].emission, Vec3(17, 12, 4));
-  EXPECT_EQ(scene.materials[panel.material].reflectance, Vec3(1.0));
-  EXPECT_EQ(scene.materials[wall.material].reflectance, Vec3(1, 0, 0));
+  EXPECT_EQ(scene.materials[panel.material].emission, Rgb(17, 12, 4));
+  EXPECT_EQ(scene.materials[panel.material].reflectance, Rgb(1.0));
+  EXPECT_EQ(scene.materials[wall.material].reflectance, Rgb(1, 0, 0));
   EXPECT_FALSE(scene.materials[wall.material].IsEmitter());
 }
 
@@ -84,9 +84,9 @@ TEST(PlyReader, HeightRuleAndVertexColours) {
   Scene scene = LoadScene(path, options, &warnings);
   ASSERT_EQ(scene.surfaces.size(), 2u);
   // Mean of the vertex colours 100, 100, 100, 101 rounds to 100.
-  EXPECT_EQ(scene.materials[scene.surfaces[0].material].reflectance, Vec3(100.0 / 255, 0, 0));
+  EXPECT_EQ(scene.materials[scene.surfaces[0].material].reflectance, Rgb(100.0 / 255, 0, 0));
   EXPECT_FALSE(scene.materials[scene.surfaces[0].material].IsEmitter());
-  EXPECT_EQ(scene.materials[scene.surfaces[1].material].emission, Vec3(5.0));
+  EXPECT_EQ(scene.materials[scene.surfaces[1].material].emission, Rgb(5.0));
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_CONTAINS(warnings[0], "--emit '#123456=1,1,1' matched no face");
 
@@ -113,7 +113,7 @@ TEST(OffReader, CubeWithoutColours) {
   for (const Surface& s : scene.surfaces) {
     area += s.area;
     normal_sum += s.normal;
-    EXPECT_EQ(scene.materials[s.material].reflectance, Vec3(0.5));
+    EXPECT_EQ(scene.materials[s.material].reflectance, Rgb(0.5));
   }
   EXPECT_NEAR(area, 24.0, 1e-9);
   EXPECT_NEAR(Length(normal_sum), 0.0, 1e-12);
@@ -148,13 +148,13 @@ TEST(EmitterRule, Parsing) {
   EmitterRule r = ParseEmitterRule("#FF8000=1,2,3");
   EXPECT_EQ(r.kind, EmitterRule::Kind::kColour);
   EXPECT_EQ(r.colour, (std::array<uint8_t, 3>{255, 128, 0}));
-  EXPECT_EQ(r.emission, Vec3(1, 2, 3));
+  EXPECT_EQ(r.emission, Rgb(1, 2, 3));
   r = ParseEmitterRule("y<=-1.5=0.5");
   EXPECT_EQ(r.kind, EmitterRule::Kind::kCoordinate);
   EXPECT_EQ(r.axis, 1);
   EXPECT_EQ(r.op, EmitterRule::Op::kLessEqual);
   EXPECT_EQ(r.threshold, -1.5);
-  EXPECT_EQ(r.emission, Vec3(0.5));
+  EXPECT_EQ(r.emission, Rgb(0.5));
   EXPECT_TRUE(r.Matches({0, -1.5, 0}, nullptr));
   EXPECT_FALSE(r.Matches({0, -1.4, 0}, nullptr));
   r = ParseEmitterRule("z>=2.9=1,1,1");

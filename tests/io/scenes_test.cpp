@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "beams/math.h"
+#include "util/rgb.h"
 
 namespace beamrad {
 namespace {
@@ -28,8 +29,8 @@ struct ObjFace {
 };
 
 struct ObjMaterial {
-  Vec3 kd{-1.0};
-  Vec3 ke{0.0};
+  Rgb kd{-1.0};
+  Rgb ke{0.0};
 };
 
 struct ObjScene {
@@ -52,8 +53,8 @@ std::map<std::string, ObjMaterial> ParseMtl(const std::string& path) {
       ss >> current;
       out[current];
     } else if (key == "Kd" || key == "Ke") {
-      Vec3 v;
-      ss >> v.x >> v.y >> v.z;
+      Rgb v;
+      ss >> v.r >> v.g >> v.b;
       EXPECT_FALSE(ss.fail()) << path << ": " << line;
       EXPECT_FALSE(current.empty()) << path << ": " << key << " before newmtl";
       (key == "Kd" ? out[current].kd : out[current].ke) = v;
@@ -283,7 +284,7 @@ TEST(Scenes, OfficeDeskGetsOfficeIlluminance) {
     }
     form_factor = std::abs(form_factor) / (2 * M_PI);
     EXPECT_NEAR(form_factor, 0.0257, 5e-4);
-    const Vec3 exitance = M_PI * scene.materials.at(f.material).ke;
+    const Rgb exitance = M_PI * scene.materials.at(f.material).ke;
     lux += IlluminanceLux(exitance * form_factor);
   }
   EXPECT_GT(lux, 250);
@@ -302,10 +303,10 @@ TEST(Scenes, CornellBoxIsWellFormed) {
   EXPECT_NEAR(box.hi.y, 0.0, 1e-12);
   EXPECT_NEAR(box.hi.z, 0.5488, 1e-12);
   // The reflectances and emission of the common renderers' version.
-  EXPECT_EQ(scene.materials.at("white").kd, Vec3(0.725, 0.71, 0.68));
-  EXPECT_EQ(scene.materials.at("red").kd, Vec3(0.63, 0.065, 0.05));
-  EXPECT_EQ(scene.materials.at("green").kd, Vec3(0.14, 0.45, 0.091));
-  EXPECT_EQ(scene.materials.at("light").ke, Vec3(17, 12, 4));
+  EXPECT_EQ(scene.materials.at("white").kd, Rgb(0.725, 0.71, 0.68));
+  EXPECT_EQ(scene.materials.at("red").kd, Rgb(0.63, 0.065, 0.05));
+  EXPECT_EQ(scene.materials.at("green").kd, Rgb(0.14, 0.45, 0.091));
+  EXPECT_EQ(scene.materials.at("light").ke, Rgb(17, 12, 4));
   for (const ObjFace& f : scene.faces) {
     const Vec3 n = Normalize(NewellNormal(f.polygon));
     if (f.group == "light") {

@@ -355,7 +355,7 @@ TEST(PhotometrySolver, ClosedBlackBoxReceivesThePhotometricLumens) {
   for (const char* name : {"examp1.ies", "wallwasher.ies", "asymmetric.ldt", "flood_typeb.ies"}) {
     SCOPED_TRACE(name);
     testing::SceneBuilder b;
-    const uint32_t black = b.AddMaterial("black", Vec3(0.0));
+    const uint32_t black = b.AddMaterial("black", Rgb(0.0));
     b.AddBox(Vec3(-4, -4, -3), Vec3(4, 4, 5), /*inward=*/true, black);
     auto s = ShootOnce(b.scene(), 0.2, {At(name, Vec3(0.2, -0.1, 0.3), 0, 0, 0)});
     const double file = FilePhotometricLumens(name);
@@ -365,15 +365,15 @@ TEST(PhotometrySolver, ClosedBlackBoxReceivesThePhotometricLumens) {
                 name, received, file, 100 * (received / file - 1));
     // Bookkeeping: emitted = absorbed + unshot + escaped, and emitted = ∮ I dΩ / 179.
     const EnergyBalance e = s->solver->Energy();
-    EXPECT_NEAR(e.emitted.y * kLumensPerWatt, s->luminaires.TotalFlux(), 1e-9 * file);
-    EXPECT_NEAR(e.absorbed.y + e.unshot.y + e.escaped.y, e.emitted.y, 1e-9 * e.emitted.y);
-    EXPECT_LT(std::fabs(e.escaped.y) / e.emitted.y, 0.01);
+    EXPECT_NEAR(e.emitted.g * kLumensPerWatt, s->luminaires.TotalFlux(), 1e-9 * file);
+    EXPECT_NEAR(e.absorbed.g + e.unshot.g + e.escaped.g, e.emitted.g, 1e-9 * e.emitted.g);
+    EXPECT_LT(std::fabs(e.escaped.g) / e.emitted.g, 0.01);
   }
 }
 
 TEST(PhotometrySolver, UnshotUntilShotThenBookedAsEmitted) {
   testing::SceneBuilder b;
-  const uint32_t grey = b.AddMaterial("grey", Vec3(0.5));
+  const uint32_t grey = b.AddMaterial("grey", Rgb(0.5));
   b.AddBox(Vec3(-2, -2, 0), Vec3(2, 2, 3), true, grey);
   Scene scene = b.scene();
   const double eps = RayEpsilon(scene);
@@ -388,12 +388,12 @@ TEST(PhotometrySolver, UnshotUntilShotThenBookedAsEmitted) {
   ProgressiveSolver solver(scene, mesh, *vis, so);
   solver.SetLuminaires(&set.Luminaires());
   EXPECT_NEAR(solver.UnshotFraction(), 1, 1e-12);
-  EXPECT_NEAR(solver.Energy().unshot.y, set.TotalFlux() / kLumensPerWatt, 1e-9);
+  EXPECT_NEAR(solver.Energy().unshot.g, set.TotalFlux() / kLumensPerWatt, 1e-9);
   solver.Run([](const ProgressiveSolver&) {});
   EXPECT_TRUE(solver.Converged());
   const EnergyBalance e = solver.Energy();
-  EXPECT_NEAR(e.absorbed.y + e.unshot.y + e.escaped.y, e.emitted.y, 1e-9 * e.emitted.y);
-  EXPECT_LT(std::fabs(e.escaped.y), 0.01 * e.emitted.y);  // closed box
+  EXPECT_NEAR(e.absorbed.g + e.unshot.g + e.escaped.g, e.emitted.g, 1e-9 * e.emitted.g);
+  EXPECT_LT(std::fabs(e.escaped.g), 0.01 * e.emitted.g);  // closed box
 }
 
 TEST(PhotometrySolver, FarFieldIlluminanceIsTheInverseSquareLaw) {
@@ -408,7 +408,7 @@ TEST(PhotometrySolver, FarFieldIlluminanceIsTheInverseSquareLaw) {
     SCOPED_TRACE(std::string(c.file) + " yaw " + std::to_string(c.yaw) + " pitch " +
                  std::to_string(c.pitch) + " roll " + std::to_string(c.roll));
     testing::SceneBuilder b;
-    const uint32_t black = b.AddMaterial("black", Vec3(0.0));
+    const uint32_t black = b.AddMaterial("black", Rgb(0.0));
     b.AddRect(2, 0, Vec3(-15, -15, 0), Vec3(15, 15, 0), +1, black, "floor");
     // High enough that most of the lit floor lies at d ≥ 5 × the opening (examp1: 1.23 m).
     const double size = ReadPhotometry(Path(c.file)).opening.Size();

@@ -51,7 +51,7 @@ fs::path TestDir() {
   return dir;
 }
 
-bool SameBits(const Vec3& a, const Vec3& b) {
+bool SameBits(const Rgb& a, const Rgb& b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
 }
 

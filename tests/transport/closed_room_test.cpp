@@ -37,10 +37,10 @@ std::unique_ptr<Solved> Solve(Scene scene, double mesh_size, double patch_size, 
 Scene ComparisonRoom(bool partitions, bool open_top = false) {
   SceneBuilder b;
   const double lx = 5, ly = 3, h = 1.5;
-  const uint32_t floor = b.AddMaterial("floor", Vec3(0.3));
-  const uint32_t wall = b.AddMaterial("wall", Vec3(0.5));
-  const uint32_t ceiling = b.AddMaterial("ceiling", Vec3(0.7));
-  const uint32_t lamp = b.AddMaterial("lamp", Vec3(0.0), Vec3(30.0));
+  const uint32_t floor = b.AddMaterial("floor", Rgb(0.3));
+  const uint32_t wall = b.AddMaterial("wall", Rgb(0.5));
+  const uint32_t ceiling = b.AddMaterial("ceiling", Rgb(0.7));
+  const uint32_t lamp = b.AddMaterial("lamp", Rgb(0.0), Rgb(30.0));
   b.AddRect(2, 0, Vec3(0, 0, 0), Vec3(lx, ly, 0), +1, floor, "floor");
   if (!open_top) b.AddRect(2, h, Vec3(0, 0, h), Vec3(lx, ly, h), -1, ceiling, "ceiling");
   b.AddRect(0, 0, Vec3(0, 0, 0), Vec3(0, ly, h), +1, wall, "x0");
@@ -61,7 +61,7 @@ Scene ComparisonRoom(bool partitions, bool open_top = false) {
 
 double EscapedFraction(const ProgressiveSolver& solver) {
   const EnergyBalance e = solver.Energy();
-  return std::fabs(e.escaped.y) / e.emitted.y;
+  return std::fabs(e.escaped.g) / e.emitted.g;
 }
 
 void ExpectBalanceCloses(const ProgressiveSolver& solver) {
@@ -73,8 +73,8 @@ void ExpectBalanceCloses(const ProgressiveSolver& solver) {
 TEST(ClosedRoom, ClosedBoxLosesNothingAtAnyMeshSize) {
   for (double mesh_size : {0.5, 0.25, 0.125}) {
     SceneBuilder b;
-    const uint32_t white = b.AddMaterial("white", Vec3(0.5));
-    const uint32_t lamp = b.AddMaterial("lamp", Vec3(0.5), Vec3(1.0));
+    const uint32_t white = b.AddMaterial("white", Rgb(0.5));
+    const uint32_t lamp = b.AddMaterial("lamp", Rgb(0.5), Rgb(1.0));
     b.AddBox(Vec3(0.0), Vec3(2, 1.5, 1), /*inward=*/true, white);
     b.AddBox(Vec3(0.8, 0.6, 0.2), Vec3(1.2, 0.9, 0.5), /*inward=*/false, lamp);  // floating
     auto s = Solve(b.scene(), mesh_size, 2 * mesh_size, 0.01);
@@ -105,8 +105,8 @@ TEST(ClosedRoom, OpenBoxStillEscapes) {
   // Without the ceiling, the light that reaches the opening leaves: the
   // closure must not give it back (the probes find the hole).
   SceneBuilder b;
-  const uint32_t white = b.AddMaterial("white", Vec3(0.5));
-  const uint32_t lamp = b.AddMaterial("lamp", Vec3(0.0), Vec3(10.0));
+  const uint32_t white = b.AddMaterial("white", Rgb(0.5));
+  const uint32_t lamp = b.AddMaterial("lamp", Rgb(0.0), Rgb(10.0));
   b.AddRect(2, 0, Vec3(0, 0, 0), Vec3(2, 2, 0), +1, white, "floor");
   b.AddRect(0, 0, Vec3(0, 0, 0), Vec3(0, 2, 1), +1, white);
   b.AddRect(0, 2, Vec3(2, 0, 0), Vec3(2, 2, 1), -1, white);
@@ -131,25 +131,25 @@ TEST(UnshotEstimate, EnergyConsistentAndCloserToConverged) {
   auto converged = Solve(scene, 0.25, 1.0, 1e-4);
   const UnshotEstimate u = early->solver->EstimateUnshot();
   const EnergyBalance e = early->solver->Energy();
-  ASSERT_GT(e.unshot.y, 0.01 * e.emitted.y);
+  ASSERT_GT(e.unshot.g, 0.01 * e.emitted.g);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(u.power[c] / e.unshot[c], 1.0, 1e-9) << c;
   EXPECT_LT(u.escaped_fraction, 1e-12);  // closed: the closure books nothing as escaped
 
-  const std::vector<Vec3>& area_direct = early->solver->DirectIrradiance();
+  const std::vector<Rgb>& area_direct = early->solver->DirectIrradiance();
   double shot_err = 0, est_err = 0, norm = 0, shadow_shot = 0, shadow_est = 0, shadow_ref = 0;
   for (uint32_t v = 0; v < early->mesh.vertices.size(); ++v) {
     const double a = early->solver->VertexArea()[v];
-    const double shot = area_direct[v].y + early->solver->IndirectIrradiance()[v].y;
+    const double shot = area_direct[v].g + early->solver->IndirectIrradiance()[v].g;
     const double ref =
-        converged->solver->DirectIrradiance()[v].y + converged->solver->IndirectIrradiance()[v].y;
+        converged->solver->DirectIrradiance()[v].g + converged->solver->IndirectIrradiance()[v].g;
     shot_err += a * std::fabs(shot - ref);
-    est_err += a * std::fabs(shot + u.irradiance[v].y - ref);
+    est_err += a * std::fabs(shot + u.irradiance[v].g - ref);
     norm += a * ref;
     // The floor between the partitions and the wall y = 0 sees no luminaire.
     const Vec3& p = early->mesh.vertices[v].position;
     if (p.z == 0 && p.x > 0.2 && p.x < 1.5 && p.y < 1.8) {
       shadow_shot += a * shot;
-      shadow_est += a * (shot + u.irradiance[v].y);
+      shadow_est += a * (shot + u.irradiance[v].g);
       shadow_ref += a * ref;
     }
   }

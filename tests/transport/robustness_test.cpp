@@ -32,7 +32,7 @@ using testing::SceneBuilder;
 
 struct Solved {
   Mesh mesh;
-  std::vector<Vec3> radiosity, direct, indirect, unshot;
+  std::vector<Rgb> radiosity, direct, indirect, unshot;
   EnergyBalance energy;
   SolverStatistics stats;
 };
@@ -67,7 +67,7 @@ Solved Solve(const Scene& scene, CullMode mode, double mesh_size, double patch_s
   return s;
 }
 
-bool Sound(const Vec3& v) {
+bool Sound(const Rgb& v) {
   for (int c = 0; c < 3; ++c)
     if (!std::isfinite(v[c]) || v[c] < 0) return false;
   return true;
@@ -93,8 +93,8 @@ void ExpectSound(const Scene& scene, const Solved& s, Energy energy) {
   for (uint32_t v = 0; v < s.mesh.vertices.size(); ++v) {
     if (Sound(s.radiosity[v]) && Sound(s.direct[v]) && Sound(s.indirect[v])) continue;
     if (++bad <= 5)
-      ADD_FAILURE() << Where(scene, s, v) << ": B " << s.radiosity[v].x << ", direct "
-                    << s.direct[v].x << ", indirect " << s.indirect[v].x;
+      ADD_FAILURE() << Where(scene, s, v) << ": B " << s.radiosity[v].r << ", direct "
+                    << s.direct[v].r << ", indirect " << s.indirect[v].r;
   }
   EXPECT_EQ(bad, 0) << "unsound vertices out of " << s.mesh.vertices.size();
   for (uint32_t p = 0; p < s.unshot.size(); ++p) EXPECT_TRUE(Sound(s.unshot[p])) << "patch " << p;
@@ -167,11 +167,11 @@ bool OnSurface(const Scene& scene, const Solved& s, uint32_t v, const std::strin
 // or end at a plane that holds two surfaces.
 TEST(Robustness, CoplanarOverlappingFaces) {
   SceneBuilder b;
-  const uint32_t wall = b.AddMaterial("wall", Vec3(0.6));
-  const uint32_t floor = b.AddMaterial("floor", Vec3(0.3));
-  const uint32_t red = b.AddMaterial("red rug", Vec3(0.7, 0.1, 0.1));
-  const uint32_t blue = b.AddMaterial("blue rug", Vec3(0.1, 0.1, 0.7));
-  const uint32_t light = b.AddMaterial("light", Vec3(0.0), Vec3(10.0));
+  const uint32_t wall = b.AddMaterial("wall", Rgb(0.6));
+  const uint32_t floor = b.AddMaterial("floor", Rgb(0.3));
+  const uint32_t red = b.AddMaterial("red rug", Rgb(0.7, 0.1, 0.1));
+  const uint32_t blue = b.AddMaterial("blue rug", Rgb(0.1, 0.1, 0.7));
+  const uint32_t light = b.AddMaterial("light", Rgb(0.0), Rgb(10.0));
   AddRoomWithoutFloor(&b, wall);
   b.AddRect(2, 0.0, Vec3(0, 0, 0), Vec3(4, 3, 0), +1, floor, "floor");
   b.AddRect(2, 0.0, Vec3(1, 1, 0), Vec3(3, 2, 0), +1, red, "red rug");
@@ -190,13 +190,13 @@ TEST(Robustness, CoplanarOverlappingFaces) {
       const std::string& name = scene.surfaces[s->mesh.vertices[v].surface].name;
       if (name != "floor" && name != "red rug" && name != "blue rug") continue;
       ++floor_vertices;
-      EXPECT_GT(s->direct[v].y, 0) << Where(scene, *s, v) << ": shadowed by a coplanar face";
+      EXPECT_GT(s->direct[v].g, 0) << Where(scene, *s, v) << ": shadowed by a coplanar face";
     }
     EXPECT_GT(floor_vertices, 200);
     // Nothing in the room shadows: the ceiling around the light is lit only indirectly.
     for (uint32_t v = 0; v < s->mesh.vertices.size(); ++v)
       if (OnSurface(scene, *s, v, "ceiling")) {
-        EXPECT_EQ(s->direct[v].y, 0) << Where(scene, *s, v);
+        EXPECT_EQ(s->direct[v].g, 0) << Where(scene, *s, v);
       }
   }
 }
@@ -210,9 +210,9 @@ TEST(Robustness, CoplanarOverlappingFaces) {
 // ends in the middle of the first's top edge.
 TEST(Robustness, TJunctionsBetweenSurfaces) {
   SceneBuilder b;
-  const uint32_t wall = b.AddMaterial("wall", Vec3(0.6));
-  const uint32_t floor = b.AddMaterial("floor", Vec3(0.3));
-  const uint32_t light = b.AddMaterial("light", Vec3(0.0), Vec3(10.0));
+  const uint32_t wall = b.AddMaterial("wall", Rgb(0.6));
+  const uint32_t floor = b.AddMaterial("floor", Rgb(0.3));
+  const uint32_t light = b.AddMaterial("light", Rgb(0.0), Rgb(10.0));
   AddRoomWithoutFloor(&b, wall);
   b.AddRect(2, 0.0, Vec3(0, 0, 0), Vec3(4, 1.5, 0), +1, floor, "floor A");
   b.AddRect(2, 0.0, Vec3(0, 1.5, 0), Vec3(2, 3, 0), +1, floor, "floor B");
@@ -228,7 +228,7 @@ TEST(Robustness, TJunctionsBetweenSurfaces) {
   for (uint32_t v = 0; v < none.mesh.vertices.size(); ++v) {
     const std::string& name = scene.surfaces[none.mesh.vertices[v].surface].name;
     if (name.rfind("floor", 0) == 0) {
-      EXPECT_GT(none.radiosity[v].y, 0) << Where(scene, none, v);
+      EXPECT_GT(none.radiosity[v].g, 0) << Where(scene, none, v);
     }
   }
 }
@@ -239,10 +239,10 @@ TEST(Robustness, TJunctionsBetweenSurfaces) {
 // wall, and a strip light beside the main one.
 TEST(Robustness, SliverFaces) {
   SceneBuilder b;
-  const uint32_t wall = b.AddMaterial("wall", Vec3(0.6));
-  const uint32_t floor = b.AddMaterial("floor", Vec3(0.3));
-  const uint32_t light = b.AddMaterial("light", Vec3(0.0), Vec3(10.0));
-  const uint32_t strip = b.AddMaterial("strip", Vec3(0.0), Vec3(1000.0));
+  const uint32_t wall = b.AddMaterial("wall", Rgb(0.6));
+  const uint32_t floor = b.AddMaterial("floor", Rgb(0.3));
+  const uint32_t light = b.AddMaterial("light", Rgb(0.0), Rgb(10.0));
+  const uint32_t strip = b.AddMaterial("strip", Rgb(0.0), Rgb(1000.0));
   AddRoomWithoutFloor(&b, wall);
   b.AddRect(2, 0.0, Vec3(0, 0, 0), Vec3(4, 3, 0), +1, floor, "floor");
   const double w = 1e-5;
@@ -265,10 +265,10 @@ TEST(Robustness, SliverFaces) {
 // exactly no direct light.
 TEST(Robustness, VerticesOnOccluderAndEmitterPlanes) {
   SceneBuilder b;
-  const uint32_t wall = b.AddMaterial("wall", Vec3(0.6));
-  const uint32_t floor = b.AddMaterial("floor", Vec3(0.3));
-  const uint32_t wood = b.AddMaterial("wood", Vec3(0.4));
-  const uint32_t light = b.AddMaterial("light", Vec3(0.0), Vec3(10.0));
+  const uint32_t wall = b.AddMaterial("wall", Rgb(0.6));
+  const uint32_t floor = b.AddMaterial("floor", Rgb(0.3));
+  const uint32_t wood = b.AddMaterial("wood", Rgb(0.4));
+  const uint32_t light = b.AddMaterial("light", Rgb(0.0), Rgb(10.0));
   const double h = 2.5, top = 1.0, bottom = 0.95, lamp = 2.2;
   b.AddRect(2, h, Vec3(0, 0, h), Vec3(4, 3, h), -1, wall, "ceiling");
   b.AddRect(2, 0.0, Vec3(0, 0, 0), Vec3(4, 3, 0), +1, floor, "floor");
@@ -296,7 +296,7 @@ TEST(Robustness, VerticesOnOccluderAndEmitterPlanes) {
           std::fabs(p.y - 1.5) > 0.5)
         continue;
       ++umbra;
-      EXPECT_EQ(s->direct[v].y, 0) << Where(scene, *s, v) << ": direct light through the table";
+      EXPECT_EQ(s->direct[v].g, 0) << Where(scene, *s, v) << ": direct light through the table";
     }
     EXPECT_GE(umbra, 9);
   }
@@ -306,7 +306,7 @@ TEST(Robustness, VerticesOnOccluderAndEmitterPlanes) {
     if (std::fabs(none.mesh.vertices[v].position.z - lamp) < 1e-12 &&
         scene.surfaces[none.mesh.vertices[v].surface].name == "west band") {
       ++in_lamp_plane;
-      EXPECT_GE(none.direct[v].y, 0);
+      EXPECT_GE(none.direct[v].g, 0);
     }
   EXPECT_GT(in_lamp_plane, 0);
   // The cabinet stands on the floor: its foot [3.4, 4] × [2.4, 3] is cut into
@@ -329,7 +329,7 @@ TEST(Robustness, VerticesOnOccluderAndEmitterPlanes) {
       const uint32_t v = e.v[k];
       const Vec3& p = none.mesh.vertices[v].position;
       if (p.x > 3.4 + 1e-9 && p.y > 2.4 + 1e-9) {
-        EXPECT_EQ(none.direct[v].y, 0) << Where(scene, none, v) << ": light under the cabinet";
+        EXPECT_EQ(none.direct[v].g, 0) << Where(scene, none, v) << ": light under the cabinet";
       }
     }
   }
@@ -344,8 +344,8 @@ TEST(Robustness, VerticesOnOccluderAndEmitterPlanes) {
 // exactly 0, direct and indirect.
 Scene LightInClosedBox(bool thick_walls) {
   SceneBuilder b;
-  const uint32_t white = b.AddMaterial("white", Vec3(0.7));
-  const uint32_t light = b.AddMaterial("light", Vec3(0.0), Vec3(50.0));
+  const uint32_t white = b.AddMaterial("white", Rgb(0.7));
+  const uint32_t light = b.AddMaterial("light", Rgb(0.0), Rgb(50.0));
   b.AddBox(Vec3(0, 0, 0), Vec3(1, 1, 1), /*inward=*/true, white, "box inside");
   if (thick_walls)
     b.AddBox(Vec3(-0.1, -0.1, -0.1), Vec3(1.1, 1.1, 1.1), /*inward=*/false, white, "box outside");
@@ -365,10 +365,10 @@ void ExpectDarkOutside(const Scene& scene, const Solved& s) {
     const std::string& name = scene.surfaces[s.mesh.vertices[v].surface].name;
     if (name.rfind("outside", 0) != 0 && name != "box outside") continue;
     ++outside;
-    if (s.direct[v] == Vec3(0.0) && s.indirect[v] == Vec3(0.0)) continue;
+    if (s.direct[v] == Rgb(0.0) && s.indirect[v] == Rgb(0.0)) continue;
     if (++lit <= 5)
       ADD_FAILURE() << Where(scene, s, v) << ": light through a closed wall, direct "
-                    << s.direct[v].y << ", indirect " << s.indirect[v].y;
+                    << s.direct[v].g << ", indirect " << s.indirect[v].g;
   }
   EXPECT_GT(outside, 300);
   EXPECT_EQ(lit, 0) << "vertices outside the box that got light";

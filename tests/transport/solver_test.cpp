@@ -30,7 +30,7 @@ std::unique_ptr<Solved> Solve(Scene scene, double mesh_size, double patch_size, 
 
 Scene FurnaceBox(double rho, double ke) {
   SceneBuilder b;
-  const uint32_t m = b.AddMaterial("white", Vec3(rho), Vec3(ke));
+  const uint32_t m = b.AddMaterial("white", Rgb(rho), Rgb(ke));
   b.AddBox(Vec3(0.0), Vec3(2, 1.5, 1), /*inward=*/true, m);
   return b.scene();
 }
@@ -43,7 +43,7 @@ TEST(Solver, WhiteFurnace) {
   const double expected = M_PI * ke / (1 - rho);
   double worst = 0;
   for (uint32_t v = 0; v < s->mesh.vertices.size(); ++v)
-    worst = std::max(worst, std::fabs(s->solver->VertexRadiosity(v).y / expected - 1));
+    worst = std::max(worst, std::fabs(s->solver->VertexRadiosity(v).g / expected - 1));
   EXPECT_LT(worst, 0.005) << "largest relative error over " << s->mesh.vertices.size()
                           << " vertices";
 }
@@ -59,20 +59,20 @@ TEST(Solver, EnergyBookkeepingCloses) {
   // gather, fails.)
   auto s = Solve(testing::TwoRoomsSharingAWall(), 0.5, 1.0, 0.02);
   const EnergyBalance e = s->solver->Energy();
-  Vec3 emitted(0.0), unshot(0.0), absorbed(0.0);
+  Rgb emitted(0.0), unshot(0.0), absorbed(0.0);
   const Mesh& mesh = s->mesh;
   for (uint32_t p = 0; p < mesh.patches.size(); ++p) {
     const Material& m = s->scene.materials[s->scene.surfaces[mesh.patches[p].surface].material];
     const double area = mesh.patches[p].area;
     emitted += m.Exitance() * area;
     unshot += s->solver->PatchUnshot(p) * area;
-    Vec3 irradiance(0.0);
+    Rgb irradiance(0.0);
     for (uint32_t k = mesh.patch_gather_offset[p]; k < mesh.patch_gather_offset[p + 1]; ++k) {
       const uint32_t v = mesh.patch_gather_vertex[k];
       irradiance += mesh.patch_gather_weight[k] *
                     (s->solver->DirectIrradiance()[v] + s->solver->IndirectIrradiance()[v]);
     }
-    absorbed += (Vec3(1.0) - m.reflectance) * irradiance * area;
+    absorbed += (Rgb(1.0) - m.reflectance) * irradiance * area;
   }
   for (int c = 0; c < 3; ++c) {
     const double tol = 1e-9 * emitted[c];
@@ -103,8 +103,8 @@ TEST(Solver, ClosedEnclosureAverageIndirectIrradiance) {
   // (a patch of the ceiling), so ρ is uniform.
   const double rho = 0.6;
   SceneBuilder b;
-  const uint32_t white = b.AddMaterial("white", Vec3(rho));
-  const uint32_t lamp = b.AddMaterial("lamp", Vec3(rho), Vec3(5.0));
+  const uint32_t white = b.AddMaterial("white", Rgb(rho));
+  const uint32_t lamp = b.AddMaterial("lamp", Rgb(rho), Rgb(5.0));
   // Box 3 × 2 × 2.5 with the ceiling split into a lamp and a frame of 4 rectangles.
   const double h = 2.5;
   b.AddRect(2, 0, Vec3(0, 0, 0), Vec3(3, 2, 0), +1, white);
@@ -122,11 +122,11 @@ TEST(Solver, ClosedEnclosureAverageIndirectIrradiance) {
   // discretisation error (measured: 1.5 % at 0.25 m, 0.3 % at 0.125 m).
   auto s = Solve(b.scene(), 0.125, 0.5, 1e-5);
   const EnergyBalance energy = s->solver->Energy();
-  EXPECT_LT(std::fabs(energy.escaped.y) / energy.emitted.y, 0.01);
+  EXPECT_LT(std::fabs(energy.escaped.g) / energy.emitted.g, 0.01);
   double area = 0, indirect = 0;
   for (const Element& e : s->mesh.elements) {
     double mean = 0;
-    for (int k = 0; k < e.count; ++k) mean += s->solver->IndirectIrradiance()[e.v[k]].y;
+    for (int k = 0; k < e.count; ++k) mean += s->solver->IndirectIrradiance()[e.v[k]].g;
     indirect += e.area * mean / e.count;
     area += e.area;
   }
@@ -145,10 +145,10 @@ TEST(Solver, SealedDarkRoomStaysExactlyZero) {
     if (p.x < 4.2 - 1e-9) continue;  // room A or inside the wall
     ++dark_vertices;
     if (std::fabs(p.x - 4.2) < 1e-9 && p.z == 0) ++at_junction;
-    const Vec3 h = s->solver->DirectIrradiance()[v] + s->solver->IndirectIrradiance()[v];
-    ASSERT_EQ(h.x, 0.0) << "light leaked to " << p.x << "," << p.y << "," << p.z;
-    ASSERT_EQ(h.y, 0.0);
-    ASSERT_EQ(h.z, 0.0);
+    const Rgb h = s->solver->DirectIrradiance()[v] + s->solver->IndirectIrradiance()[v];
+    ASSERT_EQ(h.r, 0.0) << "light leaked to " << p.r << "," << p.y << "," << p.z;
+    ASSERT_EQ(h.g, 0.0);
+    ASSERT_EQ(h.b, 0.0);
   }
   EXPECT_GT(dark_vertices, 100);
   EXPECT_GT(at_junction, 5);
@@ -156,13 +156,13 @@ TEST(Solver, SealedDarkRoomStaysExactlyZero) {
   double lit_junction = 0;
   for (uint32_t v = 0; v < s->mesh.vertices.size(); ++v) {
     const Vec3& p = s->mesh.vertices[v].position;
-    if (std::fabs(p.x - 4.0) < 1e-9 && p.z == 0) lit_junction += s->solver->DirectIrradiance()[v].y;
+    if (std::fabs(p.x - 4.0) < 1e-9 && p.z == 0) lit_junction += s->solver->DirectIrradiance()[v].g;
   }
   EXPECT_GT(lit_junction, 0);
 }
 
 TEST(Solver, BitwiseDeterministicAcrossThreadCounts) {
-  std::vector<Vec3> results[2];
+  std::vector<Rgb> results[2];
   for (int run = 0; run < 2; ++run) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, run == 0 ? 1 : 4);
     auto s = Solve(testing::TwoRoomsSharingAWall(), 0.5, 1.0, 0.05, false, 99);
@@ -192,7 +192,7 @@ TEST(Solver, SeedChangesOnlyPenumbraNoise) {
   for (uint32_t p = 0; p < mesh.patches.size(); ++p) {
     const Patch& patch = mesh.patches[p];
     const Surface& emitter = scene.surfaces[patch.surface];
-    const double exitance = scene.materials[emitter.material].Exitance().y;
+    const double exitance = scene.materials[emitter.material].Exitance().g;
     if (exitance == 0) continue;
     for (uint32_t v = 0; v < mesh.vertices.size(); ++v) {
       const MeshVertex& vertex = mesh.vertices[v];
@@ -202,20 +202,20 @@ TEST(Solver, SeedChangesOnlyPenumbraNoise) {
     }
   }
   auto decided = [&](const Solved& s, uint32_t v) {
-    const double d = s.solver->DirectIrradiance()[v].y;
+    const double d = s.solver->DirectIrradiance()[v].g;
     return d == 0 || std::fabs(d - lit[v]) <= 1e-9 * lit[v];
   };
   int both_decided = 0, differing = 0;
   double mean_a = 0, mean_b = 0;
   for (uint32_t v = 0; v < mesh.vertices.size(); ++v) {
-    const double da = a->solver->DirectIrradiance()[v].y, db = b->solver->DirectIrradiance()[v].y;
+    const double da = a->solver->DirectIrradiance()[v].g, db = b->solver->DirectIrradiance()[v].g;
     if (decided(*a, v) && decided(*b, v)) {
       ++both_decided;
       EXPECT_NEAR(da, db, 1e-12 * std::max(da, 1.0)) << "vertex " << v << " is not in a penumbra";
     }
-    differing += a->solver->VertexRadiosity(v).y != b->solver->VertexRadiosity(v).y;
-    mean_a += a->solver->VertexRadiosity(v).y;
-    mean_b += b->solver->VertexRadiosity(v).y;
+    differing += a->solver->VertexRadiosity(v).g != b->solver->VertexRadiosity(v).g;
+    mean_a += a->solver->VertexRadiosity(v).g;
+    mean_b += b->solver->VertexRadiosity(v).g;
   }
   EXPECT_GT(differing, 0);                                 // the jitter depends on the seed
   EXPECT_GT(both_decided, int(mesh.vertices.size()) / 2);  // most vertices are not penumbra
@@ -289,7 +289,7 @@ TEST(Solver, EmbreeAndBruteForceSolutionsAgree) {
   auto b = Solve(testing::TwoRoomsSharingAWall(), 0.5, 1.0, 0.05, true);
   ASSERT_EQ(a->solver->Shots(), b->solver->Shots());
   for (uint32_t v = 0; v < a->mesh.vertices.size(); ++v) {
-    const double ra = a->solver->VertexRadiosity(v).y, rb = b->solver->VertexRadiosity(v).y;
+    const double ra = a->solver->VertexRadiosity(v).g, rb = b->solver->VertexRadiosity(v).g;
     EXPECT_NEAR(ra, rb, 1e-6 * std::max(1.0, ra)) << v;
   }
 }
@@ -298,7 +298,7 @@ TEST(Solver, ReciprocityOfTheEstimator) {
   // A_i F_ij = A_j F_ji for two perpendicular unit squares with a common edge,
   // each F computed by the solver's vertex estimator averaged over the other.
   SceneBuilder b;
-  const uint32_t m = b.AddMaterial("grey", Vec3(0.5), Vec3(1.0));
+  const uint32_t m = b.AddMaterial("grey", Rgb(0.5), Rgb(1.0));
   b.AddRect(2, 0, Vec3(0, 0, 0), Vec3(1, 2, 0), +1, m);  // floor 1 × 2
   b.AddRect(1, 0, Vec3(0, 0, 0), Vec3(1, 0, 1), +1, m);  // wall 1 × 1
   Scene scene = b.scene();

@@ -276,7 +276,7 @@ uint32_t Reader::CurrentMaterial() {
   Material mat;
   mat.name = materials_.current_name.empty() ? "(unnamed)" : materials_.current_name;
   bool clipped = false;
-  mat.reflectance = Vec3(0.0);
+  mat.reflectance = Rgb(0.0);
   if (m.rd > 0) {
     mat.reflectance = m.rd * MgfChromaticityToRgb(m.rd_colour.x, m.rd_colour.y, &clipped);
     bool clamped = false;
@@ -298,8 +298,8 @@ uint32_t Reader::CurrentMaterial() {
         "clipped {count} material colours outside the RGB gamut (negative channels set to 0, "
         "luminance kept)");
   const auto key =
-      std::make_tuple(mat.name, mat.reflectance.x, mat.reflectance.y, mat.reflectance.z,
-                      mat.emission.x, mat.emission.y, mat.emission.z);
+      std::make_tuple(mat.name, mat.reflectance.r, mat.reflectance.g, mat.reflectance.b,
+                      mat.emission.r, mat.emission.g, mat.emission.b);
   auto it = engine_materials_.find(key);
   if (it == engine_materials_.end()) {
     it = engine_materials_.emplace(key, uint32_t(scene_->materials.size())).first;
@@ -311,9 +311,9 @@ uint32_t Reader::CurrentMaterial() {
 
 }  // namespace mgf_internal
 
-Vec3 MgfChromaticityToRgb(double x, double y, bool* clipped) {
+Rgb MgfChromaticityToRgb(double x, double y, bool* clipped) {
   const Vec3 xyz(x / y, 1.0, (1.0 - x - y) / y);
-  Vec3 rgb = mgf_internal::XyzToRgb() * xyz;
+  Rgb rgb = RgbFromVec3(mgf_internal::XyzToRgb() * xyz);
   bool clip = false;
   for (int c = 0; c < 3; ++c) {
     if (rgb[c] < -1e-9) clip = true;

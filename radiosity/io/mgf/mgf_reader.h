@@ -39,7 +39,7 @@ int MgfCircleSegments(double chord_tolerance);
 /// luminance 0.265 R + 0.670 G + 0.065 B = 1. Channels that come out negative
 /// (outside the RGB gamut) are set to 0 before scaling, and *clipped says so.
 /// Requires x ≥ 0, y > 0, x + y ≤ 1.
-Vec3 MgfChromaticityToRgb(double x, double y, bool* clipped = nullptr);
+Rgb MgfChromaticityToRgb(double x, double y, bool* clipped = nullptr);
 
 /// Appends the materials and surfaces of an MGF file (and the files it
 /// includes) to *scene: one raw Surface per face or facet, in scene metres via

@@ -44,7 +44,8 @@ beamrad_test_area(beams
 beamrad_test_area(util
   atomic_file_test.cpp
   parse_test.cpp
-  progress_test.cpp)
+  progress_test.cpp
+  rgb_test.cpp)
 beamrad_test_area(photometry
   photometry_test.cpp)
 beamrad_test_area(scene

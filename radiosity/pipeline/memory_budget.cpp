@@ -16,6 +16,7 @@
 #include "transport/solver.h"
 #include "util/error.h"
 #include "util/parse.h"
+#include "util/rgb.h"
 
 namespace beamrad {
 namespace {
@@ -26,8 +27,8 @@ constexpr double kMiB = 1024.0 * 1024.0;
 constexpr double kBaseBytes = 32 * kMiB;  // measured: the bundled office peaks at 39 MB
 constexpr double kPatchPolygonBytes = 4 * sizeof(Vec3) + 16;  // a quad's polygon on the heap
 constexpr double kGatherEntryBytes = sizeof(uint32_t) + sizeof(double);
-constexpr double kSolverVertexBytes = 5 * sizeof(Vec3) + sizeof(double);
-constexpr double kSolverPatchBytes = 3 * sizeof(Vec3);
+constexpr double kSolverVertexBytes = 5 * sizeof(Rgb) + sizeof(double);
+constexpr double kSolverPatchBytes = 3 * sizeof(Rgb);
 constexpr double kBeamItemBytes = 1.5 * (sizeof(uint32_t) + sizeof(AABB));  // with growth slack
 constexpr double kBeamVertexBytes = kBeamItemBytes + 4 + 25 + 8;  // ids, build scratch, stamp
 constexpr double kMailboxBytes = sizeof(uint32_t);
@@ -35,8 +36,8 @@ constexpr double kVoxelBytes = 2 * sizeof(uint32_t);  // CSR offsets + fill
 constexpr double kEmbreeTriangleBytes = 256;
 constexpr double kExportVertexBytes = 5 * sizeof(Vec3) + sizeof(float) + 3 + 100;  // + writer copy
 constexpr double kExportElementBytes = 16 + 1 + 4 + 4 + sizeof(Vec3) + 60;
-constexpr double kCheckpointVertexBytes = 2 * (2 * sizeof(Vec3) + sizeof(double));
-constexpr double kCheckpointPatchBytes = 2 * 2 * sizeof(Vec3);
+constexpr double kCheckpointVertexBytes = 2 * (2 * sizeof(Rgb) + sizeof(double));
+constexpr double kCheckpointPatchBytes = 2 * 2 * sizeof(Rgb);
 constexpr double kBenchSegmentBytes = 2 * 2 * sizeof(Vec3);  // recorded, then gathered
 constexpr double kBenchMaxSegments = double(size_t(4) << 20);
 

@@ -15,7 +15,7 @@
 // allocates it:
 //   mesh      MeshVertex 56 V + Element 40 E + Patch (≈ 200 with its polygon) P
 //             + 12 G + 4 P (gather); after meshing the vectors' capacities
-//   solver    5 Vec3 + 1 double per vertex (128 V) + 3 Vec3 per patch (72 P)
+//   solver    5 Rgb + 1 double per vertex (128 V) + 3 Rgb per patch (72 P)
 //             (solver.cpp), as statistics key memory_bytes_per_vertex says
 //   culling   --cull beams: the voxel grid's items (56 V, with growth slack
 //             84 V), its CSR ids (4 V) and build scratch (25 V), the hidden

@@ -57,7 +57,7 @@ void AddModelStatistics(const JobRecord& r, nlohmann::json* stats) {
   s["visibility_backend"] = r.stack.visibility->Name();
   s["ray_epsilon_m"] = r.meshed.ray_epsilon;
   s["memory_bytes_per_vertex"] =
-      sizeof(MeshVertex) + 5 * sizeof(Vec3) + sizeof(double);  // mesh vertex + solver state
+      sizeof(MeshVertex) + 5 * sizeof(Rgb) + sizeof(double);  // mesh vertex + solver state
 }
 
 // How the solve stopped: --converge, --tolerance, --max-shots or a signal.

@@ -19,8 +19,8 @@ bool Inside(const Vec3& p, const Vec3& lo, const Vec3& hi) {
 // outside the room (in the box's corner near the panel) and saw the walls' backs.
 TEST(AutomaticCamera, StandsInsideTheRoomLookingAlongItsLongerAxis) {
   SceneBuilder b;
-  const uint32_t wall = b.AddMaterial("wall", Vec3(0.5));
-  const uint32_t sky = b.AddMaterial("sky", Vec3(0.0), Vec3(1.0));
+  const uint32_t wall = b.AddMaterial("wall", Rgb(0.5));
+  const uint32_t sky = b.AddMaterial("sky", Rgb(0.0), Rgb(1.0));
   b.AddBox(Vec3(0, 0, 0), Vec3(6, 4, 3), true, wall, "room");
   b.AddRect(0, -20, Vec3(-20, -10, 0), Vec3(-20, 14, 10), +1, sky, "sky");
   const Scene& scene = b.scene();
@@ -41,7 +41,7 @@ TEST(AutomaticCamera, StandsInsideTheRoomLookingAlongItsLongerAxis) {
 TEST(AutomaticCamera, ChoosesTheLargestRoom) {
   for (const bool large_first : {true, false}) {
     SceneBuilder b;
-    const uint32_t wall = b.AddMaterial("wall", Vec3(0.5));
+    const uint32_t wall = b.AddMaterial("wall", Rgb(0.5));
     const Vec3 small_lo(large_first ? 8 : 0, 0, 0), large_lo(large_first ? 0 : 4, 0, 0);
     if (large_first) b.AddBox(large_lo, large_lo + Vec3(7, 5, 2.5), true, wall, "large");
     b.AddBox(small_lo, small_lo + Vec3(3, 3, 2.5), true, wall, "small");
@@ -56,7 +56,7 @@ TEST(AutomaticCamera, ChoosesTheLargestRoom) {
 // No ceiling (an open model, a site plan): the bounding-box camera, as before.
 TEST(AutomaticCamera, OpenSceneKeepsTheBoundingBoxCamera) {
   SceneBuilder b;
-  const uint32_t ground = b.AddMaterial("ground", Vec3(0.3));
+  const uint32_t ground = b.AddMaterial("ground", Rgb(0.3));
   b.AddRect(2, 0.0, Vec3(0, 0, 0), Vec3(10, 10, 0), +1, ground, "ground");
   b.AddBox(Vec3(4, 4, 0), Vec3(5, 5, 3), false, ground, "block");
   const Scene& scene = b.scene();

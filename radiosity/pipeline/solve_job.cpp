@@ -7,6 +7,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <functional>
 #include <memory>
 
 #include "display/auto_camera.h"
@@ -299,6 +300,29 @@ void WriteOutputs(const SolveJobOptions& options, const LoadedScene& loaded,
   if (!options.outputs.empty()) (*stats)["tonemap_exposure"] = mesh_exposure;
 }
 
+// --resume FILE read, and its settings checked: a bad checkpoint, or one of other settings,
+// fails before the long load and meshing. Without --resume: an empty checkpoint.
+Checkpoint ReadResumeCheckpoint(const SolveJobOptions& options, const std::string& scene_path) {
+  Checkpoint resume;
+  if (options.resume_path.empty()) return resume;
+  resume = ReadCheckpoint(options.resume_path);
+  CheckFingerprint(options.resume_path, resume.fingerprint,
+                   solve_job::SettingsFingerprint(options, scene_path));
+  return resume;
+}
+
+// A signal stopped the loop: SIGINT/SIGTERM throw Interrupted (the checkpoint written, no
+// other output); SIGUSR1 is "stop now and write the outputs": the light so far (with its
+// unshot estimate) and the checkpoint, so that the solve can still be resumed to the end.
+void AfterStopSignal(const SolveJobOptions& options, uint64_t shots,
+                     const std::function<void()>& save_checkpoint, LoopOutcome* loop) {
+  if (loop->stop_signal == 0) return;
+  if (loop->stop_signal != SIGUSR1)
+    ThrowInterrupted(options, loop->stop_signal, shots, save_checkpoint);
+  loop->stopped_by = "SIGUSR1";
+  if (!options.checkpoint_path.empty()) save_checkpoint();
+}
+
 // --resume: the checkpoint's state into the solver; returns the shots it had done (0: none).
 uint64_t Resume(const SolveJobOptions& options, Checkpoint* resume, ProgressiveSolver* solver) {
   if (options.resume_path.empty()) return 0;
@@ -321,12 +345,7 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   tbb::global_control thread_limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
   const std::string scene_path =
       options.scene_path.empty() ? DefaultScenePath() : options.scene_path;
-  Checkpoint resume;  // a bad checkpoint, or one of other settings, fails before the long load
-  if (!options.resume_path.empty()) {
-    resume = ReadCheckpoint(options.resume_path);
-    CheckFingerprint(options.resume_path, resume.fingerprint,
-                     solve_job::SettingsFingerprint(options, scene_path));
-  }
+  Checkpoint resume = ReadResumeCheckpoint(options, scene_path);
 
   auto t = Clock::now();
   LoadedScene loaded = LoadStage(scene_path, options.load, options.luminaires);
@@ -358,14 +377,7 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   };
   PointFields fields(options, loaded, meshed, stack, points);
   LoopOutcome loop = RunShots(options, tolerance, &solver, &fields, save_checkpoint);
-  if (loop.stop_signal == SIGUSR1) {
-    // "Stop now and write the outputs": the light so far (with its unshot estimate), and the
-    // checkpoint, so that the solve can still be resumed to the end.
-    loop.stopped_by = "SIGUSR1";
-    if (!options.checkpoint_path.empty()) save_checkpoint();
-  } else if (loop.stop_signal != 0) {
-    ThrowInterrupted(options, loop.stop_signal, solver.Shots(), save_checkpoint);
-  }
+  AfterStopSignal(options, solver.Shots(), save_checkpoint, &loop);
 
   t = Clock::now();
   std::vector<SensorReading> readings;

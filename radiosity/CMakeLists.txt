@@ -85,7 +85,7 @@ beamrad_library(transport
 
 beamrad_library(measure
   SOURCES measure/sensors.cpp measure/workplane.cpp measure/falsecolor.cpp
-          measure/export_builder.cpp
+          measure/export_builder.cpp measure/orientation.cpp
   USES transport culling formfactor visibility mesh io scene util
   PUBLIC_LINK nlohmann_json::nlohmann_json
   PRIVATE_LINK PkgConfig::STB)

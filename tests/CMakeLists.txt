@@ -73,6 +73,7 @@ beamrad_test_area(transport
   robustness_test.cpp
   solver_test.cpp)
 beamrad_test_area(measure
+  orientation_test.cpp
   room_direct_test.cpp
   workplane_test.cpp)
 beamrad_test_area(display

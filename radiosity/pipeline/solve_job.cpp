@@ -17,6 +17,7 @@
 #include "io/vtp_writer.h"
 #include "measure/export_builder.h"
 #include "measure/falsecolor.h"
+#include "measure/orientation.h"
 #include "pipeline/solve_job_internal.h"
 #include "util/atomic_file.h"
 #include "util/progress.h"
@@ -335,6 +336,21 @@ uint64_t Resume(const SolveJobOptions& options, Checkpoint* resume, ProgressiveS
   return shots;
 }
 
+// What ProbeBackFaces found: the share of the diffuse emitters' light reaching back faces and
+// meeting nothing, and the surfaces hit from behind (the ten largest shares).
+nlohmann::json BackFaceStatistics(const Scene& scene, const BackFaceReport& report) {
+  nlohmann::json j;
+  j["fraction"] = report.fraction;
+  j["escaped_fraction"] = report.escaped_fraction;
+  j["surfaces"] = nlohmann::json::array();
+  for (size_t i = 0; i < report.surfaces.size() && i < 10; ++i) {
+    const Surface& s = scene.surfaces[report.surfaces[i].surface];
+    j["surfaces"].push_back(
+        {{"name", s.name}, {"source", s.source}, {"fraction", report.surfaces[i].fraction}});
+  }
+  return j;
+}
+
 }  // namespace
 
 nlohmann::json RunSolveJob(const SolveJobOptions& options) {
@@ -350,6 +366,12 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   auto t = Clock::now();
   LoadedScene loaded = LoadStage(scene_path, options.load, options.luminaires);
   const PointSets points = ReadPointSets(options, &loaded);
+  // Light lost through the backs of one-sided surfaces, told apart from light leaving the
+  // model, and said before the solve (orientation.h).
+  const BackFaceReport back_faces =
+      ProbeBackFaces(loaded.scene, *MakeEmbreeIntersector(loaded.scene), options.solver.seed);
+  if (const std::string warning = BackFaceWarning(loaded.scene, back_faces); !warning.empty())
+    loaded.warnings.push_back(warning);
   const uint64_t max_memory = options.max_memory > 0 ? options.max_memory : DefaultMaxMemory();
   const MemoryOptions memory = JobMemoryOptions(options, threads);
   // Before the warnings are printed: an absurd --mesh-size is the first line a user reads.
@@ -396,6 +418,7 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
                          threads,    tolerance,    resumed_from_shot,
                          time_load,  time_sensors};
   nlohmann::json stats = solve_job::Statistics(record);
+  stats["back_faces"] = BackFaceStatistics(loaded.scene, back_faces);
   t = Clock::now();
   WriteOutputs(options, loaded, meshed, solver, points, readings, workplanes, render.get(), &stats);
   stats["time_write_s"] = SecondsSince(t);

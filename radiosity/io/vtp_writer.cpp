@@ -74,31 +74,17 @@ void CheckMesh(const ExportMesh& mesh) {
   }
 }
 
-vtkNew<vtkFloatArray> MakeVec3Array(const char* name, const std::vector<Vec3>& values) {
+// A three-component float array of normals (Vec3) or colours (Rgb): both index their
+// components with [].
+template <typename Triple>
+vtkNew<vtkFloatArray> MakeTripleArray(const char* name, const std::vector<Triple>& values) {
   vtkNew<vtkFloatArray> array;
   array->SetName(name);
   array->SetNumberOfComponents(3);
   array->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
   float* out = array->GetPointer(0);
-  for (size_t i = 0; i < values.size(); ++i) {
-    out[3 * i + 0] = static_cast<float>(values[i].x);
-    out[3 * i + 1] = static_cast<float>(values[i].y);
-    out[3 * i + 2] = static_cast<float>(values[i].z);
-  }
-  return array;
-}
-
-vtkNew<vtkFloatArray> MakeRgbArray(const char* name, const std::vector<Rgb>& values) {
-  vtkNew<vtkFloatArray> array;
-  array->SetName(name);
-  array->SetNumberOfComponents(3);
-  array->SetNumberOfTuples(static_cast<vtkIdType>(values.size()));
-  float* out = array->GetPointer(0);
-  for (size_t i = 0; i < values.size(); ++i) {
-    out[3 * i + 0] = static_cast<float>(values[i].r);
-    out[3 * i + 1] = static_cast<float>(values[i].g);
-    out[3 * i + 2] = static_cast<float>(values[i].b);
-  }
+  for (size_t i = 0; i < values.size(); ++i)
+    for (int k = 0; k < 3; ++k) out[3 * i + k] = static_cast<float>(values[i][k]);
   return array;
 }
 
@@ -148,11 +134,12 @@ void AddPointArrays(const ExportMesh& mesh, vtkPointData* point_data) {
     }
     point_data->SetScalars(colors);
   }
-  if (!mesh.normals.empty()) point_data->SetNormals(MakeVec3Array("Normals", mesh.normals));
-  if (!mesh.radiosity.empty()) point_data->AddArray(MakeRgbArray("radiosity", mesh.radiosity));
-  if (!mesh.irradiance.empty()) point_data->AddArray(MakeRgbArray("irradiance", mesh.irradiance));
+  if (!mesh.normals.empty()) point_data->SetNormals(MakeTripleArray("Normals", mesh.normals));
+  if (!mesh.radiosity.empty()) point_data->AddArray(MakeTripleArray("radiosity", mesh.radiosity));
+  if (!mesh.irradiance.empty())
+    point_data->AddArray(MakeTripleArray("irradiance", mesh.irradiance));
   if (!mesh.direct_irradiance.empty()) {
-    point_data->AddArray(MakeRgbArray("direct_irradiance", mesh.direct_irradiance));
+    point_data->AddArray(MakeTripleArray("direct_irradiance", mesh.direct_irradiance));
   }
   auto add_scalar = [&](const char* name, const std::vector<float>& values) {
     if (values.empty()) return;
@@ -165,12 +152,12 @@ void AddPointArrays(const ExportMesh& mesh, vtkPointData* point_data) {
   };
   add_scalar("illuminance_lux", mesh.illuminance_lux);
   if (!mesh.radiosity_shot.empty())
-    point_data->AddArray(MakeRgbArray("radiosity_shot", mesh.radiosity_shot));
+    point_data->AddArray(MakeTripleArray("radiosity_shot", mesh.radiosity_shot));
   if (!mesh.irradiance_shot.empty())
-    point_data->AddArray(MakeRgbArray("irradiance_shot", mesh.irradiance_shot));
+    point_data->AddArray(MakeTripleArray("irradiance_shot", mesh.irradiance_shot));
   add_scalar("illuminance_lux_shot", mesh.illuminance_lux_shot);
   if (!mesh.unshot_irradiance.empty())
-    point_data->AddArray(MakeRgbArray("unshot_irradiance", mesh.unshot_irradiance));
+    point_data->AddArray(MakeTripleArray("unshot_irradiance", mesh.unshot_irradiance));
 }
 
 void AddCellArrays(const ExportMesh& mesh, vtkCellData* cell_data) {
@@ -181,7 +168,7 @@ void AddCellArrays(const ExportMesh& mesh, vtkCellData* cell_data) {
     cell_data->AddArray(MakeIntArray("material_id", mesh.cell_material_id));
   }
   if (!mesh.cell_reflectance.empty()) {
-    cell_data->AddArray(MakeRgbArray("reflectance", mesh.cell_reflectance));
+    cell_data->AddArray(MakeTripleArray("reflectance", mesh.cell_reflectance));
   }
 }
 

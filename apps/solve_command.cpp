@@ -8,6 +8,7 @@
 #include "culling/culling.h"
 #include "display/render.h"
 #include "display/vtk_view.h"  // ParseImageSize
+#include "measure/en12464.h"
 #include "measure/workplane.h"
 #include "pipeline/memory_budget.h"
 #include "pipeline/solve_job.h"
@@ -69,6 +70,7 @@ Examples:
   beamrad solve scenes/cornell-box.obj -o out/cb.vtp --stats out/cb.json
   beamrad solve room.obj --sensors pts.csv --sensors-out lux.csv
   beamrad solve scenes/office.obj --workplane 0.8 --workplane-out grid.csv --falsecolor plan.png
+  beamrad solve scenes/office.obj --report out/report.html --task office-writing  # per room
   beamrad solve model.obj --scale 0.001 --up y     # millimetres, Y up
   beamrad solve scenes/mgf/office.mgf --up y        # MGF, Y up
   beamrad solve scan.ply --emit '#FFFFFF=10,10,10'  # white faces emit Ke 10 W/sr/m^2
@@ -94,14 +96,16 @@ class SolveCommand final : public Command {
                       "Write irradiance (W/m^2) and illuminance (lux) at the sensors to this CSV");
     solve->add_option(
         "--workplane", workplane_spec,
-        "HEIGHT[,SPACING]: illuminance grids HEIGHT m above every floor, spacing in m "
-        "(default EN 12464-1: 0.2*5^log10(d)); E_avg/E_min/E_max/U0 in the statistics");
+        "HEIGHT[,SPACING]: illuminance grids HEIGHT m above each room's floor (rooms found in "
+        "the model, README, Rooms), --workplane-border from the walls, spacing in m (default "
+        "EN 12464-1: 0.2*5^log10(d)); E_avg/E_min/E_max/U0 per room in the statistics");
     solve->add_option("--workplane-out", job.workplane_out,
                       "Write the work-plane points "
                       "(grid,x,y,z,nx,ny,nz,E_r,E_g,E_b,illuminance_lux) to this CSV");
     solve->add_option("--falsecolor", job.falsecolor_path,
                       "Write a plan-view false-colour PNG of the work planes (else of the floors), "
-                      "with a lux legend");
+                      "with a lux legend, isolux lines, walls and room names");
+    AddRoomOptions(solve);
     AddRenderOptions(solve);
     AddLoadOptions(solve, &job.load, &emit_rules);
     AddJobOptions(solve);
@@ -135,6 +139,36 @@ class SolveCommand final : public Command {
   }
 
  private:
+  // Rooms, work planes over them and the report (rooms.h, room_report.h, en12464.h).
+  void AddRoomOptions(CLI::App* solve) {
+    solve
+        ->add_option("--workplane-border", job.workplane_border,
+                     "Band along the walls left out of each room's work plane, m (EN 12464-1)")
+        ->capture_default_str();
+    solve->add_option("--room-floors", job.rooms.floor_patterns,
+                      "Room floors are the up-facing surfaces whose group/object or material "
+                      "name matches these shell patterns ('*floor*,Hall_?'); default: the floor "
+                      "rule (README, Rooms)");
+    solve->add_option("--room-name", job.rooms.renames,
+                      "'ID=NAME' or 'OLD=NAME': rename a room found in the model (repeatable)");
+    solve->add_option("--report", job.report_path,
+                      "Write a per-room lighting report (.html, and .json/.csv beside it): "
+                      "E_avg/E_min/E_max/U0 per room against --task, plans and a view");
+    solve
+        ->add_option("--task", job.task,
+                     "EN 12464-1 task the report checks each room against (--list-tasks)")
+        ->capture_default_str();
+    solve->add_option("--target", job.target,
+                      "Your own target instead of --task: EM[,U0] (maintained lux, uniformity)");
+    solve->add_flag_callback(
+        "--list-tasks",
+        [] {
+          std::printf("%s", beamrad::LightingTaskTable().c_str());
+          throw CLI::Success();
+        },
+        "Print the EN 12464-1 tasks --task knows, with their lux and U0, and exit");
+  }
+
   // --converge … --kappa: when to stop, how to cull, how to sample.
   void AddSolveOptions(CLI::App* solve) {
     solve

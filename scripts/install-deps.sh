@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   clang-format                       # the format check of CI (scripts/check_format.sh)
   xvfb xauth                         # offscreen VTK rendering in tests
+  chromium                           # the HTML report opened headless by a test
 )
 
 missing=()

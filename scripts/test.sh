@@ -16,6 +16,8 @@ stage "install dependencies" bash scripts/install-deps.sh
 stage "format check" bash scripts/check_format.sh
 # -Werror: a warning fails CI. The build runs the layering check first.
 stage "Release: build" env BEAMRAD_BUILD_DIR="$build" bash scripts/build.sh -DBEAMRAD_WERROR=ON
+# The report's browser test must run here, not skip (install-deps.sh installs Chromium).
+export BEAMRAD_REQUIRE_CHROMIUM=1
 stage "Release: tests" ctest --test-dir "$build" --output-on-failure -j"$(nproc)" --timeout 600
 if [ "${BEAMRAD_SKIP_SANITIZERS:-0}" = 1 ]; then
   echo "test.sh: BEAMRAD_SKIP_SANITIZERS=1: sanitizer stages skipped" >&2

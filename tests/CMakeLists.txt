@@ -75,6 +75,8 @@ beamrad_test_area(transport
 beamrad_test_area(measure
   orientation_test.cpp
   room_direct_test.cpp
+  room_report_test.cpp
+  rooms_test.cpp
   workplane_test.cpp)
 beamrad_test_area(display
   auto_camera_test.cpp

@@ -47,15 +47,34 @@ void AppendFloatLE(float value, std::string* out) {
   for (int b = 0; b < 4; ++b) out->push_back(static_cast<char>((bits >> (8 * b)) & 0xFF));
 }
 
-}  // namespace
-
-void WritePng(const std::string& path, const ImageRGB& image, double exposure) {
-  CheckImage(image, "WritePng");
+std::vector<uint8_t> SrgbBytes(const ImageRGB& image, double exposure) {
   std::vector<uint8_t> bytes(3 * image.pixels.size());
   for (size_t i = 0; i < image.pixels.size(); ++i) {
     const std::array<uint8_t, 3> srgb = ToSrgb8(image.pixels[i], exposure);
     std::copy(srgb.begin(), srgb.end(), bytes.begin() + 3 * i);
   }
+  return bytes;
+}
+
+void AppendBytes(void* context, void* data, int size) {
+  static_cast<std::string*>(context)->append(static_cast<const char*>(data), size_t(size));
+}
+
+}  // namespace
+
+std::string EncodePng(const ImageRGB& image, double exposure) {
+  CheckImage(image, "EncodePng");
+  const std::vector<uint8_t> bytes = SrgbBytes(image, exposure);
+  std::string png;
+  if (!stbi_write_png_to_func(AppendBytes, &png, image.width, image.height, 3, bytes.data(),
+                              3 * image.width))
+    throw std::runtime_error("EncodePng: stb_image_write failed");
+  return png;
+}
+
+void WritePng(const std::string& path, const ImageRGB& image, double exposure) {
+  CheckImage(image, "WritePng");
+  const std::vector<uint8_t> bytes = SrgbBytes(image, exposure);
   WriteFileAtomically(path, [&](const std::string& temp) {
     if (!stbi_write_png(temp.c_str(), image.width, image.height, 3, bytes.data(),
                         3 * image.width)) {

@@ -40,6 +40,8 @@ struct ImageRGB {
 };
 
 void WritePng(const std::string& path, const ImageRGB& image, double exposure);
+/// The bytes of the PNG file WritePng would write (for embedding, e.g. a data: URI).
+std::string EncodePng(const ImageRGB& image, double exposure);
 void WritePfm(const std::string& path, const ImageRGB& image);
 void WriteHdr(const std::string& path, const ImageRGB& image);
 

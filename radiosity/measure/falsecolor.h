@@ -15,11 +15,14 @@
 // E_scale = step · ⌈E_max / step⌉ (E_max ≤ 0 counts as 1 lux); the legend is
 // labelled at every step.
 //
-// Plan image (FalsecolorPlan → PNG): kFalsecolorWidth × kFalsecolorHeight
+// Plan image (RenderFalsecolorPlan → PNG): kFalsecolorWidth × kFalsecolorHeight
 // pixels, white background; the plan (top-down orthographic, +x right, +y up)
-// fitted into the left part with its aspect ratio kept, the colour bar with
-// numeric labels in lux on the right, a one-line title on top (stb_easy_font).
-// Where triangles overlap in plan the later one wins.
+// fitted into the left part with its aspect ratio kept, a scale bar in metres
+// under it, the colour bar with numeric labels in lux on the right (moved left
+// as far as its widest label needs), a title and an optional second line on top
+// (stb_easy_font); walls as black lines, isolux lines in dark grey at every
+// legend step, room labels centred on their rooms. Where triangles overlap in
+// plan the later one wins.
 #pragma once
 
 #include <array>
@@ -28,6 +31,7 @@
 #include <vector>
 
 #include "beams/math.h"
+#include "io/image_io.h"
 
 namespace beamrad {
 
@@ -49,8 +53,38 @@ struct PlanTriangle {
   std::array<double, 3> lux;
 };
 
+/// A plan to draw: the coloured triangles and what goes over them.
+struct PlanDrawing {
+  std::vector<PlanTriangle> fill;      ///< coloured by lux (later ones win where they overlap)
+  std::vector<PlanTriangle> contours;  ///< isolux lines at every legend step are traced on these
+  std::vector<std::array<Vec2, 2>> walls;  ///< drawn as black lines (the slice of rooms.h)
+  struct Label {
+    Vec2 xy;
+    std::string text;  ///< centred at xy: a room's name and its E_avg
+  };
+  std::vector<Label> labels;
+  std::string title;                  ///< top line
+  std::string subtitle;               ///< second line (E_avg, E_min, U0 …); may be empty
+  bool has_view = false;              ///< else the view fits the fill triangles
+  Vec2 view_lo{0, 0}, view_hi{0, 0};  ///< plan metres
+  double max_lux = 0;                 ///< legend top; ≤ 0: from the fill
+};
+
+/// Draws the plan (kFalsecolorWidth × kFalsecolorHeight) into linear RGB whose PNG bytes are the
+/// exact sRGB colours: the fill, isolux lines (dark grey, at every legend step) when
+/// `contours` is not empty, walls, labels, a metre scale bar under the plan, the lux legend
+/// right of it (labels always inside the image). Throws std::invalid_argument when there is
+/// nothing to fill.
+ImageRGB RenderFalsecolorPlan(const PlanDrawing& drawing, FalsecolorScale* scale = nullptr);
+
+/// The isolux segments of level `lux` through the triangles (linear interpolation of the
+/// corner values), for tests and for the drawing.
+std::vector<std::array<Vec2, 2>> IsoluxSegments(const std::vector<PlanTriangle>& triangles,
+                                                double lux);
+
 /// Renders the plan and writes it as a PNG atomically; returns the scale used.
 /// Throws std::invalid_argument when there are no triangles.
+FalsecolorScale WriteFalsecolorPng(const std::string& path, const PlanDrawing& drawing);
 FalsecolorScale WriteFalsecolorPng(const std::string& path, const std::vector<PlanTriangle>& plan,
                                    const std::string& title);
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "measure/plan_geometry.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/parse.h"
@@ -15,57 +16,13 @@
 namespace beamrad {
 namespace {
 
-constexpr double kUpFacing = 0.99;       // |normal·z| above this: horizontal
+constexpr double kUpFacing = kHorizontalNormalZ;
 constexpr double kSameLevel = 0.05;      // m: pieces this close are one level
 constexpr double kFurnitureBelow = 2.0;  // m: up-facing surface this close below → furniture
 constexpr double kClearance = 0.05;      // m above the work plane
 
 bool FacesUp(const Scene& scene, const Surface& s) {
   return s.normal.z > kUpFacing && !scene.materials[s.material].IsEmitter();
-}
-
-// 2D cross product of (b − a) × (c − a).
-double Orient(double ax, double ay, double bx, double by, double cx, double cy) {
-  return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
-}
-
-// Whether (x, y) lies in the xy projection of the surface (inclusive).
-bool ProjectionContains(const Surface& s, double x, double y) {
-  for (const auto& t : s.triangles) {
-    const Vec3& a = s.polygon[t[0]];
-    const Vec3& b = s.polygon[t[1]];
-    const Vec3& c = s.polygon[t[2]];
-    const double d0 = Orient(a.x, a.y, b.x, b.y, x, y);
-    const double d1 = Orient(b.x, b.y, c.x, c.y, x, y);
-    const double d2 = Orient(c.x, c.y, a.x, a.y, x, y);
-    const double eps = 1e-12 * (1 + std::fabs(Orient(a.x, a.y, b.x, b.y, c.x, c.y)));
-    const bool has_neg = d0 < -eps || d1 < -eps || d2 < -eps;
-    const bool has_pos = d0 > eps || d1 > eps || d2 > eps;
-    if (!(has_neg && has_pos)) return true;
-  }
-  return false;
-}
-
-// Height of the surface's plane at (x, y); the surface must not be vertical.
-double PlaneZ(const Surface& s, double x, double y) {
-  const Vec3& p = s.polygon[0];
-  return p.z - (s.normal.x * (x - p.x) + s.normal.y * (y - p.y)) / s.normal.z;
-}
-
-std::vector<Vec3> SamplePoints(const Surface& s) {
-  std::vector<Vec3> points;
-  for (const auto& t : s.triangles) {
-    const Vec3 c = (s.polygon[t[0]] + s.polygon[t[1]] + s.polygon[t[2]]) / 3.0;
-    points.push_back(c);
-    for (int k = 0; k < 3; ++k) points.push_back(0.5 * (c + s.polygon[t[k]]));
-  }
-  if (points.empty()) points.push_back(PolygonCentroidOfVertices(s.polygon));
-  return points;
-}
-
-std::string SurfaceName(const Scene& scene, uint32_t s) {
-  const std::string& name = scene.surfaces[s].name;
-  return name.empty() ? "surface " + std::to_string(s) : name;
 }
 
 double ParseNumber(const std::string& text, const std::string& what) {
@@ -101,7 +58,7 @@ std::vector<uint32_t> FindFloors(const Scene& scene, double height) {
   for (uint32_t s : up) {
     const Surface& surface = scene.surfaces[s];
     bool free_below = false, room_above = false;
-    for (const Vec3& p : SamplePoints(surface)) {
+    for (const Vec3& p : PlanSamplePoints(surface)) {
       bool below = false;
       for (uint32_t t : up) {
         if (t == s || !ProjectionContains(scene.surfaces[t], p.x, p.y)) continue;
@@ -134,14 +91,14 @@ std::vector<WorkplaneGrid> BuildWorkplaneGrids(const Scene& scene, const std::st
   if (floors.empty())
     throw InputError(scene_path, 0,
                      "no floor for the work plane: no up-facing (normal·z > 0.99), non-emitting "
-                     "surface with open space above it (see README, Work planes)");
+                     "surface with open space above it (see README, Rooms and work planes)");
   std::vector<WorkplaneGrid> grids;
   size_t total = 0;
   for (uint32_t s : floors) {
     const Surface& surface = scene.surfaces[s];
     WorkplaneGrid grid;
     grid.surface = s;
-    grid.name = SurfaceName(scene, s);
+    grid.name = SurfaceLabel(scene, s);
     grid.height = height;
     // Frame: the longest edge, projected on xy.
     double longest = -1;
@@ -224,8 +181,14 @@ nlohmann::json WorkplaneStatistics(const std::vector<WorkplaneGrid>& grids) {
     const double avg = g.readings.empty() ? 0 : sum / double(g.readings.size());
     if (g.readings.empty()) lo = hi = 0;
     nlohmann::json j;
-    j["surface"] = g.name;
+    j["surface"] = g.surface_name.empty() ? g.name : g.surface_name;
     j["surface_index"] = g.surface;
+    if (g.room >= 0) {
+      j["room_id"] = g.room + 1;
+      j["room"] = g.name;
+      j["border_m"] = g.border;
+      j["dropped_in_furniture"] = g.dropped_in_furniture;
+    }
     j["height_m"] = g.height;
     j["spacing_m"] = g.spacing;
     j["spacing_u_m"] = g.spacing_u;

@@ -1,9 +1,10 @@
-// radiosity/measure/workplane.h — work-plane sensor grids over the floors (EN 12464-1).
+// radiosity/measure/workplane.h — work-plane sensor grids (EN 12464-1).
 //
-// `beamrad solve --workplane HEIGHT[,SPACING]` lays a grid of up-facing
-// sensors HEIGHT metres above every floor surface and measures them with the
-// sensors machinery (sensors.h: irradiance gathered from the converged
-// solution, with visibility).
+// `beamrad solve --workplane HEIGHT[,SPACING]` (and `--report`) lays a grid of up-facing
+// sensors HEIGHT metres above the floor of every room (rooms.h: BuildRoomWorkplaneGrids, the
+// grid rule below over each room less its border band) and measures them with the sensors
+// machinery (sensors.h: irradiance gathered from the converged solution, with visibility).
+// BuildWorkplaneGrids, one grid per floor surface, is the rule without rooms.
 //
 // Floor rule. A scene surface S is a floor when
 //   (a) it faces up (normal·z > 0.99) and does not emit;
@@ -62,8 +63,12 @@ void ParseWorkplaneSpec(const std::string& text, double* height, double* spacing
 std::vector<uint32_t> FindFloors(const Scene& scene, double height);
 
 struct WorkplaneGrid {
-  uint32_t surface = 0;
-  std::string name;                     ///< the surface's name, or "surface N"
+  uint32_t surface = 0;                 ///< the floor (a room's grid: its largest floor)
+  int room = -1;                        ///< index into RoomModel::rooms (rooms.h), -1: a floor's
+  std::string name;                     ///< the room's or surface's name, or "surface N"
+  std::string surface_name;             ///< the floor's name, or "surface N"
+  double border = 0;                    ///< m: band along the walls left out (room grids)
+  size_t dropped_in_furniture = 0;      ///< points left out inside furniture (room grids)
   double height = 0;                    ///< m above the floor
   double spacing = 0;                   ///< p, m (requested or EN 12464-1)
   double spacing_u = 0, spacing_v = 0;  ///< actual spacings L/n, m
@@ -87,7 +92,8 @@ void MeasureWorkplanes(const Scene& scene, const Mesh& mesh, const ProgressiveSo
                        const Visibility& visibility, double ray_epsilon, uint64_t seed,
                        std::vector<WorkplaneGrid>* grids);
 
-/// The statistics JSON "workplanes" array: per grid surface, surface_index,
+/// The statistics JSON "workplanes" array: per grid surface, surface_index, (room grids:
+/// room_id, room, border_m, dropped_in_furniture),
 /// height_m, spacing_m, spacing_u_m, spacing_v_m, grid [nu, nv], points,
 /// E_avg_lux, E_min_lux, E_max_lux, U0, unshot_lux_max, error_estimate_lux_max,
 /// error_bound_lux_max.

@@ -18,6 +18,7 @@
 #include "measure/export_builder.h"
 #include "measure/falsecolor.h"
 #include "measure/orientation.h"
+#include "measure/room_report.h"
 #include "pipeline/solve_job_internal.h"
 #include "util/atomic_file.h"
 #include "util/progress.h"
@@ -74,6 +75,7 @@ struct PointSets {
   std::vector<WorkplaneGrid> workplanes;
   std::vector<Sensor> workplane_points;  ///< every grid's points, in grid order
   std::vector<uint32_t> falsecolor_floors;
+  RoomModel rooms;  ///< with work planes (rooms.h)
 };
 
 PointSets ReadPointSets(const SolveJobOptions& options, LoadedScene* loaded) {
@@ -81,15 +83,20 @@ PointSets ReadPointSets(const SolveJobOptions& options, LoadedScene* loaded) {
   if (!options.sensors_in.empty()) p.sensors_file = ReadSensors(options.sensors_in);
   p.sensors = solve_job::SensorsInSceneFrame(p.sensors_file, options.load, loaded->scene,
                                              options.sensors_in, &loaded->warnings);
-  if (options.workplane)
-    p.workplanes = BuildWorkplaneGrids(loaded->scene, loaded->path, options.workplane_height,
-                                       options.workplane_spacing);
+  if (options.workplane || !options.report_path.empty()) {
+    RoomOptions rooms = options.rooms;
+    rooms.workplane_height = options.workplane_height;
+    p.rooms = FindRooms(loaded->scene, loaded->path, rooms);
+    p.workplanes =
+        BuildRoomWorkplaneGrids(loaded->scene, p.rooms, loaded->path, options.workplane_height,
+                                options.workplane_spacing, options.workplane_border);
+  }
   for (const WorkplaneGrid& g : p.workplanes)
     p.workplane_points.insert(p.workplane_points.end(), g.points.begin(), g.points.end());
-  if (!options.falsecolor_path.empty() && !options.workplane) {
+  if (!options.falsecolor_path.empty() && p.workplanes.empty()) {
     p.falsecolor_floors = FindFloors(loaded->scene, kDefaultWorkplaneHeight);
     if (p.falsecolor_floors.empty())
-      throw InputError(loaded->path, 0, "--falsecolor: no floor surface (see README, Work planes)");
+      throw InputError(loaded->path, 0, "--falsecolor: no floor surface (see README, Rooms and work planes)");
   }
   return p;
 }
@@ -227,7 +234,7 @@ LoopOutcome RunShots(const SolveJobOptions& options, double tolerance, Progressi
 // largest room (auto_camera.h);
 // field of view: --fov, else the scene's "# fov:", else 50° (the automatic camera's own 60°).
 RenderOutcome Render(const SolveJobOptions& options, const LoadedScene& loaded,
-                     const MeshedScene& meshed, const SolverStack& stack) {
+                     const MeshedScene& meshed, const SolverStack& stack, bool report_view) {
   RenderOutcome out;
   bool automatic = false;
   if (!options.camera.empty()) {
@@ -242,6 +249,11 @@ RenderOutcome Render(const SolveJobOptions& options, const LoadedScene& loaded,
   if (!(fov > 0) && !FindSceneFov(loaded.path, &fov)) fov = automatic ? out.camera.fov_deg : 50;
   out.camera.fov_deg = fov;
   RenderOptions render = options.render;
+  if (report_view) {  // only the report wants a picture: a quick one
+    render.width = kReportViewWidth;
+    render.height = kReportViewHeight;
+    render.aa_depth = std::min(render.aa_depth, 1);
+  }
   render.sampling = stack.solver_options.sampling;
   render.seed = options.solver.seed;
   render.ray_epsilon = meshed.ray_epsilon;
@@ -257,30 +269,62 @@ RenderOutcome Render(const SolveJobOptions& options, const LoadedScene& loaded,
   return out;
 }
 
+// --falsecolor: the rooms' work planes with walls and names, else the floors' mesh.
+void WriteFalsecolor(const SolveJobOptions& options, const LoadedScene& loaded,
+                     const MeshedScene& meshed, const ProgressiveSolver& solver,
+                     const PointSets& points, const std::vector<WorkplaneGrid>& workplanes,
+                     nlohmann::json* stats) {
+  char title[96];
+  std::snprintf(title, sizeof title,
+                "beamrad: illuminance (lux) on the work plane %g m above the floor",
+                options.workplane_height);
+  const FalsecolorScale scale =
+      workplanes.empty() ? WriteFalsecolorPng(options.falsecolor_path,
+                                              FloorPlan(loaded.scene, meshed.mesh, solver,
+                                                        points.falsecolor_floors),
+                                              "beamrad: illuminance (lux) on the floors")
+                         : WriteFalsecolorPng(options.falsecolor_path,
+                                              RoomsPlanDrawing(points.rooms, workplanes, title));
+  (*stats)["falsecolor_scale_lux"] = scale.max;
+}
+
+// --report: the rooms' report (room_report.h), with the rendered view.
+void WriteReport(const SolveJobOptions& options, const LoadedScene& loaded,
+                 const ProgressiveSolver& solver, const PointSets& points,
+                 const std::vector<WorkplaneGrid>& workplanes, const RenderOutcome* render,
+                 double exposure, nlohmann::json* stats) {
+  RoomReportInputs in;
+  in.scene = &loaded.scene;
+  in.scene_path = loaded.path;
+  in.rooms = &points.rooms;
+  in.grids = &workplanes;
+  in.luminaires = solver.Luminaires();
+  in.target = SelectLightingTask(options.task, options.target);
+  in.view = render ? &render->picture : nullptr;
+  in.view_exposure = exposure;
+  if (render)
+    in.view_caption = std::to_string(render->picture.width) + " x " +
+                      std::to_string(render->picture.height) + " view, camera " +
+                      (options.camera.empty() ? "automatic or the scene's" : options.camera);
+  nlohmann::json report;
+  const std::vector<std::string> paths = WriteRoomReport(options.report_path, in, &report);
+  (*stats)["report"] = {
+      {"files", paths}, {"rooms_passing", report["rooms_passing"]}, {"target", report["target"]}};
+}
+
 // Every output, each atomically; sensors first: they are the cheapest to lose.
 void WriteOutputs(const SolveJobOptions& options, const LoadedScene& loaded,
                   const MeshedScene& meshed, const ProgressiveSolver& solver,
                   const PointSets& points, const std::vector<SensorReading>& readings,
                   const std::vector<WorkplaneGrid>& workplanes, const RenderOutcome* render,
                   nlohmann::json* stats) {
+  if (!points.rooms.rooms.empty()) (*stats)["rooms"] = RoomStatistics(loaded.scene, points.rooms);
   if (!options.sensors_out.empty())
     WriteSensors(options.sensors_out, points.sensors_file, readings);
   if (!options.workplane_out.empty()) WriteWorkplaneCsv(options.workplane_out, workplanes);
-  if (!options.falsecolor_path.empty()) {
-    char title[96];
-    std::snprintf(title, sizeof title,
-                  "beamrad: illuminance (lux) on the work plane %g m above the floor",
-                  options.workplane_height);
-    const FalsecolorScale scale =
-        workplanes.empty()
-            ? WriteFalsecolorPng(
-                  options.falsecolor_path,
-                  FloorPlan(loaded.scene, meshed.mesh, solver, points.falsecolor_floors),
-                  "beamrad: illuminance (lux) on the floors")
-            : WriteFalsecolorPng(options.falsecolor_path, WorkplanePlan(workplanes), title);
-    (*stats)["falsecolor_scale_lux"] = scale.max;
-  }
-  if (options.outputs.empty() && options.renders.empty()) return;
+  if (!options.falsecolor_path.empty())
+    WriteFalsecolor(options, loaded, meshed, solver, points, workplanes, stats);
+  if (options.outputs.empty() && !render) return;
   // One export mesh for the meshes and for the picture's exposure (the mesh colours' one, so
   // the picture and the .vtp/.ply look alike).
   const ExportMesh exported = BuildExportMesh(loaded.scene, meshed.mesh, solver, options.exposure);
@@ -291,6 +335,8 @@ void WriteOutputs(const SolveJobOptions& options, const LoadedScene& loaded,
     WriteImage(out, render->picture, exposure);
   }
   if (!options.renders.empty()) (*stats)["render_exposure"] = exposure;
+  if (!options.report_path.empty())
+    WriteReport(options, loaded, solver, points, workplanes, render, exposure, stats);
   for (const std::string& out : options.outputs) {
     CreateParentDirectories(out);
     if (solve_job::LowerExtension(out) == ".vtp")
@@ -409,8 +455,9 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   const double time_sensors = SecondsSince(t);
 
   std::unique_ptr<RenderOutcome> render;
-  if (!options.renders.empty())
-    render = std::make_unique<RenderOutcome>(Render(options, loaded, meshed, stack));
+  if (!options.renders.empty() || !options.report_path.empty())
+    render = std::make_unique<RenderOutcome>(
+        Render(options, loaded, meshed, stack, options.renders.empty()));
 
   const JobRecord record{options,    loaded,       meshed,
                          stack,      loop,         readings,

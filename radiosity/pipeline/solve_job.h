@@ -37,6 +37,7 @@
 #include "culling/culling.h"
 #include "display/render.h"
 #include "io/scene_io.h"
+#include "measure/rooms.h"
 #include "mesh/mesh.h"
 #include "pipeline/solve_pipeline.h"
 #include "transport/solver.h"
@@ -72,6 +73,15 @@ struct SolveJobOptions {
   double workplane_spacing = 0;   ///< m; 0: EN 12464-1 p = 0.2·5^log10(d)
   std::string workplane_out;      ///< CSV of the work-plane points (needs workplane)
   std::string falsecolor_path;    ///< plan-view false-colour PNG (falsecolor.h)
+  /// Rooms (rooms.h): the work planes are laid per room, `workplane_border` m from the walls.
+  RoomOptions rooms;
+  double workplane_border = kDefaultRoomBorder;
+  /// --report out/report.html (room_report.h): also .json and .csv beside it; implies the work
+  /// planes (at workplane_height) and a view rendered at kReportViewWidth × kReportViewHeight
+  /// when no --render is asked for.
+  std::string report_path;
+  std::string task = "office-writing";  ///< --task (en12464.h)
+  std::string target;                   ///< --target EM[,U0], lx
   bool quiet = false;
   bool progress = true;               ///< progress bar when stderr is a terminal
   std::string visibility = "embree";  ///< or "brute-force" (tests)
@@ -88,6 +98,8 @@ struct SolveJobOptions {
 };
 
 constexpr double kToleranceFromConverge = -1;
+/// The report's view when no --render gives one: a quick check render (--aa-depth 1).
+constexpr int kReportViewWidth = 480, kReportViewHeight = 360;
 /// The tolerance rule stops a solve only once the unshot fraction is below this
 /// many times --converge: kErrorEstimateFactor was calibrated on solves stopped
 /// at unshot fractions of 1–2.25 % (validation/check_unshot.py), and an earlier

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "measure/en12464.h"
 #include "pipeline/solve_job_internal.h"
 #include "util/data_paths.h"
 #include "util/error.h"
@@ -60,10 +61,23 @@ void CheckOptions(const SolveJobOptions& options) {
   }
   if (options.sensors_in.empty() != options.sensors_out.empty())
     throw UsageError("--sensors and --sensors-out must be given together");
-  if (!options.workplane_out.empty() && !options.workplane)
-    throw UsageError("--workplane-out needs --workplane HEIGHT[,SPACING]");
+  if (!options.workplane_out.empty() && !options.workplane && options.report_path.empty())
+    throw UsageError("--workplane-out needs --workplane HEIGHT[,SPACING] or --report");
   if (options.workplane && (!(options.workplane_height >= 0) || !(options.workplane_spacing >= 0)))
     throw UsageError("--workplane: the height must be ≥ 0 m and the spacing > 0 m");
+  if (!(options.workplane_border >= 0)) throw UsageError("--workplane-border must be ≥ 0 m");
+  if (!options.report_path.empty()) {
+    const std::string ext = LowerExtension(options.report_path);
+    if (ext != ".html" && ext != ".htm")
+      throw UsageError("--report " + options.report_path + ": expected an .html file");
+    const std::filesystem::path stem =
+        std::filesystem::path(options.report_path).replace_extension();
+    if (!options.stats_path.empty() &&
+        std::filesystem::path(options.stats_path) == stem.string() + ".json")
+      throw UsageError("--report " + options.report_path + " writes " + stem.string() +
+                       ".json beside it: give --stats another name");
+    (void)SelectLightingTask(options.task, options.target);
+  }
   if (!options.falsecolor_path.empty() && LowerExtension(options.falsecolor_path) != ".png")
     throw UsageError("--falsecolor " + options.falsecolor_path + ": expected a .png file");
   for (const std::string& out : options.renders) {

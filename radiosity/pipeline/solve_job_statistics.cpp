@@ -192,7 +192,7 @@ nlohmann::json Statistics(const JobRecord& record) {
   stats["unshot_estimate"] = UnshotStatistics(record);
   AddWorkStatistics(record, &stats);
   if (record.render) AddRenderStatistics(record, &stats);
-  if (record.options.workplane) stats["workplanes"] = WorkplaneStatistics(record.workplanes);
+  if (!record.workplanes.empty()) stats["workplanes"] = WorkplaneStatistics(record.workplanes);
   return stats;
 }
 

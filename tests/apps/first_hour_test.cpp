@@ -294,9 +294,9 @@ int RunHelpExamples(const std::string& sub, const fs::path& dir) {
   const fs::path work = dir / "work";
   fs::create_directories(work);
   int executed = 0, examples = 0;
-  const std::vector<std::string> outputs = {"-o",           "--output",      "--stats",
-                                            "--json",       "--sensors-out", "--workplane-out",
-                                            "--falsecolor", "--render",      "--checkpoint"};
+  const std::vector<std::string> outputs = {
+      "-o",           "--output", "--stats",      "--json",  "--sensors-out", "--workplane-out",
+      "--falsecolor", "--render", "--checkpoint", "--report"};
   const std::string help = Capture(bin + " " + sub + " --help");
   EXPECT_NE(help.find("Examples:"), std::string::npos) << sub;
   if (help.find("Examples:") == std::string::npos) return 0;

@@ -8,6 +8,8 @@
 // illuminance on the work plane is the direct part, π·Ke·F with F from Howell
 // B-3 superposed over four corner rectangles (written here, independent of the
 // engine's form factors); lux = 179 · E for grey light.
+#include "measure/workplane.h"
+
 #include <gtest/gtest.h>
 #include <stdlib.h>    // mkdtemp
 #include <sys/wait.h>  // WIFEXITED
@@ -24,25 +26,10 @@
 #include <string>
 #include <vector>
 
-#include "tests/common/cli_util.h"
-
-#define STB_IMAGE_STATIC
-#define STB_IMAGE_IMPLEMENTATION
-#define STBI_ONLY_PNG
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wsign-compare"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#endif
-#include <stb/stb_image.h>
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
-
 #include "io/scene_io.h"
 #include "measure/falsecolor.h"
-#include "measure/workplane.h"
+#include "tests/common/cli_util.h"
+#include "tests/common/png_reader.h"
 #include "util/error.h"
 
 namespace {
@@ -118,27 +105,8 @@ Result RunBeamrad(const ScratchDir& dir, const std::string& args, const std::str
                                               dir.File("stderr.txt"));
 }
 
-struct Png {
-  int width = 0, height = 0;
-  std::vector<std::array<uint8_t, 3>> pixels;
-  std::array<uint8_t, 3> At(int x, int y) const { return pixels[size_t(y) * width + x]; }
-  size_t DistinctColours() const {
-    std::set<std::array<uint8_t, 3>> seen(pixels.begin(), pixels.end());
-    return seen.size();
-  }
-};
-
-Png ReadPng(const std::string& path) {
-  Png png;
-  int channels = 0;
-  unsigned char* data = stbi_load(path.c_str(), &png.width, &png.height, &channels, 3);
-  if (!data) return png;
-  png.pixels.resize(size_t(png.width) * png.height);
-  for (size_t i = 0; i < png.pixels.size(); ++i)
-    png.pixels[i] = {data[3 * i], data[3 * i + 1], data[3 * i + 2]};
-  stbi_image_free(data);
-  return png;
-}
+using beamrad::testing::Png;
+using beamrad::testing::ReadPng;
 
 struct GridPoint {
   int grid;
@@ -288,10 +256,11 @@ TEST(Workplane, FalseColourScaleAndMap) {
 TEST(Workplane, BlackRoomGridIsTheClosedFormDirectWithItsStatistics) {
   ScratchDir dir;
   WriteRoom(dir, /*black=*/true);
-  const Result r = RunBeamrad(
-      dir, "solve \"" + dir.File("room.obj") + "\" -q --workplane 0.8 --workplane-out \"" +
-               dir.File("grid.csv") + "\" --falsecolor \"" + dir.File("plan.png") +
-               "\" --stats \"" + dir.File("stats.json") + "\"");
+  const Result r =
+      RunBeamrad(dir, "solve \"" + dir.File("room.obj") +
+                          "\" -q --workplane 0.8 --workplane-border 0 --workplane-out \"" +
+                          dir.File("grid.csv") + "\" --falsecolor \"" + dir.File("plan.png") +
+                          "\" --stats \"" + dir.File("stats.json") + "\"");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<GridPoint> points = ReadWorkplaneCsv(dir.File("grid.csv"));
   ASSERT_EQ(points.size(), 63u);
@@ -340,8 +309,9 @@ TEST(Workplane, GivenSpacingAndFloorFalsecolorWithoutWorkplane) {
   ScratchDir dir;
   WriteRoom(dir, /*black=*/false);
   Result r = RunBeamrad(dir, "solve \"" + dir.File("room.obj") +
-                                 "\" -q --workplane 0.85,0.5 --stats \"" + dir.File("stats.json") +
-                                 "\" --workplane-out \"" + dir.File("grid.csv") + "\"");
+                                 "\" -q --workplane 0.85,0.5 --workplane-border 0 --stats \"" +
+                                 dir.File("stats.json") + "\" --workplane-out \"" +
+                                 dir.File("grid.csv") + "\"");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json stats = nlohmann::json::parse(Slurp(dir.File("stats.json")));
   EXPECT_EQ(stats["workplanes"][0]["points"], 80);

@@ -12,7 +12,7 @@
 // angles (ascending, within [0, 180]) and as many multiplying factors (≥ 0).
 // Then, as numbers separated by blanks, commas or line ends: #lamps,
 // lumens/lamp (> 0, or −1 = absolute photometry), candela multiplier (> 0),
-// #vertical, #horizontal, photometric type (1 = C, 2 = B; 3 = A is refused),
+// #vertical, #horizontal, photometric type (1 = C, 2 = B, 3 = A),
 // units type (1 = feet, 2 = metres; the opening only), width, length, height;
 // ballast factor (> 0), the ballast-lamp photometric factor of 1986/1991
 // files (> 0; "future use" later, ignored), input watts (≥ 0); the vertical
@@ -21,8 +21,8 @@
 //
 // Angle ranges: type C vertical within [0, 180], horizontal one of the
 // symmetric ranges of photometry.h (a single angle, 0–90, 0–180, 90–270,
-// 0–360 or 0 to more than 180); type B both within [−90, 90], a range starting
-// at 0 mirrored about 0.
+// 0–360 or 0 to more than 180); types A and B both within [−90, 90], a range
+// starting at 0 mirrored about 0.
 //
 // Errors (InputError "file:line: what", exit 1): unreadable file; binary data;
 // no TILT= line; a missing or malformed TILT file; a missing, non-numeric or
@@ -187,12 +187,10 @@ IesCounts ReadLampLine(NumberStream& in, const std::string& path, Photometry* p)
         path, nh_line,
         std::to_string(nv) + " × " + std::to_string(nh) + " candela values (more than 10 million)");
   const long type = in.NextInt("the photometric type");
-  if (type == 3)
-    throw InputError(path, in.Line(), "photometric type 3 (type A, automotive) is not supported");
-  if (type != 1 && type != 2)
+  if (type != 1 && type != 2 && type != 3)
     throw InputError(path, in.Line(),
                      "unknown photometric type " + std::to_string(type) + " (1 = C, 2 = B, 3 = A)");
-  p->type = type == 1 ? PhotometricType::kC : PhotometricType::kB;
+  p->type = type == 1 ? PhotometricType::kC : type == 2 ? PhotometricType::kB : PhotometricType::kA;
   const long units = in.NextInt("the units type");
   if (units != 1 && units != 2)
     throw InputError(path, in.Line(),

@@ -98,14 +98,17 @@ double Photometry::Intensity(const Vec3& w) const {
     const double c = (w.x == 0 && w.y == 0) ? 0.0 : std::atan2(w.y, w.x) / kDeg;
     return IntensityAt(c, gamma);
   }
-  const double h = std::asin(std::clamp(w.y, -1.0, 1.0)) / kDeg;
-  const double v = (w.x == 0 && w.z == 0) ? 0.0 : std::atan2(w.x, -w.z) / kDeg;
+  // Type A: the type B web turned by Rz(+90°) (photometry.h), so ω in type B's frame is
+  // Rz(−90°) ω = (ω_y, −ω_x, ω_z).
+  const Vec3 b = type == PhotometricType::kA ? Vec3(w.y, -w.x, w.z) : w;
+  const double h = std::asin(std::clamp(b.y, -1.0, 1.0)) / kDeg;
+  const double v = (b.x == 0 && b.z == 0) ? 0.0 : std::atan2(b.x, -b.z) / kDeg;
   return IntensityAt(h, v);
 }
 
 double Photometry::Flux() const {
   // Σ over cells of ∫∫ bilinear · weight: type C weight sin γ on the vertical axis,
-  // type B weight cos H on the horizontal axis.
+  // types A and B weight cos H on the horizontal axis.
   const size_t nh = horizontal.size(), nv = vertical.size();
   if (nh < 2 || nv < 2) return 0.0;
   const bool type_c = type == PhotometricType::kC;
@@ -210,7 +213,7 @@ void ExpandSymmetry(Photometry* p, const std::string& where) {
     p->candela = std::move(out);
     return;
   }
-  // Type B: a range starting at 0 is mirrored about 0 (H laterally; V about the
+  // Types A and B: a range starting at 0 is mirrored about 0 (H laterally; V about the
   // horizontal plane through the axis).
   const auto mirror = [](const std::vector<double>& a) {
     if (a.front() != 0) return a;

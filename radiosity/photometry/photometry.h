@@ -19,10 +19,20 @@
 //           the planes V = const contain the polar axis +Y and are tilted by V
 //           about it towards +X, H is measured inside a plane towards +Y:
 //           ω = cosH (cosV·(−Z) + sinV·X) + sinH·Y,  dΩ = cosH dH dV.
-//   type A  (IES type 3, automotive) is refused.
+//   type A  (IES type 3, automotive): LM-63 puts its polar axis along the
+//           luminaire's major axis (length, X) where type B has it along the
+//           minor axis (width, Y); CIE 121 / prEN 13032-1 (as IFC's
+//           IfcLightDistributionCurveEnum quotes them): the A system is the B
+//           system turned 90° counter-clockwise about Z. So with the same
+//           roles of the angles (V the plane's tilt about the polar axis, H the
+//           angle inside a plane towards the pole) and the same photometric
+//           axis −Z, the web is type B's rotated by Rz(+90°) (X → Y, Y → −X):
+//           ω = cosH (cosV·(−Z) + sinV·Y) − sinH·X,  dΩ = cosH dH dV;
+//           H = asin(−ω_x), V = atan2(ω_y, −ω_z). Angle ranges, symmetry and
+//           flux as type B.
 // The table is stored with its symmetry expanded (type C: C over [0°, 360°]
-// with the last plane = the first; type B: H and V over the file's range,
-// mirrored about 0 when it starts at 0). I(ω) interpolates bilinearly in the
+// with the last plane = the first; types A and B: H and V over the file's
+// range, mirrored about 0 when it starts at 0). I(ω) interpolates bilinearly in the
 // two angles (linear in each, as the standards intend); outside the measured
 // vertical (or V) range it is 0.
 //
@@ -53,7 +63,7 @@ namespace beamrad {
 /// Lumens per watt of the project's white: I_W = I_cd / kLumensPerWatt per channel.
 inline constexpr double kLumensPerWatt = 179.0;
 
-enum class PhotometricType { kC = 1, kB = 2 };
+enum class PhotometricType { kC = 1, kB = 2, kA = 3 };
 
 /// The luminous opening, in metres, in the luminaire frame, centred on the
 /// photometric centre: `length` along X (the 0–180° plane), `width` along Y
@@ -83,9 +93,9 @@ struct Photometry {
   std::string format;  ///< "IES LM-63-2002", "IES LM-63-1986", "EULUMDAT", …
   std::string name;    ///< luminaire description ([LUMINAIRE]/[LUMCAT], EULUMDAT name)
   PhotometricType type = PhotometricType::kC;
-  std::vector<double> vertical;  ///< γ (type C) or V (type B), degrees, ascending, expanded
+  std::vector<double> vertical;  ///< γ (type C) or V (types A, B), degrees, ascending, expanded
   std::vector<double>
-      horizontal;  ///< C (type C, [0, 360]) or H (type B), degrees, ascending, expanded
+      horizontal;  ///< C (type C, [0, 360]) or H (types A, B), degrees, ascending, expanded
   std::vector<double> candela;  ///< [h · vertical.size() + v], cd, factors applied
   int lamps = 1;
   double lamp_lumens = 0;     ///< #lamps × lm/lamp; 0 = absolute photometry

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the two synthetic photometric files of scenes/luminaires/ (provenance:
+"""Writes the four synthetic photometric files of scenes/luminaires/ (provenance:
 scenes/README.md). Their distributions are analytic, sampled on the grids
 below, so a test can check the readers against known values:
 
@@ -20,6 +20,11 @@ below, so a test can check the readers against known values:
                   (horizontal angles H 0..90 by 10, vertical V -90..90 by 10), one
                   20000 lm lamp, 400 W, a 0.4 m x 0.3 m opening (metres):
                   I(H, V) = 3000 cos(H)^3 cos(V)^2 (1 + 0.3 sin(V)) cd.
+  signal_typea.ies IES LM-63-2002, type A (an automotive-style signal lamp),
+                  laterally symmetric (horizontal angles H 0..90 by 10, vertical
+                  V -90..90 by 10), one 2000 lm lamp, 21 W, a 0.15 m x 0.10 m
+                  opening (metres):
+                  I(H, V) = 900 cos(H)^2 cos(V)^4 (1 + 0.4 sin(V)) cd.
 Run: python3 scenes/luminaires/make_luminaires.py (writes beside itself).
 """
 import math
@@ -134,7 +139,33 @@ def write_typeb():
         f.write("\n".join(lines) + "\n")
 
 
+def signal(h, v):
+    hr, vr = math.radians(h), math.radians(v)
+    return 900 * math.cos(hr) ** 2 * math.cos(vr) ** 4 * (1 + 0.4 * math.sin(vr))
+
+
+def write_typea():
+    v = [10 * i - 90 for i in range(19)]  # -90..90
+    h = [10 * i for i in range(10)]       # 0..90, laterally symmetric
+    lines = [
+        "IESNA:LM-63-2002",
+        "[TEST] beamrad synthetic 4",
+        "[MANUFAC] beamrad test data (scenes/luminaires/make_luminaires.py)",
+        "[LUMINAIRE] Type A signal lamp, analytic",
+        "TILT=NONE",
+        "1 2000 1.0 %d %d 3 2 0.1 0.15 0" % (len(v), len(h)),
+        "1.0 1.0 21",
+        " ".join("%g" % a for a in v),
+        " ".join("%g" % a for a in h),
+    ]
+    for hh in h:
+        lines.append(" ".join("%.4f" % max(0.0, signal(hh, vv)) for vv in v))
+    with open(os.path.join(HERE, "signal_typea.ies"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
 if __name__ == "__main__":
+    write_typea()
     write_typeb()
     write_ies()
     write_ldt()

@@ -1,8 +1,9 @@
 // tests/io/fuzz_regress_test.cpp — replays the fuzzers' findings.
 //
 // Every file under fuzz/regressions/<target>/ (a minimised input that once
-// crashed, hung or tripped a sanitizer; docs/FUZZING.md says what each was)
-// and every seed under fuzz/corpus/<target>/ goes through exactly what the
+// crashed, hung or tripped a sanitizer; docs/FUZZING.md says what each was),
+// every seed under fuzz/corpus/<target>/ and the bad photometric files of
+// tests/io/badinput/corpus/ (ies_*, ldt_*) go through exactly what the
 // libFuzzer target does with it (fuzz/harness.h): the reader must either
 // succeed or throw InputError, which the harness catches. Another exception
 // fails the test; a crash kills it; BEAMRAD_SANITIZE=ON makes memory errors
@@ -46,6 +47,20 @@ std::vector<Input> Inputs() {
       std::sort(files.begin(), files.end());
       for (const fs::path& f : files) inputs.push_back({target, f});
     }
+  // The bad photometric files of the command-line contract (tests/io/badinput/corpus/ies_*,
+  // ldt_*) are fuzz seeds too (scripts/fuzz.sh copies that folder): each goes through the
+  // harness as well and must end in InputError, not a crash.
+  std::vector<fs::path> bad;
+  std::error_code ec;
+  const fs::path corpus = fs::path(BEAMRAD_SOURCE_DIR) / "tests" / "io" / "badinput" / "corpus";
+  for (const auto& e : fs::directory_iterator(corpus, ec))
+    if (e.is_regular_file()) bad.push_back(e.path());
+  std::sort(bad.begin(), bad.end());
+  for (const fs::path& f : bad) {
+    const std::string name = f.filename().string();
+    if (name.rfind("ies_", 0) == 0) inputs.push_back({"ies", f});
+    if (name.rfind("ldt_", 0) == 0) inputs.push_back({"ldt", f});
+  }
   return inputs;
 }
 

@@ -56,7 +56,7 @@ struct RawTable {
   std::vector<double> v, h;
   std::vector<std::vector<double>> cd;  ///< [h][v], × multiplier × ballast factor
   double lamp_lumens = 0;
-  int type = 1;  ///< 1 = C, 2 = B
+  int type = 1;  ///< 1 = C, 2 = B, 3 = A
 };
 
 RawTable RawIes(const std::string& path) {
@@ -96,8 +96,8 @@ RawTable RawIes(const std::string& path) {
 /// to its neighbours, each horizontal plane the sector halfway to its neighbours (type C:
 /// a table over 0–90 or 0–180 stands for the whole circle by symmetry).
 double ZonalLumens(const RawTable& t) {
-  if (t.type == 2) {
-    // Type B: dΩ = cos H dH dV; a horizontal range from 0 stands for ±H.
+  if (t.type != 1) {
+    // Types A and B: dΩ = cos H dH dV; a horizontal range from 0 stands for ±H.
     const double mirror = t.h.front() == 0 ? 2 : 1;
     double flux = 0;
     for (size_t i = 0; i < t.h.size(); ++i) {
@@ -230,7 +230,8 @@ TEST(Photometry, EulumdatNodesAreCdPerKlmTimesLampFlux) {
 }
 
 TEST(Photometry, FluxIsTheFilesPhotometricLumens) {
-  for (const char* name : {"examp1.ies", "wallwasher.ies", "asymmetric.ldt", "flood_typeb.ies"}) {
+  for (const char* name :
+       {"examp1.ies", "wallwasher.ies", "asymmetric.ldt", "flood_typeb.ies", "signal_typea.ies"}) {
     const Photometry p = ReadPhotometry(Path(name));
     const double file = FilePhotometricLumens(name);
     EXPECT_NEAR(p.Flux() / file, 1, 0.01) << name << ": " << p.Flux() << " lm vs " << file;
@@ -271,6 +272,135 @@ TEST(Photometry, TypeBFluxAndAxes) {
                                           "1 1 0\n-90 90\n-90 90\n100 100\n100 100\n";
   EXPECT_NEAR(ReadPhotometry(dir.string() + ".ies").Flux(), 200 * M_PI, 1e-9);
   fs::remove(dir.string() + ".ies");
+}
+
+TEST(Photometry, TypeANodesAndTheirLateralMirror) {
+  const RawTable t = RawIes(Path("signal_typea.ies"));
+  const Photometry p = ReadPhotometry(Path("signal_typea.ies"));
+  EXPECT_EQ(t.type, 3);
+  EXPECT_EQ(p.type, PhotometricType::kA);
+  EXPECT_EQ(p.horizontal.front(), -90);  // H 0..90 mirrored
+  EXPECT_EQ(p.symmetry, "lateral");
+  EXPECT_NEAR(p.opening.length, 0.15, 1e-12);
+  EXPECT_NEAR(p.opening.width, 0.1, 1e-12);
+  for (size_t i = 0; i < t.h.size(); ++i)
+    for (size_t j = 0; j < t.v.size(); ++j) {
+      EXPECT_NEAR(p.IntensityAt(t.h[i], t.v[j]), t.cd[i][j], 1e-9);
+      EXPECT_NEAR(p.IntensityAt(-t.h[i], t.v[j]), t.cd[i][j], 1e-9);
+    }
+}
+
+TEST(Photometry, TypeAAxesAndTheTypeBWebTurnedAboutZ) {
+  // photometry.h: ω = cosH (cosV·(−Z) + sinV·Y) − sinH·X, the type B web turned by Rz(+90°).
+  const fs::path dir = fs::path(::testing::TempDir()) / "beamrad-photometry-typea";
+  fs::create_directories(dir);
+  const std::string table =
+      "1 -1 1 3 3 %d 2 0 0 0\n1 1 0\n-90 0 90\n0 45 90\n"
+      "20 100 60\n30 90 70\n50 50 50\n";
+  for (int type : {2, 3}) {
+    char text[256];
+    std::snprintf(text, sizeof text, table.c_str(), type);
+    std::ofstream(dir / (type == 2 ? "b.ies" : "a.ies"))
+        << "IESNA:LM-63-2002\n[LUMINAIRE] axes\nTILT=NONE\n"
+        << text;
+  }
+  const Photometry a = ReadPhotometry((dir / "a.ies").string());
+  const Photometry b = ReadPhotometry((dir / "b.ies").string());
+  EXPECT_EQ(a.type, PhotometricType::kA);
+  EXPECT_NEAR(a.Intensity(Vec3(0, 0, -1)), 100, 1e-9);  // the photometric axis is −Z
+  EXPECT_NEAR(a.Intensity(Vec3(0, 1, 0)), 60, 1e-9);    // H 0, V 90: +Y
+  EXPECT_NEAR(a.Intensity(Vec3(0, -1, 0)), 20, 1e-9);   // H 0, V −90: −Y
+  EXPECT_NEAR(a.Intensity(Vec3(-1, 0, 0)), 50, 1e-9);   // H 90: the pole, −X
+  EXPECT_NEAR(a.Intensity(Vec3(1, 0, 0)), 50, 1e-9);    // H −90, the mirror image
+  const double s = std::sqrt(0.5);
+  EXPECT_NEAR(a.Intensity(Vec3(-s, 0, -s)), 90, 1e-9);  // H 45, V 0
+  EXPECT_NEAR(a.Intensity(Vec3(0, s, -s)), 80, 1e-9);   // H 0, V 45: halfway 100 → 60
+  EXPECT_EQ(a.Intensity(Vec3(0, 0, 1)), 0);             // behind the lamp
+  EXPECT_NEAR(a.Flux(), b.Flux(), 1e-12 * b.Flux());
+  // The same table read as type A and as type B: I_A(Rz(90°) ω) = I_B(ω) in every direction.
+  uint64_t state = 12345;
+  const auto unit = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return double(state >> 11) / double(1ull << 53);
+  };
+  for (int k = 0; k < 2000; ++k) {
+    const double z = 2 * unit() - 1, phi = 2 * M_PI * unit(), r = std::sqrt(1 - z * z);
+    const Vec3 w(r * std::cos(phi), r * std::sin(phi), z);
+    EXPECT_NEAR(a.Intensity(Vec3(-w.y, w.x, w.z)), b.Intensity(w), 1e-9) << w.x << " " << w.y;
+  }
+  fs::remove_all(dir);
+}
+
+// One analytic distribution over the lower hemisphere, tabulated by 0.4° as a type A and as a
+// type C file. Bilinear interpolation errs by at most h²/8 (|f_aa| + |f_bb|) in each table's own
+// angles: with f = 1000 + 8 ω_x + 4 ω_y + 12 ω_z² that is below 4e-7 of f in either, so the two
+// agree to 1e-6 wherever the frames are the same, and a wrong axis, sign or angle role in either
+// shows as about 1 % (8/1000 and 4/1000 flipped).
+double HemisphereLaw(const Vec3& w) {
+  return 1000 + 8 * w.x + 4 * w.y + 12 * w.z * w.z;
+}
+
+void WriteTypeAAndTypeC(const fs::path& dir) {
+  const double step = 0.4;
+  const int n90 = 225;  // 90 / 0.4
+  std::ofstream a(dir / "law_a.ies"), c(dir / "law_c.ies");
+  a << "IESNA:LM-63-2002\n[LUMINAIRE] analytic, type A\nTILT=NONE\n1 -1 1 " << 2 * n90 + 1 << " "
+    << 2 * n90 + 1 << " 3 2 0.1 0.2 0\n1 1 0\n";
+  c << "IESNA:LM-63-2002\n[LUMINAIRE] analytic, type C\nTILT=NONE\n1 -1 1 " << n90 + 1 << " "
+    << 4 * n90 + 1 << " 1 2 0.1 0.2 0\n1 1 0\n";
+  char buf[32];
+  for (int i = -n90; i <= n90; ++i) a << (i * step) << (i == n90 ? "\n" : " ");  // V
+  for (int i = -n90; i <= n90; ++i) a << (i * step) << (i == n90 ? "\n" : " ");  // H
+  for (int i = -n90; i <= n90; ++i) {
+    const double h = i * step * kDeg;
+    for (int j = -n90; j <= n90; ++j) {
+      const double v = j * step * kDeg;
+      const Vec3 w = std::cos(h) * (std::cos(v) * Vec3(0, 0, -1) + std::sin(v) * Vec3(0, 1, 0)) -
+                     std::sin(h) * Vec3(1, 0, 0);
+      std::snprintf(buf, sizeof buf, "%.12g", HemisphereLaw(w));
+      a << buf << (j == n90 ? "\n" : " ");
+    }
+  }
+  for (int j = 0; j <= n90; ++j) c << (j * step) << (j == n90 ? "\n" : " ");          // γ
+  for (int i = 0; i <= 4 * n90; ++i) c << (i * step) << (i == 4 * n90 ? "\n" : " ");  // C
+  for (int i = 0; i <= 4 * n90; ++i) {
+    const double cc = i * step * kDeg;
+    for (int j = 0; j <= n90; ++j) {
+      const double g = j * step * kDeg;
+      const Vec3 w(std::sin(g) * std::cos(cc), std::sin(g) * std::sin(cc), -std::cos(g));
+      std::snprintf(buf, sizeof buf, "%.12g", HemisphereLaw(w));
+      c << buf << (j == n90 ? "\n" : " ");
+    }
+  }
+}
+
+TEST(Photometry, TypeAAndTypeCOfOneDistributionGiveTheSameIntensity) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "beamrad-photometry-a-vs-c";
+  fs::create_directories(dir);
+  WriteTypeAAndTypeC(dir);
+  const Photometry a = ReadPhotometry((dir / "law_a.ies").string());
+  const Photometry c = ReadPhotometry((dir / "law_c.ies").string());
+  ASSERT_EQ(a.type, PhotometricType::kA);
+  ASSERT_EQ(c.type, PhotometricType::kC);
+  uint64_t state = 777;
+  const auto unit = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return double(state >> 11) / double(1ull << 53);
+  };
+  double worst = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double z = -unit(), phi = 2 * M_PI * unit(), r = std::sqrt(1 - z * z);
+    const Vec3 w(r * std::cos(phi), r * std::sin(phi), z);  // the lower hemisphere
+    const double ia = a.Intensity(w), ic = c.Intensity(w);
+    worst = std::max(worst, std::fabs(ia / ic - 1));
+    EXPECT_NEAR(ia / ic, 1, 1e-6) << w.x << " " << w.y << " " << w.z;
+  }
+  EXPECT_NEAR(a.Flux() / c.Flux(), 1, 1e-6);
+  EXPECT_EQ(a.Intensity(Vec3(0.3, 0.2, 0.9)), 0);  // neither emits upwards
+  EXPECT_EQ(c.Intensity(Vec3(0.3, 0.2, 0.9)), 0);
+  std::printf("  type A vs type C of one law: worst |I_A/I_C - 1| = %.2e over 20000 directions\n",
+              worst);
+  fs::remove_all(dir);
 }
 
 // --- aiming ------------------------------------------------------------------------------------
@@ -352,7 +482,8 @@ double MeshLumens(const Setup& s) {
 }
 
 TEST(PhotometrySolver, ClosedBlackBoxReceivesThePhotometricLumens) {
-  for (const char* name : {"examp1.ies", "wallwasher.ies", "asymmetric.ldt", "flood_typeb.ies"}) {
+  for (const char* name :
+       {"examp1.ies", "wallwasher.ies", "asymmetric.ldt", "flood_typeb.ies", "signal_typea.ies"}) {
     SCOPED_TRACE(name);
     testing::SceneBuilder b;
     const uint32_t black = b.AddMaterial("black", Rgb(0.0));
@@ -404,7 +535,8 @@ TEST(PhotometrySolver, FarFieldIlluminanceIsTheInverseSquareLaw) {
   for (const Case& c : {Case{"examp1.ies", 0, 0, 0}, Case{"examp1.ies", 25, 30, 10},
                         Case{"wallwasher.ies", 0, 0, 0}, Case{"wallwasher.ies", -40, 35, 0},
                         Case{"asymmetric.ldt", 0, 0, 0}, Case{"asymmetric.ldt", 60, 20, -15},
-                        Case{"flood_typeb.ies", 0, 0, 0}, Case{"flood_typeb.ies", 30, 55, 20}}) {
+                        Case{"flood_typeb.ies", 0, 0, 0}, Case{"flood_typeb.ies", 30, 55, 20},
+                        Case{"signal_typea.ies", 0, 0, 0}, Case{"signal_typea.ies", -20, 50, 30}}) {
     SCOPED_TRACE(std::string(c.file) + " yaw " + std::to_string(c.yaw) + " pitch " +
                  std::to_string(c.pitch) + " roll " + std::to_string(c.roll));
     testing::SceneBuilder b;
@@ -426,10 +558,14 @@ TEST(PhotometrySolver, FarFieldIlluminanceIsTheInverseSquareLaw) {
       if (dist < 5 * size) continue;
       const Vec3 w = d / dist;
       const Vec3 local(Dot(w, axes[0]), Dot(w, axes[1]), Dot(w, axes[2]));
-      double horizontal = 0, vertical = 0;  // photometry.h: type C (C, γ), type B (H, V)
+      double horizontal = 0, vertical = 0;  // photometry.h: type C (C, γ), types B, A (H, V)
       if (p.type == PhotometricType::kC) {
         vertical = std::acos(-local.z) / kDeg;
         horizontal = std::atan2(local.y, local.x) / kDeg;
+      } else if (p.type == PhotometricType::kA) {
+        // ω = cosH (cosV·(−Z) + sinV·Y) − sinH·X.
+        horizontal = std::asin(-local.x) / kDeg;
+        vertical = std::atan2(local.y, -local.z) / kDeg;
       } else {
         horizontal = std::asin(local.y) / kDeg;
         vertical = std::atan2(local.x, -local.z) / kDeg;
@@ -451,6 +587,41 @@ TEST(PhotometrySolver, FarFieldIlluminanceIsTheInverseSquareLaw) {
         "= %.2e\n",
         c.file, c.yaw, c.pitch, c.roll, checked, size, worst);
   }
+}
+
+TEST(PhotometrySolver, TypeAAndTypeCOfOneDistributionLightTheFloorAlike) {
+  // The two files of TypeAAndTypeCOfOneDistributionGiveTheSameIntensity, aimed alike over a
+  // black floor: the direct illuminance of every vertex agrees to 1e-6.
+  const fs::path dir = fs::path(::testing::TempDir()) / "beamrad-photometry-a-vs-c-floor";
+  fs::create_directories(dir);
+  WriteTypeAAndTypeC(dir);
+  std::vector<std::vector<Rgb>> direct;
+  for (const char* file : {"law_a.ies", "law_c.ies"}) {
+    testing::SceneBuilder b;
+    const uint32_t black = b.AddMaterial("black", Rgb(0.0));
+    b.AddRect(2, 0, Vec3(-10, -10, 0), Vec3(10, 10, 0), +1, black, "floor");
+    LuminairePlacement l = At("unused", Vec3(0.3, -0.2, 2.5), 30, 40, 15);
+    l.file = (dir / file).string();
+    auto s = ShootOnce(b.scene(), 0.5, {l});
+    direct.push_back(s->solver->DirectIrradiance());
+  }
+  ASSERT_EQ(direct[0].size(), direct[1].size());
+  int lit = 0;
+  double worst = 0;
+  for (size_t v = 0; v < direct[0].size(); ++v) {
+    const double ea = IlluminanceLux(direct[0][v]), ec = IlluminanceLux(direct[1][v]);
+    if (ec == 0) {
+      EXPECT_EQ(ea, 0) << v;
+      continue;
+    }
+    ++lit;
+    worst = std::max(worst, std::fabs(ea / ec - 1));
+    EXPECT_NEAR(ea / ec, 1, 1e-6) << v;
+  }
+  EXPECT_GT(lit, 1000);
+  std::printf("  type A vs type C over the floor: %d lit vertices, worst |E_A/E_C - 1| = %.2e\n",
+              lit, worst);
+  fs::remove_all(dir);
 }
 
 TEST(PhotometrySolver, TiltFactorFollowsTheLuminairesTilt) {
@@ -692,14 +863,17 @@ TEST(Photometry, BadFilesNameFileAndLine) {
       {"ies_wrong_counts.ies", "ies_wrong_counts.ies:10: numbers after the candela table"},
       {"ies_negative_candela.ies", "ies_negative_candela.ies:10: negative candela value -3"},
       {"ies_unknown_type.ies", "ies_unknown_type.ies:5: unknown photometric type 4"},
-      {"ies_type_a.ies", "ies_type_a.ies:5: photometric type 3 (type A, automotive)"},
+      {"ies_type_a_bad_angle.ies", "ies_type_a_bad_angle.ies:8: horizontal angle 120 outside"},
       {"ies_no_tilt.ies", "ies_no_tilt.ies:10: no TILT= line"},
       {"ies_bad_horizontal.ies", "ies_bad_horizontal.ies:8: horizontal angles from 0 to 120"},
       {"ies_not_ascending.ies", "ies_not_ascending.ies:7: vertical angles not ascending"},
       {"ies_missing_tilt_file.ies", "ies_missing_tilt_file.ies:4: TILT file"},
+      {"ies_negative_count.ies", "ies_negative_count.ies:5: -5 vertical angles"},
+      {"ies_negative_lumens.ies", "ies_negative_lumens.ies:5: lumens per lamp -500"},
       {"ies_bad_units.ies", "ies_bad_units.ies:5: unknown units type 3"},
       {"ies_huge_multiplier.ies", "ies_huge_multiplier.ies:9: candela value 100 × the factors"},
       {"ldt_truncated.ldt", "ldt_truncated.ldt:48: file ends where intensity 3 of 3"},
+      {"ldt_bad_ityp.ldt", "ldt_bad_ityp.ldt:2: type indicator Ityp 9"},
       {"ldt_bad_isym.ldt", "ldt_bad_isym.ldt:3: symmetry indicator Isym 7"},
       {"ldt_negative_intensity.ldt", "ldt_negative_intensity.ldt:49: negative intensity -5"},
       {"ldt_short_header.ldt", "ldt_short_header.ldt:12: file ends before line 16"},

@@ -98,7 +98,7 @@ class BeamCuller final : public ShotCuller {
     const int budget = std::max(1, std::min(options_.occluders, active_occluders_));
     ChooseUmbrae(shooter, budget);
     const int used = int(umbrae_.size());
-    const WalkCounts counts = WalkUmbrae(shooter);
+    const WalkCounts counts = WalkUmbrae(shooter.polygon, shooter.surface);
     voxels_visited_ += counts.voxels;
     marked_ += counts.marked;
     useful_marked_ += counts.useful;
@@ -106,6 +106,23 @@ class BeamCuller final : public ShotCuller {
     active_sum_ += uint64_t(budget);
     ++shots_;
     occluders_used_ += uint64_t(used);
+    time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+
+  // A luminaire's shot: the umbrae of the occluders that have the whole source volume on one
+  // side, at full strength (a luminaire shoots once; its vertices cast a ray per opening cell,
+  // so an umbra pays for itself sooner than a patch shot's). The adaptive count is left alone.
+  void BeginLuminaireShot(const std::vector<Vec3>& source, uint64_t shot) override {
+    const auto start = std::chrono::steady_clock::now();
+    stamp_ = shot + 1;
+    const int budget = std::max(1, options_.occluders);
+    ChooseLuminaireUmbrae(source, budget);
+    const WalkCounts counts = WalkUmbrae(source, UINT32_MAX);
+    voxels_visited_ += counts.voxels;
+    marked_ += counts.marked;
+    useful_marked_ += counts.useful;
+    ++luminaire_shots_;
+    occluders_used_ += uint64_t(umbrae_.size());
     time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
 
@@ -126,6 +143,7 @@ class BeamCuller final : public ShotCuller {
     const auto& r = grid_.resolution();
     (*stats)["grid_resolution"] = nlohmann::json::array({r[0], r[1], r[2]});
     (*stats)["occluders_per_shot"] = options_.occluders;
+    (*stats)["beam_luminaire_shots"] = luminaire_shots_;
   }
 
  private:
@@ -162,10 +180,45 @@ class BeamCuller final : public ShotCuller {
     }
   }
 
+  // The umbrae of a luminaire's shot: every occluder with the whole source strictly on one side
+  // of its plane and more than 4 ray epsilons from it (so the crossing point of every ray lies
+  // outside the ray's shortened end, as for a patch shooter; the distance to a plane is
+  // smallest at a vertex of the convex source), ranked by the solid angle it subtends from the
+  // source's centre (beams/occluders.h), ties to the lower index; at most `budget` built.
+  void ChooseLuminaireUmbrae(const std::vector<Vec3>& source, int budget) {
+    Vec3 center(0.0);
+    for (const Vec3& y : source) center += y;
+    center /= double(source.size());
+    std::vector<std::pair<double, uint32_t>> ranked;
+    for (uint32_t c = 0; c < candidates_.size(); ++c) {
+      const OccluderCandidate& occluder = candidates_[c];
+      const Plane plane{occluder.normal, -Dot(occluder.normal, occluder.vertices[0])};
+      int above = 0, below = 0;
+      bool usable = true;
+      for (const Vec3& y : source) {
+        const double e = plane.Eval(y);
+        usable &= std::fabs(e) > 4 * options_.ray_epsilon;
+        (e > 0 ? above : below)++;
+      }
+      if (!usable || (above > 0 && below > 0)) continue;
+      const double score = SolidAngleEstimate(occluder.area, occluder.normal, center,
+                                              PolygonCentroidOfVertices(occluder.vertices));
+      if (std::isfinite(score) && score > 0) ranked.emplace_back(-score, c);
+    }
+    const size_t keep = std::min(ranked.size(), size_t(budget) * 2 + 4);
+    std::partial_sort(ranked.begin(), ranked.begin() + long(keep), ranked.end());
+    umbrae_.clear();
+    for (size_t k = 0; k < keep && int(umbrae_.size()) < budget; ++k) {
+      std::optional<ConvexPolytope> umbra =
+          BuildUmbra(source, candidates_[ranked[k].second].vertices, plane_epsilon_);
+      if (umbra) umbrae_.push_back(std::move(*umbra));
+    }
+  }
+
   // Walks the voxels of every umbra of the shot (in parallel in large scenes) and stamps the
-  // vertices they hold.
-  WalkCounts WalkUmbrae(const Patch& shooter) {
-    const uint32_t shooter_surface = shooter.surface;
+  // vertices they hold; `source`: the shooter's polygon (or a luminaire's source volume),
+  // `shooter_surface` its surface (UINT32_MAX: none).
+  WalkCounts WalkUmbrae(const std::vector<Vec3>& source, uint32_t shooter_surface) {
     const int used = int(umbrae_.size());
     // The union of the umbrae does not depend on the order of the walks, and
     // exactly one walk flips a vertex's stamp, so the counts are deterministic.
@@ -193,7 +246,7 @@ class BeamCuller final : public ShotCuller {
                   const MeshVertex& vertex = mesh_.vertices[v];
                   const Vec3& n = scene_.surfaces[vertex.surface].normal;
                   bool faces = false;
-                  for (const Vec3& y : shooter.polygon) faces |= Dot(n, y - vertex.ray_origin) > 0;
+                  for (const Vec3& y : source) faces |= Dot(n, y - vertex.ray_origin) > 0;
                   local_useful += faces && vertex.surface != shooter_surface;
                 }
               }
@@ -250,7 +303,7 @@ class BeamCuller final : public ShotCuller {
   uint64_t occluders_used_ = 0, voxels_visited_ = 0, marked_ = 0, useful_marked_ = 0;
   int active_occluders_ = 1 << 30;  ///< adaptive umbra count (clamped to --occluders)
   double payoff_saved_ = 0, payoff_cost_ = 0;
-  uint64_t active_sum_ = 0, shots_ = 0;
+  uint64_t active_sum_ = 0, shots_ = 0, luminaire_shots_ = 0;
   double time_s_ = 0;
 };
 

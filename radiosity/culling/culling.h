@@ -10,14 +10,23 @@
 // Every culler must be conservative: a verdict other than kUnknown must equal
 // what the rays would have found, so turning culling on or off never changes
 // the answer (same samples, same seed).
+//
+// A photometric luminaire's shot (ALGORITHMS.md §8.4, transport/luminaires.h) goes through the
+// same interface: BeginLuminaireShot() instead of BeginShot(), with the luminaire's source
+// volume in place of the shooter patch, then Classify() and RayVisibility() per vertex as for
+// a patch. Its shadow rays run from a vertex's ray origin to sample points of the luminous
+// opening, with no target surface (a luminaire is not geometry), and kHidden / kVisible must
+// again be what those rays would find for every sample.
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "beams/epsilon.h"
+#include "beams/math.h"
 
 namespace beamrad {
 
@@ -53,6 +62,10 @@ class ShotCuller {
   virtual ~ShotCuller() = default;
   /// Called once per shot, before any Classify(); single-threaded.
   virtual void BeginShot(uint32_t shooter_patch, uint64_t shot) = 0;
+  /// A luminaire's shot (above), instead of BeginShot(): `source` lists the vertices of a
+  /// convex set (a solid or a planar polygon, never degenerate) that holds every point the
+  /// shot's rays end at (transport/luminaires.h LuminaireSourceHull). Single-threaded.
+  virtual void BeginLuminaireShot(const std::vector<Vec3>& source, uint64_t shot) = 0;
   /// Thread-safe after BeginShot().
   virtual Verdict Classify(uint32_t vertex) const = 0;
   /// The back end for the shadow rays of a kUnknown vertex (Choi's candidate

@@ -86,6 +86,7 @@ void PyramidCuller::BeginShot(uint32_t shooter_patch, uint64_t shot) {
   const auto start = std::chrono::steady_clock::now();
   shot_ = shot;
   shooter_ = shooter_patch;
+  luminaire_shot_ = false;
   const Patch& shooter = mesh_.patches[shooter_patch];
   const Vec3 shooter_normal = scene_.surfaces[shooter.surface].normal;
   const Plane shooter_plane{shooter_normal, -Dot(shooter_normal, shooter.centroid)};
@@ -105,6 +106,19 @@ void PyramidCuller::BeginShot(uint32_t shooter_patch, uint64_t shot) {
   receivers_hidden_ += counts.hidden;
   shafts_ += counts.shafts;
   candidates_ += counts.candidates;
+  for (ListRays& lv : lists_) lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot);
+  time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void PyramidCuller::BeginLuminaireShot(const std::vector<Vec3>& source, uint64_t shot) {
+  if (first_) first_->BeginLuminaireShot(source, shot);
+  const auto start = std::chrono::steady_clock::now();
+  shot_ = shot;
+  luminaire_shot_ = true;
+  luminaire_source_ = source;
+  ++luminaire_shots_;
+  // Every patch to the rays (through the caches); the payoff model's rests are not counted.
+  std::fill(group_state_.begin(), group_state_.end(), GroupState::kEmbree);
   for (ListRays& lv : lists_) lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot);
   time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -260,8 +274,10 @@ Verdict PyramidCuller::Classify(uint32_t vertex) const {
     ++lv.vertex_visible_;
     return Verdict::kVisible;
   }
-  // One of the thread's last blockers may hide the whole shooter from this vertex.
-  if (lv.HidesShooter(mesh_.vertices[vertex].ray_origin, mesh_.patches[shooter_].polygon)) {
+  // One of the thread's last blockers may hide the whole shooter from this vertex (the source
+  // volume's vertices decide for a luminaire as a patch's corners do: ListRays::HidesShooter).
+  if (lv.HidesShooter(mesh_.vertices[vertex].ray_origin,
+                      luminaire_shot_ ? luminaire_source_ : mesh_.patches[shooter_].polygon)) {
     ++lv.cache_hidden_;
     return Verdict::kHidden;
   }
@@ -322,6 +338,7 @@ void PyramidCuller::AddStatistics(nlohmann::json* stats) const {
   (*stats)["candidates_mean"] = shafts_ ? double(candidates_) / double(shafts_) : 0.0;
   (*stats)["time_pyramids_s"] = time_s_;
   (*stats)["pyramid_shots_resting"] = shots_resting_;
+  (*stats)["pyramid_luminaire_shots"] = luminaire_shots_;
   (*stats)["pyramid_pieces"] = pieces_.size();
   (*stats)["pyramid_max_candidates"] = options_.pyramid_max_candidates;
   (*stats)["pyramid_min_rays"] = options_.pyramid_min_rays;

@@ -102,6 +102,10 @@ class PyramidCuller final : public ShotCuller {
                 const CullOptions& options, std::unique_ptr<ShotCuller> first);
 
   void BeginShot(uint32_t shooter_patch, uint64_t shot) override;
+  // A luminaire's shot: no shafts (they are built on a planar shooter's front, which a
+  // luminaire emitting all round does not have); the beams of --cull all, and for every vertex
+  // the last-occluder caches, as a whole-source occluder test before its rays and on each ray.
+  void BeginLuminaireShot(const std::vector<Vec3>& source, uint64_t shot) override;
   Verdict Classify(uint32_t vertex) const override;
   // Every ray of the shot goes through the thread's ListRays: the patch's candidate list
   // when it has one, and Choi's last-occluder cache before Embree for all of them.
@@ -238,6 +242,9 @@ class PyramidCuller final : public ShotCuller {
   const uint64_t serial_ = NextSerial();
   uint64_t shot_ = 0;
   uint32_t shooter_ = 0;
+  bool luminaire_shot_ = false;         ///< this shot is a luminaire's
+  std::vector<Vec3> luminaire_source_;  ///< its source volume (BeginLuminaireShot)
+  uint64_t luminaire_shots_ = 0;
   bool verify_ = getenv("BEAMRAD_PYRAMID_VERIFY") != nullptr;
   uint64_t receivers_lit_ = 0, receivers_hidden_ = 0, shafts_ = 0, candidates_ = 0;
   uint64_t surface_shafts_this_shot_ = 0, shots_measured_ = 0, shots_resting_ = 0;

@@ -224,6 +224,18 @@ void LuminaireSamples(const PlacedLuminaire& lum, double r, double kappa,
   if (samples->empty()) samples->push_back(lum.position);
 }
 
+void LuminaireSourceHull(const PlacedLuminaire& lum, double pad, std::vector<Vec3>* hull) {
+  const LuminousOpening& o = lum.photometry->opening;
+  const double hx = std::max(0.5 * o.length, pad), hy = std::max(0.5 * o.width, pad),
+               hz = std::max(0.5 * o.height, pad);
+  hull->clear();
+  // The bottom face counter-clockwise, then the top face the same way round (a list whose
+  // Newell normal is not zero, as beams/umbra.h asks of an emitter).
+  for (const double z : {-hz, hz})
+    for (const auto& [x, y] : {std::pair{-hx, -hy}, {hx, -hy}, {hx, hy}, {-hx, hy}})
+      hull->push_back(lum.position + lum.ToWorld(Vec3(x, y, z)));
+}
+
 double LuminaireIlluminance(const PlacedLuminaire& lum, const Vec3& point, const Vec3& ray_origin,
                             const Vec3& normal, double kappa, const Visibility* visibility,
                             uint64_t* rays) {

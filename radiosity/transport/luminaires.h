@@ -86,6 +86,13 @@ class LuminaireSet {
 void LuminaireSamples(const PlacedLuminaire& luminaire, double r, double kappa,
                       std::vector<Vec3>* samples);
 
+/// The source volume of a luminaire's shot for the cullers (culling.h BeginLuminaireShot): the
+/// 8 corners of its opening's box (length × width × height in the luminaire frame, a disc by its
+/// bounding box), each half-side at least `pad` metres, so a flat opening or a point luminaire
+/// is a thin box around it rather than a degenerate shape. Every sample LuminaireSamples gives,
+/// for any receiver, lies strictly inside.
+void LuminaireSourceHull(const PlacedLuminaire& luminaire, double pad, std::vector<Vec3>* hull);
+
 /// Direct illuminance in lux at `point` (unit `normal`, front side only) from
 /// one luminaire; shadow rays from `ray_origin` to every sample (`rays`
 /// counts them). `visibility` may be null: unoccluded.

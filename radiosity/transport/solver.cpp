@@ -316,29 +316,54 @@ void ProgressiveSolver::ReceiveShot(uint32_t shooter, const Rgb& shot_radiosity,
 void ProgressiveSolver::ShootLuminaire(size_t k) {
   // ALGORITHMS.md §8.4: ΔE_v = Σ_k (I(ω_k)/n) cosθ_v,k / r_k² · V(v, y_k), white light of
   // I / kLumensPerWatt W/sr per channel; form_factor_ holds ΔE_v (W/m² per channel).
+  // The culler sees the shot through the source volume of the opening (culling.h): kHidden is
+  // E = 0 (every sample's ray blocked), kVisible the unoccluded sum, the same arithmetic.
   const PlacedLuminaire& luminaire = (*luminaires_)[k];
+  if (culler_) {
+    const auto cull_start = std::chrono::steady_clock::now();
+    std::vector<Vec3> source;
+    LuminaireSourceHull(luminaire, probe_offset_, &source);
+    culler_->BeginLuminaireShot(source, stats_.shots);
+    stats_.time_culling_s += SecondsSince(cull_start);
+  }
   const auto start = std::chrono::steady_clock::now();
-  std::atomic<uint64_t> rays{0}, rejected{0};
+  std::atomic<uint64_t> rays{0}, rejected{0}, hidden{0}, visible{0};
   const size_t vertex_count = mesh_.vertices.size();
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, vertex_count, 256),
-                    [&](const tbb::blocked_range<size_t>& range) {
-                      uint64_t local_rays = 0, local_rejected = 0;
-                      for (size_t v = range.begin(); v != range.end(); ++v) {
-                        const Vec3& x = mesh_.vertices[v].ray_origin;
-                        const uint64_t before = local_rays;
-                        const double lux = LuminaireIlluminance(luminaire, x, x, vertex_normal_[v],
-                                                                options_.sampling.kappa,
-                                                                &visibility_, &local_rays);
-                        if (local_rays == before) ++local_rejected;
-                        form_factor_[v] = lux / kLumensPerWatt;
-                      }
-                      rays += local_rays;
-                      rejected += local_rejected;
-                    });
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, vertex_count, 256),
+      [&](const tbb::blocked_range<size_t>& range) {
+        uint64_t local_rays = 0, local_rejected = 0, local_hidden = 0, local_visible = 0;
+        for (size_t v = range.begin(); v != range.end(); ++v) {
+          const Vec3& x = mesh_.vertices[v].ray_origin;
+          const Verdict verdict = culler_ ? culler_->Classify(uint32_t(v)) : Verdict::kUnknown;
+          double lux = 0;
+          if (verdict == Verdict::kHidden) {
+            ++local_hidden;
+          } else if (verdict == Verdict::kVisible) {
+            ++local_visible;
+            uint64_t no_rays = 0;
+            lux = LuminaireIlluminance(luminaire, x, x, vertex_normal_[v], options_.sampling.kappa,
+                                       nullptr, &no_rays);
+          } else {
+            const Visibility* rays_with = culler_ ? culler_->RayVisibility(uint32_t(v)) : nullptr;
+            const uint64_t before = local_rays;
+            lux = LuminaireIlluminance(luminaire, x, x, vertex_normal_[v], options_.sampling.kappa,
+                                       rays_with ? rays_with : &visibility_, &local_rays);
+            if (local_rays == before) ++local_rejected;
+          }
+          form_factor_[v] = lux / kLumensPerWatt;
+        }
+        rays += local_rays;
+        rejected += local_rejected;
+        hidden += local_hidden;
+        visible += local_visible;
+      });
   stats_.time_visibility_s += SecondsSince(start);
   stats_.rays_cast += rays;
   stats_.vertex_shots += vertex_count;
   stats_.vertex_shots_rejected += rejected;
+  stats_.vertex_shots_hidden += hidden;
+  stats_.vertex_shots_visible += visible;
   for (size_t v = 0; v < vertex_count; ++v)
     if (form_factor_[v] != 0) direct_[v] += Rgb(form_factor_[v]);
 

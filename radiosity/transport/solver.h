@@ -133,7 +133,8 @@ class ProgressiveSolver {
   /// Photometric luminaires (luminaires.h, ALGORITHMS.md §8.4); optional, not
   /// owned, set before the first shot. They have no area: shot k < count
   /// shoots luminaire k, once, before any patch (so a checkpoint's shot count
-  /// says which are done), with plain shadow rays (no culler). The vertex
+  /// says which are done), through the culler as a patch shot is (culling.h
+  /// BeginLuminaireShot, with the opening's LuminaireSourceHull). The vertex
   /// irradiance is LuminaireIlluminance / kLumensPerWatt per channel; their
   /// power ∮ I dΩ / kLumensPerWatt counts as emitted, and until shot as unshot.
   void SetLuminaires(const std::vector<PlacedLuminaire>* luminaires);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "culling/culling.h"
 #include "formfactor/form_factor.h"
@@ -12,6 +13,7 @@
 #include "io/scene_io.h"
 #include "mesh/mesh.h"
 #include "tests/common/test_scenes.h"
+#include "transport/luminaires.h"
 #include "transport/solver.h"
 #include "visibility/visibility.h"
 
@@ -217,6 +219,133 @@ TEST(BeamCulling, GeneratedOfficeFloorSameAnswer) {
   GenerateScene("office-floor", go, dir + "/floor.obj");
   const Scene scene = LoadScene(dir + "/floor.obj");
   ExpectSameRadiosity(scene, 0.4, 0.05, 0, true);
+}
+
+// Photometric luminaires go through the same cullers (culling.h BeginLuminaireShot): on the
+// generated floor, one luminaire a room of every opening kind (a box: examp1; a disc: the
+// wall-washer; a flat rectangle, aimed: the type A signal lamp; a point: a file written here),
+// the luminaires' shots and a few patch shots after them give --cull none's radiosity in every
+// mode, bit for bit, and the culled modes hide vertices and cast fewer rays in the luminaire
+// shots alone.
+TEST(LuminaireCulling, EveryModeSameAnswerOnTheGeneratedFloor) {
+  const std::string dir = ::testing::TempDir() + "/beamrad_floor_luminaires";
+  std::filesystem::create_directories(dir);
+  GeneratorOptions go;
+  go.rooms_x = 3;
+  go.rooms_y = 2;
+  GenerateScene("office-floor", go, dir + "/floor.obj");
+  const Scene scene = LoadScene(dir + "/floor.obj");
+  std::ofstream(dir + "/point.ies") << "IESNA:LM-63-2002\n[LUMINAIRE] point\nTILT=NONE\n"
+                                       "1 -1 1 3 1 1 2 0 0 0\n1 1 0\n0 90 180\n0\n800 400 100\n";
+  const std::string lum = std::string(BEAMRAD_SOURCE_DIR) + "/scenes/luminaires/";
+  const std::vector<std::string> files = {lum + "examp1.ies", lum + "wallwasher.ies",
+                                          lum + "signal_typea.ies", dir + "/point.ies"};
+  const OfficeFloorPlan plan = PlanOfficeFloor(go);
+  std::vector<LuminairePlacement> placements;
+  for (size_t r = 0; r < plan.rooms.size(); ++r) {
+    const AABB& room = plan.rooms[r].interior;
+    LuminairePlacement l;
+    l.file = files[r % files.size()];
+    l.position =
+        Vec3(0.5 * (room.lo.x + room.hi.x), 0.5 * (room.lo.y + room.hi.y), room.hi.z - 0.35);
+    l.axes = AimByAngles(20.0 * double(r), r % files.size() == 2 ? 30 : 0, 0);
+    l.source = "room " + std::to_string(r);
+    placements.push_back(l);
+  }
+  LuminaireSet set;
+  set.Add(placements);
+  MeshOptions mo;
+  mo.mesh_size = 0.4;
+  mo.patch_size = 1.6;
+  const double eps = RayEpsilon(scene);
+  const Mesh mesh = BuildMesh(scene, mo, eps);
+  auto visibility = MakeEmbreeVisibility(scene, eps);
+  const auto solve = [&](CullMode mode, uint64_t shots, SolverStatistics* stats) {
+    CullOptions co;
+    co.ray_epsilon = eps;
+    co.edge_inset = EdgeInset(eps);
+    auto culler = MakeShotCuller(mode, scene, mesh, co, visibility.get());
+    SolverOptions so;
+    so.sampling.edge_inset = EdgeInset(eps);
+    so.converge = 1e-9;
+    so.max_shots = shots;
+    ProgressiveSolver solver(scene, mesh, *visibility, so);
+    solver.SetCuller(culler.get());
+    solver.SetLuminaires(&set.Luminaires());
+    solver.Run([](const ProgressiveSolver&) {});
+    *stats = solver.Statistics();
+    std::vector<Rgb> radiosity;
+    for (uint32_t v = 0; v < mesh.vertices.size(); ++v)
+      radiosity.push_back(solver.VertexRadiosity(v) + solver.DirectIrradiance()[v]);
+    return radiosity;
+  };
+  const uint64_t luminaire_shots = placements.size();
+  SolverStatistics none_direct, none_all;
+  const std::vector<Rgb> direct_none = solve(CullMode::kNone, luminaire_shots, &none_direct);
+  const std::vector<Rgb> all_none = solve(CullMode::kNone, luminaire_shots + 12, &none_all);
+  size_t lit = 0;
+  for (const Rgb& e : direct_none) lit += e.g > 0;
+  EXPECT_GT(lit, mesh.vertices.size() / 4);
+  for (CullMode mode : {CullMode::kBeams, CullMode::kPyramids, CullMode::kAll}) {
+    SCOPED_TRACE(CullModeName(mode));
+    SolverStatistics direct_stats, all_stats;
+    const std::vector<Rgb> direct = solve(mode, luminaire_shots, &direct_stats);
+    const std::vector<Rgb> all = solve(mode, luminaire_shots + 12, &all_stats);
+    for (size_t v = 0; v < mesh.vertices.size(); ++v)
+      for (int c = 0; c < 3; ++c) {
+        ASSERT_EQ(direct[v][c], direct_none[v][c]) << "vertex " << v;
+        ASSERT_NEAR(all[v][c], all_none[v][c], 1e-6 * std::max(std::fabs(all_none[v][c]), 1e-12))
+            << "vertex " << v;
+      }
+    // The luminaires' shots alone: vertices decided without rays, fewer rays.
+    EXPECT_GT(direct_stats.vertex_shots_hidden, 0u);
+    EXPECT_LT(direct_stats.rays_cast, none_direct.rays_cast);
+    std::printf("  %s: luminaire shots cast %llu rays (none: %llu), %llu vertex-shots hidden\n",
+                CullModeName(mode), static_cast<unsigned long long>(direct_stats.rays_cast),
+                static_cast<unsigned long long>(none_direct.rays_cast),
+                static_cast<unsigned long long>(direct_stats.vertex_shots_hidden));
+  }
+}
+
+// The contract for luminaire shots, vertex by vertex: every vertex the beams hide gets no light
+// from the luminaire by the exact rays either, for each opening kind.
+TEST(LuminaireCulling, HiddenVerticesGetNoLightFromTheRays) {
+  const Scene scene = testing::TwoRoomsSharingAWall();
+  MeshOptions mo;
+  const double eps = RayEpsilon(scene);
+  const Mesh mesh = BuildMesh(scene, mo, eps);
+  auto visibility = MakeEmbreeVisibility(scene, eps);
+  CullOptions co;
+  co.ray_epsilon = eps;
+  auto culler = MakeShotCuller(CullMode::kBeams, scene, mesh, co);
+  const AABB box = scene.Bounds();
+  const std::string lum = std::string(BEAMRAD_SOURCE_DIR) + "/scenes/luminaires/";
+  size_t checked = 0;
+  uint64_t shot = 0;
+  for (const char* file : {"examp1.ies", "wallwasher.ies", "signal_typea.ies"})
+    for (double fx : {0.25, 0.75}) {
+      LuminaireSet set;
+      LuminairePlacement l;
+      l.file = lum + file;
+      l.position =
+          Vec3(box.lo.x + fx * (box.hi.x - box.lo.x), 0.5 * (box.lo.y + box.hi.y), box.hi.z - 0.4);
+      l.source = "test";
+      set.Add({l});
+      std::vector<Vec3> source;
+      LuminaireSourceHull(set.Luminaires()[0], eps, &source);
+      culler->BeginLuminaireShot(source, shot++);
+      for (uint32_t v = 0; v < mesh.vertices.size(); ++v) {
+        if (culler->Classify(v) != Verdict::kHidden) continue;
+        ++checked;
+        uint64_t rays = 0;
+        const Vec3& x = mesh.vertices[v].ray_origin;
+        const Vec3 n = scene.surfaces[mesh.vertices[v].surface].normal;
+        ASSERT_EQ(LuminaireIlluminance(set.Luminaires()[0], x, x, n, 0.25, visibility.get(), &rays),
+                  0.0)
+            << file << " vertex " << v;
+      }
+    }
+  EXPECT_GT(checked, 100u);
 }
 
 TEST(BeamCulling, HiddenVerticesWouldHaveBeenFullyBlocked) {

@@ -7,18 +7,22 @@ that shadow rays have something to hit. Two versions of its lighting, the same 2
 
   diffuse     20 emitter quads 0.6 m x 0.6 m facing down, Ke chosen so that each emits
               the luminaire's flux (1000 cd cos-law downlight: pi * 1000 lm);
-  luminaires  the same room without the quads, 20 placed luminaires of a type C IES file
-              (axially symmetric, I = 1000 cos(gamma) cd, a 0.6 m x 0.6 m opening), written
-              here into the output folder.
+  luminaires  the same room without the quads, lit by one placement statement
+              `grid cosine.ies 5x4 over 0 0 16 12 at 2.99`: 20 luminaires of a type C IES
+              file (axially symmetric, I = 1000 cos(gamma) cd, a 0.6 m x 0.6 m opening),
+              written here into the output folder.
 
-Both are solved by the same binary with the same options (Release, --threads 1, the given
---cull mode, --mesh-size 0.25, --patch-size 1), twice: the 20 emitter shots alone
-(--max-shots 20: the direct light, where the two differ) and to --converge 0.02 (the whole
-solve, whose later shots of reflected light are the same work in both). The script reports
-the median time_solve_s of REPEAT runs of each and their ratio. Run from the repository root
-after scripts/build.sh:
+Both go through `beamrad bench` (the same binary, the same options: --threads 1, the modes
+of --modes, --mesh-size 0.25, --patch-size 1, --repeat REPEAT, the luminaires by
+--luminaire), one after the other, ROUNDS times, twice: the 20 emitter shots alone
+(--max-shots 20: the direct light, where the two differ) and to --converge CONVERGE (the
+whole solve, whose later shots of reflected light are the same work in both). The script
+reports, per stop and mode, the median over the rounds of bench's median solve time, rays
+and shots, and the ratio luminaires / diffuse. Run from the repository root after a Release
+build:
 
-    python3 bench/luminaire_bench.py [--repeat 3] [--cull all] [--binary build/apps/beamrad]
+    python3 bench/luminaire_bench.py [--repeat 3] [--rounds 1] [--modes none,all]
+        [--converge 0.02] [--binary build/apps/beamrad]
 """
 import argparse
 import json
@@ -86,23 +90,27 @@ def write_luminaires(folder):
         f.write("1 -1 1.0 %d 1 1 2 %.3f %.3f 0\n1.0 1.0 30\n" % (len(v), SIDE, SIDE))
         f.write(" ".join("%g" % a for a in v) + "\n0\n")
         f.write(" ".join("%.6f" % (I0 * math.cos(math.radians(a))) for a in v) + "\n")
-    with open(os.path.join(folder, "plan.txt"), "w") as f:
-        for (x, y, z) in positions():
-            f.write("luminaire cosine.ies at %.6f %.6f %.6f\n" % (x, y, z))
+    # The grid's cell centres are positions() (5 x 4 over the room, 1 cm under the ceiling).
+    return "grid %s 5x4 over 0 0 %g %g at %g" % (os.path.join(folder, "cosine.ies"), ROOM[0],
+                                                 ROOM[1], ROOM[2] - 0.01)
 
 
-def solve(binary, scene, extra, stats, cull, stop):
-    cmd = [binary, "solve", scene, "--stats", stats, "--threads", "1", "--cull", cull,
-           "--mesh-size", "0.25", "--patch-size", "1", "--quiet"] + stop + extra
+def bench(binary, scene, extra, out_json, a, stop):
+    cmd = [binary, "bench", scene, "--json", out_json, "--threads", "1", "--modes", a.modes,
+           "--repeat", str(a.repeat), "--mesh-size", "0.25", "--patch-size", "1", "--quiet",
+           "--no-raw-embree"] + stop + extra
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    with open(stats) as f:
-        return json.load(f)
+    with open(out_json) as f:
+        report = json.load(f)
+    return {r["mode"]: r for r in report["scenes"][0]["runs"]}
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=3)
-    ap.add_argument("--cull", default="all")
+    ap.add_argument("--rounds", type=int, default=1)
+    ap.add_argument("--modes", default="none,all")
+    ap.add_argument("--converge", default="0.02")
     ap.add_argument("--binary", default="build/apps/beamrad")
     ap.add_argument("--out", default="out/luminaire-bench")
     a = ap.parse_args()
@@ -110,28 +118,28 @@ def main():
     diffuse, dark = os.path.join(a.out, "diffuse.obj"), os.path.join(a.out, "dark.obj")
     write_scene(diffuse, True)
     write_scene(dark, False)
-    write_luminaires(a.out)
-    plan = ["--luminaires", os.path.join(a.out, "plan.txt")]
+    grid = write_luminaires(a.out)
     for label, stop in (("20 emitter shots (--max-shots 20)", ["--max-shots", "20"]),
-                        ("whole solve (--converge 0.02)", ["--converge", "0.02"])):
-        rows = {"diffuse": [], "luminaires": []}
-        last = {}
-        for _ in range(a.repeat):
-            for name, scene, extra in (("diffuse", diffuse, []), ("luminaires", dark, plan)):
-                s = solve(a.binary, scene, extra, os.path.join(a.out, name + ".json"), a.cull, stop)
-                rows[name].append(s["time_solve_s"])
-                last[name] = s
-        med = {k: statistics.median(v) for k, v in rows.items()}
+                        ("whole solve (--converge %s)" % a.converge, ["--converge", a.converge])):
+        runs = {"diffuse": [], "luminaires": []}
+        for _ in range(a.rounds):
+            for name, scene, extra in (("diffuse", diffuse, []),
+                                       ("luminaires", dark, ["--luminaire", grid])):
+                runs[name].append(bench(a.binary, scene, extra,
+                                        os.path.join(a.out, name + ".json"), a, stop))
         print(label)
-        for k in ("diffuse", "luminaires"):
-            s = last[k]
-            print("  %-10s solve %.3f s (median of %d: %s)  shots %d  rays %d  vertices %d  "
-                  "emitted %.2f W/ch  absorbed %.2f W/ch"
-                  % (k, med[k], a.repeat, ", ".join("%.3f" % t for t in rows[k]), s["shots"],
-                     s["rays_cast"], s["vertices"], s["emitted_power_w"][1],
-                     s["absorbed_power_w"][1]))
-        print("  ratio luminaires / diffuse = %.3f (issue 17 asks <= 1.2)"
-              % (med["luminaires"] / med["diffuse"]))
+        for mode in a.modes.split(","):
+            med = {}
+            for name in ("diffuse", "luminaires"):
+                rs = [r[mode] for r in runs[name]]
+                med[name] = statistics.median(r["median_s"] for r in rs)
+                print("  %-5s %-10s solve %.3f s (bench medians %s)  shots %d  rays %d  "
+                      "max rel diff vs none %.1e"
+                      % (mode, name, med[name], ", ".join("%.3f" % r["median_s"] for r in rs),
+                         rs[-1]["shots"], rs[-1]["rays_cast"],
+                         rs[-1].get("max_rel_diff_vs_none", 0.0)))
+            print("  %-5s ratio luminaires / diffuse = %.3f (issue 17 asks <= 1.2)"
+                  % (mode, med["luminaires"] / med["diffuse"]))
 
 
 if __name__ == "__main__":

@@ -1,9 +1,9 @@
 // tests/photometry/photometry_test.cpp — photometric luminaires (issue 17, points 1 and 4).
 //
-// The three bundled files of scenes/luminaires/ (scenes/README.md): examp1.ies (LM-63-1995,
+// The bundled files of scenes/luminaires/ (scenes/README.md): examp1.ies (LM-63-1995,
 // quadrant symmetric, feet, rectangular opening), wallwasher.ies (LM-63-2002, bilateral
-// 0–180, TILT=INCLUDE, round opening) and asymmetric.ldt (EULUMDAT, Isym 0, rectangular
-// area). What holds:
+// 0–180, TILT=INCLUDE, round opening), asymmetric.ldt (EULUMDAT, Isym 0, rectangular
+// area), flood_typeb.ies (type B) and signal_typea.ies (type A). What holds:
 //   - the readers give the file's own numbers at the table's nodes, their symmetric images,
 //     and the mean of the four corners at a cell's centre (bilinear);
 //   - the flux the solver delivers into a closed black box, integrated here over the mesh
@@ -15,6 +15,8 @@
 //     own aiming rotation, for straight-down and aimed luminaires;
 //   - near the opening the illuminance stays finite and matches a brute-force integral over
 //     the opening;
+//   - type A is the type B web turned by Rz(+90°), and one analytic law written as a type A
+//     and as a type C file gives the same intensity and floor illuminance to 1e-6;
 //   - bad files fail with file:line; placement files, grids and MGF `ies` place what they say.
 #include "photometry/photometry.h"
 

@@ -32,11 +32,13 @@ than --tolerance. It also casts the solver's own recorded shadow rays with bare
 rtcOccluded1 calls and prints the solver's rays/s as a fraction of that. When
 stdout is not a terminal each row is printed as soon as its mode has finished.
 The JSON records max_shots and, per run, whether it converged: a row stopped by
---max-shots is marked "not converged".
+--max-shots is marked "not converged"; per scene, the mode --cull auto picks and
+why (cull_auto, cull_reason).
 
 Examples:
   beamrad gen office-floor -o out/floor.obj
   beamrad bench out/floor.obj --modes none,beams --repeat 3 --json out/bench.json
+  beamrad bench scenes/office.obj --modes none,beams,pyramids,all,auto   # is auto the fastest?
   beamrad bench out/floor.obj --grid 10,30,60,90      # voxel resolution sweep)";
 
 class BenchCommand final : public Command {
@@ -44,7 +46,10 @@ class BenchCommand final : public Command {
   void Add(CLI::App& parent) override {
     CLI::App* bench = app_ = parent.add_subcommand("bench", kBenchHelp);
     bench->add_option("scenes", bench_options.scenes, "Scene files; default: the bundled office");
-    bench->add_option("--modes", bench_modes, "Comma-separated culling modes")
+    bench
+        ->add_option("--modes", bench_modes,
+                     "Comma-separated culling modes: none, beams, pyramids, all, auto (the mode "
+                     "solve's default --cull auto picks for each scene; its row says auto=MODE)")
         ->capture_default_str();
     bench->add_option("--repeat", bench_options.repeat, "Solves per mode (median reported)")
         ->capture_default_str();
@@ -124,7 +129,7 @@ class BenchCommand final : public Command {
 
  private:
   beamrad::BenchOptions bench_options;
-  std::string bench_modes = "none,beams", bench_grids = "0", bench_json;
+  std::string bench_modes = "none,auto", bench_grids = "0", bench_json;
   bool bench_no_raw = false, bench_quiet = false;
   std::string bench_max_memory;
   std::vector<std::string> bench_emit;

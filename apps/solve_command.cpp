@@ -57,6 +57,14 @@ at once when it is already met. SIGUSR1 (kill -USR1 PID) stops after the
 current shot and writes every output as it is (not converged; the checkpoint
 too, so it can still be resumed).
 
+Culling: --cull auto (the default) picks the fastest culling stage for the
+scene from its statistics before the solve (docs/BENCHMARKS.md); every mode
+gives the same answer, so it only changes the time; --cull none is the
+reference. The statistics say what was chosen and why (cull, cull_reason).
+
+Rendering: --render at the default 800x600 --aa-depth 3 is final quality;
+--preview (400x300, --aa-depth 1) checks a model in about 1/40 of the time.
+
 Memory: before meshing and again before the solver allocates, the memory the
 solve needs (mesh, solver state, culling grid, Embree, outputs) is estimated;
 more than --max-memory (default: 80 % of the physical memory or of the
@@ -71,6 +79,8 @@ Examples:
   beamrad solve scenes/office.obj --workplane 0.8 --workplane-out grid.csv --falsecolor plan.png
   beamrad solve model.obj --scale 0.001 --up y     # millimetres, Y up
   beamrad solve scenes/mgf/office.mgf --up y        # MGF, Y up
+  beamrad solve scenes/office.obj --render out/office.png --preview   # a quick look
+  beamrad solve scenes/office.obj --cull none       # the reference: no culling, same answer
   beamrad solve scan.ply --emit '#FFFFFF=10,10,10'  # white faces emit Ke 10 W/sr/m^2
   beamrad solve big.obj --checkpoint out/big.ckpt   # Ctrl-C, then:
   beamrad solve big.obj --checkpoint out/big.ckpt --resume out/big.ckpt)";
@@ -109,6 +119,11 @@ class SolveCommand final : public Command {
 
   int Run() override {
     job.cull = beamrad::ParseCullMode(cull);
+    if (preview) {  // a quick look; what the user set explicitly stays
+      if (size_option->count() == 0) render_size = "400x300";
+      if (aa_option->count() == 0) job.render.aa_depth = 1;
+      if (penumbra_option->count() == 0) job.render.penumbra_refine = 0;
+    }
     beamrad::ParseImageSize(render_size, &job.render.width, &job.render.height);
     job.render.mode = beamrad::ParseRenderMode(render_mode);
     if (!render_crop.empty()) beamrad::ParseRenderCrop(render_crop, &job.render);
@@ -149,8 +164,9 @@ class SolveCommand final : public Command {
     AddMaxShotsOption(solve, &job.solver.max_shots, "Stop after this many shots (0: no limit)");
     solve
         ->add_option("--cull", cull,
-                     "Visibility culling before rays: none | beams | pyramids | all (all give the "
-                     "same answer)")
+                     "Visibility culling before rays: auto (the fastest for the scene, chosen from "
+                     "its statistics: use it) | none (no culling: reference runs) | beams | "
+                     "pyramids | all; every mode gives the same answer")
         ->capture_default_str();
     solve
         ->add_option("--grid", job.cull_options.grid,
@@ -176,12 +192,19 @@ class SolveCommand final : public Command {
     solve->add_option("--fov", job.fov_deg,
                       "Vertical field of view in degrees (default: the scene's '# fov:', else 50; "
                       "60 with the automatic camera)");
-    solve->add_option("--size", render_size, "Rendered image size WxH")->capture_default_str();
-    solve
-        ->add_option("--aa-depth", job.render.aa_depth,
-                     "Antialiasing levels below the pixel: leaves of 1/2^D pixel per side (3: 8x8 "
-                     "= 1/64 pixel)")
-        ->capture_default_str();
+    solve->add_flag("--preview", preview,
+                    "A fast check render: 400x300, --aa-depth 1, --penumbra-refine 0 (about "
+                    "1/40 of the default's time; --size/--aa-depth given still win); the default "
+                    "800x600 --aa-depth 3 is final quality");
+    size_option =
+        solve->add_option("--size", render_size, "Rendered image size WxH")->capture_default_str();
+    aa_option =
+        solve
+            ->add_option(
+                "--aa-depth", job.render.aa_depth,
+                "Antialiasing levels below the pixel: leaves of 1/2^D pixel per side (3: 8x8 "
+                "= 1/64 pixel)")
+            ->capture_default_str();
     solve
         ->add_option("--render-mode", render_mode,
                      "beams (pyramidal beam tracing) | supersample ((2^D)^2 jittered rays per "
@@ -189,12 +212,14 @@ class SolveCommand final : public Command {
         ->capture_default_str();
     solve->add_option("--background", background,
                       "R,G,B radiance where no surface is seen (default 0,0,0)");
-    solve
-        ->add_option("--penumbra-refine", job.render.penumbra_refine,
-                     "Beams: extra source-subdivision levels (4x the shadow samples each) where a "
-                     "shadow pyramid is partial; 0: the supersample reference's sampling")
-        ->check(CLI::Range(0, 3))
-        ->capture_default_str();
+    penumbra_option =
+        solve
+            ->add_option(
+                "--penumbra-refine", job.render.penumbra_refine,
+                "Beams: extra source-subdivision levels (4x the shadow samples each) where a "
+                "shadow pyramid is partial; 0: the supersample reference's sampling")
+            ->check(CLI::Range(0, 3))
+            ->capture_default_str();
     solve->add_option("--render-crop", render_crop,
                       "x,y,w,h: render only these pixels (the rest stays black)");
     solve->add_flag("--wireframe", job.render.wireframe,
@@ -249,10 +274,14 @@ class SolveCommand final : public Command {
       std::snprintf(buffer, sizeof buffer, "; %.1f%% of the power escaped", 100 * escaped);
       light += buffer;
     }
-    std::fprintf(stderr, "beamrad: %s: %d elements, %d vertices, %d shots, unshot %.3g%%; %s\n",
+    std::string cull_text = "--cull " + stats["cull"].get<std::string>();
+    if (stats["cull_requested"] == "auto")
+      cull_text = "--cull auto: " + stats["cull"].get<std::string>() + " (" +
+                  stats["cull_reason"].get<std::string>() + ")";
+    std::fprintf(stderr, "beamrad: %s: %d elements, %d vertices, %d shots, unshot %.3g%%; %s; %s\n",
                  stats["scene"].get<std::string>().c_str(), stats["elements"].get<int>(),
                  stats["vertices"].get<int>(), stats["shots"].get<int>(),
-                 100 * stats["unshot_fraction"].get<double>(), light.c_str());
+                 100 * stats["unshot_fraction"].get<double>(), light.c_str(), cull_text.c_str());
     if (!stats["converged"].get<bool>()) {
       const uint64_t max_shots = stats["max_shots"].get<uint64_t>();
       std::fprintf(stderr,
@@ -287,10 +316,13 @@ class SolveCommand final : public Command {
     if (!job.falsecolor_path.empty())
       std::fprintf(stderr, "beamrad: wrote %s\n", job.falsecolor_path.c_str());
     if (!job.renders.empty())
-      std::fprintf(stderr, "beamrad: rendered %s in %.2f s (%s, %.1f%% of the pixels uniform)\n",
+      std::fprintf(stderr,
+                   "beamrad: rendered %s in %.2f s (%s, %.1f%% of the pixels uniform; %s)\n",
                    job.renders.front().c_str(), stats["time_render_s"].get<double>(),
                    stats["render_mode"].get<std::string>().c_str(),
-                   100 * stats["pixels_uniform_fraction"].get<double>());
+                   100 * stats["pixels_uniform_fraction"].get<double>(),
+                   preview ? "--preview: a quick check, not final quality"
+                           : "final quality; --preview checks a model in about 1/40 of the time");
     for (size_t i = 1; i < job.renders.size(); ++i)
       std::fprintf(stderr, "beamrad: wrote %s\n", job.renders[i].c_str());
   }
@@ -301,7 +333,9 @@ class SolveCommand final : public Command {
   }
 
   beamrad::SolveJobOptions job;
-  std::string cull = "none";
+  std::string cull = "auto";
+  bool preview = false;
+  CLI::Option *size_option = nullptr, *aa_option = nullptr, *penumbra_option = nullptr;
   std::vector<std::string> emit_rules;
   bool explicit_stats = false;
   std::string workplane_spec;

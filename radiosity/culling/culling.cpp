@@ -1,7 +1,10 @@
 #include "culling/culling.h"
 
+#include <string>
+
 #include "culling/beam_culler.h"
 #include "culling/pyramid_culler.h"
+#include "scene/scene.h"
 #include "util/error.h"
 
 namespace beamrad {
@@ -11,7 +14,9 @@ CullMode ParseCullMode(const std::string& name) {
   if (name == "beams") return CullMode::kBeams;
   if (name == "pyramids") return CullMode::kPyramids;
   if (name == "all") return CullMode::kAll;
-  throw UsageError("--cull: unknown mode '" + name + "' (expected none, beams, pyramids or all)");
+  if (name == "auto") return CullMode::kAuto;
+  throw UsageError("--cull: unknown mode '" + name +
+                   "' (expected auto, none, beams, pyramids or all)");
 }
 
 const char* CullModeName(CullMode mode) {
@@ -24,8 +29,24 @@ const char* CullModeName(CullMode mode) {
       return "pyramids";
     case CullMode::kAll:
       return "all";
+    case CullMode::kAuto:
+      return "auto";
   }
   return "none";
+}
+
+CullChoice ChooseCullMode(CullMode requested, const Scene& scene) {
+  if (requested != CullMode::kAuto) return {requested, "requested"};
+  // The rule and its measurements: docs/BENCHMARKS.md, "--cull auto". The pyramids were the
+  // fastest mode, or within the timing noise of the fastest, on every bundled and generated
+  // scene measured, from 10 surfaces to thousands: their payoff model rests them on shots
+  // where they do not pay, so they cost little where they cannot help. The beams were never
+  // the fastest alone. A scene of a single surface has nothing to occlude anything.
+  const size_t surfaces = scene.surfaces.size();
+  if (surfaces < 2) return {CullMode::kNone, "1 surface: nothing can occlude"};
+  return {CullMode::kPyramids,
+          std::to_string(surfaces) +
+              " surfaces; the pyramids were the fastest or tied on every scene measured"};
 }
 
 std::unique_ptr<ShotCuller> MakeShotCuller(CullMode mode, const Scene& scene, const Mesh& mesh,
@@ -33,6 +54,8 @@ std::unique_ptr<ShotCuller> MakeShotCuller(CullMode mode, const Scene& scene, co
   if (options.grid < 0 || options.grid > 512) throw UsageError("--grid must be in [0, 512]");
   if (options.occluders < 0) throw UsageError("--occluders must be ≥ 0");
   switch (mode) {
+    case CullMode::kAuto:
+      throw std::invalid_argument("MakeShotCuller: resolve --cull auto with ChooseCullMode first");
     case CullMode::kNone:
       return nullptr;
     case CullMode::kBeams:

@@ -21,11 +21,28 @@
 
 namespace beamrad {
 
-enum class CullMode { kNone, kBeams, kPyramids, kAll };
+/// kAuto is a request only: ChooseCullMode turns it into one of the others before a culler is
+/// made (MakeShotCuller refuses it).
+enum class CullMode { kNone, kBeams, kPyramids, kAll, kAuto };
 
-/// "none", "beams", "pyramids", "all" → CullMode; throws UsageError otherwise.
+/// "none", "beams", "pyramids", "all", "auto" → CullMode; throws UsageError otherwise.
 CullMode ParseCullMode(const std::string& name);
 const char* CullModeName(CullMode mode);
+
+struct Scene;
+struct Mesh;
+
+/// What --cull auto chose, and why (for the statistics and the summary line).
+struct CullChoice {
+  CullMode mode = CullMode::kNone;
+  std::string reason;
+};
+
+/// --cull auto: every mode gives the same answer (above), so this picks only a speed strategy,
+/// by a rule of the scene's statistics known before meshing (docs/BENCHMARKS.md, "--cull auto",
+/// gives the rule and the measurements behind it). A mode other than kAuto is returned as
+/// asked ("requested").
+CullChoice ChooseCullMode(CullMode requested, const Scene& scene);
 
 struct CullOptions {
   int grid = 0;        ///< voxel grid resolution N (N³); 0 = automatic from the scene
@@ -64,9 +81,6 @@ class ShotCuller {
   /// Adds this culler's statistics keys (e.g. culled_by_beams, time_beams_s).
   virtual void AddStatistics(nlohmann::json* stats) const = 0;
 };
-
-struct Scene;
-struct Mesh;
 
 /// The culler for a mode: nullptr for kNone. `exact` is the scene's visibility
 /// back end; the pyramid modes hand it the rays their lists cannot decide and

@@ -14,30 +14,39 @@ double AutoExposure(const std::vector<Rgb>& radiance, const std::vector<double>&
     throw std::invalid_argument("AutoExposure: " + std::to_string(weights.size()) +
                                 " weights for " + std::to_string(radiance.size()) + " values");
   }
-  std::vector<std::pair<double, double>> samples;  // (luminance, weight)
+  struct Sample {
+    double largest, luminance, weight;
+  };
+  std::vector<Sample> samples;
   samples.reserve(radiance.size());
   double total = 0;
   for (size_t i = 0; i < radiance.size(); ++i) {
     const double w = weights.empty() ? 1.0 : weights[i];
-    const double l = Luminance709(radiance[i]);
-    if (!(w > 0) || !std::isfinite(w) || !std::isfinite(l)) continue;
-    samples.emplace_back(std::max(l, 0.0), w);
+    const Rgb& c = radiance[i];
+    const double largest = std::max({c.r, c.g, c.b}), l = Luminance709(c);
+    if (!(w > 0) || !std::isfinite(w) || !std::isfinite(largest) || !std::isfinite(l)) continue;
+    samples.push_back({std::max(largest, 0.0), std::max(l, 0.0), w});
     total += w;
   }
   if (samples.empty() || !(total > 0) || !std::isfinite(total)) return 1.0;
-  std::sort(samples.begin(), samples.end());
+  std::sort(samples.begin(), samples.end(),
+            [](const Sample& a, const Sample& b) { return a.largest < b.largest; });
   const double threshold = kAutoExposureQuantile * total;
   double running = 0;
-  double quantile = samples.back().first;
-  for (const auto& [l, w] : samples) {
-    running += w;
+  double quantile = samples.back().largest;
+  for (const Sample& s : samples) {
+    running += s.weight;
     if (running >= threshold) {
-      quantile = l;
+      quantile = s.largest;
       break;
     }
   }
   if (!(quantile > 0)) return 1.0;
-  return kAutoExposureTarget / quantile;
+  const double floor = 1e-3 * quantile;
+  double log_sum = 0;
+  for (const Sample& s : samples) log_sum += s.weight * std::log(std::max(s.luminance, floor));
+  const double log_average = std::exp(log_sum / total);
+  return std::min(kAutoExposureKey / log_average, 1.0 / quantile);
 }
 
 double LinearToSrgb(double linear) {

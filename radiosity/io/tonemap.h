@@ -12,10 +12,12 @@
 //        s = 1.055·v^(1/2.4) − 0.055  otherwise
 //   4. Byte = round(255·s).  (e.g. v = 0.5 → 188, v = 0.18 → 118.)
 //
-// AutoExposure picks the exposure so that the area-weighted 95th percentile
-// of Rec. 709 luminance maps to 0.9 before the curve (rule in the function's
-// comment). Emitters should be left out by the caller (weight 0), otherwise
-// a bright luminaire covering more than 5 % of the area sets the exposure.
+// AutoExposure picks the exposure as a reflected-light meter does: the
+// area-weighted log-average of Rec. 709 luminance maps to middle grey (0.18,
+// Reinhard et al. 2002's "key"), so a surface of middling reflectance in
+// middling light stays mid-grey and a brown desk top under the lamps stays
+// brown; the brightest 5 % of the area is kept from clipping (rule in the
+// function's comment). Emitters should be left out by the caller (weight 0).
 #pragma once
 
 #include <array>
@@ -31,21 +33,22 @@ struct ToneMap {
   double exposure = 1.0;  ///< multiplies radiance (sr·m²/W) before clamping
 };
 
-/// Where AutoExposure puts the reference luminance before the sRGB curve.
-constexpr double kAutoExposureTarget = 0.9;
-/// Which area-weighted luminance quantile AutoExposure uses.
+/// Where AutoExposure puts the log-average luminance before the sRGB curve (middle grey).
+constexpr double kAutoExposureKey = 0.18;
+/// The area-weighted quantile of the largest channel that AutoExposure keeps at or below 1.
 constexpr double kAutoExposureQuantile = 0.95;
 
-/// Exposure = kAutoExposureTarget / Lq, where Lq is the area-weighted
-/// kAutoExposureQuantile quantile of Luminance709(radiance[i]): sort the
-/// samples by luminance, accumulate weights, and Lq is the luminance of the
-/// first sample at which the running sum reaches 95 % of the total weight.
-/// Samples with a weight ≤ 0 or a non-finite weight or luminance are ignored
-/// (that is how callers exclude emitters); zero and negative luminances take
-/// part (clamped to 0). `weights` (areas, m²) may be empty, meaning equal
-/// weights; otherwise it must have radiance.size() entries
-/// (std::invalid_argument). Returns 1 when nothing is left or Lq ≤ 0
-/// (e.g. an all-black solution).
+/// Exposure = min(kAutoExposureKey / L_avg, 1 / Mq), where
+///   Mq    is the area-weighted kAutoExposureQuantile quantile of max(R, G, B): sort the
+///         samples by it, accumulate weights, and Mq is the value of the first sample at
+///         which the running sum reaches 95 % of the total weight;
+///   L_avg = exp(Σ w·log(max(L, 1e-3·Mq)) / Σ w), L = Luminance709(radiance[i]): the
+///         area-weighted log-average (black surfaces count at 1/1000 of Mq).
+/// Samples with a weight ≤ 0 or a non-finite weight or value are ignored (that is how
+/// callers exclude emitters); negative values are clamped to 0. `weights` (areas, m²) may be
+/// empty, meaning equal weights; otherwise it must have radiance.size() entries
+/// (std::invalid_argument). Returns 1 when nothing is left or Mq ≤ 0 (e.g. an all-black
+/// solution, or one black over 95 % of its area).
 double AutoExposure(const std::vector<Rgb>& radiance, const std::vector<double>& weights);
 
 /// The sRGB transfer function (step 3 above) of a linear value, clamped to [0, 1] first.

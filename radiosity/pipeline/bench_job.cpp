@@ -187,9 +187,14 @@ nlohmann::json BenchScene(const BenchSetup& setup, const std::string& path, bool
   const BenchOptions& options = setup.options;
   const LoadedScene loaded = LoadStage(path, options.load, options.luminaires);
   for (const std::string& line : loaded.warnings) std::fprintf(stderr, "%s\n", line.c_str());
+  // --modes auto: the mode `solve --cull auto` would choose for this scene (culling.h).
+  const CullChoice auto_choice = ChooseCullMode(CullMode::kAuto, loaded.scene);
+  std::vector<CullMode> modes = setup.modes;
+  for (CullMode& m : modes)
+    if (m == CullMode::kAuto) m = auto_choice.mode;
   MemoryOptions memory;
   memory.cull = CullMode::kNone;
-  for (const CullMode m : setup.modes)
+  for (const CullMode m : modes)
     if (m != CullMode::kNone) memory.cull = m;
   for (const int g : options.grids) memory.grid = std::max(memory.grid, g);
   memory.threads = setup.threads;
@@ -208,6 +213,8 @@ nlohmann::json BenchScene(const BenchSetup& setup, const std::string& path, bool
   scene_report["elements"] = meshed.mesh.elements.size();
   scene_report["vertices"] = meshed.mesh.vertices.size();
   scene_report["runs"] = nlohmann::json::array();
+  scene_report["cull_auto"] = CullModeName(auto_choice.mode);
+  scene_report["cull_reason"] = auto_choice.reason;
   double none_rate = 0;
   for (const int grid : options.grids) {
     std::vector<ModeRun> runs(setup.modes.size());
@@ -216,16 +223,17 @@ nlohmann::json BenchScene(const BenchSetup& setup, const std::string& path, bool
         if (setup.show)
           std::fprintf(stderr, "\rbeamrad bench: %s grid %d, %s, run %d/%d ...        ",
                        std::filesystem::path(path).filename().string().c_str(), grid,
-                       CullModeName(setup.modes[m]), r + 1, options.repeat);
-        RunMode(setup, setup.modes[m], grid, r == 0, loaded, meshed, *visibility, solver_options,
+                       CullModeName(modes[m]), r + 1, options.repeat);
+        RunMode(setup, modes[m], grid, r == 0, loaded, meshed, *visibility, solver_options,
                 &runs[m]);
         if (r + 1 < options.repeat) continue;
         // A mode's record is complete after its last repeat (none, the reference, runs first
         // in every round): report it now, so a long benchmark shows its progress.
-        const nlohmann::json record = ModeRecord(setup.modes[m], grid, runs[m], runs[0], options);
+        nlohmann::json record = ModeRecord(modes[m], grid, runs[m], runs[0], options);
+        if (setup.modes[m] == CullMode::kAuto) record["mode_requested"] = "auto";
         scene_report["runs"].push_back(record);
         *agree = *agree && record["agrees"].get<bool>();
-        if (setup.modes[m] == CullMode::kNone && grid == options.grids.front())
+        if (modes[m] == CullMode::kNone && m == 0 && grid == options.grids.front())
           none_rate = record["rays_per_second"];
         if (options.on_mode_done) {
           if (setup.show) std::fprintf(stderr, "\r%80s\r", "");
@@ -298,12 +306,14 @@ std::string FormatBenchRow(const std::string& scene, const nlohmann::json& r) {
     grid = std::to_string(g[0].get<int>()) + "x" + std::to_string(g[1].get<int>()) + "x" +
            std::to_string(g[2].get<int>());
   }
+  std::string mode = r["mode"].get<std::string>();
+  if (r.value("mode_requested", "") == "auto") mode = "auto=" + mode;
   char line[512];
   std::snprintf(
       line, sizeof line,
       "%-22s %-11s %-8s %10.3f %9.3f %9.3f %7.2fx %12llu %12llu %9.3f %10.3f %9.3f "
       "%10.2e %s%s\n",
-      name.c_str(), grid.c_str(), r["mode"].get<std::string>().c_str(), r["median_s"].get<double>(),
+      name.c_str(), grid.c_str(), mode.c_str(), r["median_s"].get<double>(),
       r["min_s"].get<double>(), r["max_s"].get<double>(), r["speedup_vs_none"].get<double>(),
       (unsigned long long)r["rays_cast"].get<uint64_t>(),
       (unsigned long long)r["culled_vertex_shots"].get<uint64_t>(), culler_time("time_beams_s"),

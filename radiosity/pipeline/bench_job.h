@@ -35,7 +35,8 @@ namespace beamrad {
 
 struct BenchOptions {
   std::vector<std::string> scenes;  ///< empty: the bundled office
-  std::vector<CullMode> modes = {CullMode::kNone, CullMode::kBeams};
+  /// kAuto: the mode ChooseCullMode picks for each scene (its row says "auto=MODE").
+  std::vector<CullMode> modes = {CullMode::kNone, CullMode::kAuto};
   int repeat = 3;
   std::vector<int> grids = {0};  ///< voxel resolutions to sweep (0: automatic)
   double tolerance = 1e-6;       ///< largest per-vertex relative difference versus none

@@ -353,8 +353,9 @@ nlohmann::json BackFaceStatistics(const Scene& scene, const BackFaceReport& repo
 
 }  // namespace
 
-nlohmann::json RunSolveJob(const SolveJobOptions& options) {
+nlohmann::json RunSolveJob(const SolveJobOptions& requested) {
   const auto job_start = Clock::now();
+  SolveJobOptions options = requested;  // --cull auto is resolved once the scene is loaded
   solve_job::CheckOptions(options);
   const double tolerance = ToleranceOf(options);
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
@@ -366,6 +367,9 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
   auto t = Clock::now();
   LoadedScene loaded = LoadStage(scene_path, options.load, options.luminaires);
   const PointSets points = ReadPointSets(options, &loaded);
+  // --cull auto: a speed strategy from the scene's statistics (culling.h); same answer.
+  const CullChoice cull = ChooseCullMode(requested.cull, loaded.scene);
+  options.cull = cull.mode;
   // Light lost through the backs of one-sided surfaces, told apart from light leaving the
   // model, and said before the solve (orientation.h).
   const BackFaceReport back_faces =
@@ -419,6 +423,9 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
                          time_load,  time_sensors};
   nlohmann::json stats = solve_job::Statistics(record);
   stats["back_faces"] = BackFaceStatistics(loaded.scene, back_faces);
+  stats["cull"] = CullModeName(cull.mode);
+  stats["cull_requested"] = CullModeName(requested.cull);
+  stats["cull_reason"] = cull.reason;
   t = Clock::now();
   WriteOutputs(options, loaded, meshed, solver, points, readings, workplanes, render.get(), &stats);
   stats["time_write_s"] = SecondsSince(t);

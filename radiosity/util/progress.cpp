@@ -8,8 +8,11 @@
 
 namespace beamrad {
 
-ProgressBar::ProgressBar(bool enabled, std::string label)
-    : enabled_(enabled), label_(std::move(label)), start_(std::chrono::steady_clock::now()) {}
+ProgressBar::ProgressBar(bool enabled, std::string label, std::FILE* out)
+    : enabled_(enabled),
+      label_(std::move(label)),
+      out_(out ? out : stderr),
+      start_(std::chrono::steady_clock::now()) {}
 
 bool ProgressBar::AutoEnabled(bool quiet) {
   return !quiet && isatty(fileno(stderr));
@@ -30,6 +33,41 @@ void BarAndEta(double progress, double elapsed, std::string* bar, char (&eta)[32
 }
 
 }  // namespace
+
+std::string FormatFractionLine(const std::string& label, double fraction, const std::string& detail,
+                               double elapsed_s) {
+  const double progress = std::clamp(fraction, 0.0, 1.0);
+  std::string bar;
+  char eta[32];
+  BarAndEta(progress, elapsed_s, &bar, eta);
+  char line[512];
+  std::snprintf(line, sizeof line, "\r%s [%s] %5.1f%% | %s | ETA %s   ", label.c_str(), bar.c_str(),
+                100 * progress, detail.c_str(), eta);
+  return line;
+}
+
+std::string FormatSolveLine(const std::string& label, double unshot_fraction, double start,
+                            double target, double shots_per_second, double seconds_left) {
+  // Progress on a log scale: unshot power decays roughly exponentially with shots.
+  double progress = 0;
+  start = std::max(start, target * 1.0000001);
+  const double span = std::log(start) - std::log(target);
+  if (unshot_fraction > 0 && span > 0)
+    progress = std::clamp((std::log(start) - std::log(unshot_fraction)) / span, 0.0, 1.0);
+  else if (unshot_fraction <= 0)
+    progress = 1;
+  std::string bar;
+  char eta[32];
+  BarAndEta(progress, 0, &bar, eta);
+  if (seconds_left >= 0)
+    std::snprintf(eta, sizeof eta, "%.0fs", seconds_left);
+  else
+    std::snprintf(eta, sizeof eta, "--");
+  char line[512];
+  std::snprintf(line, sizeof line, "\r%s [%s] unshot %6.3f%% | %6.1f shots/s | ETA %s   ",
+                label.c_str(), bar.c_str(), 100 * unshot_fraction, shots_per_second, eta);
+  return line;
+}
 
 double EstimateSecondsLeft(const std::vector<ProgressSample>& samples, double target) {
   if (samples.size() < 8 || !(target > 0)) return -1;
@@ -61,7 +99,7 @@ double EstimateSecondsLeft(const std::vector<ProgressSample>& samples, double ta
 void ProgressBar::Update(double unshot_fraction, double target, uint64_t shots) {
   if (!enabled_) return;
   const auto now = std::chrono::steady_clock::now();
-  if (start_fraction_ < 0) start_fraction_ = std::max(unshot_fraction, target * 1.0000001);
+  if (first_shots_ == UINT64_MAX) first_shots_ = shots;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   if (samples_.empty() || double(shots) > samples_.back().shots) {
     samples_.push_back({double(shots), unshot_fraction, elapsed});
@@ -75,24 +113,12 @@ void ProgressBar::Update(double unshot_fraction, double target, uint64_t shots) 
   if (drawn_ && now - last_draw_ < std::chrono::milliseconds(100)) return;
   last_draw_ = now;
   drawn_ = true;
-  // Progress on a log scale: unshot power decays roughly exponentially with shots.
-  double progress = 0;
-  const double span = std::log(start_fraction_) - std::log(target);
-  if (unshot_fraction > 0 && span > 0)
-    progress = std::clamp((std::log(start_fraction_) - std::log(unshot_fraction)) / span, 0.0, 1.0);
-  else if (unshot_fraction <= 0)
-    progress = 1;
-  std::string bar;
-  char eta[32];
-  BarAndEta(progress, elapsed, &bar, eta);  // the bar; the ETA from the decay model:
-  const double left = EstimateSecondsLeft(samples_, target);
-  if (left >= 0)
-    std::snprintf(eta, sizeof eta, "%.0fs", left);
-  else
-    std::snprintf(eta, sizeof eta, "--");
-  std::fprintf(stderr, "\r%s [%s] unshot %6.3f%% | %6.1f shots/s | ETA %s   ", label_.c_str(),
-               bar.c_str(), 100 * unshot_fraction, elapsed > 0 ? shots / elapsed : 0.0, eta);
-  std::fflush(stderr);
+  const double rate = elapsed > 0 ? double(shots - first_shots_) / elapsed : 0.0;
+  std::fputs(FormatSolveLine(label_, unshot_fraction, 1.0, target, rate,
+                             EstimateSecondsLeft(samples_, target))
+                 .c_str(),
+             out_);
+  std::fflush(out_);
 }
 
 void ProgressBar::UpdateFraction(double fraction, const std::string& detail) {
@@ -101,17 +127,15 @@ void ProgressBar::UpdateFraction(double fraction, const std::string& detail) {
   if (drawn_ && now - last_draw_ < std::chrono::milliseconds(100) && fraction < 1) return;
   last_draw_ = now;
   drawn_ = true;
-  const double progress = std::clamp(fraction, 0.0, 1.0);
-  std::string bar;
-  char eta[32];
-  BarAndEta(progress, std::chrono::duration<double>(now - start_).count(), &bar, eta);
-  std::fprintf(stderr, "\r%s [%s] %5.1f%% | %s | ETA %s   ", label_.c_str(), bar.c_str(),
-               100 * progress, detail.c_str(), eta);
-  std::fflush(stderr);
+  std::fputs(FormatFractionLine(label_, fraction, detail,
+                                std::chrono::duration<double>(now - start_).count())
+                 .c_str(),
+             out_);
+  std::fflush(out_);
 }
 
 void ProgressBar::Finish() {
-  if (enabled_ && drawn_) std::fprintf(stderr, "\n");
+  if (enabled_ && drawn_) std::fputs("\n", out_);
   drawn_ = false;
 }
 

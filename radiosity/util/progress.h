@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -28,11 +29,23 @@ struct ProgressSample {
 /// when it cannot tell yet (too few shots, or no decay).
 double EstimateSecondsLeft(const std::vector<ProgressSample>& samples, double target);
 
+/// One redraw of a linear bar: "\rLABEL [=====>    ]  42.0% | DETAIL | ETA 12s   "; the ETA is
+/// elapsed · (1 − f) / f, "--" below 2 % and at the end.
+std::string FormatFractionLine(const std::string& label, double fraction, const std::string& detail,
+                               double elapsed_s);
+/// One redraw of the solve's bar: progress on a log scale from `start` (the unshot fraction
+/// at 0 %, 1 before any shot) to `target`; `seconds_left` < 0 prints "ETA --".
+std::string FormatSolveLine(const std::string& label, double unshot_fraction, double start,
+                            double target, double shots_per_second, double seconds_left);
+
 class ProgressBar {
  public:
   /// enabled = false makes every call a no-op; AutoEnabled(quiet) tests isatty(stderr).
-  explicit ProgressBar(bool enabled, std::string label = "solve");
+  /// `out` (default stderr) is where it draws: tests pass a file as a fake terminal.
+  explicit ProgressBar(bool enabled, std::string label = "solve", std::FILE* out = nullptr);
   static bool AutoEnabled(bool quiet);
+  /// The solve's bar: `unshot_fraction` on a log scale from 1 (no shot yet; so a resumed
+  /// solve starts where its checkpoint was, not at 0 %) to `target`.
   void Update(double unshot_fraction, double target, uint64_t shots);
   /// Linear progress (e.g. the display pass: tiles done / tiles), with an ETA; `detail` is shown
   /// after the bar.
@@ -42,8 +55,9 @@ class ProgressBar {
  private:
   bool enabled_;
   std::string label_;
+  std::FILE* out_;
   std::chrono::steady_clock::time_point start_, last_draw_;
-  double start_fraction_ = -1;
+  uint64_t first_shots_ = UINT64_MAX;  ///< the shot count of the first Update (resumed: > 0)
   bool drawn_ = false;
   std::vector<ProgressSample> samples_;  ///< one per new shot count, thinned to ≤ 1024
 };

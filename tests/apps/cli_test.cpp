@@ -14,6 +14,8 @@
 #include <sstream>
 #include <string>
 
+#include "culling/culling.h"
+#include "io/scene_io.h"
 #include "tests/common/cli_util.h"
 
 namespace {
@@ -121,8 +123,30 @@ TEST_F(Cli, SolveWritesEveryOutputWithTheDocumentedStatistics) {
     EXPECT_TRUE(stats.contains(key)) << key;
   EXPECT_EQ(stats["surfaces"], 7);
   EXPECT_TRUE(stats["converged"].get<bool>());
-  EXPECT_EQ(stats["culling"], "none");
+  // The default --cull auto: the chosen mode and why, in the statistics and the summary line.
+  EXPECT_EQ(stats["cull_requested"], "auto");
+  EXPECT_EQ(stats["cull"], stats["culling"]);
+  EXPECT_EQ(stats["cull"],
+            beamrad::CullModeName(
+                beamrad::ChooseCullMode(beamrad::CullMode::kAuto, beamrad::LoadScene(box.string()))
+                    .mode));
+  EXPECT_FALSE(stats["cull_reason"].get<std::string>().empty());
+  EXPECT_NE(r.err.find("; --cull auto: " + stats["cull"].get<std::string>() + " (" +
+                       stats["cull_reason"].get<std::string>() + ")\n"),
+            std::string::npos)
+      << r.err;
   OnlyExpectedFiles({"box.obj", "box.mtl", "a.vtp", "a.ply", "a.json"});
+  // --cull none (the reference) writes the same meshes, byte for byte.
+  const Result none = Run("solve " + box.string() + " --quiet --mesh-size 0.5 --cull none -o " +
+                          (dir_ / "n.vtp").string() + " -o " + (dir_ / "n.ply").string() +
+                          " --stats " + (dir_ / "n.json").string());
+  ASSERT_EQ(none.exit_code, 0) << none.err;
+  EXPECT_EQ(Slurp(dir_ / "n.ply"), Slurp(dir_ / "a.ply"));
+  EXPECT_EQ(Slurp(dir_ / "n.vtp"), Slurp(dir_ / "a.vtp"));
+  const nlohmann::json none_stats = nlohmann::json::parse(Slurp(dir_ / "n.json"));
+  EXPECT_EQ(none_stats["cull"], "none");
+  EXPECT_EQ(none_stats["cull_requested"], "none");
+  EXPECT_NE(none.err.find("; --cull none\n"), std::string::npos) << none.err;
 }
 
 TEST_F(Cli, BeamCullingReportsItsStatistics) {

@@ -489,6 +489,46 @@ TEST_F(FirstHour, BenchStreamsRowsWithTheGridChosenAndMaxShots) {
   EXPECT_EQ(ply.exit_code, 0) << ply.err;
   EXPECT_GT(runs[1]["grid_resolution"][0].get<int>(), 0);
   EXPECT_EQ(runs[1]["grid"], 0);  // asked: automatic
+  // --modes auto (the default with none): the mode solve's --cull auto picks, and why.
+  const Result automatic = Run("bench " + box.string() +
+                               " --repeat 1 --max-shots 2 --mesh-size 0.5 --no-raw-embree -q "
+                               "--json " +
+                               json);
+  ASSERT_EQ(automatic.exit_code, 0) << automatic.err;
+  const nlohmann::json auto_report = nlohmann::json::parse(Slurp(json));
+  const nlohmann::json& scene = auto_report["scenes"][0];
+  ASSERT_EQ(scene["runs"].size(), 2u);
+  EXPECT_EQ(scene["runs"][1]["mode_requested"], "auto");
+  EXPECT_EQ(scene["runs"][1]["mode"], scene["cull_auto"]);
+  EXPECT_FALSE(scene["cull_reason"].get<std::string>().empty());
+}
+
+// --preview: a cheap check render (400x300, --aa-depth 1, --penumbra-refine 0) that says it is
+// one; the default render says it is final quality and points to --preview; an explicit
+// --size still wins.
+TEST_F(FirstHour, PreviewRendersACheapImageAndTheDefaultSaysItIsFinal) {
+  const fs::path box = WriteBox();
+  const std::string base = "solve " + box.string() + " --mesh-size 0.5 -q --camera 1,0.2,1,1,2,1 " +
+                           "--stats " + (dir_ / "a.json").string() + " -o " +
+                           (dir_ / "a.vtp").string() + " --render " + (dir_ / "a.png").string();
+  const Result preview = Run(base + " --preview");
+  ASSERT_EQ(preview.exit_code, 0) << preview.err;
+  nlohmann::json stats = nlohmann::json::parse(Slurp(dir_ / "a.json"));
+  EXPECT_EQ(stats["render_size"], nlohmann::json::array({400, 300}));
+  EXPECT_EQ(stats["render_aa_depth"], 1);
+  EXPECT_NE(preview.err.find("--preview: a quick check, not final quality"), std::string::npos)
+      << preview.err;
+  const Result sized = Run(base + " --preview --size 64x48");
+  ASSERT_EQ(sized.exit_code, 0) << sized.err;
+  stats = nlohmann::json::parse(Slurp(dir_ / "a.json"));
+  EXPECT_EQ(stats["render_size"], nlohmann::json::array({64, 48}));
+  EXPECT_EQ(stats["render_aa_depth"], 1);
+  const Result final_render = Run(base + " --size 64x48");
+  ASSERT_EQ(final_render.exit_code, 0) << final_render.err;
+  stats = nlohmann::json::parse(Slurp(dir_ / "a.json"));
+  EXPECT_EQ(stats["render_aa_depth"], 3);
+  EXPECT_NE(final_render.err.find("final quality; --preview checks a model"), std::string::npos)
+      << final_render.err;
 }
 
 }  // namespace

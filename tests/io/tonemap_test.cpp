@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -64,31 +65,62 @@ TEST(AutoExposure, AllZeroOrEmptyGivesOne) {
   EXPECT_EQ(AutoExposure({Rgb(5.0)}, {0.0}), 1.0);  // nothing with weight
 }
 
-TEST(AutoExposure, UniformRadianceMapsToTarget) {
+TEST(AutoExposure, UniformRadianceMapsToMiddleGrey) {
   const double exposure = AutoExposure({Rgb(2.0), Rgb(2.0), Rgb(2.0)}, {});
-  EXPECT_NEAR(exposure, kAutoExposureTarget / 2.0, 1e-12);
-  EXPECT_NEAR(exposure * 2.0, 0.9, 1e-12);
+  EXPECT_NEAR(exposure * 2.0, kAutoExposureKey, 1e-12);
 }
 
 TEST(AutoExposure, UsesRec709LuminanceOfColouredValues) {
   // Pure green of radiance 1 has luminance 0.7152.
-  EXPECT_NEAR(AutoExposure({Rgb(0, 1, 0)}, {1.0}), 0.9 / 0.7152, 1e-12);
+  EXPECT_NEAR(AutoExposure({Rgb(0, 1, 0)}, {1.0}), 0.18 / 0.7152, 1e-12);
 }
 
-TEST(AutoExposure, AreaWeighted95thPercentile) {
-  const std::vector<Rgb> radiance = {Rgb(1.0), Rgb(10.0)};
-  // 90 % of the area at L = 1, 10 % at 10: the 95th percentile is 10.
-  EXPECT_NEAR(AutoExposure(radiance, {0.9, 0.1}), 0.09, 1e-12);
-  // 96 % at L = 1: the bright 4 % is above the percentile.
-  EXPECT_NEAR(AutoExposure(radiance, {0.96, 0.04}), 0.9, 1e-12);
-  // Order of the input does not matter.
-  EXPECT_NEAR(AutoExposure({Rgb(10.0), Rgb(1.0)}, {0.04, 0.96}), 0.9, 1e-12);
+TEST(AutoExposure, AreaWeightedLogAverage) {
+  // Half the area at L = 1, half at 4: the log-average is 2.
+  EXPECT_NEAR(AutoExposure({Rgb(1.0), Rgb(4.0)}, {0.5, 0.5}), 0.09, 1e-12);
+  // Half at 9, half at 1: 3; order does not matter.
+  EXPECT_NEAR(AutoExposure({Rgb(9.0), Rgb(1.0)}, {2.0, 2.0}), 0.06, 1e-12);
+}
+
+TEST(AutoExposure, BrightestFivePercentDoNotClip) {
+  // 90 % of the area at L = 0.01, 10 % at 1: the key alone (0.18 / 0.0158) would clip the
+  // bright tenth; the 95th percentile of the largest channel (1) caps the exposure at 1.
+  EXPECT_NEAR(AutoExposure({Rgb(0.01), Rgb(1.0)}, {0.9, 0.1}), 1.0, 1e-12);
+  // A bright 4 % is above the percentile and may clip.
+  EXPECT_NEAR(AutoExposure({Rgb(0.01), Rgb(1.0)}, {0.96, 0.04}),
+              0.18 / std::exp(0.96 * std::log(0.01)), 1e-9);
+}
+
+// The case: an office of white walls, a grey floor and a brown desk top under the
+// lamps (twice the walls' light, and the brightest large surface). Radiance = rho E / pi. The
+// desk must stay brown: no channel clipped, so its displayed R:G:B is its reflectance's. The
+// old rule (95th percentile of luminance to 0.9) blew it to cream: red clipped, then sRGB.
+TEST(AutoExposure, BrownDeskTopStaysBrownAndMidGreyStaysMidGrey) {
+  const double e = 300 / M_PI;  // W/m^2 / pi
+  const Rgb white(0.8), grey(0.3), brown(0.4, 0.25, 0.1), card(0.18);
+  const std::vector<Rgb> radiance = {e * white, e * grey, 2 * e * brown, e * card};
+  const std::vector<double> area = {50, 30, 15, 5};
+  const double exposure = AutoExposure(radiance, area);
+  const Rgb desk = exposure * radiance[2];
+  EXPECT_LT(std::max({desk.r, desk.g, desk.b}), 1.0);  // no channel clipped: still brown
+  const auto srgb = ToSrgb8(radiance[2], exposure);
+  EXPECT_GT(srgb[0], srgb[1]);
+  EXPECT_GT(srgb[1], srgb[2]);
+  EXPECT_LT(srgb[2], 128) << "blue of a brown must stay low, not cream";
+  // An 18 % grey card in the walls' light displays as a mid grey (sRGB 60 to 160).
+  const auto mid = ToSrgb8(radiance[3], exposure);
+  EXPECT_GT(mid[0], 60);
+  EXPECT_LT(mid[0], 160);
+  // The old rule on the same image: the desk is the 95th percentile and its red clips.
+  const double old_exposure = 0.9 / Luminance709(radiance[2]);
+  EXPECT_GT(old_exposure * radiance[2].r, 1.0);
+  EXPECT_GT(ToSrgb8(radiance[2], old_exposure)[2], 128);  // cream: blue high
 }
 
 TEST(AutoExposure, ZeroWeightExcludesEmitters) {
   const std::vector<Rgb> radiance = {Rgb(0.5), Rgb(1e6)};
-  EXPECT_NEAR(AutoExposure(radiance, {1.0, 0.0}), 1.8, 1e-12);
-  EXPECT_NEAR(AutoExposure(radiance, {1.0, std::nan("")}), 1.8, 1e-12);
+  EXPECT_NEAR(AutoExposure(radiance, {1.0, 0.0}), 0.36, 1e-12);
+  EXPECT_NEAR(AutoExposure(radiance, {1.0, std::nan("")}), 0.36, 1e-12);
 }
 
 TEST(AutoExposure, DarkMajorityStillCounts) {

@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace beamrad {
@@ -55,6 +58,60 @@ TEST(SolveEta, CannotTellWithoutADecay) {
                                     50, [](double) { return 1e-4; }, 1),
                                 1e-3),
             0);  // there
+}
+
+std::string Bar(int filled) {  // the 30-character bar of a progress line
+  std::string bar(size_t(filled), '=');
+  if (filled < 30) bar += '>';
+  bar.resize(30, ' ');
+  return "[" + bar + "]";
+}
+
+// The printer's text, against the rule it states: a linear bar of 30 with the elapsed-time ETA.
+TEST(ProgressLine, FractionLineGivesTheBarPercentAndLinearEta) {
+  const std::string half = FormatFractionLine("render", 0.5, "3/6 tiles", 10);
+  EXPECT_EQ(half, "\rrender " + Bar(15) + "  50.0% | 3/6 tiles | ETA 10s   ");
+  const std::string quarter = FormatFractionLine("sensors", 0.25, "25/100 points", 3);
+  EXPECT_NE(quarter.find(Bar(7)), std::string::npos) << quarter;    // int(0.25·30) = 7
+  EXPECT_NE(quarter.find("ETA 9s"), std::string::npos) << quarter;  // 3 · 0.75 / 0.25
+  EXPECT_NE(FormatFractionLine("mesh", 0.01, "", 5).find("ETA --"), std::string::npos);
+  EXPECT_NE(FormatFractionLine("mesh", 1, "", 5).find(Bar(30) + " 100.0%"), std::string::npos);
+}
+
+// The solve's bar is on a log scale from `start` to the target.
+TEST(ProgressLine, SolveLineIsLogarithmicFromTheStart) {
+  // 1 → 0.01: 0.1 is half way.
+  const std::string line = FormatSolveLine("solve", 0.1, 1.0, 0.01, 12.5, 42);
+  EXPECT_EQ(line, "\rsolve " + Bar(15) + " unshot 10.000% |   12.5 shots/s | ETA 42s   ");
+  EXPECT_NE(FormatSolveLine("solve", 0.1, 1.0, 0.01, 1, -1).find("ETA --"), std::string::npos);
+  // 1 → 0.001: 0.01 is two thirds.
+  EXPECT_NE(FormatSolveLine("solve", 0.01, 1.0, 0.001, 1, 1).find(Bar(20)), std::string::npos);
+}
+
+// A bar drawing into a fake terminal (a file): a solve resumed at 10 % unshot of a 1 %
+// target starts its bar half way, not at 0 %; a disabled bar draws nothing.
+TEST(ProgressBar, ResumedSolveStartsAtItsProgressAndDisabledDrawsNothing) {
+  std::FILE* terminal = std::tmpfile();
+  ASSERT_NE(terminal, nullptr);
+  {
+    ProgressBar bar(true, "solve", terminal);
+    bar.Update(0.1, 0.01, 500);  // the first update after --resume (500 shots done before)
+    bar.Finish();
+  }
+  ProgressBar quiet(false, "solve", terminal);
+  quiet.Update(0.05, 0.01, 501);
+  quiet.UpdateFraction(0.5, "x");
+  quiet.Finish();
+  std::rewind(terminal);
+  std::string text;
+  char buffer[512];
+  size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, terminal)) > 0) text.append(buffer, n);
+  std::fclose(terminal);
+  EXPECT_EQ(text.rfind("\rsolve " + Bar(15) + " unshot 10.000% |", 0), 0u) << text;
+  EXPECT_EQ(text.back(), '\n');                               // Finish ends the line
+  EXPECT_EQ(text.find("5.000%"), std::string::npos) << text;  // the disabled bar's
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\r'), 1) << text;
 }
 
 }  // namespace

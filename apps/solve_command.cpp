@@ -63,7 +63,7 @@ gives the same answer, so it only changes the time; --cull none is the
 reference. The statistics say what was chosen and why (cull, cull_reason).
 
 Rendering: --render at the default 800x600 --aa-depth 3 is final quality;
---preview (400x300, --aa-depth 1) checks a model in about 1/40 of the time.
+--preview (400x300, --aa-depth 1) checks a model 25 to 50 times faster (25x on the bundled office).
 
 Memory: before meshing and again before the solver allocates, the memory the
 solve needs (mesh, solver state, culling grid, Embree, outputs) is estimated;
@@ -192,10 +192,11 @@ class SolveCommand final : public Command {
     solve->add_option("--fov", job.fov_deg,
                       "Vertical field of view in degrees (default: the scene's '# fov:', else 50; "
                       "60 with the automatic camera)");
-    solve->add_flag("--preview", preview,
-                    "A fast check render: 400x300, --aa-depth 1, --penumbra-refine 0 (about "
-                    "1/40 of the default's time; --size/--aa-depth given still win); the default "
-                    "800x600 --aa-depth 3 is final quality");
+    solve->add_flag(
+        "--preview", preview,
+        "A fast check render: 400x300, --aa-depth 1, --penumbra-refine 0 (25 to 50 "
+        "times faster than the default; --size/--aa-depth given still win); the default "
+        "800x600 --aa-depth 3 is final quality");
     size_option =
         solve->add_option("--size", render_size, "Rendered image size WxH")->capture_default_str();
     aa_option =
@@ -322,7 +323,7 @@ class SolveCommand final : public Command {
                    stats["render_mode"].get<std::string>().c_str(),
                    100 * stats["pixels_uniform_fraction"].get<double>(),
                    preview ? "--preview: a quick check, not final quality"
-                           : "final quality; --preview checks a model in about 1/40 of the time");
+                           : "final quality; --preview checks a model 25 to 50 times faster");
     for (size_t i = 1; i < job.renders.size(); ++i)
       std::fprintf(stderr, "beamrad: wrote %s\n", job.renders[i].c_str());
   }

@@ -16,7 +16,7 @@
 // area-weighted log-average of Rec. 709 luminance maps to middle grey (0.18,
 // Reinhard et al. 2002's "key"), so a surface of middling reflectance in
 // middling light stays mid-grey and a brown desk top under the lamps stays
-// brown; the brightest 5 % of the area is kept from clipping (rule in the
+// brown; all but the brightest 0.5 % of the area is kept from clipping (rule in the
 // function's comment). Emitters should be left out by the caller (weight 0).
 #pragma once
 
@@ -36,19 +36,20 @@ struct ToneMap {
 /// Where AutoExposure puts the log-average luminance before the sRGB curve (middle grey).
 constexpr double kAutoExposureKey = 0.18;
 /// The area-weighted quantile of the largest channel that AutoExposure keeps at or below 1.
-constexpr double kAutoExposureQuantile = 0.95;
+constexpr double kAutoExposureQuantile = 0.995;
 
 /// Exposure = min(kAutoExposureKey / L_avg, 1 / Mq), where
 ///   Mq    is the area-weighted kAutoExposureQuantile quantile of max(R, G, B): sort the
 ///         samples by it, accumulate weights, and Mq is the value of the first sample at
-///         which the running sum reaches 95 % of the total weight;
+///         which the running sum reaches 99.5 % of the total weight (a desk top under the
+///         lamps is about 1 % of an office's area: a 95 % cap let it clip to cream);
 ///   L_avg = exp(Σ w·log(max(L, 1e-3·Mq)) / Σ w), L = Luminance709(radiance[i]): the
 ///         area-weighted log-average (black surfaces count at 1/1000 of Mq).
 /// Samples with a weight ≤ 0 or a non-finite weight or value are ignored (that is how
 /// callers exclude emitters); negative values are clamped to 0. `weights` (areas, m²) may be
 /// empty, meaning equal weights; otherwise it must have radiance.size() entries
 /// (std::invalid_argument). Returns 1 when nothing is left or Mq ≤ 0 (e.g. an all-black
-/// solution, or one black over 95 % of its area).
+/// solution, or one black over 99.5 % of its area).
 double AutoExposure(const std::vector<Rgb>& radiance, const std::vector<double>& weights);
 
 /// The sRGB transfer function (step 3 above) of a linear value, clamped to [0, 1] first.

@@ -82,13 +82,15 @@ TEST(AutoExposure, AreaWeightedLogAverage) {
   EXPECT_NEAR(AutoExposure({Rgb(9.0), Rgb(1.0)}, {2.0, 2.0}), 0.06, 1e-12);
 }
 
-TEST(AutoExposure, BrightestFivePercentDoNotClip) {
+TEST(AutoExposure, OnlyTheBrightestHalfPercentMayClip) {
   // 90 % of the area at L = 0.01, 10 % at 1: the key alone (0.18 / 0.0158) would clip the
-  // bright tenth; the 95th percentile of the largest channel (1) caps the exposure at 1.
+  // bright tenth; the 99.5th percentile of the largest channel (1) caps the exposure at 1.
   EXPECT_NEAR(AutoExposure({Rgb(0.01), Rgb(1.0)}, {0.9, 0.1}), 1.0, 1e-12);
-  // A bright 4 % is above the percentile and may clip.
-  EXPECT_NEAR(AutoExposure({Rgb(0.01), Rgb(1.0)}, {0.96, 0.04}),
-              0.18 / std::exp(0.96 * std::log(0.01)), 1e-9);
+  // So is a bright 1 % (a desk top in an office)...
+  EXPECT_NEAR(AutoExposure({Rgb(0.01), Rgb(1.0)}, {0.99, 0.01}), 1.0, 1e-12);
+  // ...but a bright 0.3 % is above the quantile and may clip.
+  EXPECT_NEAR(AutoExposure({Rgb(0.01), Rgb(1.0)}, {0.997, 0.003}),
+              0.18 / std::exp(0.997 * std::log(0.01)), 1e-9);
 }
 
 // The case: an office of white walls, a grey floor and a brown desk top under the
@@ -124,8 +126,8 @@ TEST(AutoExposure, ZeroWeightExcludesEmitters) {
 }
 
 TEST(AutoExposure, DarkMajorityStillCounts) {
-  // 97 % of the area is black: the 95th percentile is 0 → exposure 1.
-  EXPECT_EQ(AutoExposure({Rgb(0.0), Rgb(3.0)}, {0.97, 0.03}), 1.0);
+  // 99.7 % of the area is black: the 99.5th percentile is 0 → exposure 1.
+  EXPECT_EQ(AutoExposure({Rgb(0.0), Rgb(3.0)}, {0.997, 0.003}), 1.0);
 }
 
 TEST(AutoExposure, WeightCountMismatchThrows) {

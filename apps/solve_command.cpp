@@ -1,4 +1,5 @@
 // apps/solve_command.cpp — `beamrad solve`: options and the call into the libraries.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -243,7 +244,8 @@ class SolveCommand final : public Command {
     solve
         ->add_option("--render-mode", render_mode,
                      "beams (pyramidal beam tracing) | supersample ((2^D)^2 jittered rays per "
-                     "pixel, the reference)")
+                     "pixel, the reference) | interpolated (no shadow rays: the mesh solution "
+                     "as ParaView shows it; fast)")
         ->capture_default_str();
     solve->add_option("--background", background,
                       "R,G,B radiance where no surface is seen (default 0,0,0)");
@@ -289,11 +291,27 @@ class SolveCommand final : public Command {
   void PrintSummary(const nlohmann::json& stats) const {
     std::string light;
     char buffer[512];
-    if (stats.contains("workplanes") && !stats["workplanes"].empty()) {
-      for (const nlohmann::json& grid : stats["workplanes"]) {
+    const nlohmann::json no_grids = nlohmann::json::array();
+    const nlohmann::json& grids = stats.contains("workplanes") ? stats["workplanes"] : no_grids;
+    if (grids.size() > 3) {  // a building: the range over its rooms, and the least uniform
+      double lo = 1e300, hi = -1e300;
+      const nlohmann::json* worst = &grids[0];
+      for (const nlohmann::json& grid : grids) {
+        lo = std::min(lo, grid["E_avg_lux"].get<double>());
+        hi = std::max(hi, grid["E_avg_lux"].get<double>());
+        if (grid["U0"].get<double>() < (*worst)["U0"].get<double>()) worst = &grid;
+      }
+      std::snprintf(buffer, sizeof buffer,
+                    "work planes of %zu rooms: E_avg %.4g to %.4g lx, lowest U0 %.2f (%s)",
+                    grids.size(), lo, hi, (*worst)["U0"].get<double>(),
+                    (*worst).value("room", (*worst)["surface"].get<std::string>()).c_str());
+      light = buffer;
+    } else if (!grids.empty()) {
+      for (const nlohmann::json& grid : grids) {
         std::snprintf(buffer, sizeof buffer,
                       "%swork plane %s: E_avg %.4g lx, E_min %.4g lx, U0 %.2f",
-                      light.empty() ? "" : "; ", grid["surface"].get<std::string>().c_str(),
+                      light.empty() ? "" : "; ",
+                      grid.value("room", grid["surface"].get<std::string>()).c_str(),
                       grid["E_avg_lux"].get<double>(), grid["E_min_lux"].get<double>(),
                       grid["U0"].get<double>());
         light += buffer;
@@ -332,11 +350,14 @@ class SolveCommand final : public Command {
     std::string phases = "load " + Seconds(stats["time_load_s"]) + ", mesh " +
                          Seconds(stats["time_mesh_s"]) + ", solve " +
                          Seconds(stats["time_solve_total_s"]);
-    if (!job.sensors_in.empty() || job.workplane)
-      phases += std::string(job.workplane ? ", work plane" : ", sensors") +
-                (job.workplane && !job.sensors_in.empty() ? " and sensors " : " ") +
+    const bool workplane = job.workplane || !job.report_path.empty();
+    if (!job.sensors_in.empty() || workplane)
+      phases += std::string(workplane ? ", work plane" : ", sensors") +
+                (workplane && !job.sensors_in.empty() ? " and sensors " : " ") +
                 Seconds(stats["time_sensors_s"]);
-    if (!job.renders.empty()) phases += ", render " + Seconds(stats["time_render_s"]);
+    if (stats.contains("time_render_s"))
+      phases += std::string(job.renders.empty() ? ", report view " : ", render ") +
+                Seconds(stats["time_render_s"]);
     phases += ", write " + Seconds(stats["time_write_s"]);
     std::fprintf(stderr, "beamrad: time: %s (total %s)\n", phases.c_str(),
                  Seconds(stats["time_total_s"]).c_str());
@@ -350,6 +371,9 @@ class SolveCommand final : public Command {
       std::fprintf(stderr, "beamrad: wrote %s\n", job.workplane_out.c_str());
     if (!job.falsecolor_path.empty())
       std::fprintf(stderr, "beamrad: wrote %s\n", job.falsecolor_path.c_str());
+    if (stats.contains("report"))
+      for (const auto& path : stats["report"]["files"])
+        std::fprintf(stderr, "beamrad: wrote %s\n", path.get<std::string>().c_str());
     if (!job.renders.empty())
       std::fprintf(stderr,
                    "beamrad: rendered %s in %.2f s (%s, %.1f%% of the pixels uniform; %s)\n",

@@ -82,7 +82,7 @@ Renderer::Renderer(const Scene& scene, const Mesh& mesh, const ProgressiveSolver
   // about 50 MB); beyond it each is built when needed.
   if (emitters_.size() * pieces_.size() <= kUmbraCacheLimit)
     umbrae_.Start(emitters_.size() * pieces_.size());
-  if (options.mode == RenderMode::kSupersample) intersector_ = MakeEmbreeIntersector(scene);
+  if (options.mode != RenderMode::kBeams) intersector_ = MakeEmbreeIntersector(scene);
   penumbra_sampling_ = options.sampling;
   if (options.mode == RenderMode::kBeams && options.penumbra_refine > 0) {
     penumbra_sampling_.min_depth += options.penumbra_refine;
@@ -277,11 +277,20 @@ Rgb ParseBackground(const std::string& text) {
 RenderMode ParseRenderMode(const std::string& text) {
   if (text == "beams") return RenderMode::kBeams;
   if (text == "supersample") return RenderMode::kSupersample;
-  throw UsageError("--render-mode must be beams or supersample; got '" + text + "'");
+  if (text == "interpolated") return RenderMode::kInterpolated;
+  throw UsageError("--render-mode must be beams, supersample or interpolated; got '" + text + "'");
 }
 
 const char* RenderModeName(RenderMode mode) {
-  return mode == RenderMode::kBeams ? "beams" : "supersample";
+  switch (mode) {
+    case RenderMode::kBeams:
+      return "beams";
+    case RenderMode::kSupersample:
+      return "supersample";
+    case RenderMode::kInterpolated:
+      return "interpolated";
+  }
+  return "beams";
 }
 
 ImageRGB RenderImage(const Scene& scene, const Mesh& mesh, const ProgressiveSolver& solver,

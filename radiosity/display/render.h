@@ -71,8 +71,13 @@ Camera AutomaticCamera(const AABB& bounds);
 /// "r,g,b" radiance, each finite and ≥ 0 (UsageError naming --background otherwise).
 Rgb ParseBackground(const std::string& text);
 
-enum class RenderMode { kBeams, kSupersample };
-RenderMode ParseRenderMode(const std::string& text);  ///< "beams" | "supersample", else UsageError
+/// kInterpolated: the supersample pass's rays, but every point's light interpolated from the
+/// solution at the element vertices (direct + indirect + unshot, as the .vtp's irradiance) with
+/// no shadow ray: the mesh solution as it is, like ParaView shows it; a fast check picture,
+/// whose shadows are only as sharp as the mesh. The report's view uses it.
+enum class RenderMode { kBeams, kSupersample, kInterpolated };
+/// "beams" | "supersample" | "interpolated", else UsageError
+RenderMode ParseRenderMode(const std::string& text);
 const char* RenderModeName(RenderMode mode);
 
 struct RenderOptions {

@@ -27,7 +27,8 @@ Rgb Renderer::Shade(const Vec3& x, uint32_t s, const ShadowStates* states, uint6
   const Material& material = scene_.materials[surface.material];
   const Vec3 origin = x + ray_epsilon_ * n;
   Rgb direct(0.0);
-  for (size_t k = 0; k < emitters_.size(); ++k) {
+  const bool exact_direct = options_.mode != RenderMode::kInterpolated;
+  for (size_t k = 0; exact_direct && k < emitters_.size(); ++k) {
     const Emitter& e = emitters_[k];
     if (e.surface == s) continue;
     double f = 0;
@@ -52,7 +53,8 @@ Rgb Renderer::Shade(const Vec3& x, uint32_t s, const ShadowStates* states, uint6
     }
     direct += f * e.exitance;
   }
-  if (const std::vector<PlacedLuminaire>* luminaires = solver_.Luminaires())
+  const std::vector<PlacedLuminaire>* luminaires = solver_.Luminaires();
+  if (luminaires && exact_direct)
     for (const PlacedLuminaire& l : *luminaires) {  // exact per pixel, plain shadow rays
       uint64_t rays = 0;
       direct +=
@@ -65,7 +67,8 @@ Rgb Renderer::Shade(const Vec3& x, uint32_t s, const ShadowStates* states, uint6
   if (locator_.Locate(s, x, &element, w)) {
     const Element& el = mesh_.elements[element];
     for (int k = 0; k < el.count; ++k)
-      indirect += w[k] * (solver_.IndirectIrradiance()[el.v[k]] + unshot_[el.v[k]]);
+      indirect += w[k] * (solver_.IndirectIrradiance()[el.v[k]] + unshot_[el.v[k]] +
+                          (exact_direct ? Rgb(0.0) : solver_.DirectIrradiance()[el.v[k]]));
   }
   Rgb radiance = material.emission + material.reflectance * (direct + indirect) / M_PI;
   if (options_.wireframe && locator_.Locate(s, x, &element, w)) {

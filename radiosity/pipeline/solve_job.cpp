@@ -96,7 +96,8 @@ PointSets ReadPointSets(const SolveJobOptions& options, LoadedScene* loaded) {
   if (!options.falsecolor_path.empty() && p.workplanes.empty()) {
     p.falsecolor_floors = FindFloors(loaded->scene, kDefaultWorkplaneHeight);
     if (p.falsecolor_floors.empty())
-      throw InputError(loaded->path, 0, "--falsecolor: no floor surface (see README, Rooms and work planes)");
+      throw InputError(loaded->path, 0,
+                       "--falsecolor: no floor surface (see README, Rooms and work planes)");
   }
   return p;
 }
@@ -110,7 +111,7 @@ MemoryOptions JobMemoryOptions(const SolveJobOptions& options, int threads) {
   memory.checkpoint = !options.checkpoint_path.empty() || !options.resume_path.empty();
   if (!options.renders.empty()) {
     memory.render_pixels = double(options.render.width) * double(options.render.height);
-    memory.render_supersample = options.render.mode == RenderMode::kSupersample;
+    memory.render_supersample = options.render.mode != RenderMode::kBeams;
   }
   return memory;
 }
@@ -253,6 +254,10 @@ RenderOutcome Render(const SolveJobOptions& options, const LoadedScene& loaded,
     render.width = kReportViewWidth;
     render.height = kReportViewHeight;
     render.aa_depth = std::min(render.aa_depth, 1);
+    render.penumbra_refine = 0;
+    // The mesh's own light, no shadow rays: seconds even where the beams' exact direct light
+    // takes minutes (the MGF office: 254 s at 400 × 300 with --preview).
+    render.mode = RenderMode::kInterpolated;
   }
   render.sampling = stack.solver_options.sampling;
   render.seed = options.solver.seed;
@@ -265,6 +270,7 @@ RenderOutcome Render(const SolveJobOptions& options, const LoadedScene& loaded,
   };
   out.picture = RenderImage(loaded.scene, meshed.mesh, *stack.solver, *stack.visibility, out.camera,
                             render, &out.stats);
+  out.options = render;
   bar.Finish();
   return out;
 }

@@ -98,7 +98,7 @@ struct SolveJobOptions {
 };
 
 constexpr double kToleranceFromConverge = -1;
-/// The report's view when no --render gives one: a quick check render (--aa-depth 1).
+/// The report's view when no --render gives one: a quick check render (as --preview).
 constexpr int kReportViewWidth = 480, kReportViewHeight = 360;
 /// The tolerance rule stops a solve only once the unshot fraction is below this
 /// many times --converge: kErrorEstimateFactor was calibrated on solves stopped

@@ -57,6 +57,7 @@ struct RenderOutcome {
   ImageRGB picture;
   RenderStatistics stats;
   Camera camera;
+  RenderOptions options;  ///< as rendered (the report's own view differs from --render's)
 };
 
 /// What the statistics are made of.

@@ -164,7 +164,7 @@ void AddWorkStatistics(const JobRecord& r, nlohmann::json* stats) {
 void AddRenderStatistics(const JobRecord& r, nlohmann::json* stats) {
   nlohmann::json& s = *stats;
   const RenderStatistics& rs = r.render->stats;
-  const RenderOptions& o = r.options.render;
+  const RenderOptions& o = r.render->options;
   const Camera& c = r.render->camera;
   s["time_render_s"] = rs.time_s;
   s["render_rays"] = rs.RenderRays();

@@ -338,6 +338,31 @@ TEST(RenderBeams, CornellBoxMatchesSupersampleAndThreads) {
   EXPECT_LT(RelativeRmse(Render(*s, camera, refined), b), 0.01);
 }
 
+// The interpolated mode (the report's view): no shadow ray at all, the mesh solution as it is,
+// and on the Cornell box the same picture as the exact direct light to a few per cent (the
+// penumbrae are only as sharp as the 0.5 m elements).
+TEST(RenderInterpolated, CastsNoShadowRayAndShowsTheMeshSolution) {
+  const std::string path = std::string(BEAMRAD_SOURCE_DIR) + "/scenes/cornell-box.obj";
+  const std::unique_ptr<Solved> s = SolveFile(path, 200);
+  const Camera camera = FileCamera(path);
+  RenderOptions interpolated;
+  interpolated.width = 64;
+  interpolated.height = 64;
+  interpolated.aa_depth = 1;
+  interpolated.mode = RenderMode::kInterpolated;
+  RenderStatistics stats;
+  const ImageRGB a = Render(*s, camera, interpolated, &stats);
+  EXPECT_EQ(stats.shadow_rays, 0u);
+  EXPECT_EQ(stats.primary_rays, uint64_t(64 * 64 * 4));
+  RenderOptions exact = interpolated;
+  exact.mode = RenderMode::kSupersample;
+  const ImageRGB b = Render(*s, camera, exact);
+  EXPECT_LT(RelativeRmse(a, b), 0.15) << "interpolated vs exact direct light";
+  EXPECT_GT(RelativeRmse(a, b), 0.0) << "the two modes should differ in the penumbrae";
+  EXPECT_EQ(ParseRenderMode("interpolated"), RenderMode::kInterpolated);
+  EXPECT_STREQ(RenderModeName(RenderMode::kInterpolated), "interpolated");
+}
+
 TEST(RenderOptions, BadValuesAreUsageErrors) {
   EXPECT_THROW(ParseCameraSpec("1,2,3"), UsageError);
   EXPECT_THROW(ParseCameraSpec("0,0,0,0,0,0"), UsageError);

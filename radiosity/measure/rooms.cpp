@@ -42,10 +42,11 @@ std::vector<uint32_t> RoomFloors(const Scene& scene, const std::string& scene_pa
   if (options.floor_patterns.empty()) {
     std::vector<uint32_t> floors = FindFloors(scene, options.workplane_height);
     if (floors.empty())
-      throw InputError(scene_path, 0,
-                       "no floor to find rooms on: no up-facing (normal·z > 0.99), non-emitting "
-                       "surface with open space above it (see README, Rooms and work planes); name the floors "
-                       "with --room-floors PATTERN");
+      throw InputError(
+          scene_path, 0,
+          "no floor to find rooms on: no up-facing (normal·z > 0.99), non-emitting "
+          "surface with open space above it (see README, Rooms and work planes); name the floors "
+          "with --room-floors PATTERN");
     return floors;
   }
   const std::vector<std::string> patterns = SplitPatterns(options.floor_patterns);

@@ -117,7 +117,8 @@ void CheckOptions(const SolveJobOptions& options) {
         {"--sensors-out", options.sensors_out},
         {"--workplane-out", options.workplane_out},
         {"--falsecolor", options.falsecolor_path},
-        {"--checkpoint", options.checkpoint_path}})
+        {"--checkpoint", options.checkpoint_path},
+        {"--report", options.report_path}})
     if (!path.empty()) CheckOutputPath(option, path, inputs, options.default_output_dir);
 }
 

@@ -64,10 +64,12 @@ class FirstHour : public ::testing::Test {
 TEST_F(FirstHour, OutputInAMissingDirectoryFailsBeforeAnyWork) {
   const fs::path box = WriteBox();
   const std::string missing = (dir_ / "no" / "such").string();
-  for (const std::string option :
-       {"-o", "--stats", "--render", "--falsecolor", "--checkpoint", "--workplane-out"}) {
+  for (const std::string option : {"-o", "--stats", "--render", "--falsecolor", "--checkpoint",
+                                   "--workplane-out", "--report"}) {
     std::string args = "solve " + box.string() + " " + option + " " + missing;
-    args += option == "--render" || option == "--falsecolor" ? "/x.png" : "/x.vtp";
+    args += option == "--render" || option == "--falsecolor" ? "/x.png"
+            : option == "--report"                           ? "/x.html"
+                                                             : "/x.vtp";
     if (option == "--workplane-out")
       args = "solve " + box.string() + " --workplane 0.8 " + option + " " + missing + "/x.csv";
     if (option != "-o") args += " -o " + (dir_ / "a.vtp").string();

@@ -53,6 +53,7 @@ class RoomReport : public ::testing::Test {
     options_.rooms_y = 2;
     options_.seed = 5;
     beamrad::GenerateScene("office-floor", options_, dir_->File("floor.obj"));
+    fs::create_directories(dir_->File("out"));  // an output's folder must exist (as for -o)
     const auto r = RunCapturingStderr(
         std::string("\"") + BEAMRAD_BINARY + "\" solve \"" + dir_->File("floor.obj") +
             "\" -q --max-shots 150 --report \"" + dir_->File("out/report.html") +
@@ -195,6 +196,41 @@ TEST_F(RoomReport, NumbersAreThePointsOwnAndTheCsvAgrees) {
   }
   EXPECT_GT(flux, 0);
   EXPECT_NEAR(reported, flux, 1e-9 * flux);
+}
+
+// A photometric luminaire over a black floor (no ceiling: an open model, one room): counted in
+// the room with the input watts its file states (the last number of the line after TILT=NONE,
+// read here), and the lighting power density is those watts over the floor's 400 m².
+TEST(RoomReportLuminaires, PhotometricLuminaireGivesWattsAndPowerDensity) {
+  ScratchDir dir("room-report-lpd");
+  const std::string scenes = std::string(BEAMRAD_SOURCE_DIR) + "/scenes/luminaires/";
+  const auto r = RunCapturingStderr(
+      std::string("\"") + BEAMRAD_BINARY + "\" solve \"" + scenes + "black_floor.obj\" -q " +
+          "--mesh-size 2 --luminaire '" + scenes + "examp1.ies at 0 0 2.5' --report \"" +
+          dir.File("r.html") + "\" --stats \"" + dir.File("s.json") + "\"",
+      dir.File("err.txt"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  double watts = 0;
+  {
+    std::ifstream ies(scenes + "examp1.ies");
+    std::string line;
+    while (std::getline(ies, line) && line.rfind("TILT=", 0) != 0) {
+    }
+    std::getline(ies, line);  // lamps, lumens, multiplier, angles, …
+    std::getline(ies, line);  // ballast factor, future use, input watts
+    std::stringstream(line) >> watts >> watts >> watts;
+  }
+  ASSERT_GT(watts, 0);
+  const nlohmann::json report = nlohmann::json::parse(Slurp(dir.File("r.json")));
+  ASSERT_EQ(report["rooms"].size(), 1u);
+  const nlohmann::json& room = report["rooms"][0];
+  EXPECT_NEAR(room["area_m2"].get<double>(), 400, 1e-9);
+  ASSERT_EQ(room["luminaires"].size(), 1u);
+  EXPECT_EQ(room["luminaires"][0]["kind"], "photometric");
+  EXPECT_EQ(room["luminaires"][0]["name"], "examp1.ies");
+  EXPECT_NEAR(room["watts_w"].get<double>(), watts, 1e-12);
+  EXPECT_NEAR(room["lpd_w_m2"].get<double>(), watts / 400, 1e-12);
+  EXPECT_GT(room["lumens_lm"].get<double>(), 0);
 }
 
 bool HaveChromium() {

@@ -60,6 +60,18 @@ TEST(Rooms, OfficeFloorRoomsAreTheGeneratorsRooms) {
   }
 }
 
+// The bundled office: the office and the room behind its doorway, each floor's exact area.
+TEST(Rooms, BundledOfficeHasItsTwoRooms) {
+  const Scene scene = LoadScene(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/office.obj");
+  const RoomModel rooms = FindRooms(scene, "office.obj", RoomOptions());
+  ASSERT_EQ(rooms.rooms.size(), 2u);
+  EXPECT_NEAR(rooms.rooms[0].area_m2, 4.0 * 3.5, 1e-9);
+  EXPECT_NEAR(rooms.rooms[1].area_m2, 3.0 * 3.5, 1e-9);
+  EXPECT_EQ(RoomAt(rooms, 0, 2.0, 1.75), 0);    // the office
+  EXPECT_EQ(RoomAt(rooms, 0, 5.6, 1.75), 1);    // behind the partition
+  EXPECT_EQ(RoomAt(rooms, 0, 4.075, 0.5), -1);  // inside the 0.15 m partition
+}
+
 // Work planes on the room floors only: every point 0.8 m above the floor (z = 0), at least
 // the border band inside its room's walls, never inside or on a piece of furniture (the
 // cabinets are 1.9 m tall, the chair seats at 0.8 m).

@@ -135,20 +135,7 @@ std::vector<WorkplaneGrid> BuildRoomWorkplaneGrids(const Scene& scene, const Roo
     RoomRectangle(scene, room, level.cell, grid, &u0, &v0, &u1, &v1);
     u0 += border, v0 += border, u1 -= border, v1 -= border;
     if (!(u1 > u0) || !(v1 > v0)) continue;
-    grid.length_u = u1 - u0;
-    grid.length_v = v1 - v0;
-    grid.origin = u0 * grid.axis_u + v0 * grid.axis_v;
-    grid.spacing = spacing > 0 ? spacing : En12464Spacing(std::max(grid.length_u, grid.length_v));
-    const double nu = std::max(1.0, std::ceil(grid.length_u / grid.spacing - 1e-9));
-    const double nv = std::max(1.0, std::ceil(grid.length_v / grid.spacing - 1e-9));
-    if (nu * nv + double(total) > double(max_points))
-      throw UsageError("--workplane: spacing " + std::to_string(grid.spacing) +
-                       " m puts more than " + std::to_string(max_points) +
-                       " points on the work planes");
-    grid.nu = int(nu);
-    grid.nv = int(nv);
-    grid.spacing_u = grid.length_u / nu;
-    grid.spacing_v = grid.length_v / nv;
+    LayOutGrid(u0, v0, u1, v1, spacing, total, max_points, &grid);
     const std::vector<uint32_t> horizontal = HorizontalSurfacesOver(scene, room);
     const double top = level.z + (level.height > 0 ? level.height : kDefaultSliceHeight);
     for (int j = 0; j < grid.nv; ++j) {

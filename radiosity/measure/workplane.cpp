@@ -48,6 +48,24 @@ void ParseWorkplaneSpec(const std::string& text, double* height, double* spacing
     throw UsageError("--workplane: the spacing must be > 0 m, got '" + text + "'");
 }
 
+void LayOutGrid(double u0, double v0, double u1, double v1, double spacing, size_t total,
+                size_t max_points, WorkplaneGrid* grid) {
+  grid->length_u = u1 - u0;
+  grid->length_v = v1 - v0;
+  grid->origin = u0 * grid->axis_u + v0 * grid->axis_v;
+  grid->spacing = spacing > 0 ? spacing : En12464Spacing(std::max(grid->length_u, grid->length_v));
+  const double nu = std::max(1.0, std::ceil(grid->length_u / grid->spacing - 1e-9));
+  const double nv = std::max(1.0, std::ceil(grid->length_v / grid->spacing - 1e-9));
+  if (nu * nv + double(total) > double(max_points))
+    throw UsageError("--workplane: spacing " + std::to_string(grid->spacing) +
+                     " m puts more than " + std::to_string(max_points) +
+                     " points on the work planes");
+  grid->nu = int(nu);
+  grid->nv = int(nv);
+  grid->spacing_u = grid->length_u / nu;
+  grid->spacing_v = grid->length_v / nv;
+}
+
 std::vector<uint32_t> FindFloors(const Scene& scene, double height) {
   std::vector<uint32_t> up, down;
   for (uint32_t s = 0; s < scene.surfaces.size(); ++s) {
@@ -119,20 +137,7 @@ std::vector<WorkplaneGrid> BuildWorkplaneGrids(const Scene& scene, const std::st
       v0 = std::min(v0, Dot(q, grid.axis_v));
       v1 = std::max(v1, Dot(q, grid.axis_v));
     }
-    grid.length_u = u1 - u0;
-    grid.length_v = v1 - v0;
-    grid.origin = u0 * grid.axis_u + v0 * grid.axis_v;
-    grid.spacing = spacing > 0 ? spacing : En12464Spacing(std::max(grid.length_u, grid.length_v));
-    const double nu = std::max(1.0, std::ceil(grid.length_u / grid.spacing - 1e-9));
-    const double nv = std::max(1.0, std::ceil(grid.length_v / grid.spacing - 1e-9));
-    if (nu * nv + double(total) > double(max_points))
-      throw UsageError("--workplane: spacing " + std::to_string(grid.spacing) +
-                       " m puts more than " + std::to_string(max_points) +
-                       " points on the work planes");
-    grid.nu = int(nu);
-    grid.nv = int(nv);
-    grid.spacing_u = grid.length_u / nu;
-    grid.spacing_v = grid.length_v / nv;
+    LayOutGrid(u0, v0, u1, v1, spacing, total, max_points, &grid);
     for (int j = 0; j < grid.nv; ++j) {
       for (int i = 0; i < grid.nu; ++i) {
         const Vec3 xy = grid.origin + (i + 0.5) * grid.spacing_u * grid.axis_u +

@@ -81,6 +81,12 @@ struct WorkplaneGrid {
   std::vector<SensorReading> readings;    ///< filled by MeasureWorkplanes
 };
 
+/// The grid over the rectangle [u0, u1] × [v0, v1] of grid->axis_u/axis_v (rule above): its
+/// origin, sides, spacing and counts; UsageError when `total` points so far and these would
+/// exceed max_points.
+void LayOutGrid(double u0, double v0, double u1, double v1, double spacing, size_t total,
+                size_t max_points, WorkplaneGrid* grid);
+
 /// Grids over every floor; throws InputError (naming `scene_path`) when there
 /// is no floor, UsageError when the spacing asks for more than `max_points`.
 std::vector<WorkplaneGrid> BuildWorkplaneGrids(const Scene& scene, const std::string& scene_path,

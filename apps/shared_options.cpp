@@ -60,6 +60,12 @@ void AddLoadOptions(CLI::App* app, LoadOptions* load, std::vector<std::string>* 
   app->add_option("--up", load->up,
                   "Input up axis: x, y, z, -x, -y or -z (y: (x, y, z) -> (x, -z, y))")
       ->capture_default_str();
+  app->add_flag("--two-sided", load->two_sided,
+                "Make every surface without emission two-sided (each face its own receivers; "
+                "for OBJ/PLY/OFF exported as single faces; MGF surfaces are two-sided unless "
+                "their material says 'sides 1')");
+  app->add_flag("--one-sided", load->one_sided,
+                "Make every surface one-sided, MGF ones included (light on a back is lost)");
   app->add_option("--emit", *emit_rules,
                   "PLY/OFF emitter rule: '#RRGGBB=R,G,B' (faces of that colour emit radiance Ke) "
                   "or e.g. 'z>2.9=10' (faces above 2.9 m); repeatable");

@@ -25,7 +25,7 @@ void AddSamplingOptions(CLI::App* app, SolverOptions* solver);
 /// --luminaires FILE, --luminaire 'FILE at X Y Z …' (one value per occurrence, so a scene path
 /// after them stays the scene).
 void AddLuminaireOptions(CLI::App* app, LuminaireInputs* luminaires);
-/// --scale, --up, --emit (rules kept as text for ApplyLoadOptions).
+/// --scale, --up, --two-sided, --one-sided, --emit (rules kept as text for ApplyLoadOptions).
 void AddLoadOptions(CLI::App* app, LoadOptions* load, std::vector<std::string>* emit_rules);
 /// Parses the --emit rules into `load` and checks --kappa (UsageError).
 void ApplySharedOptions(const std::vector<std::string>& emit_rules, LoadOptions* load,

@@ -31,6 +31,16 @@ no materials: their emitters come from --emit rules, '#RRGGBB=R,G,B' (the faces
 of that 8-bit colour emit radiance Ke = R,G,B) or e.g. 'z>2.9=10' (the faces
 whose centroid is above 2.9 m, after --scale/--up).
 
+Sides: a face's front is its counter-clockwise side. OBJ, PLY and OFF faces are
+one-sided: light reaching a back is neither reflected nor absorbed but lost,
+and counted as back-face power (statistics back_face_*; a warning above 5 %
+names the surfaces). MGF faces are two-sided unless their material says
+'sides 1': each side has its own receivers and radiosity, and a two-sided
+emitter emits from both sides (MGF: "each surface must be made into two").
+--two-sided makes every face without emission two-sided (models exported as
+single faces, e.g. by SketchUp or Revit); --one-sided makes every face
+one-sided, MGF ones included.
+
 Frames: after loading, coordinates are metres with +z up. --scale multiplies
 the file's coordinates; --up names the file's up axis and rotates it to +z:
 --up y maps a file point (x, y, z) to (x, -z, y); x: (-z, y, x); -y: (x, z, -y);
@@ -247,6 +257,11 @@ class SolveCommand final : public Command {
     const double escaped = stats["escaped_fraction"].get<double>();
     if (escaped > 0.01) {
       std::snprintf(buffer, sizeof buffer, "; %.1f%% of the power escaped", 100 * escaped);
+      light += buffer;
+    }
+    const double back_face = stats.value("back_face_fraction", 0.0);
+    if (back_face > 0.01) {
+      std::snprintf(buffer, sizeof buffer, "; %.1f%% lost on back faces", 100 * back_face);
       light += buffer;
     }
     std::fprintf(stderr, "beamrad: %s: %d elements, %d vertices, %d shots, unshot %.3g%%; %s\n",

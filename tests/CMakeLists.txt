@@ -71,7 +71,8 @@ beamrad_test_area(transport
   checkpoint_test.cpp
   closed_room_test.cpp
   robustness_test.cpp
-  solver_test.cpp)
+  solver_test.cpp
+  two_sided_test.cpp)
 beamrad_test_area(measure
   orientation_test.cpp
   room_direct_test.cpp

@@ -21,6 +21,12 @@ void Renderer::BeamTile(int px0, int py0, int px1, int py1, ThreadScratch* local
   ++local->stats.tiles;
   const Region tile{px0 * leaves_, py0 * leaves_, px1 * leaves_, py1 * leaves_};
   const ViewPyramid pyramid = RegionPyramid(tile);
+  // Of a two-sided surface's coplanar sides (scene.h, "Sides") the eye sees the one facing it:
+  // the other is no candidate.
+  auto seen = [&](uint32_t id) {
+    const Surface& s = scene_.surfaces[pieces_[id].surface];
+    return !s.TwoSided() || Dot(s.normal, eye_ - pieces_[id].vertices[0]) > 0;
+  };
   std::vector<uint32_t> candidates;
   if (pyramid.valid) {
     ConvexPolytope cone;
@@ -29,11 +35,12 @@ void Renderer::BeamTile(int px0, int py0, int px1, int py1, ThreadScratch* local
     const VoxelGrid& grid = pieces_.grid();
     grid.ForEachVoxelInBoundedPolytope(cone, grid.bounds(), 0, [&](uint32_t voxel, bool) {
       for (uint32_t id : grid.Items(voxel))
-        if (local->mailbox.FirstVisit(id)) candidates.push_back(id);
+        if (local->mailbox.FirstVisit(id) && seen(id)) candidates.push_back(id);
     });
     std::sort(candidates.begin(), candidates.end());
   } else {
-    for (uint32_t i = 0; i < pieces_.size(); ++i) candidates.push_back(i);
+    for (uint32_t i = 0; i < pieces_.size(); ++i)
+      if (seen(i)) candidates.push_back(i);
   }
   local->stats.candidates_total += candidates.size();
   BeamRegion(tile, candidates, nullptr, local);

@@ -37,6 +37,9 @@ struct ExportMesh {
   std::vector<uint8_t> cell_sizes;
   std::vector<int32_t> cell_surface_id;
   std::vector<int32_t> cell_material_id;
+  /// 1 on the generated back of a two-sided surface, 0 elsewhere (scene.h, "Sides"); empty
+  /// (no `side` array) when the scene has no two-sided surface.
+  std::vector<int32_t> cell_side;
   std::vector<Rgb> cell_reflectance;
   /// Names indexed by cell_surface_id / cell_material_id (the .vtp's field data
   /// surface_names / material_names; "" where the input gave none).

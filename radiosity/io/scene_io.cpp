@@ -187,6 +187,8 @@ void ValidateLoadOptions(const LoadOptions& options) {
   static const char* kAxes[] = {"x", "y", "z", "-x", "-y", "-z", "+x", "+y", "+z"};
   if (std::find(std::begin(kAxes), std::end(kAxes), Lower(options.up)) == std::end(kAxes))
     throw UsageError("--up must be one of x, y, z, -x, -y, -z; got '" + options.up + "'");
+  if (options.two_sided && options.one_sided)
+    throw UsageError("--two-sided and --one-sided contradict each other; give one");
 }
 
 Vec3 ToSceneFrame(const LoadOptions& options, const Vec3& file_point) {
@@ -345,6 +347,17 @@ void FinishSurfaces(const std::string& path, double eps, Scene* scene, LoadWarni
   }
 }
 
+/// The sides of the materials (scene_io.h, "Sides"), then the backs of the two-sided surfaces.
+void MakeSides(const std::string& path, const LoadOptions& options, Scene* scene) {
+  const bool mgf = Extension(path) == ".mgf";
+  for (Material& m : scene->materials) {
+    if (!mgf) m.two_sided = false;
+    if (options.two_sided && !m.IsEmitter()) m.two_sided = true;
+    if (options.one_sided) m.two_sided = false;
+  }
+  AddBackSides(scene);
+}
+
 }  // namespace
 
 Scene LoadScene(const std::string& path, const LoadOptions& options) {
@@ -361,6 +374,7 @@ Scene LoadScene(const std::string& path, const LoadOptions& options,
   CheckMaterials(scene, path);
   CheckCoordinates(scene);
   FinishSurfaces(path, SceneEpsilonOf(scene), &scene, &warnings);
+  MakeSides(path, options, &scene);
 
   scene.warnings = warnings.Total();
   std::vector<std::string> lines = warnings.Lines(path);

@@ -5,7 +5,7 @@
 //   .ply  Stanford PLY, ASCII or binary (ply_reader.h): colours = reflectance,
 //         emitters from --emit rules;
 //   .off  Object File Format, incl. COFF (ply_reader.h), like PLY;
-//   .mgf  not supported yet (InputError saying so);
+//   .mgf  MGF 2.0 (mgf/mgf_reader.h): rd = reflectance, ed = emittance, sides;
 //   anything else → InputError.
 //
 // Frame: file coordinates p are mapped to scene metres, +Z up, by
@@ -24,7 +24,16 @@
 // kept), are dropped and counted; each kind of recoverable oddity is printed
 // ONCE to stderr with its count, e.g.
 //   beamrad: warning: room.obj: dropped 3 zero-area faces (first at room.obj:12)
-// and Scene::warnings holds the total count. Errors: InputError ("file:line:
+// and Scene::warnings holds the total count.
+//
+// Sides (scene.h "Sides"): OBJ, PLY and OFF surfaces are one-sided, MGF ones
+// two-sided unless their material says `sides 1`. LoadOptions::two_sided makes
+// every material without emission two-sided (an MGF `sides 1` included); emitters
+// keep their format's rule (OBJ/PLY/OFF: they emit from the front only, as a
+// luminaire or sky panel modelled as one face does). LoadOptions::one_sided makes
+// every surface one-sided (MGF's sides ignored: beamrad before #19). Then
+// AddBackSides makes the two-sided surfaces into two, the backs appended after
+// the input's surfaces. Errors: InputError ("file:line:
 // what", exit 1) for malformed input, a vertex beyond ±kMaxCoordinate metres
 // (after --scale) or a scene left without surfaces; UsageError (exit 2) for
 // bad LoadOptions or --emit syntax.
@@ -79,9 +88,11 @@ struct LoadOptions {
   double scale = 1.0;                 ///< file units → metres; must be finite and > 0
   std::string up = "z";               ///< the file's up axis: "x", "y", "z", "-x", "-y" or "-z"
   std::vector<EmitterRule> emitters;  ///< PLY/OFF only
+  bool two_sided = false;             ///< --two-sided: every material without emission two-sided
+  bool one_sided = false;  ///< --one-sided: every surface one-sided (MGF's sides ignored)
 };
 
-/// Throws UsageError for a bad scale or up axis.
+/// Throws UsageError for a bad scale or up axis, or both two_sided and one_sided.
 void ValidateLoadOptions(const LoadOptions& options);
 
 /// File coordinates → scene metres (+Z up): R_up · (scale · p), see above.

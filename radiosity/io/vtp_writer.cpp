@@ -57,6 +57,7 @@ void CheckMesh(const ExportMesh& mesh) {
   }
   CheckSize(mesh.cell_surface_id.size(), cells, "surface_id", "cells");
   CheckSize(mesh.cell_material_id.size(), cells, "material_id", "cells");
+  CheckSize(mesh.cell_side.size(), cells, "side", "cells");
   CheckSize(mesh.cell_reflectance.size(), cells, "reflectance", "cells");
   for (size_t c = 0; c < cells; ++c) {
     const int n = mesh.cell_sizes[c];
@@ -170,6 +171,7 @@ void AddCellArrays(const ExportMesh& mesh, vtkCellData* cell_data) {
   if (!mesh.cell_reflectance.empty()) {
     cell_data->AddArray(MakeTripleArray("reflectance", mesh.cell_reflectance));
   }
+  if (!mesh.cell_side.empty()) cell_data->AddArray(MakeIntArray("side", mesh.cell_side));
 }
 
 /// ExportMesh::field_data as one-string arrays, then the name tables.

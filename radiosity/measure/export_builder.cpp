@@ -58,12 +58,14 @@ ExportMesh BuildExportMesh(const Scene& scene, const Mesh& mesh, const Progressi
   for (size_t v = 0; v < n; ++v) out.colors[v] = ToSrgb8(display_radiance[v], used_exposure);
 
   out.cells.reserve(mesh.elements.size());
+  const bool two_sided = scene.TwoSidedCount() > 0;
   for (const Element& e : mesh.elements) {
     out.cells.push_back(e.v);
     out.cell_sizes.push_back(e.count);
     out.cell_surface_id.push_back(int32_t(e.surface));
     out.cell_material_id.push_back(int32_t(scene.surfaces[e.surface].material));
     out.cell_reflectance.push_back(scene.materials[scene.surfaces[e.surface].material].reflectance);
+    if (two_sided) out.cell_side.push_back(scene.surfaces[e.surface].back ? 1 : 0);
   }
 
   for (const Surface& surface : scene.surfaces) out.surface_names.push_back(surface.name);

@@ -80,25 +80,61 @@ BackFaceReport ProbeBackFaces(const Scene& scene, const SurfaceIntersector& rays
   return report;
 }
 
-std::string BackFaceWarning(const Scene& scene, const BackFaceReport& report, double threshold) {
+BackFaceReport SolvedBackFaces(const Scene& scene, const ProgressiveSolver& solver) {
+  BackFaceReport report;
+  const EnergyBalance energy = solver.Energy();
+  const double emitted = IlluminanceLux(energy.emitted);
+  if (!(emitted > 0)) return report;
+  report.fraction = IlluminanceLux(energy.back_face) / emitted;
+  report.escaped_fraction = IlluminanceLux(energy.escaped) / emitted;
+  const std::vector<Rgb>& per_surface = solver.BackFacePower();
+  for (uint32_t s = 0; s < per_surface.size() && s < scene.surfaces.size(); ++s) {
+    const double share = IlluminanceLux(per_surface[s]) / emitted;
+    if (share > 0) report.surfaces.push_back({s, share});
+  }
+  std::stable_sort(
+      report.surfaces.begin(), report.surfaces.end(),
+      [](const BackFaceShare& a, const BackFaceShare& b) { return a.fraction > b.fraction; });
+  return report;
+}
+
+std::string BackFaceWarning(const Scene& scene, const BackFaceReport& report, double threshold,
+                            bool solved) {
   if (!(report.fraction > threshold)) return "";
-  char buffer[160];
+  char buffer[200];
   std::snprintf(buffer, sizeof buffer,
-                "beamrad: warning: %.1f%% of the emitters' light reaches the backs of one-sided "
-                "surfaces and is lost: ",
+                solved ? "beamrad: warning: the solve lost %.1f%% of the emitted light on the "
+                         "backs of one-sided surfaces: "
+                       : "beamrad: warning: %.1f%% of the emitters' light reaches the backs of "
+                         "one-sided surfaces and is lost: ",
                 100 * report.fraction);
   std::string text = buffer;
   for (size_t i = 0; i < report.surfaces.size() && i < 3; ++i) {
-    const Surface& s = scene.surfaces[report.surfaces[i].surface];
+    const uint32_t s = report.surfaces[i].surface;
     std::snprintf(buffer, sizeof buffer, "%s%.1f%% on '%s' (%s)", i ? ", " : "",
-                  100 * report.surfaces[i].fraction, s.name.empty() ? "unnamed" : s.name.c_str(),
-                  s.source.c_str());
+                  100 * report.surfaces[i].fraction, scene.SurfaceLabel(s).c_str(),
+                  scene.surfaces[s].source.c_str());
     text += buffer;
   }
   if (report.surfaces.size() > 3) text += ", …";
   return text +
-         "; a surface modelled facing the wrong way? (its front is the counter-clockwise side; "
-         "README, Orientation)";
+         "; a surface modelled facing the wrong way, or single faces that should be two-sided "
+         "(--two-sided)? (a front is the counter-clockwise side; README, Orientation)";
+}
+
+nlohmann::json BackFaceJson(const Scene& scene, const BackFaceReport& report) {
+  nlohmann::json j;
+  j["fraction"] = report.fraction;
+  j["escaped_fraction"] = report.escaped_fraction;
+  j["surfaces"] = nlohmann::json::array();
+  for (size_t i = 0; i < report.surfaces.size() && i < 10; ++i) {
+    const Surface& s = scene.surfaces[report.surfaces[i].surface];
+    j["surfaces"].push_back({{"name", s.name},
+                             {"side", s.back ? "back" : "front"},
+                             {"source", s.source},
+                             {"fraction", report.surfaces[i].fraction}});
+  }
+  return j;
 }
 
 }  // namespace beamrad

@@ -1,21 +1,24 @@
 // radiosity/measure/orientation.h — light that leaves through the backs of surfaces (#19:
 // "wrong orientation is the most common radiosity modelling error").
 //
-// Surfaces are one-sided: light reaching a surface's back is neither reflected nor
-// absorbed but lost, and the solve books it as escaped (with light that truly leaves an open
-// model). ProbeBackFaces tells the two apart for the diffuse emitters, which carry the most
-// power: from stratified points on each emitter, cosine-distributed rays (the directions its
-// power leaves in) find the first surface met; a ray that meets a surface from behind
-// carries its share of the emitter's power to that surface's back. A floor modelled upside
-// down under a luminaire, or a window "sky" panel facing one-sided walls, shows up here with
-// the surfaces' names. Photometric luminaires are not probed.
+// A one-sided surface's back neither reflects nor absorbs: light reaching it is lost (the
+// solve books it as back-face power, apart from light that leaves an open model: solver.h).
+// The sides of a two-sided surface (scene.h, "Sides") are fronts both. Before the solve,
+// ProbeBackFaces estimates the loss for the diffuse emitters, which carry the most power: from
+// stratified points on each emitter, cosine-distributed rays (the directions its power leaves in)
+// find the first surface met; a ray that meets a surface from behind carries its share of the
+// emitter's power to that surface's back. A floor modelled upside down under a luminaire, or a
+// window "sky" panel facing one-sided walls, shows up here with the surfaces' names. Photometric
+// luminaires are not probed.
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "scene/scene.h"
+#include "transport/solver.h"
 #include "visibility/visibility.h"
 
 namespace beamrad {
@@ -36,9 +39,22 @@ struct BackFaceReport {
 BackFaceReport ProbeBackFaces(const Scene& scene, const SurfaceIntersector& rays, uint64_t seed,
                               int total_rays = 65536);
 
+/// What the solve booked (solver.h): of the emitted power (luminous-weighted as the statistics'
+/// escaped_fraction), the share lost on back faces, the share escaped, and each surface's share
+/// of the back-face loss.
+BackFaceReport SolvedBackFaces(const Scene& scene, const ProgressiveSolver& solver);
+
+/// Above this share of the emitted power, light reaching back faces is warned about.
+constexpr double kBackFaceWarningThreshold = 0.05;
+
 /// The warning for a report above `threshold` (of the emitted power), naming up to three
-/// surfaces with their file:line; "" below it.
+/// surfaces (a generated back as "name (back)") with their file:line; "" below it. `solved`:
+/// the report is the solve's booking (SolvedBackFaces), else the pre-solve probe's.
 std::string BackFaceWarning(const Scene& scene, const BackFaceReport& report,
-                            double threshold = 0.05);
+                            double threshold = kBackFaceWarningThreshold, bool solved = false);
+
+/// The statistics JSON object of a report: fraction, escaped_fraction, and the ten largest
+/// surfaces' shares as {name, side, source, fraction}.
+nlohmann::json BackFaceJson(const Scene& scene, const BackFaceReport& report);
 
 }  // namespace beamrad

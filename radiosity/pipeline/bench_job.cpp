@@ -43,6 +43,9 @@ class RecordingVisibility final : public Visibility {
       local.segments.push_back({from, to});
     return inner_.Occluded(from, to, target);
   }
+  bool FirstHit(const Vec3& origin, const Vec3& dir, double t_max, RayHit* hit) const override {
+    return inner_.FirstHit(origin, dir, t_max, hit);  // the solver's probes (not recorded)
+  }
   std::string Name() const override { return inner_.Name(); }
   std::vector<std::pair<Vec3, Vec3>> Segments() const {
     std::vector<std::pair<Vec3, Vec3>> all;

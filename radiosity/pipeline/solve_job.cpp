@@ -336,21 +336,6 @@ uint64_t Resume(const SolveJobOptions& options, Checkpoint* resume, ProgressiveS
   return shots;
 }
 
-// What ProbeBackFaces found: the share of the diffuse emitters' light reaching back faces and
-// meeting nothing, and the surfaces hit from behind (the ten largest shares).
-nlohmann::json BackFaceStatistics(const Scene& scene, const BackFaceReport& report) {
-  nlohmann::json j;
-  j["fraction"] = report.fraction;
-  j["escaped_fraction"] = report.escaped_fraction;
-  j["surfaces"] = nlohmann::json::array();
-  for (size_t i = 0; i < report.surfaces.size() && i < 10; ++i) {
-    const Surface& s = scene.surfaces[report.surfaces[i].surface];
-    j["surfaces"].push_back(
-        {{"name", s.name}, {"source", s.source}, {"fraction", report.surfaces[i].fraction}});
-  }
-  return j;
-}
-
 }  // namespace
 
 nlohmann::json RunSolveJob(const SolveJobOptions& options) {
@@ -418,7 +403,12 @@ nlohmann::json RunSolveJob(const SolveJobOptions& options) {
                          threads,    tolerance,    resumed_from_shot,
                          time_load,  time_sensors};
   nlohmann::json stats = solve_job::Statistics(record);
-  stats["back_faces"] = BackFaceStatistics(loaded.scene, back_faces);
+  stats["back_faces"] = BackFaceJson(loaded.scene, back_faces);
+  // What the solve booked on back faces (solver.h), said when the probe above did not.
+  if (const std::string warning = BackFaceWarning(
+          loaded.scene, SolvedBackFaces(loaded.scene, solver), kBackFaceWarningThreshold, true);
+      !warning.empty() && BackFaceWarning(loaded.scene, back_faces).empty())
+    std::fprintf(stderr, "%s\n", warning.c_str());
   t = Clock::now();
   WriteOutputs(options, loaded, meshed, solver, points, readings, workplanes, render.get(), &stats);
   stats["time_write_s"] = SecondsSince(t);

@@ -108,6 +108,10 @@ Fingerprint SettingsFingerprint(const SolveJobOptions& o, const std::string& sce
       {"scale", Exact(o.load.scale)},
       {"up", o.load.up},
       {"emit", emit},
+      // Which surfaces are two-sided (scene_io.h "Sides"): checked before the scene is loaded.
+      {"sides", o.load.one_sided   ? "one-sided"
+                : o.load.two_sided ? "two-sided"
+                                   : "file"},
       {"visibility", o.visibility},
       {"scene_file_bytes", error ? "?" : std::to_string(file_bytes)},
       {"scene_file_hash", HashFileHex(scene_path)},

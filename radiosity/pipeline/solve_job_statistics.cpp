@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "measure/orientation.h"
 #include "pipeline/solve_job_internal.h"
 #include "util/version.h"
 
@@ -39,7 +40,8 @@ void AddModelStatistics(const JobRecord& r, nlohmann::json* stats) {
   nlohmann::json& s = *stats;
   s["version"] = Version();
   s["scene"] = r.loaded.path;
-  s["surfaces"] = r.loaded.scene.surfaces.size();
+  s["surfaces"] = r.loaded.scene.surfaces.size();  // both sides of a two-sided one counted
+  s["two_sided_surfaces"] = r.loaded.scene.TwoSidedCount() / 2;
   s["materials"] = r.loaded.scene.materials.size();
   s["load_warnings"] = r.loaded.scene.warnings;
   s["patches"] = r.meshed.mesh.patches.size();
@@ -94,6 +96,7 @@ void AddEnergyStatistics(const JobRecord& r, nlohmann::json* stats) {
   s["absorbed_power_w"] = ToJson(energy.absorbed);
   s["unshot_power_w"] = ToJson(energy.unshot);
   s["escaped_power_w"] = ToJson(energy.escaped);
+  s["back_face_power_w"] = ToJson(energy.back_face);
   s["shots_closed"] = st.shots_closed;
   s["closure_rays"] = st.closure_rays;
   s["closure_scale"] = nlohmann::json::array({st.closure_scale_min, st.closure_scale_max});
@@ -101,6 +104,11 @@ void AddEnergyStatistics(const JobRecord& r, nlohmann::json* stats) {
       IlluminanceLux(energy.emitted) > 0
           ? IlluminanceLux(energy.escaped) / IlluminanceLux(energy.emitted)
           : 0.0;
+  // Lost on the backs of one-sided surfaces (solver.h), luminous-weighted, of the emitted
+  // power, and the surfaces it fell on (the ten largest shares).
+  const BackFaceReport back = SolvedBackFaces(r.loaded.scene, solver);
+  s["back_face_fraction"] = back.fraction;
+  s["back_face_surfaces"] = BackFaceJson(r.loaded.scene, back)["surfaces"];
   s["illuminance_lux"] = SceneIlluminance(r.loaded.scene, r.meshed.mesh, solver);
   s["ambient_w_m2"] = ToJson(solver.Ambient());
 }

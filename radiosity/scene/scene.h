@@ -9,6 +9,19 @@
 //   Material::reflectance  diffuse reflectance ρ per RGB channel, in [0, 1].
 //   Material::emission     emitted radiance Ke, W·sr⁻¹·m⁻² per channel (as
 //                          Mitsuba and pbrt read MTL Ke). Exitance is π·Ke.
+//
+// Sides (#19; ALGORITHMS.md §8.3). A surface is one-sided: its front (the
+// counter-clockwise side) reflects, its back is black and light reaching it is
+// lost (booked as back-face power, solver.h). A surface whose material is
+// `two_sided` (MGF's default `sides 2`, --two-sided for OBJ/PLY/OFF) is made into
+// two by AddBackSides after loading: the surface and its **back**, the reversed
+// polygon with the negated normal, the same material, name and source, appended
+// after every input surface. Each side has its own patches, elements, receivers
+// and radiosity; the two coplanar polygons block light together exactly as the one
+// did (every visibility stage already treats a surface the same from both sides),
+// and a ray starting ε in front of one side never meets the other (docs/
+// VISIBILITY.md). A two-sided emitter emits from both sides (an MGF material's
+// `ed` belongs to each side: "each surface must be made into two", MGF 2.0).
 #pragma once
 
 #include <array>
@@ -25,6 +38,8 @@ struct Material {
   std::string name;
   Rgb reflectance{0.5};
   Rgb emission{0.0};  ///< radiance Ke, W·sr⁻¹·m⁻²
+  /// Both faces of its surfaces are receivers (AddBackSides; header comment).
+  bool two_sided = false;
 
   bool IsEmitter() const { return emission.r > 0 || emission.g > 0 || emission.b > 0; }
   /// Emitted exitance (W/m² per channel) of a Lambertian emitter: π · Ke.
@@ -42,6 +57,13 @@ struct Surface {
   std::vector<std::array<uint32_t, 3>> triangles;
   bool convex = true;
   std::string source;  ///< "file:line" of the face, for messages
+  static constexpr uint32_t kNoTwin = 0xFFFFFFFFu;
+  /// The other side of a two-sided surface (AddBackSides); kNoTwin for a one-sided one.
+  uint32_t twin = kNoTwin;
+  /// This is the generated back of surface `twin` (its polygon reversed).
+  bool back = false;
+
+  bool TwoSided() const { return twin != kNoTwin; }
 };
 
 /// A photometric luminaire placed by the scene file (MGF `ies`) or a placement
@@ -68,6 +90,24 @@ struct Scene {
     for (const Surface& s : surfaces)
       for (const Vec3& p : s.polygon) box.Extend(p);
     return box;
+  }
+  /// The side of surface s that a ray of direction `dir` meets from the front: s, or its twin
+  /// when s faces away from the ray (a one-sided surface: s, met from behind).
+  uint32_t FacingSide(uint32_t s, const Vec3& dir) const {
+    const Surface& surface = surfaces[s];
+    return surface.TwoSided() && Dot(surface.normal, dir) > 0 ? surface.twin : s;
+  }
+  /// "name" (or "unnamed"), " (back)" for a generated back side: for messages.
+  std::string SurfaceLabel(uint32_t s) const {
+    const Surface& surface = surfaces[s];
+    return (surface.name.empty() ? std::string("unnamed") : surface.name) +
+           (surface.back ? " (back)" : "");
+  }
+  /// Surfaces that are one side of a two-sided pair (both sides counted).
+  size_t TwoSidedCount() const {
+    size_t n = 0;
+    for (const Surface& s : surfaces) n += s.TwoSided() ? 1 : 0;
+    return n;
   }
   bool HasEmitters() const {
     for (const Surface& s : surfaces)
@@ -98,5 +138,17 @@ void ForEachConvexPiece(const Scene& scene, F&& f) {
 /// fewer than 3 distinct vertices or zero area. Throws InputError for NaN/inf.
 /// Implemented in polygon_finish.cpp (concave polygons: CGAL, in polygon.cpp).
 bool FinishSurface(Surface* surface, double scene_epsilon, std::string* why);
+
+/// Makes every surface whose material is two_sided into two (header comment): a surface
+/// whose reversed face is already in the scene (a sheet modelled with both faces, the same
+/// vertices in the opposite order, whatever its material) is paired with it; every other
+/// one gets a generated back appended after the input surfaces (so an input surface keeps
+/// its index). Surfaces already paired are left alone. Returns the number of backs added.
+/// Implemented in two_sided.cpp.
+size_t AddBackSides(Scene* scene);
+
+/// The back of `front`: the polygon reversed (its triangulation with it), the normal
+/// negated, everything else copied; twin/back are left to the caller.
+Surface ReversedSurface(const Surface& front);
 
 }  // namespace beamrad

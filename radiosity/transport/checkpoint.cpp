@@ -15,7 +15,7 @@ namespace {
 
 constexpr char kMagic[16] = {'B', 'E', 'A', 'M', 'R',  'A', 'D', '-',
                              'C', 'K', 'P', 'T', '\n', 0,   0,   0};
-constexpr uint32_t kFormatVersion = 1;
+constexpr uint32_t kFormatVersion = 2;
 
 uint64_t Fnv1a(const char* data, size_t size, uint64_t h = 0xcbf29ce484222325ull) {
   for (size_t i = 0; i < size; ++i) {
@@ -164,6 +164,9 @@ void WriteCheckpoint(const std::string& path, const Checkpoint& checkpoint) {
   w.F64(st.time_culling_s);
   w.Colour(s.absorbed);
   w.Colour(s.escaped);
+  w.Colour(s.back_face);
+  w.U64(s.back_face_surface.size());
+  for (const Rgb& v : s.back_face_surface) w.Colour(v);
   w.U64(s.unshot_emitted.size());
   for (const Rgb& v : s.unshot_emitted) w.Colour(v);
   for (const Rgb& v : s.unshot_reflected) w.Colour(v);
@@ -218,6 +221,9 @@ Checkpoint ReadCheckpoint(const std::string& path) {
   st.time_culling_s = r.F64();
   s.absorbed = r.Colour();
   s.escaped = r.Colour();
+  s.back_face = r.Colour();
+  s.back_face_surface.resize(r.Count(24));
+  for (Rgb& v : s.back_face_surface) v = r.Colour();
   const uint64_t patches = r.Count(2 * 24);
   s.unshot_emitted.resize(patches);
   s.unshot_reflected.resize(patches);

@@ -6,13 +6,14 @@
 // state continues bitwise as if it had never stopped (solver.h): the shot
 // index is part of the state and seeds the next shot's samples.
 //
-// File layout (version 1), all integers little-endian, doubles as their IEEE
-// bit patterns (so values come back bit-exactly):
+// File layout (version 2; version 1 had no back-face power), all integers little-endian, doubles as
+// their IEEE bit patterns (so values come back bit-exactly):
 //   "BEAMRAD-CKPT\n\0\0\0"              16 bytes of magic
 //   u32 format version
 //   u32 n, then n × { str name, str value, u8 must_match }   the fingerprint
 //   u64 × 7 statistics counters, f64 × 2 statistics times
-//   f64 × 3 absorbed, f64 × 3 escaped
+//   f64 × 3 absorbed, f64 × 3 escaped, f64 × 3 back_face
+//   u64 S, f64 × 3S back_face per surface (SolverState::back_face_surface)
 //   u64 P, f64 × 3P unshot_emitted, f64 × 3P unshot_reflected
 //   u64 V, f64 × 3V direct, f64 × 3V indirect, f64 × V form_factor
 //   u64 FNV-1a hash of every byte before it

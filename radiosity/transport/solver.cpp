@@ -59,12 +59,27 @@ ProgressiveSolver::ProgressiveSolver(const Scene& scene, const Mesh& mesh,
   }
   emitted_luminance_ = Luminance709(emitted_power_);
   gathered_.assign(patch_count, 0.0);
+  back_face_surface_.assign(scene.surfaces.size(), Rgb(0.0));
   probe_offset_ = RayEpsilon(scene);
   probe_length_ = 4 * scene.Bounds().Diagonal() + 1;
 }
 
-bool ProgressiveSolver::ShooterEnclosed(uint32_t shooter, uint64_t shot_seed,
-                                        uint64_t* rays) const {
+void ProgressiveSolver::ProbeRay(const Vec3& from, const Vec3& dir, double weight,
+                                 Probe* probe) const {
+  Visibility::RayHit hit;
+  if (!visibility_.FirstHit(from, dir, probe_length_, &hit)) {
+    probe->escaped += weight;
+  } else if (hit.surface != Visibility::kNoSurface && hit.back) {
+    probe->back += weight;
+    probe->backs.emplace_back(hit.surface, weight);
+  } else {
+    probe->front += weight;  // a front, or a back end that cannot tell (as if a front)
+  }
+}
+
+ProgressiveSolver::Probe ProgressiveSolver::ProbeShooter(uint32_t shooter, uint64_t shot_seed,
+                                                         uint64_t* rays) const {
+  Probe probe;
   const Patch& patch = mesh_.patches[shooter];
   const Vec3 n = scene_.surfaces[patch.surface].normal;
   Vec3 u, w;
@@ -77,7 +92,7 @@ bool ProgressiveSolver::ShooterEnclosed(uint32_t shooter, uint64_t shot_seed,
     total += 0.5 * Length(Cross(poly[t + 1] - poly[0], poly[t + 2] - poly[0]));
     cumulative[t] = total;
   }
-  if (!(total > 0)) return false;
+  if (!(total > 0)) return probe;
   const uint64_t seed = HashCombine(shot_seed, 0xc105edull);
   for (int k = 0; k < kClosureProbes; ++k) {
     const uint64_t h = HashCombine(seed, uint64_t(k));
@@ -97,11 +112,44 @@ bool ProgressiveSolver::ShooterEnclosed(uint32_t shooter, uint64_t shot_seed,
     const double phi = 2 * M_PI * HashToUnit(HashMix(h ^ 5));
     const double sin_theta = std::sqrt(u1), cos_theta = std::sqrt(std::max(0.0, 1 - u1));
     const Vec3 dir = sin_theta * (std::cos(phi) * u + std::sin(phi) * w) + cos_theta * n;
-    const Vec3 from = y + probe_offset_ * n;
     ++*rays;
-    if (!visibility_.Occluded(from, from + probe_length_ * dir)) return false;
+    ProbeRay(y + probe_offset_ * n, dir, 1.0, &probe);
   }
-  return true;
+  return probe;
+}
+
+ProgressiveSolver::Probe ProgressiveSolver::ProbeLuminaire(size_t k, uint64_t* rays) const {
+  Probe probe;
+  const PlacedLuminaire& luminaire = (*luminaires_)[k];
+  const uint64_t seed = HashCombine(HashCombine(options_.seed, uint64_t(k)), 0x1a3b17ull);
+  for (int i = 0; i < kLuminaireProbes; ++i) {
+    const uint64_t h = HashCombine(seed, uint64_t(i));
+    // Uniform over the sphere, stratified in z; each ray weighted by the intensity I(ω).
+    const double z = 1 - 2 * (i + HashToUnit(HashMix(h ^ 1))) / kLuminaireProbes;
+    const double phi = 2 * M_PI * HashToUnit(HashMix(h ^ 2));
+    const double r = std::sqrt(std::max(0.0, 1 - z * z));
+    const Vec3 dir(r * std::cos(phi), r * std::sin(phi), z);
+    const double weight = luminaire.Intensity(dir);
+    if (!(weight > 0)) continue;
+    ++*rays;
+    ProbeRay(luminaire.position + probe_offset_ * dir, dir, weight, &probe);
+  }
+  return probe;
+}
+
+void ProgressiveSolver::BookLost(const Rgb& lost, const Probe& probe) {
+  const double lost_weight = probe.back + probe.escaped;
+  for (int c = 0; c < 3; ++c) {
+    if (!(lost[c] > 0 && probe.back > 0)) {
+      escaped_[c] += lost[c];  // nothing met from behind (or rounding): escaped, as ever
+      continue;
+    }
+    const double back = lost[c] * (probe.back / lost_weight);
+    back_face_[c] += back;
+    escaped_[c] += lost[c] - back;
+    for (const auto& [surface, weight] : probe.backs)
+      back_face_surface_[surface][c] += back * (weight / probe.back);
+  }
 }
 
 void ProgressiveSolver::SetLuminaires(const std::vector<PlacedLuminaire>* luminaires) {
@@ -182,8 +230,9 @@ bool ProgressiveSolver::Shoot() {
   const uint64_t shot_seed = HashCombine(options_.seed, shot);
   ShotFormFactors(shooter, shot, shot_seed);
   const Rgb shot_radiosity = DistributeToVertices(shooter);
-  const double scale = GatherToPatches(shooter, shot_seed);
-  ReceiveShot(shooter, shot_radiosity, scale);
+  Probe probe;
+  const double scale = GatherToPatches(shooter, shot_seed, &probe);
+  ReceiveShot(shooter, shot_radiosity, scale, probe);
   ++stats_.shots;
   return true;
 }
@@ -264,7 +313,7 @@ Rgb ProgressiveSolver::DistributeToVertices(uint32_t shooter) {
   return shot_radiosity;
 }
 
-double ProgressiveSolver::GatherToPatches(uint32_t shooter, uint64_t shot_seed) {
+double ProgressiveSolver::GatherToPatches(uint32_t shooter, uint64_t shot_seed, Probe* probe) {
   // Patch gather in a fixed order (ALGORITHMS.md §1): received irradiance
   // power R_p = A_p ΔB_s Σ_k w_pk F_k; ρ R_p becomes unshot, (1 − ρ) R_p is absorbed.
   const Patch& patch = mesh_.patches[shooter];
@@ -276,12 +325,13 @@ double ProgressiveSolver::GatherToPatches(uint32_t shooter, uint64_t shot_seed) 
     gathered_[p] = gathered;
     booked_area += gathered * mesh_.patches[p].area;
   }
-  // Closure (header comment): an enclosed shooter delivers all its power.
+  // Closure (header comment): a shooter whose probes all meet fronts delivers all its power.
+  uint64_t probe_rays = 0;
+  *probe = ProbeShooter(shooter, shot_seed, &probe_rays);
+  stats_.closure_rays += probe_rays;
   double scale = 1;
   if (booked_area > 0 && std::fabs(booked_area / patch.area - 1) < kClosureTolerance) {
-    uint64_t probe_rays = 0;
-    const bool enclosed = ShooterEnclosed(shooter, shot_seed, &probe_rays);
-    stats_.closure_rays += probe_rays;
+    const bool enclosed = probe_rays > 0 && probe->back == 0 && probe->escaped == 0;
     if (enclosed) {
       scale = patch.area / booked_area;
       ++stats_.shots_closed;
@@ -292,7 +342,8 @@ double ProgressiveSolver::GatherToPatches(uint32_t shooter, uint64_t shot_seed) 
   return scale;
 }
 
-void ProgressiveSolver::ReceiveShot(uint32_t shooter, const Rgb& shot_radiosity, double scale) {
+void ProgressiveSolver::ReceiveShot(uint32_t shooter, const Rgb& shot_radiosity, double scale,
+                                    const Probe& probe) {
   const Patch& patch = mesh_.patches[shooter];
   Rgb received_total(0.0), absorbed_now(0.0);
   for (size_t p = 0; p < mesh_.patches.size(); ++p) {
@@ -310,7 +361,7 @@ void ProgressiveSolver::ReceiveShot(uint32_t shooter, const Rgb& shot_radiosity,
         received_total[c] >= 0 && absorbed_now[c] >= 0 && std::isfinite(received_total[c]),
         "received and absorbed power of a shot are finite and >= 0");
   absorbed_ += absorbed_now;
-  escaped_ += shot_radiosity * patch.area - received_total;  // closed shots: rounding only
+  BookLost(shot_radiosity * patch.area - received_total, probe);  // closed shots: rounding only
 }
 
 void ProgressiveSolver::ShootLuminaire(size_t k) {
@@ -356,7 +407,10 @@ void ProgressiveSolver::ShootLuminaire(size_t k) {
     absorbed_now += Multiply(Rgb(1.0) - patch_reflectance_[p], received);
   }
   absorbed_ += absorbed_now;
-  escaped_ += luminaire.Power() - received_total;
+  uint64_t probe_rays = 0;
+  const Probe probe = ProbeLuminaire(k, &probe_rays);
+  stats_.closure_rays += probe_rays;
+  BookLost(luminaire.Power() - received_total, probe);
   ++stats_.shots;
 }
 
@@ -392,6 +446,8 @@ SolverState ProgressiveSolver::State() const {
   state.form_factor = form_factor_;
   state.absorbed = absorbed_;
   state.escaped = escaped_;
+  state.back_face = back_face_;
+  state.back_face_surface = back_face_surface_;
   state.stats = stats_;
   return state;
 }
@@ -400,9 +456,11 @@ void ProgressiveSolver::RestoreState(SolverState state) {
   const size_t patches = mesh_.patches.size(), vertices = mesh_.vertices.size();
   if (state.unshot_emitted.size() != patches || state.unshot_reflected.size() != patches ||
       state.direct.size() != vertices || state.indirect.size() != vertices ||
-      state.form_factor.size() != vertices)
+      state.form_factor.size() != vertices ||
+      state.back_face_surface.size() != scene_.surfaces.size())
     throw std::invalid_argument("solver state does not match the mesh (" + std::to_string(patches) +
-                                " patches, " + std::to_string(vertices) + " vertices)");
+                                " patches, " + std::to_string(vertices) + " vertices, " +
+                                std::to_string(scene_.surfaces.size()) + " surfaces)");
   unshot_emitted_ = std::move(state.unshot_emitted);
   unshot_reflected_ = std::move(state.unshot_reflected);
   direct_ = std::move(state.direct);
@@ -410,6 +468,8 @@ void ProgressiveSolver::RestoreState(SolverState state) {
   form_factor_ = std::move(state.form_factor);
   absorbed_ = state.absorbed;
   escaped_ = state.escaped;
+  back_face_ = state.back_face;
+  back_face_surface_ = std::move(state.back_face_surface);
   stats_ = state.stats;
   estimate_shot_ = UINT64_MAX;  // the estimate of the restored state is made afresh
 }
@@ -419,6 +479,7 @@ EnergyBalance ProgressiveSolver::Energy() const {
   e.emitted = emitted_power_;
   e.absorbed = absorbed_;
   e.escaped = escaped_;
+  e.back_face = back_face_;
   for (size_t p = 0; p < mesh_.patches.size(); ++p)
     e.unshot += PatchUnshot(uint32_t(p)) * mesh_.patches[p].area;
   e.unshot += LuminairesUnshot();

@@ -19,7 +19,7 @@
 // runs in a fixed order, so results are bitwise identical for any thread count.
 //
 // Energy bookkeeping (double, per channel, watts): emitted = absorbed + unshot
-// + escaped holds at every step by construction. The patch gather books a shot's
+// + escaped + back_face holds at every step by construction. The patch gather books a shot's
 // power with the vertex form factors averaged over each element (the trapezoid
 // rule of the element's corners): in a closed room Σ_p A_p F̄_p falls short of
 // A_s by the quadrature error, O(h²) in the element size (0.1–0.3 % of the shot
@@ -33,14 +33,25 @@
 // on 1 m patches, up to 11 % on 0.1 m sliver patches meeting a floor at a coarse
 // mesh. A hole covering a share f of the hemisphere escapes all the probes with
 // probability (1 − f)^256: what a closed shot can wrongly keep is at most about
-// 0.15 % of that shot's power, at f ≈ 0.4 %.) Otherwise (a ray got out:
-// an open scene) the receipts are booked as estimated and `escaped` is what
-// they did not deliver. The vertex irradiances are point values and are never
-// scaled.
+// 0.15 % of that shot's power, at f ≈ 0.4 %.) Otherwise (a ray got out, or met
+// the back of a surface) the receipts are booked as estimated, and what they did
+// not deliver is lost: light that left the model (`escaped`) or that reached the
+// back of a one-sided surface (`back_face`: such a back neither reflects nor
+// absorbs). Every shot is probed, and the probes tell the two apart: each ray's
+// first hit is a front, a back (Visibility::FirstHit; the side of a two-sided
+// surface facing the ray is a front) or nothing; the undelivered power of each
+// channel is split between back_face and escaped in the ratio of the probes that
+// met a back and that met nothing, and the back-face part goes to the surfaces met
+// from behind in the ratio of their probes (BackFacePower). With no such probe (a
+// booking shortfall beyond the tolerance in an enclosure) it stays escaped. A
+// luminaire's shot is probed the same way by kLuminaireProbes directions, uniform
+// over the sphere from its centre and weighted by its intensity. The vertex
+// irradiances are point values and are never scaled.
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "culling/culling.h"
@@ -70,8 +81,8 @@ struct SolverOptions {
 /// A vertex gets the mean G of the patches it belongs to, shaped inside them like
 /// the indirect light already received (X_v = G_p · H_ind,v / mean_p H_ind). The
 /// total is then scaled so that the surfaces absorb exactly the unshot power that
-/// will not escape, Σ_v a_v (1 − ρ_v) X_v = (1 − f_escaped) U: energy-consistent
-/// by construction. Scenes with more than kUnshotTransportMaxPatches patches (the
+/// will not be lost (escape or reach a back face), Σ_v a_v (1 − ρ_v) X_v = (1 − f_lost) U:
+/// energy-consistent by construction. Scenes with more than kUnshotTransportMaxPatches patches (the
 /// matrix would pass 64 MB) fall back to Cohen's ambient shaped by the indirect
 /// light: X_v = α H_ind,v + β (method "indirect-shaped ambient").
 struct UnshotEstimate {
@@ -80,13 +91,14 @@ struct UnshotEstimate {
   Rgb scale{0.0};               ///< the energy scale applied to the shape (transport: ≈ 1)
   Rgb ambient{0.0};             ///< a uniform part (only when no shape carries light), W/m²
   Rgb power{0.0};               ///< Σ_v a_v (1 − ρ_v) X_v, W per channel
-  double escaped_fraction = 0;  ///< f_escaped: escaped / (absorbed + escaped) so far
+  double escaped_fraction = 0;  ///< f_lost: (escaped + back_face) / (absorbed + both) so far
   int generations = 0;          ///< bounces carried (transport)
 };
 constexpr size_t kUnshotTransportMaxPatches = 4096;
 
 struct EnergyBalance {
   Rgb emitted{0.0}, absorbed{0.0}, unshot{0.0}, escaped{0.0};  ///< watts per channel
+  Rgb back_face{0.0};  ///< lost on the backs of one-sided surfaces, watts per channel
 };
 
 struct SolverStatistics {
@@ -111,6 +123,8 @@ struct SolverStatistics {
 /// closure corrects (solver.h header comment).
 constexpr int kClosureProbes = 256;
 constexpr double kClosureTolerance = 0.25;
+/// Directions a luminaire's shot is probed with (header comment).
+constexpr int kLuminaireProbes = 1024;
 
 /// Everything a shot changes (checkpoint.h saves it). Restoring it into a
 /// solver built from the same scene, mesh and options continues the solve
@@ -119,7 +133,8 @@ struct SolverState {
   std::vector<Rgb> unshot_emitted, unshot_reflected;  ///< per patch, W/m²
   std::vector<Rgb> direct, indirect;                  ///< per vertex, W/m²
   std::vector<double> form_factor;                    ///< per vertex, last shot
-  Rgb absorbed{0.0}, escaped{0.0};                    ///< watts per channel
+  Rgb absorbed{0.0}, escaped{0.0}, back_face{0.0};    ///< watts per channel
+  std::vector<Rgb> back_face_surface;                 ///< per surface, W: back_face's parts
   SolverStatistics stats;
 };
 
@@ -171,6 +186,9 @@ class ProgressiveSolver {
   Rgb PatchUnshot(uint32_t p) const { return unshot_emitted_[p] + unshot_reflected_[p]; }
 
   EnergyBalance Energy() const;
+  /// Per surface (scene index), the power lost on its back so far, W per channel; the sum is
+  /// Energy().back_face. Zero for the sides of a two-sided surface.
+  const std::vector<Rgb>& BackFacePower() const { return back_face_surface_; }
   const SolverStatistics& Statistics() const { return stats_; }
 
   /// A copy of the state after the last shot (checkpoints).
@@ -189,16 +207,27 @@ class ProgressiveSolver {
                       uint32_t patch, uint64_t sample_seed, std::vector<SourceSample>* samples,
                       uint64_t* rays, const Visibility* visibility = nullptr) const;
   uint32_t SelectShooter() const;
-  /// True when every hemisphere probe ray from the shooter hits a surface.
-  bool ShooterEnclosed(uint32_t shooter, uint64_t shot_seed, uint64_t* rays) const;
+  /// What a shot's probe rays met (header comment): weights of the rays that met a front, a
+  /// back, nothing; the back weight per surface met from behind.
+  struct Probe {
+    double front = 0, back = 0, escaped = 0;
+    std::vector<std::pair<uint32_t, double>> backs;  ///< (surface, weight), in ray order
+  };
+  void ProbeRay(const Vec3& from, const Vec3& dir, double weight, Probe* probe) const;
+  /// kClosureProbes cosine-distributed rays from points on the shooter.
+  Probe ProbeShooter(uint32_t shooter, uint64_t shot_seed, uint64_t* rays) const;
+  /// kLuminaireProbes directions from luminaire k, weighted by its intensity.
+  Probe ProbeLuminaire(size_t k, uint64_t* rays) const;
+  /// Books a shot's undelivered power (`lost`, W per channel) as back-face and escaped.
+  void BookLost(const Rgb& lost, const Probe& probe);
   void ShootLuminaire(size_t k);
   // The steps of a patch's shot (Shoot): the per-vertex form factors into form_factor_; the
   // vertex irradiance (returns the shot's radiosity ΔB_s, and clears the shooter's unshot); the
   // patch gather into gathered_ (returns the closure scale); the patches' received power.
   void ShotFormFactors(uint32_t shooter, uint64_t shot, uint64_t shot_seed);
   Rgb DistributeToVertices(uint32_t shooter);
-  double GatherToPatches(uint32_t shooter, uint64_t shot_seed);
-  void ReceiveShot(uint32_t shooter, const Rgb& shot_radiosity, double scale);
+  double GatherToPatches(uint32_t shooter, uint64_t shot_seed, Probe* probe);
+  void ReceiveShot(uint32_t shooter, const Rgb& shot_radiosity, double scale, const Probe& probe);
   Rgb LuminairesUnshot() const;  ///< W per channel of the luminaires not yet shot
 
   const Scene& scene_;
@@ -230,7 +259,8 @@ class ProgressiveSolver {
   void SpreadToVertices(const std::vector<Rgb>& future, std::vector<Rgb>* irradiance) const;
   void ScaleToTarget(const Rgb& target, UnshotEstimate* out) const;
   double probe_offset_ = 0, probe_length_ = 0;  ///< metres
-  Rgb emitted_power_{0.0}, absorbed_{0.0}, escaped_{0.0};
+  Rgb emitted_power_{0.0}, absorbed_{0.0}, escaped_{0.0}, back_face_{0.0};
+  std::vector<Rgb> back_face_surface_;  ///< per surface, W
   double emitted_luminance_ = 0;
   SolverStatistics stats_;
 };

@@ -66,9 +66,11 @@ const UnshotEstimate& ProgressiveSolver::EstimateUnshot() const {
   out.irradiance.assign(nv, Rgb(0.0));
   Rgb unshot_power(0.0);
   for (size_t p = 0; p < np; ++p) unshot_power += PatchUnshot(uint32_t(p)) * mesh_.patches[p].area;
-  // Only what will not escape (the share of the shot power that escaped so far).
-  const double shot = Luminance709(absorbed_ + escaped_);
-  out.escaped_fraction = shot > 0 ? std::clamp(Luminance709(escaped_) / shot, 0.0, 1.0) : 0.0;
+  // Only what will not be lost (the share of the shot power that escaped or reached back faces
+  // so far).
+  const Rgb lost = escaped_ + back_face_;
+  const double shot = Luminance709(absorbed_ + lost);
+  out.escaped_fraction = shot > 0 ? std::clamp(Luminance709(lost) / shot, 0.0, 1.0) : 0.0;
   const Rgb target = unshot_power * (1.0 - out.escaped_fraction);
 
   if (np <= kUnshotTransportMaxPatches && Luminance709(unshot_power) > 0) {

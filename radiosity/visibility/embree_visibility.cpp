@@ -91,6 +91,48 @@ RTCScene BuildTriangleScene(RTCDevice device, const Scene& scene,
   return rtc_scene;
 }
 
+// rtcIntersect1 against the scene (no filter: the occlusion filter is for rtcOccluded1);
+// the surface met (the side facing the ray, `sides`) and the ray parameter.
+struct Side {
+  Vec3 normal;
+  uint32_t twin;
+};
+bool ClosestHit(RTCScene scene, const std::vector<unsigned>& first_triangle,
+                const std::vector<Side>& sides, const Vec3& origin, const Vec3& dir, double t_max,
+                uint32_t* surface, double* t) {
+  if (first_triangle.size() < 2) return false;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh{};
+  rh.ray.org_x = float(origin.x);
+  rh.ray.org_y = float(origin.y);
+  rh.ray.org_z = float(origin.z);
+  rh.ray.dir_x = float(dir.x);
+  rh.ray.dir_y = float(dir.y);
+  rh.ray.dir_z = float(dir.z);
+  rh.ray.tnear = 0.0f;
+  rh.ray.tfar = std::isfinite(t_max) ? float(t_max) : std::numeric_limits<float>::infinity();
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+  // Surface s owns triangles [first[s], first[s+1]).
+  const auto it = std::upper_bound(first_triangle.begin(), first_triangle.end(), rh.hit.primID);
+  *surface = uint32_t(it - first_triangle.begin()) - 1;
+  // The two sides of a two-sided surface are coplanar: the ray meets the one facing it
+  // (Scene::FacingSide), whichever of the two triangles Embree reported.
+  const Side& side = sides[*surface];
+  if (side.twin != Surface::kNoTwin && Dot(side.normal, dir) > 0) *surface = side.twin;
+  *t = rh.ray.tfar;
+  return true;
+}
+
+std::vector<Side> SidesOf(const Scene& scene) {
+  std::vector<Side> sides;
+  for (const Surface& s : scene.surfaces) sides.push_back({s.normal, s.twin});
+  return sides;
+}
+
 // A device with the error callback attached; throws when Embree cannot start.
 RTCDevice NewDevice() {
   RTCDevice device = rtcNewDevice(nullptr);
@@ -104,6 +146,7 @@ class EmbreeVisibility final : public Visibility {
   EmbreeVisibility(const Scene& scene, double ray_epsilon) : ray_epsilon_(ray_epsilon) {
     device_ = NewDevice();
     scene_ = BuildTriangleScene(device_, scene, IgnoreTargetSurface, &first_triangle_);
+    sides_ = SidesOf(scene);
     for (uint32_t s = 0; s + 1 < first_triangle_.size(); ++s)
       triangle_surface_.insert(triangle_surface_.end(), first_triangle_[s + 1] - first_triangle_[s],
                                s);
@@ -152,9 +195,19 @@ class EmbreeVisibility final : public Visibility {
     return true;
   }
 
+  bool FirstHit(const Vec3& origin, const Vec3& dir, double t_max, RayHit* hit) const override {
+    *hit = RayHit();
+    double t = 0;
+    if (!ClosestHit(scene_, first_triangle_, sides_, origin, dir, t_max, &hit->surface, &t))
+      return false;
+    hit->back = Dot(sides_[hit->surface].normal, dir) > 0;
+    return true;
+  }
+
   std::string Name() const override { return "embree"; }
 
  private:
+  std::vector<Side> sides_;
   double ray_epsilon_;
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
@@ -167,39 +220,21 @@ class EmbreeIntersector final : public SurfaceIntersector {
   explicit EmbreeIntersector(const Scene& scene) {
     device_ = NewDevice();
     scene_ = BuildTriangleScene(device_, scene, nullptr, &first_triangle_);
+    sides_ = SidesOf(scene);
   }
   ~EmbreeIntersector() override {
     rtcReleaseScene(scene_);
     rtcReleaseDevice(device_);
   }
   bool Intersect(const Vec3& origin, const Vec3& dir, double t_max, Hit* hit) const override {
-    if (first_triangle_.size() < 2) return false;
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    RTCRayHit rh{};
-    rh.ray.org_x = float(origin.x);
-    rh.ray.org_y = float(origin.y);
-    rh.ray.org_z = float(origin.z);
-    rh.ray.dir_x = float(dir.x);
-    rh.ray.dir_y = float(dir.y);
-    rh.ray.dir_z = float(dir.z);
-    rh.ray.tnear = 0.0f;
-    rh.ray.tfar = std::isfinite(t_max) ? float(t_max) : std::numeric_limits<float>::infinity();
-    rh.ray.mask = 0xFFFFFFFFu;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(scene_, &context, &rh);
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-    // Surface s owns triangles [first[s], first[s+1]).
-    const auto it = std::upper_bound(first_triangle_.begin(), first_triangle_.end(), rh.hit.primID);
-    hit->surface = uint32_t(it - first_triangle_.begin()) - 1;
-    hit->t = rh.ray.tfar;
-    return true;
+    return ClosestHit(scene_, first_triangle_, sides_, origin, dir, t_max, &hit->surface, &hit->t);
   }
 
  private:
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
   std::vector<unsigned> first_triangle_;
+  std::vector<Side> sides_;  ///< per surface
 };
 
 }  // namespace

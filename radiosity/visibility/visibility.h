@@ -44,6 +44,20 @@ class Visibility {
     *blocker = kNoSurface;
     return Occluded(from, to, target_surface);
   }
+  /// The first surface a ray meets, and from which side (the solver's hemisphere probes tell
+  /// light lost on back faces from light leaving the scene with it, solver.h).
+  struct RayHit {
+    uint32_t surface = kNoSurface;  ///< kNoSurface: the back end cannot tell which
+    bool back = false;              ///< met from behind (never a two-sided surface)
+  };
+  /// First surface met by origin + t·dir, 0 < t < t_max (no target surface, no shortening);
+  /// false when none. Of a two-sided surface's coplanar sides, the one facing the ray
+  /// (Scene::FacingSide). The default, for a back end that cannot tell: Occluded(origin,
+  /// origin + t_max·dir) with hit->surface = kNoSurface.
+  virtual bool FirstHit(const Vec3& origin, const Vec3& dir, double t_max, RayHit* hit) const {
+    *hit = RayHit();
+    return Occluded(origin, origin + t_max * dir);
+  }
   /// Back-end name for statistics ("embree", "brute-force").
   virtual std::string Name() const = 0;
 };
@@ -60,7 +74,8 @@ class SurfaceIntersector {
     uint32_t surface = 0;
     double t = 0;  ///< ray parameter (units of |dir|)
   };
-  /// First surface met by origin + t·dir with 0 < t < t_max; false when none.
+  /// First surface met by origin + t·dir with 0 < t < t_max; false when none. Of a
+  /// two-sided surface's coplanar sides, the one facing the ray (Scene::FacingSide).
   virtual bool Intersect(const Vec3& origin, const Vec3& dir, double t_max, Hit* hit) const = 0;
 };
 

@@ -41,8 +41,16 @@ struct Loaded {
   std::vector<std::string> warnings;
 };
 
+/// The reader's geometry tests load one-sided (--one-sided), so that each MGF face is one
+/// Surface; the Sides tests below load as MGF says (two-sided unless `sides 1`).
+LoadOptions OneSided() {
+  LoadOptions options;
+  options.one_sided = true;
+  return options;
+}
+
 Loaded Load(const std::string& name, const std::string& text,
-            const LoadOptions& options = LoadOptions()) {
+            const LoadOptions& options = OneSided()) {
   Loaded out;
   out.scene = LoadScene(Write(name, text), options, &out.warnings);
   return out;
@@ -191,7 +199,7 @@ TEST(MgfReader, LineContinuationCrLfAndCarriageReturns) {
 }
 
 TEST(MgfReader, ScaleAndUpOptions) {
-  LoadOptions options;
+  LoadOptions options = OneSided();
   options.scale = 0.5;
   options.up = "y";  // (x, y, z) → (x, −z, y)
   const Loaded l = Load("frame.mgf", std::string(kUnitSquare) + "f a b c d\n", options);
@@ -591,10 +599,10 @@ TEST(MgfReader, NonDiffuseEntitiesAreCountedWarnings) {
   EXPECT_CONTAINS(Warning(l, "(ts)"), "ignored 1 specular transmittance (ts)");
   EXPECT_CONTAINS(Warning(l, "(td)"), "ignored 1 diffuse transmittance (td)");
   EXPECT_CONTAINS(Warning(l, "(ir)"), "ignored 1 index of refraction (ir)");
-  EXPECT_CONTAINS(Warning(l, "sides"), "ignored 1 sides entities");
   EXPECT_CONTAINS(Warning(l, "unknown"),
                   "ignored 1 unknown MGF entities (first at " + Dir() + "ignored.mgf:18)");
-  EXPECT_EQ(l.scene.warnings, 7);  // ies places a luminaire (tests/photometry)
+  EXPECT_EQ(Warning(l, "sides"), "");  // sides is read now (the Sides tests below)
+  EXPECT_EQ(l.scene.warnings, 6);      // ies places a luminaire (tests/photometry)
   ExpectRgb(l.scene.materials[0].reflectance, Rgb(0.5), 1e-4);  // rs not folded in
 }
 
@@ -692,8 +700,8 @@ EmitterSummary Emitters(const Scene& scene) {
 
 Loaded LoadShared(const std::string& name) {
   Loaded l;
-  l.scene = LoadScene(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/mgf/" + name, LoadOptions(),
-                      &l.warnings);
+  l.scene =
+      LoadScene(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/mgf/" + name, OneSided(), &l.warnings);
   return l;
 }
 
@@ -712,7 +720,7 @@ TEST(MgfScenes, CorridorLightsUnderTheCeiling) {
 
 TEST(MgfScenes, OfficeIsYUpWithLightsAtTheCeiling) {
   // office.mgf (converted from Radiance) has Y up: load it with --up y.
-  LoadOptions options;
+  LoadOptions options = OneSided();
   options.up = "y";
   Loaded l;
   l.scene =
@@ -785,7 +793,8 @@ TEST(MgfLibraries, TestSceneIncludingAllLibrariesLoads) {
   // face and a light of its own.
   Loaded l;
   l.scene = LoadScene(MaterialsDir() + "test.mgf", LoadOptions(), &l.warnings);
-  EXPECT_EQ(l.scene.surfaces.size(), 2u);
+  EXPECT_EQ(l.scene.surfaces.size(), 4u);  // two-sided (no `sides 1`): each face and its back
+  EXPECT_EQ(l.scene.TwoSidedCount(), 4u);
   EXPECT_TRUE(l.scene.HasEmitters());
   const std::string w = Warning(l, "cspec spectra with negative samples");
   EXPECT_CONTAINS(w, "illums.mgf:");
@@ -819,7 +828,7 @@ TEST(MgfLibraries, SceneUsingNamesFromEveryLibrary) {
   }
   std::ofstream(dir + "model/uses_libraries.mgf") << text;
   Loaded l;
-  l.scene = LoadScene(dir + "model/uses_libraries.mgf", LoadOptions(), &l.warnings);
+  l.scene = LoadScene(dir + "model/uses_libraries.mgf", OneSided(), &l.warnings);
   EXPECT_EQ(l.scene.surfaces.size(), std::size(materials) + 2);  // + test.mgf's face and light
   int emitters = 0;
   for (const Surface& s : l.scene.surfaces) {

@@ -1,6 +1,6 @@
 // radiosity/io/mgf/mgf_contexts.cpp — the MGF reader's named contexts: selecting
 // vertices, colours and materials (v, c, m), the colour entities (cxy, cspec,
-// cct, cmix) and the material entities (rd, ed; td, rs, ts, ir, sides are
+// cct, cmix) and the material entities (rd, ed, sides; td, rs, ts, ir are
 // ignored), and the Scene material of the current MGF material. The contexts'
 // rules ("Entities and Contexts") are in mgf_reader.cpp's file comment.
 //
@@ -266,9 +266,9 @@ void Reader::MaterialValue(const Statement& s) {
     ExpectArgs(s, 1, 1, "sides 1|2");
     if (s.tok[1] != "1" && s.tok[1] != "2")
       return Reject("sides must be 1 or 2, got '" + s.tok[1] + "'");
-    Warn(
-        "ignored {count} sides entities: beamrad's surfaces are one-sided (front = "
-        "counter-clockwise side)");
+    // "Surfaces are two-sided unless the sides entity is used to set the number of sides
+    // for a material to one" (MGF 2.0, "Other Details"): Material::two_sided (scene.h).
+    ChangeMaterial().sides = s.tok[1] == "1" ? 1 : 2;
   }
 }
 
@@ -300,9 +300,10 @@ uint32_t Reader::CurrentMaterial() {
     Warn(
         "clipped {count} material colours outside the RGB gamut (negative channels set to 0, "
         "luminance kept)");
+  mat.two_sided = m.sides == 2;
   const auto key =
       std::make_tuple(mat.name, mat.reflectance.r, mat.reflectance.g, mat.reflectance.b,
-                      mat.emission.r, mat.emission.g, mat.emission.b);
+                      mat.emission.r, mat.emission.g, mat.emission.b, mat.two_sided);
   auto it = engine_materials_.find(key);
   if (it == engine_materials_.end()) {
     it = engine_materials_.emplace(key, uint32_t(scene_->materials.size())).first;

@@ -49,6 +49,7 @@ struct MgfMaterial {
   Chromaticity rd_colour;
   double ed = 0;
   Chromaticity ed_colour;
+  int sides = 2;         ///< `sides 1|2`; MGF's default is two-sided
   bool pristine = true;  ///< the unnamed default, unmodified
   int engine = -1;       ///< Scene::materials index of these values; -1: not made yet
 };
@@ -216,7 +217,7 @@ class Reader {
   Contexts<MgfMaterial> materials_;
   std::vector<std::string> objects_;
   std::string object_name_;
-  std::map<std::tuple<std::string, double, double, double, double, double, double>, uint32_t>
+  std::map<std::tuple<std::string, double, double, double, double, double, double, bool>, uint32_t>
       engine_materials_;
 };
 

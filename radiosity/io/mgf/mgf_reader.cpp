@@ -6,16 +6,17 @@
 //   v p n          named vertex contexts; normals orient ring and torus and are
 //                  otherwise unused (beamrad's surfaces are flat);
 //   c cxy cspec cct cmix   named colour contexts (a chromaticity);
-//   m rd ed        named material contexts; rd and ed take the colour current
-//                  at their statement;
+//   m rd ed sides  named material contexts; rd and ed take the colour current
+//                  at their statement; sides 2 (the default) makes the material's
+//                  surfaces two-sided, sides 1 one-sided (Material::two_sided,
+//                  scene.h "Sides"; --one-sided overrides);
 //   f              polygons, one Surface each, faces with holes by seams;
 //   sph cyl cone ring torus prism   tessellated into planar facets;
 //   o              object names (hierarchical): Surface::name = "a/b/c";
 //   xf             transforms, nested, with arrays (-a) and repeats (-i);
 //   i              includes, relative to the including file, with a transform.
 // Ignored, one counted warning per kind: rs, ts (specular), td (diffuse
-// transmission: surfaces are opaque), ir, sides (surfaces are one-sided here,
-// README "Units and conventions"), unknown entities.
+// transmission: surfaces are opaque), ir, unknown entities.
 //   ies file [-m f] [xform]   a photometric luminaire (luminaires.h): the file
 //                  relative to this one, -m its multiplier (≥ 0), the
 //                  transform (arrays give one luminaire per instance) places

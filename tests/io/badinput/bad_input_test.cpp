@@ -445,7 +445,8 @@ TEST_F(Recoverable, SliverFaceIsMeshedIntoAFewElements) {
 TEST_F(Recoverable, MgfBoxSolves) {
   EXPECT_TRUE(Solve(kCorpus / "mgf_box.mgf").empty());
   const nlohmann::json stats = Stats();
-  EXPECT_EQ(stats["surfaces"], 7);
+  EXPECT_EQ(stats["surfaces"], 14);  // MGF faces are two-sided: 7 faces and their backs
+  EXPECT_EQ(stats["two_sided_surfaces"], 7);
   EXPECT_TRUE(stats["converged"].get<bool>());
 }
 
@@ -459,7 +460,7 @@ TEST_F(Recoverable, UnknownMgfEntityIsACountedWarning) {
             std::string::npos)
       << warnings[0];
   EXPECT_EQ(Stats()["load_warnings"], 1);
-  EXPECT_EQ(Stats()["surfaces"], 7);
+  EXPECT_EQ(Stats()["surfaces"], 14);  // 7 two-sided faces
 }
 
 TEST_F(Recoverable, HeaderOnlySensorsFileGivesAHeaderOnlyCsv) {
@@ -478,7 +479,7 @@ TEST_F(Recoverable, SceneNameThatIsNotUtf8Solves) {
   fs::copy_file(kCorpus / "box.obj", scene);
   fs::copy_file(kCorpus / "box.mtl", dir_ / "box.mtl");
   EXPECT_TRUE(Solve(scene).empty());
-  EXPECT_EQ(Stats()["surfaces"], 7);
+  EXPECT_EQ(Stats()["surfaces"], 14);  // 7 two-sided faces
 }
 
 }  // namespace

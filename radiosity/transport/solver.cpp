@@ -325,15 +325,17 @@ double ProgressiveSolver::GatherToPatches(uint32_t shooter, uint64_t shot_seed, 
     gathered_[p] = gathered;
     booked_area += gathered * mesh_.patches[p].area;
   }
-  // Closure (header comment): a shooter whose probes all meet fronts delivers all its power.
+  // Closure (header comment): a shooter none of whose probes leaves the model delivers all its
+  // power, less the share its probes lose on back faces.
   uint64_t probe_rays = 0;
   *probe = ProbeShooter(shooter, shot_seed, &probe_rays);
   stats_.closure_rays += probe_rays;
   double scale = 1;
-  if (booked_area > 0 && std::fabs(booked_area / patch.area - 1) < kClosureTolerance) {
-    const bool enclosed = probe_rays > 0 && probe->back == 0 && probe->escaped == 0;
-    if (enclosed) {
-      scale = patch.area / booked_area;
+  const double hits = probe->front + probe->back;
+  if (booked_area > 0 && probe->escaped == 0 && hits > 0) {
+    const double target = probe->back == 0 ? patch.area : patch.area * (probe->front / hits);
+    if (std::fabs(booked_area / target - 1) < kClosureTolerance) {
+      scale = target / booked_area;
       ++stats_.shots_closed;
       stats_.closure_scale_min = std::min(stats_.closure_scale_min, scale);
       stats_.closure_scale_max = std::max(stats_.closure_scale_max, scale);

@@ -28,8 +28,9 @@
 // So before booking, each shot probes its own hemisphere with kClosureProbes
 // cosine-distributed rays from points on the shooter: when every ray hits a
 // surface (the shooter is enclosed) and the booked sum is within
-// kClosureTolerance of A_s, the patch receipts are scaled to deliver exactly the
-// shot power (`shots_closed`), and nothing escapes. (Measured shortfalls: 0.5–2 %
+// kClosureTolerance of A_s (of A_s·f, f the share of the probes that met a front,
+// when some met a back), the patch receipts are scaled to deliver exactly the
+// shot power less that back-face share (`shots_closed`), and nothing escapes. (Measured shortfalls: 0.5–2 %
 // on 1 m patches, up to 11 % on 0.1 m sliver patches meeting a floor at a coarse
 // mesh. A hole covering a share f of the hemisphere escapes all the probes with
 // probability (1 − f)^256: what a closed shot can wrongly keep is at most about

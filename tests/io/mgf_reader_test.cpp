@@ -896,3 +896,109 @@ TEST(MgfLibraries, DegenerateButLegalColoursWarnOncePerKind) {
 
 }  // namespace
 }  // namespace beamrad
+
+// --- sides (#19) -------------------------------------------------------------------------------
+
+namespace beamrad {
+namespace {
+
+// "Surfaces are two-sided unless the sides entity is used to set the number of sides for a
+// material to one" (MGF 2.0): each two-sided face is two Surfaces, the back appended after the
+// faces of the file, reversed, with the face's name, material and source.
+TEST(MgfSides, FacesAreTwoSidedUnlessTheirMaterialSaysSides1) {
+  const Loaded l = Load("sides.mgf",
+                        std::string(kUnitSquare) +
+                            "o two\nf a b c d\no\n"  // the default, two-sided
+                            "m thin =\n  rd 0.3\n  sides 1\n"
+                            "o one\nxf -t 0 0 2\nf a b c d\nxf\no\n"  // one-sided
+                            "m grey\n"                                // grey is still two-sided
+                            "o again\nf d c b a\no\n"  // "two" reversed: its other face
+                            "o lifted\nxf -t 0 0 1\nf a b c d\nxf\no\n",
+                        LoadOptions());
+  ASSERT_EQ(l.scene.surfaces.size(), 5u);  // four faces and the back of "lifted"
+  const Surface &two = l.scene.surfaces[0], &one = l.scene.surfaces[1],
+                &again = l.scene.surfaces[2], &lifted = l.scene.surfaces[3];
+  EXPECT_EQ(two.name, "two");
+  EXPECT_EQ(one.name, "one");
+  EXPECT_FALSE(one.TwoSided());
+  EXPECT_FALSE(l.scene.materials[one.material].two_sided);
+  EXPECT_TRUE(l.scene.materials[two.material].two_sided);
+  // A sheet modelled with both faces: the two are each other's sides, nothing is added.
+  EXPECT_EQ(two.twin, 2u);
+  EXPECT_EQ(again.twin, 0u);
+  EXPECT_FALSE(again.back);
+  ASSERT_EQ(lifted.twin, 4u);
+  const Surface& back = l.scene.surfaces[4];
+  EXPECT_TRUE(back.back);
+  EXPECT_EQ(back.twin, 3u);
+  EXPECT_EQ(back.name, "lifted");
+  EXPECT_EQ(back.source, lifted.source);
+  EXPECT_EQ(back.material, lifted.material);
+  ExpectVec(back.normal, Vec3(0, 0, -1), 1e-12);
+  ExpectVec(lifted.normal, Vec3(0, 0, 1), 1e-12);
+  EXPECT_EQ(l.scene.SurfaceLabel(4), "lifted (back)");
+  EXPECT_EQ(Warning(l, "sides"), "");  // read, not ignored
+}
+
+TEST(MgfSides, OneSidedAndTwoSidedOptions) {
+  const std::string text = std::string(kUnitSquare) +
+                           "f a b c d\n"
+                           "m thin =\n  rd 0.3\n  sides 1\nxf -t 0 0 1\nf a b c d\nxf\n"
+                           "m lamp =\n  ed 100\n  sides 1\nxf -t 0 0 2\nf d c b a\nxf\n";
+  // --one-sided: every face one Surface (beamrad before #19).
+  LoadOptions one;
+  one.one_sided = true;
+  EXPECT_EQ(Load("opt1.mgf", text, one).scene.surfaces.size(), 3u);
+  // --two-sided: every material without emission two-sided, `sides 1` included; the lamp keeps
+  // its one side.
+  LoadOptions two;
+  two.two_sided = true;
+  const Scene scene = Load("opt2.mgf", text, two).scene;
+  ASSERT_EQ(scene.surfaces.size(), 5u);
+  EXPECT_TRUE(scene.surfaces[0].TwoSided());
+  EXPECT_TRUE(scene.surfaces[1].TwoSided());
+  EXPECT_FALSE(scene.surfaces[2].TwoSided());
+  // Both at once contradict each other.
+  LoadOptions both;
+  both.one_sided = both.two_sided = true;
+  EXPECT_THROW(Load("opt3.mgf", text, both), UsageError);
+}
+
+TEST(MgfSides, ATwoSidedEmitterEmitsFromBothSides) {
+  // MGF: "each surface must be made into two" with the material: ed belongs to each side.
+  const Loaded l = Load("lamp2.mgf", std::string(kUnitSquare) + "m lamp =\n  ed 100\nf a b c d\n",
+                        LoadOptions());
+  ASSERT_EQ(l.scene.surfaces.size(), 2u);
+  for (const Surface& s : l.scene.surfaces) EXPECT_TRUE(l.scene.materials[s.material].IsEmitter());
+}
+
+TEST(MgfSides, TheBundledOfficeIsTwoSidedExceptWhereItSaysSides1) {
+  const Scene one =
+      LoadScene(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/mgf/office2.mgf", OneSided(), nullptr);
+  const Scene two = LoadScene(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/mgf/office2.mgf",
+                              LoadOptions(), nullptr);
+  // office2.mgf's only `sides 1` is in its first (emitting) "tllamp": every other face is
+  // two-sided, by a generated back or (a face whose reversal is in the file) paired with it.
+  size_t backs = 0, one_sided = 0;
+  for (const Surface& s : two.surfaces) {
+    const Material& m = two.materials[s.material];
+    backs += s.back ? 1 : 0;
+    if (!m.two_sided) {
+      EXPECT_EQ(m.name, "tllamp");
+      EXPECT_TRUE(m.IsEmitter());
+      EXPECT_FALSE(s.back) << s.source;
+      ++one_sided;
+      if (s.TwoSided()) {
+        EXPECT_FALSE(two.surfaces[s.twin].back) << s.source;  // paired
+      }
+    } else {
+      EXPECT_TRUE(s.TwoSided()) << s.source;
+    }
+  }
+  EXPECT_GT(one_sided, 0u);
+  EXPECT_GT(backs, one.surfaces.size() / 2);
+  EXPECT_EQ(two.surfaces.size(), one.surfaces.size() + backs);
+}
+
+}  // namespace
+}  // namespace beamrad

@@ -323,3 +323,39 @@ TEST(LoadScene, UnknownFormatsAndDispatch) {
 
 }  // namespace
 }  // namespace beamrad
+
+namespace beamrad {
+namespace {
+
+// --two-sided (#19): every face without emission gets a back; the lamp (Ke > 0) keeps one side;
+// a face whose reversal is in the file is paired with it.
+TEST(ObjReader, TwoSidedOption) {
+  Write("two.mtl", kRoomMtl);
+  const std::string path = Write("two.obj",
+                                 "mtllib beamrad_obj_two.mtl\n"
+                                 "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                                 "v 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+                                 "v 0 0 2\nv 1 0 2\nv 1 1 2\nv 0 1 2\n"
+                                 "usemtl wall\n"
+                                 "o shelf\nf 1 2 3 4\n"
+                                 "o sheet\nf 5 6 7 8\nf 8 7 6 5\n"
+                                 "usemtl lamp\n"
+                                 "o lamp\nf 9 12 11 10\n");
+  std::vector<std::string> warnings;
+  EXPECT_EQ(LoadScene(path, LoadOptions(), &warnings).surfaces.size(), 4u);  // one-sided
+  EXPECT_TRUE(warnings.empty());
+  LoadOptions options;
+  options.two_sided = true;
+  const Scene scene = LoadScene(path, options, &warnings);
+  ASSERT_EQ(scene.surfaces.size(), 5u);  // shelf, the sheet's two faces, lamp, shelf's back
+  EXPECT_EQ(scene.surfaces[0].twin, 4u);
+  EXPECT_TRUE(scene.surfaces[4].back);
+  EXPECT_EQ(scene.surfaces[4].name, "shelf");
+  EXPECT_EQ(scene.surfaces[1].twin, 2u);  // the sheet's faces are each other's back
+  EXPECT_EQ(scene.surfaces[2].twin, 1u);
+  EXPECT_FALSE(scene.surfaces[3].TwoSided());  // the lamp emits from its front only
+  EXPECT_EQ(scene.TwoSidedCount(), 4u);
+}
+
+}  // namespace
+}  // namespace beamrad

@@ -84,6 +84,28 @@ TEST(MemoryBudget, EstimateBeforeMeshingBoundsTheMeshFromBelow) {
   EXPECT_NO_THROW(CheckMemory(after, uint64_t(after.Total()) + 1, mo));
 }
 
+TEST(MemoryBudget, TwoSidedSurfacesCountTwice) {
+  // --two-sided (#19) doubles the receivers: both estimates see the backs.
+  LoadOptions two;
+  two.two_sided = true;
+  const Scene one_sided = LoadScene(DefaultScenePath()),
+              two_sided = LoadScene(DefaultScenePath(), two);
+  ASSERT_GT(two_sided.surfaces.size(), one_sided.surfaces.size());
+  MeshOptions mo;
+  mo.mesh_size = 0.25;
+  MemoryOptions options;
+  const MemoryEstimate a = EstimateBeforeMeshing(one_sided, mo, options);
+  const MemoryEstimate b = EstimateBeforeMeshing(two_sided, mo, options);
+  // Every non-emitting surface gets a back: about twice the elements (the emitters stay single).
+  EXPECT_GT(b.elements, 1.8 * a.elements);
+  EXPECT_GT(b.mesh, 1.8 * a.mesh);
+  EXPECT_GT(b.solver, 1.5 * a.solver);
+  const Mesh mesh = BuildMesh(two_sided, mo, RayEpsilon(two_sided));
+  const MemoryEstimate after = EstimateAfterMeshing(two_sided, mesh, options);
+  EXPECT_LE(b.elements, after.elements);
+  EXPECT_EQ(after.vertices, double(mesh.vertices.size()));
+}
+
 TEST(MemoryBudget, TinyPatchSizeNamesThePatchSize) {
   const Scene scene = LoadScene(DefaultScenePath());
   MeshOptions mo;

@@ -122,6 +122,10 @@ TEST(Checkpoint, SolverStateRoundTripContinuesBitwise) {
       ASSERT_TRUE(SameBits(resumed.PatchUnshot(p), whole.PatchUnshot(p))) << "patch " << p;
     EXPECT_TRUE(SameBits(resumed.Energy().absorbed, whole.Energy().absorbed));
     EXPECT_TRUE(SameBits(resumed.Energy().escaped, whole.Energy().escaped));
+    EXPECT_TRUE(SameBits(resumed.Energy().back_face, whole.Energy().back_face));
+    for (size_t s = 0; s < setup->scene.surfaces.size(); ++s)
+      ASSERT_TRUE(SameBits(resumed.BackFacePower()[s], whole.BackFacePower()[s]))
+          << "surface " << s;
     EXPECT_EQ(resumed.Statistics().rays_cast, whole.Statistics().rays_cast);
     EXPECT_EQ(resumed.Statistics().vertex_shots_rejected, whole.Statistics().vertex_shots_rejected);
   }
@@ -275,6 +279,13 @@ TEST_F(CheckpointCli, StopResumeAndMismatch) {
             1);
   EXPECT_NE(err.find("a.ckpt"), std::string::npos) << err;
   EXPECT_NE(err.find("mesh_size_m"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir_ / "b.ply"));
+  // Two-sided surfaces are other surfaces (#19): refused before loading, naming "sides".
+  EXPECT_EQ(Beamrad(dir_, base + " --two-sided -o " + Path("b.ply") + " --resume " + Path("a.ckpt"),
+                    &err),
+            1);
+  EXPECT_NE(err.find("sides is 'file' in the checkpoint, 'two-sided' now"), std::string::npos)
+      << err;
   EXPECT_FALSE(fs::exists(dir_ / "b.ply"));
 
   ASSERT_EQ(Beamrad(dir_,

@@ -67,7 +67,9 @@ double EscapedFraction(const ProgressiveSolver& solver) {
 void ExpectBalanceCloses(const ProgressiveSolver& solver) {
   const EnergyBalance e = solver.Energy();
   for (int c = 0; c < 3; ++c)
-    EXPECT_NEAR((e.absorbed[c] + e.unshot[c] + e.escaped[c]) / e.emitted[c], 1.0, 1e-9) << c;
+    EXPECT_NEAR((e.absorbed[c] + e.unshot[c] + e.escaped[c] + e.back_face[c]) / e.emitted[c], 1.0,
+                1e-9)
+        << c;
 }
 
 TEST(ClosedRoom, ClosedBoxLosesNothingAtAnyMeshSize) {
@@ -117,6 +119,9 @@ TEST(ClosedRoom, OpenBoxStillEscapes) {
   // Exact for the lamp's first shot: a 0.4 m square 0.5 m below a 2 m square opening sees
   // it with F ≈ 0.64 (Howell C-11 for parallel squares); the rest reaches the walls.
   EXPECT_GT(EscapedFraction(*s->solver), 0.5);
+  // The floor's light that falls back on the lamp's one-sided back is back-face power, not
+  // escaped (and not given back by the closure).
+  EXPECT_GT(s->solver->Energy().back_face.g, 0);
   EXPECT_LT(s->solver->Statistics().shots_closed, s->solver->Shots());
   ExpectBalanceCloses(*s->solver);
 }

@@ -106,12 +106,16 @@ void ExpectSound(const Scene& scene, const Solved& s, Energy energy) {
     EXPECT_GE(e.absorbed[c], 0) << c;
     EXPECT_GE(e.unshot[c], 0) << c;
     EXPECT_TRUE(std::isfinite(e.escaped[c])) << c;
-    EXPECT_NEAR(e.absorbed[c] + e.unshot[c] + e.escaped[c], emitted, 1e-9 * emitted) << c;
+    EXPECT_GE(e.back_face[c], 0) << c;
+    EXPECT_NEAR(e.absorbed[c] + e.unshot[c] + e.escaped[c] + e.back_face[c], emitted,
+                1e-9 * emitted)
+        << c;
     if (energy == Energy::kOvercounts) continue;
     EXPECT_LE(e.absorbed[c], emitted * (1 + 1e-9)) << c;
     EXPECT_GT(e.escaped[c], -0.03 * emitted) << "channel " << c << ": more light arrived than left";
     if (energy == Energy::kClosed) {
-      EXPECT_LT(e.escaped[c], 0.03 * emitted) << "channel " << c << ": a closed room lost light";
+      EXPECT_LT(e.escaped[c] + e.back_face[c], 0.03 * emitted)
+          << "channel " << c << ": a closed room lost light";
     }
   }
   EXPECT_GT(s.stats.shots, 0u);

@@ -54,8 +54,8 @@ TEST(Solver, EnergyBookkeepingCloses) {
   // absorbed from the final vertex irradiance through the patches' gather
   // weights — each shot books A_p (1 − ρ_p) Σ_k w_pk ΔB F_k, and the vertex
   // irradiance is Σ over shots of ΔB F_k, so the sums must agree to rounding.
-  // (closed shots scale their receipts: see below). Escaped, what is left,
-  // must be ≥ 0. (A bug that books ρ instead of 1 − ρ, or forgets a shot's
+  // (closed shots scale their receipts: see below). Escaped and back-face, what
+  // is left, must be ≥ 0. (A bug that books ρ instead of 1 − ρ, or forgets a shot's
   // gather, fails.)
   auto s = Solve(testing::TwoRoomsSharingAWall(), 0.5, 1.0, 0.02);
   const EnergyBalance e = s->solver->Energy();
@@ -90,8 +90,10 @@ TEST(Solver, EnergyBookkeepingCloses) {
     if (st.shots_closed == 0) {
       EXPECT_NEAR(e.absorbed[c], absorbed[c], 1e-7 * emitted[c]);
     }
-    EXPECT_NEAR(e.absorbed[c] + e.unshot[c] + e.escaped[c], e.emitted[c], tol) << "channel " << c;
+    EXPECT_NEAR(e.absorbed[c] + e.unshot[c] + e.escaped[c] + e.back_face[c], e.emitted[c], tol)
+        << "channel " << c;
     EXPECT_GE(e.escaped[c], -tol) << "channel " << c;
+    EXPECT_GE(e.back_face[c], 0) << "channel " << c;
     EXPECT_LT(e.unshot[c], 0.02 * e.emitted[c] * 3)
         << "channel " << c;  // converged to 2 % (luminance)
   }

@@ -479,7 +479,7 @@ TEST_F(Recoverable, SceneNameThatIsNotUtf8Solves) {
   fs::copy_file(kCorpus / "box.obj", scene);
   fs::copy_file(kCorpus / "box.mtl", dir_ / "box.mtl");
   EXPECT_TRUE(Solve(scene).empty());
-  EXPECT_EQ(Stats()["surfaces"], 14);  // 7 two-sided faces
+  EXPECT_EQ(Stats()["surfaces"], 7);
 }
 
 }  // namespace

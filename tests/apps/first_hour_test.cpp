@@ -160,12 +160,17 @@ TEST_F(FirstHour, SummaryGivesALightLevelAndEachPhasesTime) {
   for (const std::string& line : Lines(r.err))
     if (line.rfind("beamrad: " + box.string() + ": ", 0) == 0) summary = line;
   EXPECT_NE(summary.find(expected), std::string::npos) << summary << "\nexpected " << expected;
-  // (A closed box still loses the light that falls on the lamp's back face: "escaped".)
+  // (A closed box still loses the light that falls on the lamp's back face: back-face power.)
   char escaped_text[64];
   std::snprintf(escaped_text, sizeof escaped_text, "; %.1f%% of the power escaped",
                 100 * stats["escaped_fraction"].get<double>());
   EXPECT_EQ(summary.find(escaped_text) != std::string::npos,
             stats["escaped_fraction"].get<double>() > 0.01)
+      << summary;
+  std::snprintf(escaped_text, sizeof escaped_text, "; %.1f%% lost on back faces",
+                100 * stats["back_face_fraction"].get<double>());
+  EXPECT_EQ(summary.find(escaped_text) != std::string::npos,
+            stats["back_face_fraction"].get<double>() > 0.01)
       << summary;
   EXPECT_NE(r.err.find("beamrad: time: load "), std::string::npos) << r.err;
   for (const char* phase : {", mesh ", ", solve ", ", write ", " (total "})

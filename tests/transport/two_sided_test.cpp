@@ -5,6 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "culling/culling.h"
@@ -345,6 +350,55 @@ TEST(BackFacePower, TheBruteForceBackEndBooksTheSameSurfaces) {
   const double a = embree->solver->Energy().back_face.g, b = brute->solver->Energy().back_face.g;
   EXPECT_GT(a, 0);
   EXPECT_NEAR(a / b, 1, 1e-6);
+}
+
+// The same through `beamrad solve`: the window room as an OBJ, one-sided and --two-sided; the
+// statistics, the summary line and the warning.
+TEST(BackFacePower, SolveReportsBackFaceApartFromEscaped) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "beamrad_two_sided_cli";
+  fs::create_directories(dir);
+  std::ofstream(dir / "room.mtl")
+      << "newmtl wall\nKd 0.5 0.5 0.5\nnewmtl sky\nKd 0 0 0\nKe 10 10 10\n";
+  std::ofstream(dir / "room.obj")
+      << "mtllib room.mtl\nv 0 0 0\nv 4 0 0\nv 4 3 0\nv 0 3 0\n"
+         "v 0 0 2.5\nv 4 0 2.5\nv 4 3 2.5\nv 0 3 2.5\n"
+         "v 1.5 -0.5 0.75\nv 2.5 -0.5 0.75\nv 2.5 -0.5 1.75\nv 1.5 -0.5 1.75\n"
+         "usemtl wall\no floor\nf 1 2 3 4\no ceiling\nf 5 8 7 6\no south\nf 1 5 6 2\n"
+         "o north\nf 4 3 7 8\no west\nf 1 4 8 5\no east\nf 2 6 7 3\n"
+         "usemtl sky\no window\nf 12 11 10 9\n";  // line 22: faces +y, the south wall's back
+  auto run = [&](const std::string& extra, std::string* err) {
+    const std::string cmd =
+        std::string("\"") + BEAMRAD_BINARY + "\" solve \"" + (dir / "room.obj").string() +
+        "\" -q " + extra + " -o \"" + (dir / "out.ply").string() + "\" --stats \"" +
+        (dir / "out.json").string() + "\" 2>\"" + (dir / "err.txt").string() + "\"";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    std::stringstream e, j;
+    e << std::ifstream(dir / "err.txt").rdbuf();
+    *err = e.str();
+    j << std::ifstream(dir / "out.json").rdbuf();
+    return nlohmann::json::parse(j.str());
+  };
+  std::string err;
+  const nlohmann::json one = run("", &err);
+  EXPECT_GT(one["back_face_fraction"].get<double>(), 0.8);
+  EXPECT_LT(one["escaped_fraction"].get<double>(), 0.2);
+  EXPECT_EQ(one["back_face_surfaces"][0]["name"], "south");
+  EXPECT_NE(err.find("reaches the backs of one-sided surfaces and is lost"), std::string::npos)
+      << err;
+  EXPECT_NE(err.find("on 'south'"), std::string::npos) << err;
+  EXPECT_NE(err.find("% lost on back faces"), std::string::npos) << err;
+  const double emitted = one["emitted_power_w"][1].get<double>();
+  EXPECT_NEAR(one["absorbed_power_w"][1].get<double>() + one["unshot_power_w"][1].get<double>() +
+                  one["escaped_power_w"][1].get<double>() +
+                  one["back_face_power_w"][1].get<double>(),
+              emitted, 1e-9 * emitted);
+  const nlohmann::json two = run("--two-sided", &err);
+  EXPECT_EQ(two["back_face_fraction"].get<double>(), 0);
+  EXPECT_EQ(two["back_faces"]["fraction"].get<double>(), 0);
+  EXPECT_EQ(two["two_sided_surfaces"], 6);
+  EXPECT_EQ(two["surfaces"], 13);
+  EXPECT_EQ(err.find("back"), std::string::npos) << err;
 }
 
 }  // namespace

@@ -30,24 +30,21 @@
 // surface (the shooter is enclosed) and the booked sum is within
 // kClosureTolerance of A_s (of A_s·f, f the share of the probes that met a front,
 // when some met a back), the patch receipts are scaled to deliver exactly the
-// shot power less that back-face share (`shots_closed`), and nothing escapes. (Measured shortfalls: 0.5–2 %
-// on 1 m patches, up to 11 % on 0.1 m sliver patches meeting a floor at a coarse
-// mesh. A hole covering a share f of the hemisphere escapes all the probes with
-// probability (1 − f)^256: what a closed shot can wrongly keep is at most about
-// 0.15 % of that shot's power, at f ≈ 0.4 %.) Otherwise (a ray got out, or met
-// the back of a surface) the receipts are booked as estimated, and what they did
-// not deliver is lost: light that left the model (`escaped`) or that reached the
-// back of a one-sided surface (`back_face`: such a back neither reflects nor
-// absorbs). Every shot is probed, and the probes tell the two apart: each ray's
-// first hit is a front, a back (Visibility::FirstHit; the side of a two-sided
-// surface facing the ray is a front) or nothing; the undelivered power of each
-// channel is split between back_face and escaped in the ratio of the probes that
-// met a back and that met nothing, and the back-face part goes to the surfaces met
-// from behind in the ratio of their probes (BackFacePower). With no such probe (a
-// booking shortfall beyond the tolerance in an enclosure) it stays escaped. A
-// luminaire's shot is probed the same way by kLuminaireProbes directions, uniform
-// over the sphere from its centre and weighted by its intensity. The vertex
-// irradiances are point values and are never scaled.
+// shot power less that back-face share (`shots_closed`), and nothing escapes. (Measured shortfalls:
+// 0.5–2 % on 1 m patches, up to 11 % on 0.1 m sliver patches meeting a floor at a coarse mesh. A
+// hole covering a share f of the hemisphere escapes all the probes with probability (1 − f)^256:
+// what a closed shot can wrongly keep is at most about 0.15 % of that shot's power, at f ≈ 0.4 %.)
+// Otherwise (a ray got out, or met the back of a surface) the receipts are booked as estimated, and
+// what they did not deliver is lost: light that left the model (`escaped`) or that reached the back
+// of a one-sided surface (`back_face`: such a back neither reflects nor absorbs). Every shot is
+// probed, and the probes tell the two apart: each ray's first hit is a front, a back
+// (Visibility::FirstHit; the side of a two-sided surface facing the ray is a front) or nothing; the
+// undelivered power of each channel is split between back_face and escaped in the ratio of the
+// probes that met a back and that met nothing, and the back-face part goes to the surfaces met from
+// behind in the ratio of their probes (BackFacePower). With no such probe (a booking shortfall
+// beyond the tolerance in an enclosure) it stays escaped. A luminaire's shot is probed the same way
+// by kLuminaireProbes directions, uniform over the sphere from its centre and weighted by its
+// intensity. The vertex irradiances are point values and are never scaled.
 #pragma once
 
 #include <cstdint>

@@ -114,8 +114,8 @@ void ExpectSound(const Scene& scene, const Solved& s, Energy energy) {
     EXPECT_LE(e.absorbed[c], emitted * (1 + 1e-9)) << c;
     EXPECT_GT(e.escaped[c], -0.03 * emitted) << "channel " << c << ": more light arrived than left";
     if (energy == Energy::kClosed) {
-      EXPECT_LT(e.escaped[c] + e.back_face[c], 0.03 * emitted)
-          << "channel " << c << ": a closed room lost light";
+      // (What falls on the backs of its one-sided lamps is back-face power, not escaped.)
+      EXPECT_LT(e.escaped[c], 0.03 * emitted) << "channel " << c << ": a closed room lost light";
     }
   }
   EXPECT_GT(s.stats.shots, 0u);

@@ -62,7 +62,7 @@ std::vector<std::map<std::string, LuminaireGroup>> GroupLuminaires(const RoomRep
     LuminaireGroup& g = per_room[size_t(room)]["material " + m.name];
     g.name = m.name.empty() ? "emitter" : m.name;
     g.kind = "diffuse emitter";
-    ++g.count;
+    if (!s.back) ++g.count;  // a two-sided emitter is one luminaire shining both ways
     g.lumens += IlluminanceLux(m.Exitance()) * s.area;  // 179 lm/W × luminous W
     g.watts_known = false;
   }

@@ -75,29 +75,28 @@ std::vector<uint32_t> FindFloors(const Scene& scene, double height) {
   std::vector<uint32_t> floors;
   for (uint32_t s : up) {
     const Surface& surface = scene.surfaces[s];
-    bool free_below = false, room_above = false;
+    bool free_below = false, room_above = false, roofed = false, room_below = false;
     for (const Vec3& p : PlanSamplePoints(surface)) {
       bool below = false;
       for (uint32_t t : up) {
         if (t == s || !ProjectionContains(scene.surfaces[t], p.x, p.y)) continue;
         const double dz = p.z - PlaneZ(scene.surfaces[t], p.x, p.y);
-        if (dz > kSameLevel && dz <= kFurnitureBelow) {
-          below = true;
-          break;
-        }
+        if (dz > kSameLevel && dz <= kFurnitureBelow) below = true;
+        if (dz > kFurnitureBelow) room_below = true;
       }
       bool covered = false;
       for (uint32_t t : down) {
         if (!ProjectionContains(scene.surfaces[t], p.x, p.y)) continue;
         const double dz = PlaneZ(scene.surfaces[t], p.x, p.y) - p.z;
-        if (dz > 0 && dz < height + kClearance) {
-          covered = true;
-          break;
-        }
+        if (dz > 0) roofed = true;
+        if (dz > 0 && dz < height + kClearance) covered = true;
       }
       free_below |= !below;
       room_above |= !covered;
     }
+    // (d) The upper side of a two-sided ceiling or roof is no floor: nothing above it at all,
+    // and a storey's height or more below it.
+    if (surface.TwoSided() && !roofed && room_below) continue;
     if (free_below && room_above) floors.push_back(s);
   }
   return floors;

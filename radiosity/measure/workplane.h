@@ -17,6 +17,9 @@
 //       down-facing surface (normal·z < −0.99) lies less than HEIGHT + 0.05 m
 //       above it (this drops the tops of suspended panels and of wall solids
 //       just under a ceiling).
+//   (d) it is not the upper side of a two-sided ceiling or roof (MGF's default sides 2): no
+//       down-facing surface anywhere above it at any sample point while some up-facing surface
+//       lies more than 2 m below one.
 // The sample points are the centroids of S's triangles and the points halfway
 // from them to the triangles' corners; "lies below/above" means that the other
 // surface's xy projection contains the point.

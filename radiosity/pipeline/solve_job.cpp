@@ -388,19 +388,19 @@ uint64_t Resume(const SolveJobOptions& options, Checkpoint* resume, ProgressiveS
   return shots;
 }
 
-// What ProbeBackFaces found: the share of the diffuse emitters' light reaching back faces and
-// meeting nothing, and the surfaces hit from behind (the ten largest shares).
-nlohmann::json BackFaceStatistics(const Scene& scene, const BackFaceReport& report) {
-  nlohmann::json j;
-  j["fraction"] = report.fraction;
-  j["escaped_fraction"] = report.escaped_fraction;
-  j["surfaces"] = nlohmann::json::array();
-  for (size_t i = 0; i < report.surfaces.size() && i < 10; ++i) {
-    const Surface& s = scene.surfaces[report.surfaces[i].surface];
-    j["surfaces"].push_back(
-        {{"name", s.name}, {"source", s.source}, {"fraction", report.surfaces[i].fraction}});
-  }
-  return j;
+// The statistics of what the job decided on its own: the back faces it found (and the warning
+// of what the solve booked on them, said when the probe before it did not), the culling mode.
+void AddDecisions(const Scene& scene, const ProgressiveSolver& solver,
+                  const BackFaceReport& back_faces, const CullChoice& cull, CullMode requested,
+                  nlohmann::json* stats) {
+  (*stats)["back_faces"] = BackFaceJson(scene, back_faces);
+  if (const std::string warning =
+          BackFaceWarning(scene, SolvedBackFaces(scene, solver), kBackFaceWarningThreshold, true);
+      !warning.empty() && BackFaceWarning(scene, back_faces).empty())
+    std::fprintf(stderr, "%s\n", warning.c_str());
+  (*stats)["cull"] = CullModeName(cull.mode);
+  (*stats)["cull_requested"] = CullModeName(requested);
+  (*stats)["cull_reason"] = cull.reason;
 }
 
 }  // namespace
@@ -475,10 +475,7 @@ nlohmann::json RunSolveJob(const SolveJobOptions& requested) {
                          threads,    tolerance,    resumed_from_shot,
                          time_load,  time_sensors};
   nlohmann::json stats = solve_job::Statistics(record);
-  stats["back_faces"] = BackFaceStatistics(loaded.scene, back_faces);
-  stats["cull"] = CullModeName(cull.mode);
-  stats["cull_requested"] = CullModeName(requested.cull);
-  stats["cull_reason"] = cull.reason;
+  AddDecisions(loaded.scene, solver, back_faces, cull, requested.cull, &stats);
   t = Clock::now();
   WriteOutputs(options, loaded, meshed, solver, points, readings, workplanes, render.get(), &stats);
   stats["time_write_s"] = SecondsSince(t);

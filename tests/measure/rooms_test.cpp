@@ -140,10 +140,12 @@ struct Builder {
   void WallX(double x, double y0, double y1, double z0, double z1) {
     Quad("wall", {x, y0, z0}, {x, y0, z1}, {x, y1, z1}, {x, y1, z0});
   }
-  Scene Load(const ScratchDir& dir, const std::string& name) const {
+  Scene Load(const ScratchDir& dir, const std::string& name, bool two_sided = false) const {
     std::ofstream(dir.File("m.mtl")) << "newmtl white\nKd 0.5 0.5 0.5\n";
     std::ofstream(dir.File(name)) << obj;
-    return LoadScene(dir.File(name));
+    LoadOptions options;
+    options.two_sided = two_sided;
+    return LoadScene(dir.File(name), options);
   }
 };
 
@@ -217,6 +219,24 @@ TEST(Rooms, LShapedRoomKeepsTheBandAlongEveryWall) {
   }
   EXPECT_GT(near_corner, 0u);
   EXPECT_GT(grids[0].points.size(), 50u);
+}
+
+// Two-sided sheets (MGF's default, --two-sided): the ceiling's upper side is no floor, so a
+// two-storey model has its two rooms, not a third on the roof; the slab between the storeys is
+// the upper room's floor on its upper side.
+TEST(Rooms, TopOfATwoSidedRoofIsNoRoom) {
+  ScratchDir dir;
+  Builder b;
+  b.Floor("ground", 0, 0, 5, 4);
+  b.Floor("upper", 0, 0, 5, 4, 3.0);  // the slab: the ground room's ceiling from below
+  b.Ceiling(0, 0, 5, 4, 6.0);         // the roof
+  const Scene scene = b.Load(dir, "storeys.obj", /*two_sided=*/true);
+  const RoomModel rooms = FindRooms(scene, "storeys.obj", RoomOptions());
+  ASSERT_EQ(rooms.rooms.size(), 2u);
+  EXPECT_EQ(rooms.rooms[0].name, "ground");
+  EXPECT_EQ(rooms.rooms[1].name, "upper");
+  EXPECT_NEAR(rooms.levels[0].height, 3.0, 1e-9);
+  EXPECT_NEAR(rooms.levels[1].height, 3.0, 1e-9);
 }
 
 // No ceiling at all (an open model): the slice is at 2.3 m and the height reads 0.

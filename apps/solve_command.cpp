@@ -91,7 +91,7 @@ Examples:
   beamrad solve scenes/office.obj --workplane 0.8 --workplane-out grid.csv --falsecolor plan.png
   beamrad solve scenes/office.obj --report out/report.html --task office-writing  # per room
   beamrad solve model.obj --scale 0.001 --up y     # millimetres, Y up
-  beamrad solve scenes/mgf/office.mgf --up y        # MGF, Y up
+  beamrad solve scenes/mgf/office2.mgf --up y       # MGF, Y up (two-sided by default)
   beamrad solve scenes/office.obj --render out/office.png --preview   # a quick look
   beamrad solve scenes/office.obj --cull none       # the reference: no culling, same answer
   beamrad solve scan.ply --emit '#FFFFFF=10,10,10'  # white faces emit Ke 10 W/sr/m^2

@@ -218,6 +218,10 @@ ImageRGB RenderFalsecolorPlan(const PlanDrawing& drawing, FalsecolorScale* scale
       y0 = std::min(y0, t.xy[k].y), y1 = std::max(y1, t.xy[k].y);
     }
   }
+  for (const auto& wall : drawing.walls)  // the whole outline in view, not just the grids
+    for (const Vec2& p : wall)
+      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y),
+      y1 = std::max(y1, p.y);
   if (drawing.has_view) {
     x0 = drawing.view_lo.x, y0 = drawing.view_lo.y;
     x1 = drawing.view_hi.x, y1 = drawing.view_hi.y;

@@ -88,6 +88,7 @@ beamrad_library(measure
           measure/export_builder.cpp measure/orientation.cpp measure/plan_geometry.cpp
           measure/rooms.cpp measure/room_workplanes.cpp measure/en12464.cpp
           measure/room_report.cpp measure/room_report_html.cpp
+          measure/shell_orientation.cpp
   USES transport culling formfactor visibility mesh io scene util
   PUBLIC_LINK nlohmann_json::nlohmann_json
   PRIVATE_LINK PkgConfig::STB)

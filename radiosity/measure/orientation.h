@@ -57,4 +57,15 @@ std::string BackFaceWarning(const Scene& scene, const BackFaceReport& report,
 /// surfaces' shares as {name, side, source, fraction}.
 nlohmann::json BackFaceJson(const Scene& scene, const BackFaceReport& report);
 
+/// Closed-shell consistency (shell_orientation.cpp): one-sided surfaces that share whole edges
+/// (vertices equal to 1e-7 of the scene's size) form shells; two neighbours face the same way
+/// when they run their shared edge in opposite directions. In each orientable shell of three or
+/// more surfaces, the surfaces of the smaller total area that face the other way from the rest
+/// are returned (sorted): a box modelled with one face flipped names that face. Surfaces that
+/// meet only at T-junctions share no edge and are not compared. *shell_count: the shells seen.
+std::vector<uint32_t> FindFlippedSurfaces(const Scene& scene, size_t* shell_count = nullptr);
+
+/// "" for none, else a warning naming up to three with their file:line.
+std::string FlippedSurfacesWarning(const Scene& scene, const std::vector<uint32_t>& flipped);
+
 }  // namespace beamrad

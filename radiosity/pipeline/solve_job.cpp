@@ -428,6 +428,9 @@ nlohmann::json RunSolveJob(const SolveJobOptions& requested) {
       ProbeBackFaces(loaded.scene, *MakeEmbreeIntersector(loaded.scene), options.solver.seed);
   if (const std::string warning = BackFaceWarning(loaded.scene, back_faces); !warning.empty())
     loaded.warnings.push_back(warning);
+  const std::vector<uint32_t> flipped = FindFlippedSurfaces(loaded.scene);
+  if (const std::string warning = FlippedSurfacesWarning(loaded.scene, flipped); !warning.empty())
+    loaded.warnings.push_back(warning);
   const uint64_t max_memory = options.max_memory > 0 ? options.max_memory : DefaultMaxMemory();
   const MemoryOptions memory = JobMemoryOptions(options, threads);
   // Before the warnings are printed: an absurd --mesh-size is the first line a user reads.

@@ -70,3 +70,25 @@ TEST(BackFaces, LightLeavingAnOpenModelIsNotABackFace) {
 
 }  // namespace
 }  // namespace beamrad
+
+namespace beamrad {
+namespace {
+
+// Closed-shell consistency: the room's six faces share their edges; facing inward they agree,
+// and with the floor upside down the floor alone faces the other way and is named.
+TEST(ShellOrientation, TheOneFaceTurnedTheOtherWayIsNamed) {
+  size_t shells = 0;
+  EXPECT_TRUE(FindFlippedSurfaces(Room(+1), &shells).empty());
+  EXPECT_EQ(shells, 1u);  // the panel shares no edge: no shell of its own
+  const Scene flipped = Room(-1);
+  const std::vector<uint32_t> wrong = FindFlippedSurfaces(flipped, &shells);
+  ASSERT_EQ(wrong.size(), 1u);
+  EXPECT_EQ(flipped.surfaces[wrong[0]].name, "floor");
+  const std::string warning = FlippedSurfacesWarning(flipped, wrong);
+  EXPECT_NE(warning.find("1 surface(s) face the other way"), std::string::npos) << warning;
+  EXPECT_NE(warning.find("'floor' (test:1)"), std::string::npos) << warning;
+  EXPECT_EQ(FlippedSurfacesWarning(flipped, {}), "");
+}
+
+}  // namespace
+}  // namespace beamrad

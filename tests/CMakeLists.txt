@@ -74,6 +74,7 @@ beamrad_test_area(transport
   solver_test.cpp)
 beamrad_test_area(measure
   orientation_test.cpp
+  progress_callbacks_test.cpp
   room_direct_test.cpp
   room_report_test.cpp
   rooms_test.cpp
@@ -82,7 +83,8 @@ beamrad_test_area(display
   auto_camera_test.cpp
   render_test.cpp)
 beamrad_test_area(pipeline
-  memory_budget_test.cpp)
+  memory_budget_test.cpp
+  sensor_placement_test.cpp)
 beamrad_test_area(generators
   scene_generators_test.cpp)
 beamrad_test_area(apps

@@ -133,7 +133,8 @@ ToleranceCheck CheckTolerance(const Scene& scene, const Mesh& mesh, const Progre
 
 SensorField::SensorField(const Scene& scene, const Mesh& mesh, const Visibility& visibility,
                          const std::vector<Sensor>& sensors, double ray_epsilon, uint64_t seed,
-                         const std::vector<PlacedLuminaire>* luminaires) {
+                         const std::vector<PlacedLuminaire>* luminaires,
+                         const ProgressCallback& progress) {
   SourceSamplingOptions direct_sampling;
   direct_sampling.kappa = 0.125;
   direct_sampling.min_depth = 3;
@@ -156,6 +157,7 @@ SensorField::SensorField(const Scene& scene, const Mesh& mesh, const Visibility&
 
   direct_.assign(sensors.size(), Rgb(0.0));
   std::vector<std::vector<std::pair<uint32_t, double>>> lists(sensors.size());
+  ProgressCounter gathered(&progress, sensors.size(), "points");
   tbb::parallel_for(size_t(0), sensors.size(), [&](size_t i) {
     const Sensor& sensor = sensors[i];
     const Vec3 origin = sensor.position + ray_epsilon * sensor.normal;
@@ -195,7 +197,9 @@ SensorField::SensorField(const Scene& scene, const Mesh& mesh, const Visibility&
                                           el.surface, &samples, &rays);
       if (f > 0) lists[i].push_back({uint32_t(e), f});
     }
+    gathered.Add();
   });
+  gathered.Finish();
   offset_.assign(sensors.size() + 1, 0);
   for (size_t i = 0; i < sensors.size(); ++i) offset_[i + 1] = offset_[i] + lists[i].size();
   element_.resize(offset_.back());

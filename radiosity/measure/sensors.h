@@ -31,6 +31,7 @@
 #include "mesh/mesh.h"
 #include "scene/scene.h"
 #include "transport/solver.h"
+#include "util/progress.h"
 #include "util/rgb.h"
 #include "visibility/visibility.h"
 
@@ -71,10 +72,13 @@ Rgb SensorGrowthBound(const Scene& scene, const Mesh& mesh, const ProgressiveSol
 /// (same samples, same seeds); MeasureSensors is SensorField(...).Read(...).
 class SensorField {
  public:
-  /// `luminaires` (solver.Luminaires(); null: none) add their direct light.
+  /// `luminaires` (solver.Luminaires(); null: none) add their direct light. `progress` (empty:
+  /// none) is told the share of the points gathered, rising to 1 ("120/4000 points"); the points
+  /// are gathered in parallel, so it cannot change the readings.
   SensorField(const Scene& scene, const Mesh& mesh, const Visibility& visibility,
               const std::vector<Sensor>& sensors, double ray_epsilon, uint64_t seed,
-              const std::vector<PlacedLuminaire>* luminaires = nullptr);
+              const std::vector<PlacedLuminaire>* luminaires = nullptr,
+              const ProgressCallback& progress = {});
   std::vector<SensorReading> Read(const Scene& scene, const Mesh& mesh,
                                   const ProgressiveSolver& solver) const;
   size_t Points() const { return direct_.size(); }

@@ -52,6 +52,9 @@ int Divisions(double length, double size) {
   return std::max(1, int(std::ceil(length / size - 1e-9)));
 }
 
+// The shares of the bar at the end of each phase of MeshBuilder::Build.
+constexpr double kCutsShare = 0.1, kTriangulatedShare = 0.6, kMeshedShare = 0.95;
+
 class MeshBuilder {
  public:
   MeshBuilder(const Scene& scene, const MeshOptions& options, double ray_epsilon,
@@ -62,20 +65,34 @@ class MeshBuilder {
         cut_epsilon_(SceneEpsilon(scene)),
         max_elements_(max_elements) {}
 
+  // Progress (MeshOptions::progress): the phases' shares of the bar are their shares of the time
+  // on the MGF office (scenes/mgf/office.mgf --up y).
   Mesh Build() {
+    const ProgressCallback* progress = &options_.progress;
+    const size_t n = scene_.surfaces.size();
+    if (*progress) (*progress)(0, "surface cuts");
     mesh_.surface_first_patch.push_back(0);
     const std::vector<std::vector<CutSegment>> cuts = ComputeSurfaceCuts(scene_, cut_epsilon_);
-    TriangulateGeneralSurfaces(cuts);
-    for (uint32_t s = 0; s < scene_.surfaces.size(); ++s) {
+    ProgressCounter triangulated(progress, n, "surfaces triangulated", kCutsShare,
+                                 kTriangulatedShare);
+    TriangulateGeneralSurfaces(cuts, &triangulated);
+    triangulated.Finish();
+    ProgressCounter meshed(progress, n, "surfaces meshed", kTriangulatedShare, kMeshedShare);
+    for (uint32_t s = 0; s < n; ++s) {
       const Surface& surface = scene_.surfaces[s];
       const size_t first_element = mesh_.elements.size();
       if (!IsParallelogram(surface.polygon) || !MeshParallelogram(s, surface, cuts[s]))
         MeshGeneral(s, surface);
       SplitVerticesOnCuts(surface, cuts[s], first_element);
       mesh_.surface_first_patch.push_back(uint32_t(mesh_.patches.size()));
+      meshed.Add();
     }
+    meshed.Finish();
     FinishRayOrigins();
     BuildGather();
+    if (*progress)
+      (*progress)(1, std::to_string(mesh_.elements.size()) + " elements, " +
+                         std::to_string(mesh_.patches.size()) + " patches");
     return std::move(mesh_);
   }
 
@@ -256,7 +273,8 @@ class MeshBuilder {
   // polygons, such as tessellated spheres) are independent per surface: they
   // run in parallel, each into its own slot, and the mesh is assembled from
   // them in surface order afterwards, so it does not depend on the threads.
-  void TriangulateGeneralSurfaces(const std::vector<std::vector<CutSegment>>& cuts) {
+  void TriangulateGeneralSurfaces(const std::vector<std::vector<CutSegment>>& cuts,
+                                  ProgressCounter* progress) {
     triangulations_.assign(scene_.surfaces.size(), {});
     tbb::parallel_for(size_t(0), scene_.surfaces.size(), [&](size_t s) {
       const Surface& surface = scene_.surfaces[s];
@@ -264,6 +282,7 @@ class MeshBuilder {
       if (!IsParallelogram(surface.polygon) ||
           !ParallelogramBreaks(surface, cuts[s], &breaks_a, &breaks_b))
         Triangulate(surface, cuts[s], &triangulations_[s]);
+      progress->Add();
     });
   }
 

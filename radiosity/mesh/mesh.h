@@ -20,6 +20,7 @@
 #include "beams/epsilon.h"
 #include "beams/math.h"
 #include "scene/scene.h"
+#include "util/progress.h"
 
 namespace beamrad {
 
@@ -56,6 +57,10 @@ struct Patch {
 struct MeshOptions {
   double patch_size = 1.0;  ///< metres, longest patch edge (about)
   double mesh_size = 0.25;  ///< metres, longest element edge (about)
+  /// Told how far BuildMesh is (empty: nothing): the surface cuts, then the surfaces
+  /// triangulated (in parallel) and meshed, then the ray origins and the patches' gather; the
+  /// fraction rises to 1. It cannot change the mesh.
+  ProgressCallback progress;
 };
 
 struct Mesh {

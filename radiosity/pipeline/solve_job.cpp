@@ -128,14 +128,19 @@ class PointFields {
     const Scene& scene = loaded_.scene;
     const Mesh& mesh = meshed_.mesh;
     const std::vector<PlacedLuminaire>* luminaires = stack_.solver->Luminaires();
-    if (!points_.sensors.empty() && !sensors_)
-      sensors_ =
-          std::make_unique<SensorField>(scene, mesh, *stack_.visibility, points_.sensors,
-                                        meshed_.ray_epsilon, options_.solver.seed, luminaires);
-    if (!points_.workplane_points.empty() && !workplanes_)
-      workplanes_ = std::make_unique<SensorField>(scene, mesh, *stack_.visibility,
-                                                  points_.workplane_points, meshed_.ray_epsilon,
-                                                  options_.solver.seed ^ 0x3091a7eull, luminaires);
+    const bool show = options_.progress && ProgressBar::AutoEnabled(options_.quiet);
+    if (!points_.sensors.empty() && !sensors_) {
+      ProgressBar bar(show, "sensors");
+      sensors_ = std::make_unique<SensorField>(scene, mesh, *stack_.visibility, points_.sensors,
+                                               meshed_.ray_epsilon, options_.solver.seed,
+                                               luminaires, bar.Callback());
+    }
+    if (!points_.workplane_points.empty() && !workplanes_) {
+      ProgressBar bar(show, "work planes");
+      workplanes_ = std::make_unique<SensorField>(
+          scene, mesh, *stack_.visibility, points_.workplane_points, meshed_.ray_epsilon,
+          options_.solver.seed ^ 0x3091a7eull, luminaires, bar.Callback());
+    }
   }
   ToleranceCheck Check() {
     Build();
@@ -437,7 +442,11 @@ nlohmann::json RunSolveJob(const SolveJobOptions& requested) {
   for (const std::string& line : loaded.warnings) std::fprintf(stderr, "%s\n", line.c_str());
   const double time_load = SecondsSince(t);
 
-  const MeshedScene meshed = MeshStage(loaded, options.mesh, memory, max_memory);
+  MeshOptions mesh_options = options.mesh;
+  ProgressBar mesh_bar(options.progress && ProgressBar::AutoEnabled(options.quiet), "mesh");
+  mesh_options.progress = mesh_bar.Callback();
+  const MeshedScene meshed = MeshStage(loaded, mesh_options, memory, max_memory);
+  mesh_bar.Finish();
   Fingerprint fingerprint;
   if (!options.checkpoint_path.empty() || !options.resume_path.empty()) {
     fingerprint = solve_job::MakeFingerprint(options, loaded, meshed.mesh);

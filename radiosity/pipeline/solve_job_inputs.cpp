@@ -1,12 +1,17 @@
 // radiosity/pipeline/solve_job_inputs.cpp — sensors in the scene's frame; the checkpoint
 // fingerprint of a job.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <memory>
 
 #include "pipeline/solve_job_internal.h"
 #include "util/version.h"
+#include "visibility/visibility.h"
 
 namespace beamrad {
 namespace solve_job {
@@ -20,10 +25,65 @@ std::string Exact(double d) {
   return buffer;
 }
 
+// Where a sensor sits against the surfaces (SensorsInSceneFrame).
+struct Placement {
+  enum Kind { kFine, kOnABack, kInsideASolid } kind = kFine;
+  uint32_t surface = 0;  ///< the back met (the nearest one, inside a solid)
+  int backs = 0, rays = 0;
+};
+
+// From the sensor's gather origin (sensors.cpp: ε along its normal): a surface within `contact`
+// behind it (along −normal) that it meets from behind means its front looks out of that surface's
+// back (a sensor on a wall with its normal into the wall; or the wall faces the other way). Then
+// kRays directions over its front hemisphere, cosine-weighted like the reading (a fixed
+// Fibonacci lattice): when 3/4 of them meet the back of a surface, most of what it would read
+// is the inside of a closed solid (or the outside of a closed room). Only the front hemisphere:
+// behind the sensor a solid's face lying on the floor (a box standing on it) is coplanar with
+// the floor, and which of the two a ray meets there is a toss-up.
+Placement CheckPlacement(const Scene& scene, const SurfaceIntersector& intersector,
+                         const Sensor& sensor, double ray_epsilon, double contact) {
+  constexpr int kRays = 64;
+  Placement out;
+  const Vec3 n = sensor.normal, origin = sensor.position + ray_epsilon * n;
+  SurfaceIntersector::Hit hit;
+  if (intersector.Intersect(origin, -n, contact, &hit) &&
+      glm::dot(-n, scene.surfaces[hit.surface].normal) > 0) {
+    out.kind = Placement::kOnABack;
+    out.surface = hit.surface;
+    return out;
+  }
+  const Vec3 u =
+      glm::normalize(glm::cross(std::fabs(n.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0), n));
+  const Vec3 v = glm::cross(n, u);
+  double nearest = std::numeric_limits<double>::infinity();
+  const double golden = M_PI * (3 - std::sqrt(5.0));
+  for (int k = 0; k < kRays; ++k) {
+    const double r = std::sqrt((k + 0.5) / kRays), z = std::sqrt(1 - r * r);  // cosine-weighted
+    const Vec3 dir = r * std::cos(golden * k) * u + r * std::sin(golden * k) * v + z * n;
+    ++out.rays;
+    if (!intersector.Intersect(origin, dir, std::numeric_limits<double>::infinity(), &hit))
+      continue;
+    if (!(glm::dot(dir, scene.surfaces[hit.surface].normal) > 0)) continue;
+    ++out.backs;
+    if (hit.t < nearest) {
+      nearest = hit.t;
+      out.surface = hit.surface;
+    }
+  }
+  if (4 * out.backs >= 3 * out.rays) out.kind = Placement::kInsideASolid;
+  return out;
+}
+
+std::string SurfaceLabel(const Surface& s) {
+  return "'" + (s.name.empty() ? std::string("unnamed") : s.name) + "' (" + s.source + ")";
+}
+
 }  // namespace
 
 // --sensors go through --scale/--up like the geometry; a sensor outside the scene's box
-// (a model-frame CSV with another scale, …) reads 0 lx: one warning names the first few.
+// (a model-frame CSV with another scale, …) reads 0 lx: one warning names the first few. So do
+// a warning for the sensors inside the box that touch a surface's back (CheckPlacement) and one
+// for those inside a closed solid.
 std::vector<Sensor> SensorsInSceneFrame(const std::vector<Sensor>& in, const LoadOptions& load,
                                         const Scene& scene, const std::string& path,
                                         std::vector<std::string>* warnings) {
@@ -55,28 +115,55 @@ std::vector<Sensor> SensorsInSceneFrame(const std::vector<Sensor>& in, const Loa
       lines.push_back(number);
     }
   }
-  std::string where;
-  size_t outside = 0;
+  const auto row = [&](size_t i) {
+    const Vec3& p = out[i].position;
+    char buffer[160];
+    std::snprintf(buffer, sizeof buffer, "%s:%d (%.4g, %.4g, %.4g m)", path.c_str(),
+                  i < lines.size() ? lines[i] : int(i) + 2, p.x, p.y, p.z);
+    return std::string(buffer);
+  };
+  std::string where, on_backs, in_solids;
+  size_t outside = 0, on_back = 0, in_solid = 0;
+  std::unique_ptr<SurfaceIntersector> intersector;
+  const double ray_epsilon = RayEpsilon(scene), contact = std::max(0.01, 50 * ray_epsilon);
   for (size_t i = 0; i < out.size(); ++i) {
     const Vec3& p = out[i].position;
     if (p.x >= box.lo.x - slack && p.y >= box.lo.y - slack && p.z >= box.lo.z - slack &&
-        p.x <= box.hi.x + slack && p.y <= box.hi.y + slack && p.z <= box.hi.z + slack)
+        p.x <= box.hi.x + slack && p.y <= box.hi.y + slack && p.z <= box.hi.z + slack) {
+      if (!intersector) intersector = MakeEmbreeIntersector(scene);
+      const Placement placement = CheckPlacement(scene, *intersector, out[i], ray_epsilon, contact);
+      const Surface& surface = scene.surfaces[placement.surface];
+      if (placement.kind == Placement::kOnABack && ++on_back <= 3)
+        on_backs +=
+            (on_backs.empty() ? "" : ", ") + row(i) + " on the back of " + SurfaceLabel(surface);
+      if (placement.kind == Placement::kInsideASolid && ++in_solid <= 3)
+        in_solids += (in_solids.empty() ? "" : ", ") + row(i) + ": " +
+                     std::to_string(placement.backs) + " of " + std::to_string(placement.rays) +
+                     " rays over its hemisphere meet a back, the nearest of " +
+                     SurfaceLabel(surface);
       continue;
-    if (++outside <= 3) {
-      char buffer[160];
-      std::snprintf(buffer, sizeof buffer, "%s%s:%d (%.4g, %.4g, %.4g m)",
-                    where.empty() ? "" : ", ", path.c_str(),
-                    i < lines.size() ? lines[i] : int(i) + 2, p.x, p.y, p.z);
-      where += buffer;
     }
+    if (++outside <= 3) where += (where.empty() ? "" : ", ") + row(i);
   }
+  const std::string of = " of " + std::to_string(out.size()) + " sensors ";
+  if (on_back > 0)
+    warnings->push_back("beamrad: warning: " + std::to_string(on_back) + of +
+                        "face away from a surface they touch, seeing out of its back, and will "
+                        "read too little: " +
+                        on_backs + (on_back > 3 ? ", …" : "") +
+                        " (does the sensor's normal point into the surface, or does the surface "
+                        "face the other way?)");
+  if (in_solid > 0)
+    warnings->push_back("beamrad: warning: " + std::to_string(in_solid) + of +
+                        "face mostly the backs of surfaces: inside a closed solid (or outside "
+                        "the rooms), they will read about 0 lx: " +
+                        in_solids + (in_solid > 3 ? ", …" : ""));
   if (outside > 0) {
     char box_text[160];
     std::snprintf(box_text, sizeof box_text, "(%.4g, %.4g, %.4g) to (%.4g, %.4g, %.4g) m", box.lo.x,
                   box.lo.y, box.lo.z, box.hi.x, box.hi.y, box.hi.z);
-    warnings->push_back("beamrad: warning: " + std::to_string(outside) + " of " +
-                        std::to_string(out.size()) +
-                        " sensors lie outside the scene's bounding box " + box_text +
+    warnings->push_back("beamrad: warning: " + std::to_string(outside) + of +
+                        "lie outside the scene's bounding box " + box_text +
                         " and will read about 0 lx: " + where + (outside > 3 ? ", …" : "") +
                         " (sensor points and normals go through --scale/--up like the scene)");
   }

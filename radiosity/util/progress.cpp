@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 namespace beamrad {
 
@@ -132,6 +133,44 @@ void ProgressBar::UpdateFraction(double fraction, const std::string& detail) {
                  .c_str(),
              out_);
   std::fflush(out_);
+}
+
+ProgressCounter::ProgressCounter(const ProgressCallback* callback, size_t total, std::string what,
+                                 double lo, double hi)
+    : callback_(callback && *callback ? callback : nullptr),
+      total_(total),
+      what_(std::move(what)),
+      lo_(lo),
+      hi_(hi) {}
+
+void ProgressCounter::Add(size_t items) {
+  if (!callback_) return;
+  done_.fetch_add(items, std::memory_order_relaxed);
+  std::unique_lock<std::mutex> lock(report_, std::try_to_lock);
+  if (!lock.owns_lock()) return;
+  // Read under the lock: the counter only grows, so the reports never go down.
+  Report(std::min(done_.load(std::memory_order_relaxed), total_));
+}
+
+void ProgressCounter::Finish() {
+  if (!callback_) return;
+  std::lock_guard<std::mutex> lock(report_);
+  last_permille_ = SIZE_MAX;
+  Report(total_);
+}
+
+void ProgressCounter::Report(size_t done) {
+  const size_t permille = total_ > 0 ? done * 1000 / total_ : 1000;
+  if (permille == last_permille_) return;
+  last_permille_ = permille;
+  const double f = total_ > 0 ? double(done) / double(total_) : 1.0;
+  (*callback_)(done == total_ ? hi_ : lo_ + (hi_ - lo_) * f,
+               std::to_string(done) + "/" + std::to_string(total_) + " " + what_);
+}
+
+ProgressCallback ProgressBar::Callback() {
+  if (!enabled_) return {};
+  return [this](double fraction, const std::string& detail) { UpdateFraction(fraction, detail); };
 }
 
 void ProgressBar::Finish() {

@@ -8,9 +8,12 @@
 // ten times a second.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -38,6 +41,34 @@ std::string FormatFractionLine(const std::string& label, double fraction, const 
 std::string FormatSolveLine(const std::string& label, double unshot_fraction, double start,
                             double target, double shots_per_second, double seconds_left);
 
+/// What a long phase (meshing, the sensors' gather) tells its caller: the fraction done, rising
+/// to exactly 1 at its end, and a detail for the bar ("120/4000 surfaces"). Called by one thread
+/// at a time; it must not change what the phase computes.
+using ProgressCallback = std::function<void(double fraction, const std::string& detail)>;
+
+/// Counts the items of a phase done by parallel workers and reports them to a ProgressCallback
+/// (null: nothing, at the cost of one atomic add an item). Add() is thread-safe and never waits:
+/// a worker reports only when no other is reporting (try_lock) and the permille done has changed,
+/// so at most about 1000 reports a phase, and the fraction reported never goes down. done/total
+/// is mapped onto [lo, hi] (one phase of several); Finish() reports hi.
+class ProgressCounter {
+ public:
+  ProgressCounter(const ProgressCallback* callback, size_t total, std::string what, double lo = 0,
+                  double hi = 1);
+  void Add(size_t items = 1);
+  void Finish();
+
+ private:
+  void Report(size_t done);
+  const ProgressCallback* callback_;
+  size_t total_;
+  std::string what_;
+  double lo_, hi_;
+  std::atomic<size_t> done_{0};
+  std::mutex report_;
+  size_t last_permille_ = SIZE_MAX;  ///< under report_
+};
+
 class ProgressBar {
  public:
   /// enabled = false makes every call a no-op; AutoEnabled(quiet) tests isatty(stderr).
@@ -50,7 +81,15 @@ class ProgressBar {
   /// Linear progress (e.g. the display pass: tiles done / tiles), with an ETA; `detail` is shown
   /// after the bar.
   void UpdateFraction(double fraction, const std::string& detail);
+  /// UpdateFraction as a ProgressCallback (empty when disabled: the phase skips its reports). The
+  /// bar must outlive the phase.
+  ProgressCallback Callback();
+  /// Ends the line (if anything was drawn); the destructor does it too, so that an error thrown
+  /// during the phase starts on a line of its own.
   void Finish();
+  ~ProgressBar() { Finish(); }
+  ProgressBar(const ProgressBar&) = delete;
+  ProgressBar& operator=(const ProgressBar&) = delete;
 
  private:
   bool enabled_;

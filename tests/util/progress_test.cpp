@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace beamrad {
@@ -112,6 +113,58 @@ TEST(ProgressBar, ResumedSolveStartsAtItsProgressAndDisabledDrawsNothing) {
   EXPECT_EQ(text.back(), '\n');                               // Finish ends the line
   EXPECT_EQ(text.find("5.000%"), std::string::npos) << text;  // the disabled bar's
   EXPECT_EQ(std::count(text.begin(), text.end(), '\r'), 1) << text;
+}
+
+// The counter of a parallel phase: from several threads at once the fractions told never go
+// down, map onto [lo, hi] and end at hi; at most one report a permille; none without a callback.
+TEST(ProgressCounter, ParallelAddsReportRisingFractionsEndingAtHi) {
+  std::vector<double> told;
+  std::vector<std::string> details;
+  const ProgressCallback callback = [&](double f, const std::string& d) {
+    told.push_back(f);  // the counter calls one at a time
+    details.push_back(d);
+  };
+  constexpr size_t kItems = 20000;
+  ProgressCounter counter(&callback, kItems, "things", 0.25, 0.75);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&] {
+      for (size_t i = 0; i < kItems / 4; ++i) counter.Add();
+    });
+  for (std::thread& t : threads) t.join();
+  counter.Finish();
+  ASSERT_FALSE(told.empty());
+  EXPECT_LE(told.size(), 1002u);
+  for (size_t i = 0; i < told.size(); ++i) {
+    EXPECT_GE(told[i], 0.25);
+    EXPECT_LE(told[i], 0.75);
+    if (i > 0) {
+      EXPECT_GE(told[i], told[i - 1]) << i;
+    }
+  }
+  EXPECT_EQ(told.back(), 0.75);
+  EXPECT_EQ(details.back(), "20000/20000 things");
+
+  const ProgressCallback none;
+  ProgressCounter silent(&none, 10, "x");  // an empty callback: Add and Finish do nothing
+  silent.Add();
+  silent.Finish();
+  ProgressCounter null(nullptr, 10, "x");
+  null.Add();
+  null.Finish();
+  // A disabled bar gives an empty callback (the phases skip their reports), an enabled one draws.
+  EXPECT_FALSE(ProgressBar(false, "mesh").Callback());
+  std::FILE* terminal = std::tmpfile();
+  ASSERT_NE(terminal, nullptr);
+  {
+    ProgressBar bar(true, "mesh", terminal);
+    bar.Callback()(1, "3/3 surfaces");
+  }  // the destructor ends the line
+  std::rewind(terminal);
+  char buffer[256] = {};
+  const size_t n = std::fread(buffer, 1, sizeof buffer - 1, terminal);
+  std::fclose(terminal);
+  EXPECT_EQ(std::string(buffer, n), FormatFractionLine("mesh", 1, "3/3 surfaces", 0) + "\n");
 }
 
 }  // namespace

@@ -52,8 +52,10 @@ int Divisions(double length, double size) {
   return std::max(1, int(std::ceil(length / size - 1e-9)));
 }
 
-// The shares of the bar at the end of each phase of MeshBuilder::Build.
-constexpr double kCutsShare = 0.1, kTriangulatedShare = 0.6, kMeshedShare = 0.95;
+// The shares of the bar at the end of each phase of MeshBuilder::Build, from the MGF office
+// (scenes/mgf/office.mgf --up y, 18373 surfaces, 7 to 11 s on 2 busy cores): the cuts 1 %, the
+// triangulations about 80 %, the surfaces' meshing 18 %, the ray origins and the gather < 1 %.
+constexpr double kCutsShare = 0.01, kTriangulatedShare = 0.8, kMeshedShare = 0.99;
 
 class MeshBuilder {
  public:
@@ -66,7 +68,7 @@ class MeshBuilder {
         max_elements_(max_elements) {}
 
   // Progress (MeshOptions::progress): the phases' shares of the bar are their shares of the time
-  // on the MGF office (scenes/mgf/office.mgf --up y).
+  // on the MGF office (kCutsShare, …).
   Mesh Build() {
     const ProgressCallback* progress = &options_.progress;
     const size_t n = scene_.surfaces.size();

@@ -29,7 +29,7 @@ struct LuminaireGroup {
 int RoomOfPoint(const RoomModel& rooms, const Vec3& p) {
   for (size_t l = 0; l < rooms.levels.size(); ++l) {
     const RoomLevel& level = rooms.levels[l];
-    const double top = level.z + (level.height > 0 ? level.height : kDefaultSliceHeight);
+    const double top = level.CeilingZ();
     if (p.z < level.z || p.z > top + kLuminaireAboveCeiling) continue;
     const int room = RoomAt(rooms, int(l), p.x, p.y);
     if (room >= 0) return room;

@@ -137,7 +137,7 @@ std::vector<WorkplaneGrid> BuildRoomWorkplaneGrids(const Scene& scene, const Roo
     if (!(u1 > u0) || !(v1 > v0)) continue;
     LayOutGrid(u0, v0, u1, v1, spacing, total, max_points, &grid);
     const std::vector<uint32_t> horizontal = HorizontalSurfacesOver(scene, room);
-    const double top = level.z + (level.height > 0 ? level.height : kDefaultSliceHeight);
+    const double top = level.CeilingZ();
     for (int j = 0; j < grid.nv; ++j) {
       for (int i = 0; i < grid.nu; ++i) {
         const Vec3 xy = grid.origin + (i + 0.5) * grid.spacing_u * grid.axis_u +

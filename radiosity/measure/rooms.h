@@ -83,6 +83,8 @@ struct RoomLevel {
 
   static constexpr int32_t kNoRoom = -1, kWallCell = -2;
   int32_t LabelAt(double x, double y) const;
+  /// The ceiling's height, or kDefaultSliceHeight above the floor without one.
+  double CeilingZ() const { return z + (height > 0 ? height : kDefaultSliceHeight); }
   double CellCentreX(int i) const { return origin.x + (i + 0.5) * cell; }
   double CellCentreY(int j) const { return origin.y + (j + 0.5) * cell; }
 };

@@ -1,7 +1,9 @@
 // radiosity/measure/room_workplanes.cpp — work-plane grids over the rooms (rooms.h).
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
+#include <sstream>
 
 #include "measure/plan_geometry.h"
 #include "measure/rooms.h"
@@ -155,10 +157,25 @@ std::vector<WorkplaneGrid> BuildRoomWorkplaneGrids(const Scene& scene, const Roo
     total += grid.points.size();
     if (!grid.points.empty()) grids.push_back(std::move(grid));
   }
-  if (grids.empty())
-    throw InputError(scene_path, 0,
-                     "no room has room for a work-plane point " + std::to_string(border) +
-                         " m from its walls (--workplane-border)");
+  if (grids.empty()) {
+    // Say what was found: a model on its side or in millimetres finds only slivers, and the
+    // user needs the axis or the unit, not the border.
+    const Room* largest = nullptr;
+    for (const Room& room : rooms.rooms)
+      if (!largest || room.area_m2 > largest->area_m2) largest = &room;
+    std::ostringstream message;
+    message << "no room has room for a work-plane point " << border
+            << " m from its walls (--workplane-border); found " << rooms.rooms.size()
+            << (rooms.rooms.size() == 1 ? " room" : " rooms");
+    if (largest)
+      message << ", the largest '" << largest->name << "' of " << std::setprecision(3)
+              << largest->area_m2 << " m² (" << largest->hi.x - largest->lo.x << " × "
+              << largest->hi.y - largest->lo.y << " m)";
+    message << ". If the model's floors do not face +z, give its up axis (--up y, --up -z, …); "
+               "if it is not in metres, its unit (--scale 0.001 for millimetres, 0.01 for "
+               "centimetres); or name the floors with --room-floors";
+    throw InputError(scene_path, 0, message.str());
+  }
   return grids;
 }
 

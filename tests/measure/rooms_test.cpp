@@ -285,5 +285,31 @@ TEST(Rooms, RenamesAndFloorPatterns) {
   EXPECT_THROW(FindRooms(scene, "n.obj", desks), UsageError);
 }
 
+// A room too small for the border band (here a 1.2 × 0.9 m closet; a model read on its side or
+// in the wrong unit finds only such slivers): the error names what it found and the up-axis,
+// unit and floor options, not only the border (issue 19); a narrower band gets its points.
+TEST(Rooms, NoRoomForAPointSaysWhatItFoundAndNamesTheFrameOptions) {
+  ScratchDir dir;
+  Builder b;
+  b.Floor("closet_floor", 0, 0, 1.2, 0.9);
+  b.Ceiling(0, 0, 1.2, 0.9, 2.5);
+  const Scene scene = b.Load(dir, "closet.obj");
+  const RoomModel rooms = FindRooms(scene, "closet.obj", RoomOptions());
+  ASSERT_EQ(rooms.rooms.size(), 1u);
+  std::string message;
+  try {
+    BuildRoomWorkplaneGrids(scene, rooms, "closet.obj", 0.8, 0.25, 0.5);
+  } catch (const InputError& e) {
+    message = e.what();
+  }
+  ASSERT_FALSE(message.empty()) << "a 0.9 m wide room has no point 0.5 m from its walls";
+  EXPECT_NE(message.find("closet.obj"), std::string::npos) << message;
+  EXPECT_NE(message.find("found 1 room, the largest 'closet' of 1.08 m²"), std::string::npos)
+      << message;
+  EXPECT_NE(message.find("--up y"), std::string::npos) << message;
+  EXPECT_NE(message.find("--scale"), std::string::npos) << message;
+  EXPECT_NE(message.find("--room-floors"), std::string::npos) << message;
+  EXPECT_FALSE(BuildRoomWorkplaneGrids(scene, rooms, "closet.obj", 0.8, 0.25, 0.2).empty());
+}
 }  // namespace
 }  // namespace beamrad

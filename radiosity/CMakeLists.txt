@@ -84,7 +84,8 @@ beamrad_library(transport
   PUBLIC_LINK TBB::tbb)
 
 beamrad_library(measure
-  SOURCES measure/sensors.cpp measure/workplane.cpp measure/falsecolor.cpp
+  SOURCES measure/sensors.cpp measure/sensor_culling.cpp measure/workplane.cpp
+          measure/falsecolor.cpp
           measure/export_builder.cpp measure/orientation.cpp measure/plan_geometry.cpp
           measure/rooms.cpp measure/room_workplanes.cpp measure/en12464.cpp
           measure/room_report.cpp measure/room_report_html.cpp

@@ -79,6 +79,7 @@ beamrad_test_area(measure
   room_direct_test.cpp
   room_report_test.cpp
   rooms_test.cpp
+  sensor_culling_test.cpp
   workplane_test.cpp)
 beamrad_test_area(display
   auto_camera_test.cpp

@@ -134,17 +134,32 @@ ToleranceCheck CheckTolerance(const Scene& scene, const Mesh& mesh, const Progre
 SensorField::SensorField(const Scene& scene, const Mesh& mesh, const Visibility& visibility,
                          const std::vector<Sensor>& sensors, double ray_epsilon, uint64_t seed,
                          const std::vector<PlacedLuminaire>* luminaires,
-                         const ProgressCallback& progress) {
-  SourceSamplingOptions direct_sampling;
-  direct_sampling.kappa = 0.125;
-  direct_sampling.min_depth = 3;
-  direct_sampling.max_depth = 7;
-  SourceSamplingOptions indirect_sampling;
-  indirect_sampling.kappa = 0.25;
-  indirect_sampling.min_depth = 0;
-  indirect_sampling.max_depth = 4;
-  direct_sampling.edge_inset = indirect_sampling.edge_inset =
-      EdgeInset(ray_epsilon);  // form_factor.h
+                         const ProgressCallback& progress, SensorGather gather) {
+  std::vector<std::vector<std::pair<uint32_t, double>>> lists(sensors.size());
+  if (gather == SensorGather::kCulled) {
+    GatherSensorsCulled(scene, mesh, visibility, sensors, ray_epsilon, seed, luminaires, progress,
+                        &direct_, &lists, &cull_counts_);
+  } else {
+    GatherFull(scene, mesh, visibility, sensors, ray_epsilon, seed, luminaires, progress, &lists);
+  }
+  offset_.assign(sensors.size() + 1, 0);
+  for (size_t i = 0; i < sensors.size(); ++i) offset_[i + 1] = offset_[i] + lists[i].size();
+  element_.resize(offset_.back());
+  factor_.resize(offset_.back());
+  for (size_t i = 0; i < sensors.size(); ++i)
+    for (size_t k = 0; k < lists[i].size(); ++k) {
+      element_[offset_[i] + k] = lists[i][k].first;
+      factor_[offset_[i] + k] = lists[i][k].second;
+    }
+}
+
+void SensorField::GatherFull(const Scene& scene, const Mesh& mesh, const Visibility& visibility,
+                             const std::vector<Sensor>& sensors, double ray_epsilon, uint64_t seed,
+                             const std::vector<PlacedLuminaire>* luminaires,
+                             const ProgressCallback& progress,
+                             std::vector<std::vector<std::pair<uint32_t, double>>>* lists_out) {
+  SourceSamplingOptions direct_sampling, indirect_sampling;
+  SensorSamplingOptions(ray_epsilon, &direct_sampling, &indirect_sampling);
 
   std::vector<std::vector<Vec3>> element_polygon(mesh.elements.size());
   std::vector<Vec3> element_centre(mesh.elements.size());
@@ -156,7 +171,7 @@ SensorField::SensorField(const Scene& scene, const Mesh& mesh, const Visibility&
   }
 
   direct_.assign(sensors.size(), Rgb(0.0));
-  std::vector<std::vector<std::pair<uint32_t, double>>> lists(sensors.size());
+  std::vector<std::vector<std::pair<uint32_t, double>>>& lists = *lists_out;
   ProgressCounter gathered(&progress, sensors.size(), "points");
   tbb::parallel_for(size_t(0), sensors.size(), [&](size_t i) {
     const Sensor& sensor = sensors[i];
@@ -200,15 +215,6 @@ SensorField::SensorField(const Scene& scene, const Mesh& mesh, const Visibility&
     gathered.Add();
   });
   gathered.Finish();
-  offset_.assign(sensors.size() + 1, 0);
-  for (size_t i = 0; i < sensors.size(); ++i) offset_[i + 1] = offset_[i] + lists[i].size();
-  element_.resize(offset_.back());
-  factor_.resize(offset_.back());
-  for (size_t i = 0; i < sensors.size(); ++i)
-    for (size_t k = 0; k < lists[i].size(); ++k) {
-      element_[offset_[i] + k] = lists[i][k].first;
-      factor_[offset_[i] + k] = lists[i][k].second;
-    }
 }
 
 std::vector<SensorReading> SensorField::Read(const Scene& scene, const Mesh& mesh,

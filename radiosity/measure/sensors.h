@@ -16,7 +16,8 @@
 // E_shot| ≤ D = that bound, and with the estimate added |E_final − E| ≤ max(D − unshot, unshot); in
 // lux.
 //
-// Gathering (with visibility): direct light from every emitting patch with the
+// Gathering (with visibility; measure/sensor_culling.h decides first, exactly, which patches each
+// point sees wholly, partly or not at all): direct light from every emitting patch with the
 // F_unoccluded · V̂ estimator at a fine source sampling (κ = 0.125, ≥ 64 rays,
 // so direct light is exact up to the penumbra estimate), plus the indirect
 // light from every element's reflected radiosity (mean of its vertices,
@@ -25,9 +26,11 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "beams/math.h"
+#include "measure/sensor_culling.h"
 #include "mesh/mesh.h"
 #include "scene/scene.h"
 #include "transport/solver.h"
@@ -64,6 +67,13 @@ constexpr double kErrorEstimateFactor = 0.25;
 /// ρ_max · max_p ΔB_p / (1 − ρ_max) (infinite when ρ_max ≥ 1 and light is unshot).
 Rgb SensorGrowthBound(const Scene& scene, const Mesh& mesh, const ProgressiveSolver& solver);
 
+/// How SensorField gathers: kCulled decides what each point sees by exact shafts from clusters of
+/// points to the patches (measure/sensor_culling.h: hidden patches cost no rays, fully visible
+/// ones need none); kFull asks the estimator and the scene's back end for every (point,
+/// element). Both give the same readings, bit for bit (tests/measure/sensor_culling_test.cpp);
+/// kFull is kept as the reference for that test.
+enum class SensorGather { kCulled, kFull };
+
 /// The geometry of a set of sensors, gathered once: each point's direct
 /// irradiance (emitters' exitance is fixed) and its form factor to every
 /// element it faces (sparse). Reading it against a solver state is then a dot
@@ -78,17 +88,26 @@ class SensorField {
   SensorField(const Scene& scene, const Mesh& mesh, const Visibility& visibility,
               const std::vector<Sensor>& sensors, double ray_epsilon, uint64_t seed,
               const std::vector<PlacedLuminaire>* luminaires = nullptr,
-              const ProgressCallback& progress = {});
+              const ProgressCallback& progress = {}, SensorGather gather = SensorGather::kCulled);
   std::vector<SensorReading> Read(const Scene& scene, const Mesh& mesh,
                                   const ProgressiveSolver& solver) const;
   size_t Points() const { return direct_.size(); }
   size_t Entries() const { return element_.size(); }
+  /// The culled gather's route counts (all zero for kFull).
+  const SensorCullCounts& CullCounts() const { return cull_counts_; }
 
  private:
+  /// The full gather (kFull): direct_ and the (element, F) lists of every point.
+  void GatherFull(const Scene& scene, const Mesh& mesh, const Visibility& visibility,
+                  const std::vector<Sensor>& sensors, double ray_epsilon, uint64_t seed,
+                  const std::vector<PlacedLuminaire>* luminaires, const ProgressCallback& progress,
+                  std::vector<std::vector<std::pair<uint32_t, double>>>* lists);
+
   std::vector<Rgb> direct_;        ///< per point, W/m²
   std::vector<size_t> offset_;     ///< per point, into element_/factor_
   std::vector<uint32_t> element_;  ///< elements the point faces with F > 0
   std::vector<double> factor_;     ///< F(point → element)
+  SensorCullCounts cull_counts_;
 };
 
 /// The solve's tolerance rule (solve_job.h --tolerance): the estimated relative

@@ -1,0 +1,457 @@
+// radiosity/measure/sensor_culling.cpp — see sensor_culling.h.
+#include "measure/sensor_culling.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <tuple>
+
+#include "beams/occluders.h"
+#include "beams/polytope.h"
+#include "beams/shaft.h"
+#include "beams/umbra.h"
+#include "culling/candidate_list.h"
+#include "formfactor/form_factor.h"
+#include "measure/sensors.h"
+#include "transport/luminaires.h"
+
+namespace beamrad {
+namespace {
+
+enum class Sight : uint8_t { kRays, kHidden, kVisible, kList };
+
+// How many of a list's first candidates (largest Choi f) are tried as umbrae (as the pyramids').
+constexpr size_t kUmbraCandidates = 2;
+
+// The tightest polygon with the edge directions of the convex `polygon` (normal n) that holds
+// every point of `points` (lying in its plane, within rounding): each edge line moved to the
+// outermost point. The pyramid culler's EnclosingPolygon does the same for ray
+// origins; this one is the source's end: the region every sample of the patch lies in. Empty
+// when degenerate (the caller then uses the hull of the points).
+std::vector<Vec3> EnclosingRegion(const std::vector<Vec3>& polygon, const Vec3& n,
+                                  const std::vector<Vec3>& points) {
+  const size_t count = polygon.size();
+  if (points.empty() || count < 3) return {};
+  double height = 0;
+  for (const Vec3& o : points) height += Dot(n, o - polygon[0]);
+  height /= double(points.size());
+  std::vector<Vec3> m(count);
+  std::vector<double> c(count);
+  for (size_t i = 0; i < count; ++i) {
+    const Vec3 inward = Cross(n, polygon[(i + 1) % count] - polygon[i]);
+    if (!(Length(inward) > 0)) return {};
+    m[i] = Normalize(inward);
+    c[i] = INFINITY;
+    for (const Vec3& o : points) c[i] = std::min(c[i], Dot(m[i], o));
+  }
+  std::vector<Vec3> out(count);
+  const Vec3 base = polygon[0] + height * n;
+  for (size_t i = 0; i < count; ++i) {
+    const size_t j = (i + count - 1) % count;
+    const Vec3 u = m[j], v = Cross(n, m[j]);
+    const double a = c[j] - Dot(m[j], base);
+    const double mv = Dot(m[i], v);
+    if (!(std::fabs(mv) > 1e-9)) return {};
+    const double b = (c[i] - Dot(m[i], base) - a * Dot(m[i], u)) / mv;
+    out[i] = base + a * u + b * v;
+  }
+  // Guard the rounding of the corners: every point must be inside (else the hull is used).
+  for (const Vec3& o : points)
+    for (size_t i = 0; i < count; ++i)
+      if (Dot(m[i], o) < Dot(m[i], out[i]) - 1e-9 * (1 + std::fabs(Dot(m[i], o)))) return {};
+  return out;
+}
+
+struct PatchInfo {
+  bool used = false;      // emits or reflects
+  bool emitter = false;   // direct light from it
+  bool reflects = false;  // its elements gather
+  std::vector<Vec3> region;
+  Plane plane;
+  SourcePlaneRule rule;
+  double tolerance = 0;  // how far its elements' centroids and vertices may lie off `plane`
+  double top = 0;        // see MayFace: the largest n-height of its vertices, per cluster normal
+};
+
+struct Cluster {
+  Vec3 normal{0.0};
+  std::vector<uint32_t> points;
+  std::vector<Vec3> origins;  // of the points, in order
+  std::vector<Vec3> hull;     // their convex hull (the shaft's receiver end)
+  double low = 0;             // min over the origins of normal·o
+};
+
+struct Scratch {
+  Mailbox mailbox;
+  std::vector<uint32_t> list;
+  std::vector<std::pair<double, uint32_t>> ranked;
+  std::vector<SourceSample> samples;
+  ListRays rays;
+  SensorCullCounts counts;
+  uint64_t items = 0;
+};
+
+class CulledGather {
+ public:
+  CulledGather(const Scene& scene, const Mesh& mesh, const Visibility& visibility,
+               double ray_epsilon)
+      : scene_(scene), mesh_(mesh), exact_(visibility), ray_epsilon_(ray_epsilon) {
+    plane_eps_ = SceneEpsilon(scene);
+    inside_eps_ = std::max(ray_epsilon, plane_eps_);
+    margin_ = ListRayMargin(scene);
+    SensorSamplingOptions(ray_epsilon, &direct_sampling_, &indirect_sampling_);
+    inset_ = indirect_sampling_.edge_inset;  // the same for both (sensors.cpp)
+
+    element_polygon_.resize(mesh.elements.size());
+    element_centre_.resize(mesh.elements.size());
+    for (size_t e = 0; e < mesh.elements.size(); ++e) {
+      const Element& el = mesh.elements[e];
+      for (int k = 0; k < el.count; ++k)
+        element_polygon_[e].push_back(mesh.vertices[el.v[k]].position);
+      element_centre_[e] = PolygonCentroidOfVertices(element_polygon_[e]);
+    }
+    patches_.resize(mesh.patches.size());
+    for (uint32_t p = 0; p < mesh.patches.size(); ++p) {
+      const Patch& patch = mesh.patches[p];
+      const Surface& surface = scene.surfaces[patch.surface];
+      const Material& material = scene.materials[surface.material];
+      const Rgb& rho = material.reflectance;
+      PatchInfo& info = patches_[p];
+      info.emitter = material.IsEmitter();
+      info.reflects = rho.r > 0 || rho.g > 0 || rho.b > 0;
+      info.used = info.emitter || info.reflects;
+      if (!info.used) continue;
+      Plane::FromPointNormal(patch.centroid, surface.normal, &info.plane);
+      // Every sample: the patch's own (direct light) and its elements' (indirect).
+      std::vector<Vec3> points = SampledRegion(patch.polygon, inset_);
+      double off = 0;
+      for (const Vec3& y : patch.polygon) off = std::max(off, std::fabs(info.plane.Eval(y)));
+      for (uint32_t e = patch.first_element; e < patch.first_element + patch.element_count; ++e) {
+        for (const Vec3& y : SampledRegion(element_polygon_[e], inset_)) points.push_back(y);
+        off = std::max(off, std::fabs(info.plane.Eval(element_centre_[e])));
+        for (const Vec3& y : element_polygon_[e])
+          off = std::max(off, std::fabs(info.plane.Eval(y)));
+      }
+      info.region = EnclosingRegion(patch.polygon, surface.normal, points);
+      if (info.region.empty()) info.region = ConvexHullOnPlane(points, surface.normal);
+      info.tolerance = off + plane_eps_;
+      info.rule.Start(patch.polygon, info.plane, info.region, ray_epsilon, margin_);
+    }
+  }
+
+  void BuildPieces(const std::vector<Vec3>& origins) {
+    AABB box = scene_.Bounds();
+    for (const Vec3& o : origins) box.Extend(o);
+    pieces_.Build(scene_, box, 0, margin_);
+  }
+
+  const SourceSamplingOptions& direct_sampling() const { return direct_sampling_; }
+  const SourceSamplingOptions& indirect_sampling() const { return indirect_sampling_; }
+  const CandidatePieces& pieces() const { return pieces_; }
+  const Visibility& exact() const { return exact_; }
+  double ray_epsilon() const { return ray_epsilon_; }
+  const std::vector<Vec3>& element_polygon(uint32_t e) const { return element_polygon_[e]; }
+  const Vec3& element_centre(uint32_t e) const { return element_centre_[e]; }
+  const PatchInfo& patch(uint32_t p) const { return patches_[p]; }
+
+  // False when no ray of the estimator can leave a point of the cluster for an element of patch
+  // p: every origin clearly behind the patch's plane, or the patch clearly behind every point's.
+  bool MayFace(const Cluster& c, uint32_t p) const {
+    const PatchInfo& info = patches_[p];
+    bool front = false;
+    for (const Vec3& o : c.origins) front |= info.plane.Eval(o) >= -info.tolerance;
+    if (!front) return false;
+    double top = -INFINITY;
+    for (const Vec3& y : mesh_.patches[p].polygon) top = std::max(top, Dot(c.normal, y));
+    return top >= c.low - info.tolerance - plane_eps_;
+  }
+
+  Sight Classify(const Cluster& c, uint32_t p, Scratch* s) const {
+    const Patch& patch = mesh_.patches[p];
+    const PatchInfo& info = patches_[p];
+    const Vec3& normal = scene_.surfaces[patch.surface].normal;
+    ++s->counts.shafts;
+    const Shaft shaft =
+        BuildPolygonShaft(c.hull, c.normal, info.region, normal, plane_eps_, plane_eps_);
+    if (!shaft.valid) return Sight::kRays;
+    for (const Vec3& o : c.origins)
+      if (!(MinEval(shaft.polytope, o) > 0)) return Sight::kRays;
+    const double cos_bound = SourceCosineBound(c.origins, patch.polygon, info.plane);
+    std::vector<uint32_t>& list = s->list;
+    list.clear();
+    const bool ok = pieces_.Collect(
+        shaft, kSensorListLimit, &s->mailbox, &s->items,
+        [&](uint32_t id) {
+          const CandidatePiece& piece = pieces_[id];
+          if (piece.surface == patch.surface) return false;  // the back end ignores it
+          double front = -INFINITY, above = -INFINITY;
+          for (const Vec3& v : piece.vertices) {
+            front = std::max(front, info.plane.Eval(v));
+            above = std::max(above, Dot(c.normal, v));
+          }
+          // Every cast segment runs from an origin into the points' front half-space, and ends
+          // in front of the patch's plane.
+          if (above < c.low - margin_ || front < -margin_) return false;
+          const bool beside = front <= plane_eps_ && info.rule.Beside(piece);
+          return !info.rule.Unreachable(front, beside, cos_bound);
+        },
+        [&](uint32_t id) { return pieces_.Separated(id, info.region, c.origins); }, &list);
+    if (!ok) return Sight::kRays;
+    if (list.empty()) return Sight::kVisible;
+    std::vector<std::pair<double, uint32_t>>& ranked = s->ranked;
+    ranked.clear();
+    for (uint32_t id : list) {
+      const CandidatePiece& piece = pieces_[id];
+      const double d = std::max(Length(piece.centroid - patch.centroid), 1e-12);
+      ranked.push_back({-ChoiShadowFactor(piece.area, d, piece.normal, shaft.axis), id});
+    }
+    std::sort(ranked.begin(), ranked.end());
+    for (size_t k = 0; k < ranked.size(); ++k) list[k] = ranked[k].second;
+    for (size_t k = 0; k < std::min(ranked.size(), kUmbraCandidates); ++k)
+      if (HiddenBy(list[k], patch, c.origins)) return Sight::kHidden;
+    return Sight::kList;
+  }
+
+  // Contact rules (1) and (2) for one origin against the list (the pyramid culler's
+  // VertexClearOfList): true when no listed piece can meet a ray from `origin` to the patch.
+  bool ClearOfList(const std::vector<uint32_t>& list, uint32_t p, const Vec3& origin) const {
+    const PatchInfo& info = patches_[p];
+    double r2 = 0;
+    for (const Vec3& y : mesh_.patches[p].polygon) r2 = std::max(r2, LengthSquared(y - origin));
+    const double cos_bound =
+        std::max(info.plane.Eval(origin), 0.0) / std::max(std::sqrt(r2), 1e-300);
+    for (uint32_t id : list) {
+      const CandidatePiece& piece = pieces_[id];
+      double front = -INFINITY;
+      for (const Vec3& v : piece.vertices) front = std::max(front, info.plane.Eval(v));
+      const bool beside = front <= plane_eps_ && info.rule.Beside(piece);
+      if (!info.rule.Unreachable(front, beside, cos_bound) &&
+          !pieces_.Separated(id, info.region, origin))
+        return false;
+    }
+    return true;
+  }
+
+ private:
+  bool HiddenBy(uint32_t id, const Patch& patch, const std::vector<Vec3>& origins) const {
+    const CandidatePiece& piece = pieces_[id];
+    const Plane plane{piece.normal, -Dot(piece.normal, piece.vertices[0])};
+    for (const Vec3& y : patch.polygon)
+      if (std::fabs(plane.Eval(y)) <= 4 * ray_epsilon_) return false;
+    const std::optional<ConvexPolytope> umbra =
+        BuildUmbra(patch.polygon, piece.vertices, plane_eps_);
+    if (!umbra) return false;
+    for (const Vec3& o : origins)
+      if (!ContainsPoint(*umbra, o, inside_eps_)) return false;
+    return true;
+  }
+
+  const Scene& scene_;
+  const Mesh& mesh_;
+  const Visibility& exact_;
+  double ray_epsilon_, plane_eps_ = 0, inside_eps_ = 0, margin_ = 0, inset_ = 0;
+  SourceSamplingOptions direct_sampling_, indirect_sampling_;
+  std::vector<std::vector<Vec3>> element_polygon_;
+  std::vector<Vec3> element_centre_;
+  std::vector<PatchInfo> patches_;
+  CandidatePieces pieces_;
+};
+
+// Clusters (sensor_culling.h): same normal, one cell, coplanar, at most kSensorClusterPoints.
+std::vector<Cluster> MakeClusters(const std::vector<Sensor>& sensors, double ray_epsilon,
+                                  double plane_eps) {
+  using Key = std::tuple<double, double, double, int64_t, int64_t, int64_t>;
+  std::map<Key, std::vector<uint32_t>> cells;
+  for (uint32_t i = 0; i < sensors.size(); ++i) {
+    const Sensor& s = sensors[i];
+    const Vec3 o = s.position + ray_epsilon * s.normal;
+    const auto cell = [](double x) { return int64_t(std::floor(x / kSensorClusterCell)); };
+    cells[Key(s.normal.x, s.normal.y, s.normal.z, cell(o.x), cell(o.y), cell(o.z))].push_back(i);
+  }
+  std::vector<Cluster> clusters;
+  const auto add = [&](const Vec3& normal, const std::vector<uint32_t>& points) {
+    Cluster c;
+    c.normal = normal;
+    c.points = points;
+    c.low = INFINITY;
+    for (uint32_t i : points) {
+      const Sensor& s = sensors[i];
+      c.origins.push_back(s.position + ray_epsilon * s.normal);
+      c.low = std::min(c.low, Dot(normal, c.origins.back()));
+    }
+    c.hull = ConvexHullOnPlane(c.origins, normal);
+    clusters.push_back(std::move(c));
+  };
+  for (const auto& [key, members] : cells) {
+    const Vec3 normal(std::get<0>(key), std::get<1>(key), std::get<2>(key));
+    double lo = INFINITY, hi = -INFINITY;
+    for (uint32_t i : members) {
+      const double h = Dot(normal, sensors[i].position + ray_epsilon * sensors[i].normal);
+      lo = std::min(lo, h);
+      hi = std::max(hi, h);
+    }
+    if (hi - lo > 1e-3 * plane_eps) {  // not coplanar: one point each
+      for (uint32_t i : members) add(normal, {i});
+      continue;
+    }
+    for (size_t first = 0; first < members.size(); first += kSensorClusterPoints) {
+      const size_t last = std::min(members.size(), first + kSensorClusterPoints);
+      add(normal, std::vector<uint32_t>(members.begin() + first, members.begin() + last));
+    }
+  }
+  return clusters;
+}
+
+}  // namespace
+
+void SensorSamplingOptions(double ray_epsilon, SourceSamplingOptions* direct,
+                           SourceSamplingOptions* indirect) {
+  direct->kappa = 0.125;
+  direct->min_depth = 3;
+  direct->max_depth = 7;
+  indirect->kappa = 0.25;
+  indirect->min_depth = 0;
+  indirect->max_depth = 4;
+  direct->edge_inset = indirect->edge_inset = EdgeInset(ray_epsilon);  // form_factor.h
+}
+
+void GatherSensorsCulled(const Scene& scene, const Mesh& mesh, const Visibility& visibility,
+                         const std::vector<Sensor>& sensors, double ray_epsilon, uint64_t seed,
+                         const std::vector<PlacedLuminaire>* luminaires,
+                         const ProgressCallback& progress, std::vector<Rgb>* direct,
+                         std::vector<std::vector<std::pair<uint32_t, double>>>* lists,
+                         SensorCullCounts* counts) {
+  CulledGather gather(scene, mesh, visibility, ray_epsilon);
+  std::vector<Cluster> clusters = MakeClusters(sensors, ray_epsilon, SceneEpsilon(scene));
+  {
+    std::vector<Vec3> origins;
+    for (const Cluster& c : clusters)
+      origins.insert(origins.end(), c.origins.begin(), c.origins.end());
+    gather.BuildPieces(origins);
+  }
+  direct->assign(sensors.size(), Rgb(0.0));
+  lists->assign(sensors.size(), {});
+  ProgressCounter gathered(&progress, sensors.size(), "points");
+  tbb::enumerable_thread_specific<Scratch> scratch;
+  const CandidatePieces& pieces = gather.pieces();
+  tbb::parallel_for(size_t(0), clusters.size(), [&](size_t k) {
+    const Cluster& c = clusters[k];
+    Scratch& s = scratch.local();
+    s.mailbox.Resize(pieces.size());
+    s.rays.Configure(&pieces, &visibility, ray_epsilon);
+    ++s.counts.clusters;
+    const size_t n = c.points.size();
+    std::vector<uint64_t> seeds(n);
+    for (size_t j = 0; j < n; ++j) seeds[j] = HashCombine(seed ^ 0x5e4507ull, c.points[j]);
+    std::vector<Rgb> light(n, Rgb(0.0));
+    std::vector<Sight> sights(n);
+    uint64_t rays = 0;
+    for (uint32_t p = 0; p < mesh.patches.size(); ++p) {
+      const PatchInfo& info = gather.patch(p);
+      if (!info.used) continue;
+      if (!gather.MayFace(c, p)) {
+        s.counts.skipped += n;
+        continue;
+      }
+      const Patch& patch = mesh.patches[p];
+      const Surface& surface = scene.surfaces[patch.surface];
+      const Material& material = scene.materials[surface.material];
+      const Sight sight = gather.Classify(c, p, &s);
+      for (size_t j = 0; j < n; ++j) {
+        Sight& point_sight = sights[j];
+        point_sight = sight;
+        if (sight == Sight::kList && gather.ClearOfList(s.list, p, c.origins[j]))
+          point_sight = Sight::kVisible;
+        ++s.counts.pairs;
+        switch (point_sight) {
+          case Sight::kVisible:
+            ++s.counts.visible;
+            break;
+          case Sight::kHidden:
+            ++s.counts.hidden;
+            break;
+          case Sight::kList:
+            ++s.counts.list;
+            break;
+          case Sight::kRays:
+            ++s.counts.rays;
+            break;
+        }
+      }
+      // One source (the patch for the direct light, an element for the indirect) seen from
+      // point j: the full gather's EstimateFormFactor value, by the route the verdict allows.
+      // Source by source, then point by point: the sampler's per-source memo (form_factor.cpp)
+      // holds for all the cluster's points.
+      const auto estimate = [&](size_t j, const std::vector<Vec3>& polygon, const Vec3& centre,
+                                const SourceSamplingOptions& sampling, uint64_t source_seed,
+                                uint32_t source_surface) {
+        const Sight point_sight = sights[j];
+        if (point_sight == Sight::kHidden) return 0.0;
+        const Vec3& normal = sensors[c.points[j]].normal;
+        const Vec3& origin = c.origins[j];
+        bool cut = false;
+        for (const Vec3& y : polygon) cut |= !(Dot(normal, y - origin) > 0);
+        const Visibility* vis = &visibility;
+        if (!cut && point_sight == Sight::kVisible) {
+          if (!SourceFacesReceiver(origin, normal, polygon, centre, surface.normal)) return 0.0;
+          const double f = PointToPolygonFormFactor(origin, normal, polygon);
+          return f > 0 ? f : 0.0;
+        }
+        if (!cut && point_sight == Sight::kList) {
+          s.rays.BeginReceiver(&s.list);
+          vis = &s.rays;
+        }
+        return EstimateFormFactor(origin, origin, normal, polygon, centre, surface.normal, sampling,
+                                  source_seed, *vis, source_surface, &s.samples, &rays);
+      };
+      if (info.emitter)
+        for (size_t j = 0; j < n; ++j)
+          light[j] += material.Exitance() * estimate(j, patch.polygon, patch.centroid,
+                                                     gather.direct_sampling(),
+                                                     HashCombine(seeds[j], p), patch.surface);
+      if (!info.reflects) continue;
+      for (uint32_t e = patch.first_element; e < patch.first_element + patch.element_count; ++e)
+        for (size_t j = 0; j < n; ++j) {
+          const double f = estimate(j, gather.element_polygon(e), gather.element_centre(e),
+                                    gather.indirect_sampling(), HashCombine(seeds[j], ~uint64_t(e)),
+                                    mesh.elements[e].surface);
+          if (f > 0) (*lists)[c.points[j]].push_back({e, f});
+        }
+    }
+    for (size_t j = 0; j < n; ++j) {
+      const Sensor& sensor = sensors[c.points[j]];
+      const Vec3& origin = c.origins[j];
+      Rgb d = light[j];
+      if (luminaires)
+        for (const PlacedLuminaire& l : *luminaires)
+          d += Rgb(LuminaireIlluminance(l, sensor.position, origin, sensor.normal,
+                                        gather.direct_sampling().kappa, &visibility, &rays) /
+                   kLumensPerWatt);
+      (*direct)[c.points[j]] = d;
+      auto& list = (*lists)[c.points[j]];
+      std::sort(list.begin(), list.end());
+    }
+    gathered.Add(n);
+  });
+  gathered.Finish();
+  if (counts) {
+    *counts = SensorCullCounts();
+    for (const Scratch& s : scratch) {
+      counts->pairs += s.counts.pairs;
+      counts->skipped += s.counts.skipped;
+      counts->visible += s.counts.visible;
+      counts->hidden += s.counts.hidden;
+      counts->list += s.counts.list;
+      counts->rays += s.counts.rays;
+      counts->shafts += s.counts.shafts;
+      counts->clusters += s.counts.clusters;
+    }
+  }
+}
+
+}  // namespace beamrad

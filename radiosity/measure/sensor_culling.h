@@ -1,0 +1,94 @@
+// radiosity/measure/sensor_culling.h — exact culling for the sensors' and work planes' gather
+// (issue #18: readings at a cost that scales with what each point sees).
+//
+// The full gather (SensorField, sensors.h) estimates, for every point and every element of a
+// reflecting surface (and every emitting patch), F = F_unoccluded · V̂ with shadow rays from the
+// point's ray origin o = x + ε·n to adaptive samples of the element (formfactor/form_factor.h).
+// The culled gather asks the same questions of the same estimator, but first decides, for a
+// cluster of points and one patch at a time, what those rays would find, with the
+// candidate-list core the shadow pyramids and the display pass use (culling/candidate_list.h):
+//
+//   cluster  points with the same normal, coplanar (within 1e-3 of the scene epsilon), in one
+//            cell of kSensorClusterCell metres, at most kSensorClusterPoints of them; their ray
+//            origins' convex hull is the shaft's receiver end.
+//   shaft    hull(cluster ∪ patch region) (beams/shaft.h BuildPolygonShaft), the region being the
+//            tightest polygon with the patch's edge directions that holds every sample of its
+//            elements (each element's SampledRegion) and of the patch itself (the direct light's
+//            samples), so every cast segment lies inside it.
+//   list     the scene's pieces the shaft does not prove outside (voxel walk), less those the
+//            contact rules of docs/VISIBILITY.md prove out of reach: behind the patch's plane or
+//            the points' plane, the patch's own surface, rule (1) (Separated: the piece's plane
+//            separates the origins from the region) and rule (2) (the source's plane, closed).
+//
+// Verdict per (cluster, patch):
+//   kVisible  the list is empty: no segment can be blocked, so V̂ = 1 exactly (the visible and
+//             total weights are the same sums) and F = F_unoccluded, computed as the estimator
+//             computes it (SourceFacesReceiver, PointToPolygonFormFactor): no samples, no rays.
+//   kHidden   every origin is inside the umbra of one of the first listed pieces lit by the
+//             whole patch polygon (beams/umbra.h; pieces within 4ε of a patch vertex's plane cast
+//             none, as in the pyramid culler): every ray is blocked, F = 0.
+//   kList     the rays go to ListRays (candidate_list.h) with that list: it answers exactly what
+//             the scene's back end answers; a point whose own origin is clear of every listed
+//             piece (rules (1) and (2) for that origin alone) counts as kVisible.
+//   kRays     no shaft (degenerate) or more than kSensorListLimit candidates: the back end.
+// An element that the point's plane cuts (some vertex not strictly in front of it) always goes
+// to the estimator with the scene's back end: when every sample falls behind the plane, the
+// estimator aims one ray at the centroid of the part in front, which need not lie in the region.
+//
+// Whatever the verdict, each (point, element) value is the one the full gather computes, bit for
+// bit (tests/measure/sensor_culling_test.cpp); the clusters only choose the route, so the
+// readings do not depend on the clustering or the thread count.
+#pragma once
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "beams/math.h"
+#include "mesh/mesh.h"
+#include "scene/scene.h"
+#include "util/progress.h"
+#include "util/rgb.h"
+#include "visibility/visibility.h"
+
+namespace beamrad {
+
+struct Sensor;
+struct PlacedLuminaire;
+struct SourceSamplingOptions;
+
+/// Metres: the side of a cluster's cell (a 0.8 m work plane at the EN 12464 spacing of a room
+/// puts 1–4 points in it; a fine grid or sensor CSV up to kSensorClusterPoints).
+constexpr double kSensorClusterCell = 0.25;
+constexpr size_t kSensorClusterPoints = 64;
+/// A patch whose shaft lists more pieces than this casts its rays with the scene's back end.
+constexpr size_t kSensorListLimit = 48;
+
+/// How many (point, patch) pairs each route took (the culled gather's statistics).
+struct SensorCullCounts {
+  uint64_t pairs = 0;     ///< (point, patch) pairs that reached a verdict
+  uint64_t skipped = 0;   ///< of the cluster's patches, wholly behind the points or facing away
+  uint64_t visible = 0;   ///< no rays
+  uint64_t hidden = 0;    ///< no rays
+  uint64_t list = 0;      ///< rays against a candidate list
+  uint64_t rays = 0;      ///< rays with the scene's back end
+  uint64_t shafts = 0;    ///< (cluster, patch) shafts built
+  uint64_t clusters = 0;  ///< clusters of points
+};
+
+/// The per-point part of the gather both paths share: the sampling options of the direct and
+/// the indirect light (sensors.h header comment).
+void SensorSamplingOptions(double ray_epsilon, SourceSamplingOptions* direct,
+                           SourceSamplingOptions* indirect);
+
+/// The culled gather (file comment): for every point its direct irradiance (emitting patches,
+/// then the luminaires) and its (element, F) pairs with F > 0 in element order, equal to the
+/// full gather's. `progress` as SensorField's.
+void GatherSensorsCulled(const Scene& scene, const Mesh& mesh, const Visibility& visibility,
+                         const std::vector<Sensor>& sensors, double ray_epsilon, uint64_t seed,
+                         const std::vector<PlacedLuminaire>* luminaires,
+                         const ProgressCallback& progress, std::vector<Rgb>* direct,
+                         std::vector<std::vector<std::pair<uint32_t, double>>>* lists,
+                         SensorCullCounts* counts);
+
+}  // namespace beamrad

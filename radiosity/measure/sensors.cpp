@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -136,6 +137,9 @@ SensorField::SensorField(const Scene& scene, const Mesh& mesh, const Visibility&
                          const std::vector<PlacedLuminaire>* luminaires,
                          const ProgressCallback& progress, SensorGather gather) {
   std::vector<std::vector<std::pair<uint32_t, double>>> lists(sensors.size());
+  // BEAMRAD_SENSOR_GATHER=full: the full gather everywhere (timings side by side, README).
+  const char* env = std::getenv("BEAMRAD_SENSOR_GATHER");
+  if (env && std::string(env) == "full") gather = SensorGather::kFull;
   if (gather == SensorGather::kCulled) {
     GatherSensorsCulled(scene, mesh, visibility, sensors, ray_epsilon, seed, luminaires, progress,
                         &direct_, &lists, &cull_counts_);

@@ -71,7 +71,8 @@ Rgb SensorGrowthBound(const Scene& scene, const Mesh& mesh, const ProgressiveSol
 /// points to the patches (measure/sensor_culling.h: hidden patches cost no rays, fully visible
 /// ones need none); kFull asks the estimator and the scene's back end for every (point,
 /// element). Both give the same readings, bit for bit (tests/measure/sensor_culling_test.cpp);
-/// kFull is kept as the reference for that test.
+/// kFull is kept as the reference for that test; the environment variable
+/// BEAMRAD_SENSOR_GATHER=full makes every SensorField use it (timings side by side).
 enum class SensorGather { kCulled, kFull };
 
 /// The geometry of a set of sensors, gathered once: each point's direct

@@ -65,6 +65,7 @@ beamrad_test_area(formfactor
   form_factor_test.cpp)
 beamrad_test_area(culling
   beams_equivalence_test.cpp
+  compose_test.cpp
   contact_test.cpp
   list_ray_agreement_test.cpp)
 beamrad_test_area(transport

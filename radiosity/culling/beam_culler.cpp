@@ -25,16 +25,24 @@ constexpr size_t kParallelWalkVertices = 8192;
 // on 2 threads (docs/BENCHMARKS.md; only the ratios matter): a culled vertex
 // that the solver would not have rejected anyway saves its form factor and
 // ≥ 4 shadow rays, about 0.5 µs of wall time; ranking, building and walking
-// one umbra costs about 8 µs plus 20 ns a voxel and 10 ns a point test. Break
-// even is thus near 16 useful vertices an umbra: one furnished room gets ~12
-// (beams switch themselves nearly off), a floor of rooms ~450.
+// one umbra costs about 8 µs plus 20 ns a voxel and 10 ns a point test, and
+// ranking the occluders about 10 ns a candidate. Break even is thus near 16
+// useful vertices an umbra: one furnished room gets ~12 (beams switch
+// themselves nearly off), a floor of rooms ~450. Under --cull all only the
+// marginal vertices count (BeamStage::SettleShot: those the pyramids would
+// have cast rays for).
 constexpr double kSavedNsPerCulledVertex = 500;
-constexpr double kNsPerVoxel = 20, kNsPerPointTest = 10, kNsPerUmbra = 8000;
+constexpr double kNsPerVoxel = 20, kNsPerPointTest = 10, kNsPerUmbra = 8000,
+                 kNsPerRankedCandidate = 10;
+// When the payoff stays below the cost at one umbra a shot, the beams rest (no umbra, no
+// ranking) for kRestShots shots, then measure one shot again; each further loss doubles the
+// rest, up to kMaxRestShots (as the pyramids' model does, pyramid_culler_internal.h).
+constexpr int kRestShots = 8, kMaxRestShots = 512;
 
-class BeamCuller final : public ShotCuller {
+class BeamCuller final : public BeamStage {
  public:
-  BeamCuller(const Scene& scene, const Mesh& mesh, const CullOptions& options)
-      : scene_(scene), mesh_(mesh), options_(options) {
+  BeamCuller(const Scene& scene, const Mesh& mesh, const CullOptions& options, bool composed)
+      : scene_(scene), mesh_(mesh), options_(options), composed_(composed) {
     plane_epsilon_ = SceneEpsilon(scene);
     inside_epsilon_ = std::max(options.ray_epsilon, plane_epsilon_);
     // Occluders: convex pieces of the modelling polygons (§3.4), then coplanar
@@ -88,7 +96,16 @@ class BeamCuller final : public ShotCuller {
   // vertices, payoff model.
   void BeginShot(uint32_t shooter_patch, uint64_t shot) override {
     const auto start = std::chrono::steady_clock::now();
+    if (pending_) SettleShot(0);
     stamp_ = shot + 1;
+    hidden_this_shot_ = useful_this_shot_ = 0;
+    ++shots_;
+    if (rest_shots_ > 0) {  // the payoff model rests the beams: no umbra this shot
+      --rest_shots_;
+      ++shots_resting_;
+      time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return;
+    }
     const Patch& shooter = mesh_.patches[shooter_patch];
 
     // Adaptive count (deterministic: it depends on counts only). In scenes
@@ -102,9 +119,17 @@ class BeamCuller final : public ShotCuller {
     voxels_visited_ += counts.voxels;
     marked_ += counts.marked;
     useful_marked_ += counts.useful;
-    AdaptOccluderCount(counts, budget, used);
+    hidden_this_shot_ = counts.marked;
+    useful_this_shot_ = counts.useful;
+    if (composed_) {  // the next stage settles the payoff with the marginal decisions
+      pending_ = true;
+      pending_counts_ = counts;
+      pending_budget_ = budget;
+      pending_used_ = used;
+    } else {
+      AdaptOccluderCount(counts, counts.useful, budget, used);
+    }
     active_sum_ += uint64_t(budget);
-    ++shots_;
     occluders_used_ += uint64_t(used);
     time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
@@ -114,6 +139,7 @@ class BeamCuller final : public ShotCuller {
   // so an umbra pays for itself sooner than a patch shot's). The adaptive count is left alone.
   void BeginLuminaireShot(const std::vector<Vec3>& source, uint64_t shot) override {
     const auto start = std::chrono::steady_clock::now();
+    if (pending_) SettleShot(0);
     stamp_ = shot + 1;
     const int budget = std::max(1, options_.occluders);
     ChooseLuminaireUmbrae(source, budget);
@@ -121,9 +147,21 @@ class BeamCuller final : public ShotCuller {
     voxels_visited_ += counts.voxels;
     marked_ += counts.marked;
     useful_marked_ += counts.useful;
+    hidden_this_shot_ = counts.marked;
+    useful_this_shot_ = counts.useful;
     ++luminaire_shots_;
     occluders_used_ += uint64_t(umbrae_.size());
     time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+
+  uint64_t HiddenThisShot() const override { return hidden_this_shot_; }
+  uint64_t UsefulThisShot() const override { return useful_this_shot_; }
+
+  void SettleShot(uint64_t marginal) override {
+    if (!pending_) return;
+    pending_ = false;
+    marginal_marked_ += marginal;
+    AdaptOccluderCount(pending_counts_, marginal, pending_budget_, pending_used_);
   }
 
   Verdict Classify(uint32_t vertex) const override {
@@ -137,6 +175,8 @@ class BeamCuller final : public ShotCuller {
     (*stats)["voxels_visited"] = voxels_visited_;
     (*stats)["beam_vertices_marked"] = marked_;
     (*stats)["beam_vertices_marked_useful"] = useful_marked_;
+    if (composed_) (*stats)["beam_vertices_marked_marginal"] = marginal_marked_;
+    (*stats)["beam_shots_resting"] = shots_resting_;
     (*stats)["occluders_per_shot_mean"] = shots_ ? double(active_sum_) / double(shots_) : 0.0;
     (*stats)["occluder_candidates"] = candidates_.size();
     (*stats)["occluder_pieces_merged"] = merged_pieces_;
@@ -272,17 +312,27 @@ class BeamCuller final : public ShotCuller {
     return counts;
   }
 
-  // Exponentially averaged payoff over the recent shots; halve or double the umbra count.
-  void AdaptOccluderCount(const WalkCounts& counts, int budget, int used) {
-    const double saved = kSavedNsPerCulledVertex * double(counts.useful);
-    const double cost = kNsPerVoxel * double(counts.voxels) +
+  // Exponentially averaged payoff over the recent shots (`saved_vertices`: the culled
+  // vertex-shots that count, see kSavedNsPerCulledVertex); halve or double the umbra count, and
+  // rest while one umbra a shot does not pay.
+  void AdaptOccluderCount(const WalkCounts& counts, uint64_t saved_vertices, int budget, int used) {
+    if (!options_.adaptive) return;
+    const double saved = kSavedNsPerCulledVertex * double(saved_vertices);
+    const double cost = kNsPerRankedCandidate * double(candidates_.size()) +
+                        kNsPerVoxel * double(counts.voxels) +
                         kNsPerPointTest * double(counts.partial_items) + kNsPerUmbra * double(used);
-    if (used > 0 && options_.adaptive) {
-      payoff_saved_ = 0.8 * payoff_saved_ + 0.2 * saved;
-      payoff_cost_ = 0.8 * payoff_cost_ + 0.2 * cost;
-      if (payoff_saved_ < payoff_cost_)
+    payoff_saved_ = 0.8 * payoff_saved_ + 0.2 * saved;
+    payoff_cost_ = 0.8 * payoff_cost_ + 0.2 * cost;
+    if (payoff_saved_ < payoff_cost_) {
+      if (budget > 1) {
         active_occluders_ = std::max(1, budget / 2);
-      else if (payoff_saved_ > 2 * payoff_cost_)
+      } else {
+        rest_shots_ = rest_length_;
+        rest_length_ = std::min(rest_length_ * 2, kMaxRestShots);  // back off while it loses
+      }
+    } else {
+      rest_length_ = kRestShots;
+      if (payoff_saved_ > 2 * payoff_cost_)
         active_occluders_ = std::min(options_.occluders, budget * 2);
     }
   }
@@ -290,6 +340,7 @@ class BeamCuller final : public ShotCuller {
   const Scene& scene_;
   const Mesh& mesh_;
   CullOptions options_;
+  bool composed_ = false;  ///< the first stage of --cull all (payoff settled by SettleShot)
   double plane_epsilon_ = 0, inside_epsilon_ = 0;
   std::vector<OccluderCandidate> candidates_;
   std::vector<std::vector<uint32_t>> candidate_surfaces_;  ///< the surfaces a candidate covers
@@ -303,7 +354,12 @@ class BeamCuller final : public ShotCuller {
   uint64_t occluders_used_ = 0, voxels_visited_ = 0, marked_ = 0, useful_marked_ = 0;
   int active_occluders_ = 1 << 30;  ///< adaptive umbra count (clamped to --occluders)
   double payoff_saved_ = 0, payoff_cost_ = 0;
-  uint64_t active_sum_ = 0, shots_ = 0, luminaire_shots_ = 0;
+  int rest_shots_ = 0, rest_length_ = kRestShots;
+  uint64_t hidden_this_shot_ = 0, useful_this_shot_ = 0, marginal_marked_ = 0;
+  bool pending_ = false;  ///< this shot's payoff awaits SettleShot
+  WalkCounts pending_counts_;
+  int pending_budget_ = 0, pending_used_ = 0;
+  uint64_t active_sum_ = 0, shots_ = 0, luminaire_shots_ = 0, shots_resting_ = 0;
   double time_s_ = 0;
 };
 
@@ -311,7 +367,12 @@ class BeamCuller final : public ShotCuller {
 
 std::unique_ptr<ShotCuller> MakeBeamCuller(const Scene& scene, const Mesh& mesh,
                                            const CullOptions& options) {
-  return std::make_unique<BeamCuller>(scene, mesh, options);
+  return std::make_unique<BeamCuller>(scene, mesh, options, /*composed=*/false);
+}
+
+std::unique_ptr<BeamStage> MakeBeamStage(const Scene& scene, const Mesh& mesh,
+                                         const CullOptions& options) {
+  return std::make_unique<BeamCuller>(scene, mesh, options, /*composed=*/true);
 }
 
 }  // namespace beamrad

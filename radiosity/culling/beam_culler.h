@@ -36,4 +36,22 @@ namespace beamrad {
 std::unique_ptr<ShotCuller> MakeBeamCuller(const Scene& scene, const Mesh& mesh,
                                            const CullOptions& options);
 
+/// The beams as the first stage of --cull all (pyramid_culler.h). Their payoff model then
+/// counts only their marginal decisions: after each shot the next stage settles it with the
+/// vertices the beams hid that it would otherwise have cast rays for (SettleShot), so the beams
+/// rest where the next stage decides the same receivers itself.
+class BeamStage : public ShotCuller {
+ public:
+  /// Vertices hidden this shot (0 while resting): when 0, Classify need not be asked.
+  virtual uint64_t HiddenThisShot() const = 0;
+  /// Of those, the ones the solver would have cast rays for (not rejected as facing away).
+  virtual uint64_t UsefulThisShot() const = 0;
+  /// Settles this shot's payoff with `marginal` saved vertex-shots (after BeginShot; a shot
+  /// left unsettled counts none).
+  virtual void SettleShot(uint64_t marginal) = 0;
+};
+
+std::unique_ptr<BeamStage> MakeBeamStage(const Scene& scene, const Mesh& mesh,
+                                         const CullOptions& options);
+
 }  // namespace beamrad

@@ -255,6 +255,7 @@ class ListRays final : public Visibility {
   mutable uint64_t embree_blocked_ = 0;  ///< exact rays that were blocked
   mutable uint64_t cache_hidden_ = 0;    ///< receivers HidesShooter hid (counted by the caller)
   mutable uint64_t first_hidden_ = 0;    ///< receivers an earlier stage hid (counted by the caller)
+  mutable uint64_t group_decided_ = 0;  ///< receivers their patch's verdict decided (by the caller)
   mutable uint64_t vertex_visible_ = 0;  ///< receivers of a list seen clear (counted by the caller)
 
  private:

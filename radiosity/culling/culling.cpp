@@ -37,16 +37,18 @@ const char* CullModeName(CullMode mode) {
 
 CullChoice ChooseCullMode(CullMode requested, const Scene& scene) {
   if (requested != CullMode::kAuto) return {requested, "requested"};
-  // The rule and its measurements: docs/BENCHMARKS.md, "--cull auto". The pyramids were the
-  // fastest mode, or within the timing noise of the fastest, on every bundled and generated
-  // scene measured, from 10 surfaces to thousands: their payoff model rests them on shots
-  // where they do not pay, so they cost little where they cannot help. The beams were never
-  // the fastest alone. A scene of a single surface has nothing to occlude anything.
+  // The rule and its measurements: docs/BENCHMARKS.md, "--cull auto" (bench/discussion.md).
+  // --cull all composes its stages (pyramid_culler.h): the beams' payoff counts only the
+  // vertices they hide that the pyramids would have cast rays for, so they rest where the
+  // pyramids decide the same receivers, and the pyramids rest where their shafts do not pay. It
+  // was the fastest mode, or within the timing noise of the fastest, on every bundled and
+  // generated scene measured: within noise of the pyramids on one room, ahead of them where the
+  // rooms hide each other. A scene of a single surface has nothing to occlude anything.
   const size_t surfaces = scene.surfaces.size();
   if (surfaces < 2) return {CullMode::kNone, "1 surface: nothing can occlude"};
-  return {CullMode::kPyramids,
+  return {CullMode::kAll,
           std::to_string(surfaces) +
-              " surfaces; the pyramids were the fastest or tied on every scene measured"};
+              " surfaces; beams and pyramids composed, each resting where it does not pay"};
 }
 
 std::unique_ptr<ShotCuller> MakeShotCuller(CullMode mode, const Scene& scene, const Mesh& mesh,
@@ -68,7 +70,7 @@ std::unique_ptr<ShotCuller> MakeShotCuller(CullMode mode, const Scene& scene, co
         throw std::invalid_argument("MakeShotCuller: the pyramid modes need the exact visibility");
       return MakePyramidCuller(
           scene, mesh, *exact, options,
-          mode == CullMode::kAll ? MakeBeamCuller(scene, mesh, options) : nullptr);
+          mode == CullMode::kAll ? MakeBeamStage(scene, mesh, options) : nullptr);
   }
   return nullptr;
 }

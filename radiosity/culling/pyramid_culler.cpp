@@ -26,7 +26,7 @@ uint64_t NextSerial() {
 }
 
 PyramidCuller::PyramidCuller(const Scene& scene, const Mesh& mesh, const Visibility& exact,
-                             const CullOptions& options, std::unique_ptr<ShotCuller> first)
+                             const CullOptions& options, std::unique_ptr<BeamStage> first)
     : scene_(scene), mesh_(mesh), exact_(exact), options_(options), first_(std::move(first)) {
   plane_epsilon_ = SceneEpsilon(scene);
   inside_epsilon_ = std::max(options.ray_epsilon, plane_epsilon_);
@@ -83,6 +83,7 @@ PyramidCuller::PyramidCuller(const Scene& scene, const Mesh& mesh, const Visibil
 // shafts, the per-patch umbrae and shafts, the payoff of what they decided.
 void PyramidCuller::BeginShot(uint32_t shooter_patch, uint64_t shot) {
   if (first_) first_->BeginShot(shooter_patch, shot);
+  beams_hid_ = first_ && first_->HiddenThisShot() > 0;
   const auto start = std::chrono::steady_clock::now();
   shot_ = shot;
   shooter_ = shooter_patch;
@@ -92,6 +93,8 @@ void PyramidCuller::BeginShot(uint32_t shooter_patch, uint64_t shot) {
   const Plane shooter_plane{shooter_normal, -Dot(shooter_normal, shooter.centroid)};
   if (rest_shots_ > 0) {
     RestShot(shot);
+    // Every vertex the beams hid would have cast its rays: all their decisions are marginal.
+    if (first_) first_->SettleShot(first_->UsefulThisShot());
     time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return;
   }
@@ -102,6 +105,7 @@ void PyramidCuller::BeginShot(uint32_t shooter_patch, uint64_t shot) {
   surface_shafts_this_shot_ = ClassifySurfaces(shooter, shooter_normal, shooter_plane, probe, shot);
   const ShotCounts counts = ClassifyGroups(shooter, shooter_normal, shooter_plane, probe, shot);
   UpdatePayoff(counts, probe);
+  if (first_) first_->SettleShot(counts.beams_marginal);
   receivers_lit_ += counts.lit;
   receivers_hidden_ += counts.hidden;
   shafts_ += counts.shafts;
@@ -112,6 +116,7 @@ void PyramidCuller::BeginShot(uint32_t shooter_patch, uint64_t shot) {
 
 void PyramidCuller::BeginLuminaireShot(const std::vector<Vec3>& source, uint64_t shot) {
   if (first_) first_->BeginLuminaireShot(source, shot);
+  beams_hid_ = first_ && first_->HiddenThisShot() > 0;
   const auto start = std::chrono::steady_clock::now();
   shot_ = shot;
   luminaire_shot_ = true;
@@ -184,7 +189,7 @@ uint64_t PyramidCuller::ClassifySurfaces(const Patch& shooter, const Vec3& shoot
 
 ShotCounts PyramidCuller::ClassifyGroups(const Patch& shooter, const Vec3& shooter_normal,
                                          const Plane& shooter_plane, bool probe, uint64_t shot) {
-  std::atomic<uint64_t> items{0}, list_work{0}, list_vertices{0};
+  std::atomic<uint64_t> items{0}, list_work{0}, list_vertices{0}, beams_marginal{0};
   std::atomic<uint64_t> lit{0}, hidden{0}, shafts{0}, candidates{0}, embree_groups{0};
   tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh_.patches.size(), 16),
                     [&](const tbb::blocked_range<size_t>& range) {
@@ -192,15 +197,18 @@ ShotCounts PyramidCuller::ClassifyGroups(const Patch& shooter, const Vec3& shoot
                       scratch.mailbox.Resize(pieces_.size());
                       uint64_t local_lit = 0, local_hidden = 0, local_shafts = 0,
                                local_candidates = 0, local_embree = 0, local_list_work = 0,
-                               local_list_vertices = 0;
+                               local_list_vertices = 0, local_marginal = 0;
                       for (size_t g = range.begin(); g != range.end(); ++g) {
                         if (!InProbe(mesh_.patches[g].surface, probe, shot)) {
                           group_state_[g] = GroupState::kEmbree;
+                          // The rays decide this patch: what the beams hid in it is marginal.
+                          uint64_t hidden = 0;
+                          if (beams_hid_) local_marginal += BeamsHid(group_vertices_[g], &hidden);
                           continue;
                         }
-                        const GroupState state =
-                            ClassifyGroup(uint32_t(g), shooter, shooter_normal, shooter_plane,
-                                          &scratch, &local_shafts, &local_candidates);
+                        const GroupState state = ClassifyGroup(
+                            uint32_t(g), shooter, shooter_normal, shooter_plane, &scratch,
+                            &local_shafts, &local_candidates, &local_marginal);
                         group_state_[g] = state;
                         const uint64_t n = group_vertices_[g].size();
                         if (state == GroupState::kVisible) local_lit += n;
@@ -214,6 +222,7 @@ ShotCounts PyramidCuller::ClassifyGroups(const Patch& shooter, const Vec3& shoot
                       scratch.items = 0;
                       list_work += local_list_work;
                       list_vertices += local_list_vertices;
+                      beams_marginal += local_marginal;
                       lit += local_lit;
                       hidden += local_hidden;
                       shafts += local_shafts;
@@ -229,6 +238,7 @@ ShotCounts PyramidCuller::ClassifyGroups(const Patch& shooter, const Vec3& shoot
   counts.items = items;
   counts.list_work = list_work;
   counts.list_vertices = list_vertices;
+  counts.beams_marginal = beams_marginal;
   return counts;
 }
 
@@ -256,16 +266,25 @@ void PyramidCuller::UpdatePayoff(const ShotCounts& counts, bool probe) {
 
 Verdict PyramidCuller::Classify(uint32_t vertex) const {
   if (verify_) return Verdict::kUnknown;
-  if (first_ && first_->Classify(vertex) == Verdict::kHidden) {
-    ++LocalList().first_hidden_;  // the beams' decision, counted as theirs (culled_by_beams)
+  // The patch's own verdict first: a patch the pyramids decided is not asked of the beams
+  // (--cull all), and its vertices count as the pyramids' decisions (culled_by_pyramids).
+  const uint32_t g = vertex_group_[vertex];
+  ListRays& lv = LocalList();
+  if (g != UINT32_MAX) {
+    if (group_state_[g] == GroupState::kVisible) {
+      ++lv.group_decided_;
+      return Verdict::kVisible;
+    }
+    if (group_state_[g] == GroupState::kHidden) {
+      ++lv.group_decided_;
+      return Verdict::kHidden;
+    }
+  }
+  // The beams are asked only on a shot where they hid some vertex.
+  if (beams_hid_ && first_->Classify(vertex) == Verdict::kHidden) {
+    ++lv.first_hidden_;  // the beams' decision, counted as theirs (culled_by_beams)
     return Verdict::kHidden;
   }
-  const uint32_t g = vertex_group_[vertex];
-  if (g != UINT32_MAX) {
-    if (group_state_[g] == GroupState::kVisible) return Verdict::kVisible;
-    if (group_state_[g] == GroupState::kHidden) return Verdict::kHidden;
-  }
-  ListRays& lv = LocalList();
   lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot_);
   // The patch's contact bounds are those of its worst vertex (one near the shooter's plane);
   // this vertex's own rays may reach none of the patch's candidates.
@@ -309,19 +328,22 @@ bool PyramidCuller::VertexClearOfList(const std::vector<uint32_t>& list, const V
 void PyramidCuller::AddStatistics(nlohmann::json* stats) const {
   if (first_) first_->AddStatistics(stats);
   uint64_t list_rays = 0, embree_rays = 0, ambiguous = 0, cache_hits = 0, embree_blocked = 0,
-           cache_hidden = 0, first_hidden = 0, vertex_visible = 0;
+           cache_hidden = 0, first_hidden = 0, vertex_visible = 0, group_decided = 0;
   for (const ListRays& lv : lists_) {
     cache_hits += lv.cache_hits_;
     embree_blocked += lv.embree_blocked_;
     cache_hidden += lv.cache_hidden_;
     first_hidden += lv.first_hidden_;
+    group_decided += lv.group_decided_;
     vertex_visible += lv.vertex_visible_;
     list_rays += lv.list_rays_;
     embree_rays += lv.embree_rays_;
     ambiguous += lv.ambiguous_rays_;
   }
-  // --cull all: each stage counts its own decisions (vertex-shots).
+  // --cull all: each stage counts its own decisions (vertex-shots): the sum of the two is the
+  // solver's vertex_shots_hidden + vertex_shots_visible.
   if (first_) (*stats)["culled_by_beams"] = first_hidden;
+  (*stats)["culled_by_pyramids"] = group_decided + cache_hidden + vertex_visible;
   (*stats)["receivers_fully_lit"] = receivers_lit_;
   (*stats)["receivers_fully_hidden"] = receivers_hidden_;
   (*stats)["rays_list_tested"] = list_rays;
@@ -350,7 +372,7 @@ void PyramidCuller::AddStatistics(nlohmann::json* stats) const {
 
 std::unique_ptr<ShotCuller> MakePyramidCuller(const Scene& scene, const Mesh& mesh,
                                               const Visibility& exact, const CullOptions& options,
-                                              std::unique_ptr<ShotCuller> first) {
+                                              std::unique_ptr<BeamStage> first) {
   return std::make_unique<pyramid_internal::PyramidCuller>(scene, mesh, exact, options,
                                                            std::move(first));
 }

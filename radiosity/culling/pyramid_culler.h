@@ -35,11 +35,19 @@
 // ray ends ray_epsilon·cosθ in front of that plane and cannot reach them).
 //
 // --cull all runs the beams first (radiosity/beam_culler.h): vertices they hide are not asked
-// again, and patches whose vertices are all hidden get no shaft.
+// again, and patches whose vertices are all hidden get no shaft. A patch the pyramids decide
+// (lit or hidden) is answered first, with no per-vertex beam query, and the beams are asked only
+// on shots where they hid something. After each shot the pyramids settle the beams' payoff with
+// their marginal decisions (BeamStage::SettleShot): the vertices they hid in patches the
+// pyramids left to the rays (or did not examine because every vertex was hidden, unless the
+// umbra of one of the surface's largest-f candidates hides the patch too, which the pyramids
+// then decide); so the beams rest where the pyramids decide the same receivers. Each stage
+// counts its own decisions: culled_by_beams, culled_by_pyramids.
 #pragma once
 
 #include <memory>
 
+#include "culling/beam_culler.h"
 #include "culling/culling.h"
 #include "mesh/mesh.h"
 #include "scene/scene.h"
@@ -49,9 +57,9 @@ namespace beamrad {
 
 /// The pyramid culler over `exact` (the scene's back end, used for the rays it hands on). With
 /// `first` (the beams, for --cull all), vertices that `first` hides are hidden without a shaft;
-/// the returned culler owns `first` and calls its BeginShot.
+/// the returned culler owns `first`, calls its BeginShot and settles its payoff.
 std::unique_ptr<ShotCuller> MakePyramidCuller(const Scene& scene, const Mesh& mesh,
                                               const Visibility& exact, const CullOptions& options,
-                                              std::unique_ptr<ShotCuller> first = nullptr);
+                                              std::unique_ptr<BeamStage> first = nullptr);
 
 }  // namespace beamrad

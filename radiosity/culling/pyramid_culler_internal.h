@@ -80,6 +80,7 @@ struct ThreadScratch {
 struct ShotCounts {
   uint64_t lit = 0, hidden = 0, shafts = 0, candidates = 0, embree = 0;
   uint64_t items = 0, list_work = 0, list_vertices = 0;
+  uint64_t beams_marginal = 0;  ///< --cull all: vertices the beams hid that the rays would need
 };
 
 // The patch's polygon with each edge line moved to the outermost ray origin
@@ -99,7 +100,7 @@ uint64_t NextSerial();
 class PyramidCuller final : public ShotCuller {
  public:
   PyramidCuller(const Scene& scene, const Mesh& mesh, const Visibility& exact,
-                const CullOptions& options, std::unique_ptr<ShotCuller> first);
+                const CullOptions& options, std::unique_ptr<BeamStage> first);
 
   void BeginShot(uint32_t shooter_patch, uint64_t shot) override;
   // A luminaire's shot: no shafts (they are built on a planar shooter's front, which a
@@ -199,9 +200,15 @@ class PyramidCuller final : public ShotCuller {
                        const Plane& shooter_plane, ThreadScratch* scratch);
 
   // Phase 2: the patch's own shaft, its candidates, its verdict.
+  // `beams_marginal` (--cull all): plus the vertices of the patch the beams hid that the
+  // pyramids would have left to the rays.
   GroupState ClassifyGroup(uint32_t g, const Patch& shooter, const Vec3& shooter_normal,
                            const Plane& shooter_plane, ThreadScratch* scratch, uint64_t* shafts,
-                           uint64_t* candidate_count);
+                           uint64_t* candidate_count, uint64_t* beams_marginal);
+  // --cull all: how many of `vertices` the beams hid this shot (*hidden), and, returned, how
+  // many of those the solver would have cast rays for (the beams' own rule for "useful": not on
+  // the shooter's surface, some shooter vertex in front of the vertex).
+  uint64_t BeamsHid(const std::vector<uint32_t>& vertices, uint64_t* hidden) const;
   // Is patch g's hull inside the umbra of one of its surface's largest-f candidates?
   bool HiddenBySurfaceTop(uint32_t s, const std::vector<Vec3>& hull, const Patch& shooter);
   // The candidates of patch g (on surface s) in `shaft`: the surface's list filtered, or the
@@ -218,7 +225,8 @@ class PyramidCuller final : public ShotCuller {
   const Mesh& mesh_;
   const Visibility& exact_;
   CullOptions options_;
-  std::unique_ptr<ShotCuller> first_;
+  std::unique_ptr<BeamStage> first_;
+  bool beams_hid_ = false;  ///< --cull all: the beams hid some vertex this shot
   double plane_epsilon_ = 0, inside_epsilon_ = 0, margin_ = 0;
   CandidatePieces pieces_;  ///< the scene's convex pieces and their voxel grid
   std::vector<uint32_t> vertex_group_;

@@ -112,7 +112,7 @@ bool PyramidCuller::ClassifySurface(uint32_t s, const Patch& shooter, const Vec3
 GroupState PyramidCuller::ClassifyGroup(uint32_t g, const Patch& shooter,
                                         const Vec3& shooter_normal, const Plane& shooter_plane,
                                         ThreadScratch* scratch, uint64_t* shafts,
-                                        uint64_t* candidate_count) {
+                                        uint64_t* candidate_count, uint64_t* beams_marginal) {
   const std::vector<uint32_t>& vertices = group_vertices_[g];
   const std::vector<Vec3>& hull = group_hull_[g];
   if (vertices.empty() || hull.empty() || hull.size() > 64) return GroupState::kEmbree;
@@ -120,24 +120,36 @@ GroupState PyramidCuller::ClassifyGroup(uint32_t g, const Patch& shooter,
   if (receiver.surface == shooter.surface) return GroupState::kEmbree;  // all rejected anyway
   const Vec3& normal = scene_.surfaces[receiver.surface].normal;
   if (!Faces(hull, normal, shooter, shooter_plane)) return GroupState::kEmbree;
-  if (first_) {  // --cull all: nothing to do when the beams hid every vertex
-    bool any = false;
-    for (uint32_t v : vertices) any |= first_->Classify(v) != Verdict::kHidden;
-    if (!any) return GroupState::kEmbree;
-  }
+  // The whole surface decided in phase 1: no per-vertex beam query (a lit verdict is not
+  // proven again; a hidden one is the pyramids' own, the beams' there are not marginal).
   if (surface_list_ok_[receiver.surface] == kSurfaceVisible) return GroupState::kVisible;
   if (surface_list_ok_[receiver.surface] == kSurfaceHidden) return GroupState::kHidden;
+  // --cull all: how many of the patch's vertices the beams hid (asked only on a shot where
+  // they hid some vertex).
+  uint64_t beam_hidden = 0;
+  const uint64_t beam_useful = beams_hid_ ? BeamsHid(vertices, &beam_hidden) : 0;
   // A patch inside the umbra of one of its surface's largest-f candidates is hidden without a
   // shaft of its own (the umbra proves it whatever list the piece came from).
   if (surface_list_ok_[receiver.surface] == 1 &&
       HiddenBySurfaceTop(receiver.surface, hull, shooter))
     return GroupState::kHidden;
+  // Every vertex hidden by the beams: not examined again. The beams' decisions count as
+  // marginal here (the pyramids would have needed a shaft, and maybe the rays).
+  if (beam_hidden == vertices.size()) {
+    *beams_marginal += beam_useful;
+    return GroupState::kEmbree;
+  }
+  // From here on the patch ends in the rays unless its own umbra test hides it.
+  const uint64_t marginal_if_rays = beam_useful;
   const Shaft shaft = BuildPolygonShaft(shooter_region_, shooter_normal, hull, normal,
                                         plane_epsilon_, plane_epsilon_);
-  if (!shaft.valid) return GroupState::kEmbree;
+  bool inside = shaft.valid;
   // Every ray origin must be inside (it is, by construction; this guards the rounding).
-  for (const Vec3& o : hull)
-    if (!(MinEval(shaft.polytope, o) > 0)) return GroupState::kEmbree;
+  for (const Vec3& o : hull) inside = inside && MinEval(shaft.polytope, o) > 0;
+  if (!inside) {
+    *beams_marginal += marginal_if_rays;
+    return GroupState::kEmbree;
+  }
   ++*shafts;
   // A shortened ray ends ray_epsilon·cosθ in front of the shooter's plane: pieces lying less
   // far in front of it, by more than the list margin, are out of every ray's reach (contact
@@ -154,13 +166,17 @@ GroupState PyramidCuller::ClassifyGroup(uint32_t g, const Patch& shooter,
   const bool ok =
       GroupCandidates(g, receiver.surface, shaft, cos_bound, max_candidates, scratch, &found);
   *candidate_count += found.size();
-  if (!ok) return GroupState::kEmbree;
+  if (!ok) {
+    *beams_marginal += marginal_if_rays;
+    return GroupState::kEmbree;
+  }
   if (found.empty()) return GroupState::kVisible;
   std::vector<std::pair<double, uint32_t>>& ranked = scratch->ranked;
   ranked.clear();
   for (uint32_t id : found) ranked.push_back({ShadowFormFactorKey(id, shooter, shaft), id});
   std::sort(ranked.begin(), ranked.end());  // f descending, then id: deterministic
   if (HiddenByTopCandidate(ranked, hull, shooter)) return GroupState::kHidden;
+  *beams_marginal += marginal_if_rays;
 
   // PYSHA: receivers with few rays go to Embree.
   const size_t rays_at_least = vertices.size() * 4;  // 4^min_depth samples per vertex
@@ -169,6 +185,22 @@ GroupState PyramidCuller::ClassifyGroup(uint32_t g, const Patch& shooter,
   list.clear();
   for (const auto& r : ranked) list.push_back(r.second);
   return GroupState::kList;
+}
+
+uint64_t PyramidCuller::BeamsHid(const std::vector<uint32_t>& vertices, uint64_t* hidden) const {
+  const Patch& shooter = mesh_.patches[shooter_];
+  uint64_t useful = 0;
+  *hidden = 0;
+  for (uint32_t v : vertices) {
+    if (first_->Classify(v) != Verdict::kHidden) continue;
+    ++*hidden;
+    const MeshVertex& vertex = mesh_.vertices[v];
+    const Vec3& n = scene_.surfaces[vertex.surface].normal;
+    bool faces = false;
+    for (const Vec3& y : shooter.polygon) faces |= Dot(n, y - vertex.ray_origin) > 0;
+    useful += faces && vertex.surface != shooter.surface;
+  }
+  return useful;
 }
 
 bool PyramidCuller::HiddenBySurfaceTop(uint32_t s, const std::vector<Vec3>& hull,

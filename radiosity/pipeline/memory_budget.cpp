@@ -68,7 +68,8 @@ void AddSolveTerms(const Scene& scene, const MemoryOptions& options, MemoryEstim
     e->solver += options.bench_modes * sizeof(Vec3) * v +
                  kBenchSegmentBytes * std::min(kBenchMaxSegments, 200 * v);
   if (options.cull == CullMode::kBeams || options.cull == CullMode::kAll) {
-    const double n = options.grid > 0 ? double(options.grid)
+    // MakeShotCuller refuses a grid above 512 with its own message (--grid must be in [0, 512]).
+    const double n = options.grid > 0 ? double(std::min(options.grid, 512))
                                       : double(VoxelGrid::AutoResolution(size_t(std::min(v, 4e9))));
     e->culling = kBeamVertexBytes * v + kMailboxBytes * v * std::max(1, options.threads) +
                  kVoxelBytes * n * n * n;

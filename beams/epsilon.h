@@ -30,8 +30,15 @@ constexpr double kRayEpsilonFloor = 1e-6;
 /// The ε of options whose caller sets none (the floor: never 0, so that no stage silently runs
 /// without the offsets and the edge inset).
 constexpr double kDefaultRayEpsilon = kRayEpsilonFloor;
-/// Source samples keep this many ε from the source's edges.
-constexpr double kEdgeInsetPerRayEpsilon = 2;
+/// Source samples keep this many ε from the source's edges. Two would do for the predicate (a
+/// shortened ray never ends beyond a surface that meets the source along an edge); sixteen let
+/// the contact rule for pieces in the source's plane beside it (docs/VISIBILITY.md, rule 2) prove
+/// rays up to tanθ ≈ 16ε / list margin ≈ 90 out of reach of the ceiling around a flush
+/// luminaire, where 2ε stopped at tanθ ≈ 10 (the top 15–30 cm of every wall in a 5 m room went
+/// to Embree). 16ε is 3.2 mm in a 10 m building: the samples still cover the source but for
+/// that band along its edges (form_factor.h MakeInsetMap moves each edge, it does not shrink a
+/// long source along its length).
+constexpr double kEdgeInsetPerRayEpsilon = 16;
 
 /// The ray epsilon of a scene whose bounding box has this diagonal, metres.
 inline double RayEpsilonForDiagonal(double diagonal) {

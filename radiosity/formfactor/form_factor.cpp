@@ -91,35 +91,72 @@ struct SamplerContext {
   uint64_t seed;
   std::vector<SourceSample>* samples;
   uint64_t counter = 0;
-  Vec3 centre{0.0};   ///< the source's vertex centroid (edge inset)
-  double shrink = 0;  ///< k of the edge inset: y ← centre + (1 − k)(y − centre)
+  InsetMap inset;  ///< the edge inset: y ← inset.Apply(y)
 };
 
-// k of SampleSource's edge inset for a convex polygon.
-double InsetShrink(const std::vector<Vec3>& polygon, double inset, Vec3* centre) {
-  *centre = Vec3(0.0);
-  for (const Vec3& p : polygon) *centre += p;
-  *centre /= double(polygon.size());
-  if (!(inset > 0)) return 0.0;
+bool IsParallelogram(const std::vector<Vec3>& p) {
+  if (p.size() != 4) return false;
+  const Vec3 diag = (p[0] + p[2]) - (p[1] + p[3]);
+  const double scale = Length(p[2] - p[0]) + Length(p[3] - p[1]);
+  return Length(diag) <= 1e-9 * scale;
+}
+
+}  // namespace
+
+// The inset of form_factor.h: each edge moved inwards by `inset` where the shape allows it
+// exactly with an affine map (a parallelogram: each pair of opposite edges, along its own
+// height; a triangle: a homothety about the incentre), otherwise the uniform shrink about the
+// vertex centroid by the nearest edge's distance. Never more than half of a height (slivers).
+InsetMap MakeInsetMap(const std::vector<Vec3>& polygon, double inset) {
+  InsetMap map;
+  if (!(inset > 0) || polygon.size() < 3) return map;
+  for (const Vec3& p : polygon) map.centre += p;
+  map.centre /= double(polygon.size());
+  if (IsParallelogram(polygon)) {
+    const Vec3 a = polygon[1] - polygon[0], b = polygon[3] - polygon[0];
+    const Vec3 normal = Cross(a, b);
+    const double area = Length(normal), la = Length(a), lb = Length(b);
+    if (!(area > 0) || !(la > 0) || !(lb > 0) || !std::isfinite(area)) return map;
+    // Heights across the a-direction edges (between the two edges parallel to b) and across
+    // the b-direction edges.
+    const double height_a = area / lb, height_b = area / la;
+    const double scale_a = std::max(0.5, 1.0 - 2.0 * inset / height_a);
+    const double scale_b = std::max(0.5, 1.0 - 2.0 * inset / height_b);
+    const glm::dmat3 basis(a, b, normal / area);
+    map.linear = basis * glm::dmat3(Vec3(scale_a, 0, 0), Vec3(0, scale_b, 0), Vec3(0, 0, 1)) *
+                 glm::inverse(basis);
+    map.identity = false;
+    return map;
+  }
+  if (polygon.size() == 3) {
+    const double la = Length(polygon[1] - polygon[2]), lb = Length(polygon[2] - polygon[0]),
+                 lc = Length(polygon[0] - polygon[1]);
+    const double perimeter = la + lb + lc;
+    const double area = Length(Cross(polygon[1] - polygon[0], polygon[2] - polygon[0]));
+    if (!(area > 0) || !(perimeter > 0) || !std::isfinite(area)) return map;
+    const double inradius = area / perimeter;
+    map.centre = (la * polygon[0] + lb * polygon[1] + lc * polygon[2]) / perimeter;  // incentre
+    map.linear = glm::dmat3(std::max(0.5, 1.0 - inset / inradius));
+    map.identity = false;
+    return map;
+  }
   double nearest = INFINITY;
   for (size_t i = 0; i < polygon.size(); ++i) {
     const Vec3 e = polygon[(i + 1) % polygon.size()] - polygon[i];
     const double len = Length(e);
     if (!(len > 0)) continue;
-    nearest = std::min(nearest, Length(Cross(e, *centre - polygon[i])) / len);
+    nearest = std::min(nearest, Length(Cross(e, map.centre - polygon[i])) / len);
   }
-  if (!(nearest > 0) || !std::isfinite(nearest)) return 0.0;
-  return std::min(0.5, inset / nearest);
+  if (!(nearest > 0) || !std::isfinite(nearest)) return map;
+  map.linear = glm::dmat3(1.0 - std::min(0.5, inset / nearest));
+  map.identity = false;
+  return map;
 }
 
-}  // namespace
-
 std::vector<Vec3> SampledRegion(const std::vector<Vec3>& polygon, double edge_inset) {
-  Vec3 centre;
-  const double shrink = InsetShrink(polygon, edge_inset, &centre);
+  const InsetMap map = MakeInsetMap(polygon, edge_inset);
   std::vector<Vec3> out = polygon;
-  if (shrink > 0)
-    for (Vec3& v : out) v = centre + (1.0 - shrink) * (v - centre);
+  for (Vec3& v : out) v = map.Apply(v);
   return out;
 }
 
@@ -134,7 +171,7 @@ void EmitSample(SamplerContext& ctx, const SourcePiece& piece) {
     t = 1.0 - t;
   }
   Vec3 y = piece.origin + s * piece.a + t * piece.b;
-  if (ctx.shrink > 0) y = ctx.centre + (1.0 - ctx.shrink) * (y - ctx.centre);
+  y = ctx.inset.Apply(y);
   const Vec3 d = y - ctx.x;
   const double r2 = LengthSquared(d);
   if (!(r2 > 0)) return;
@@ -173,39 +210,30 @@ void Subdivide(SamplerContext& ctx, const SourcePiece& piece, int depth) {
   }
 }
 
-bool IsParallelogram(const std::vector<Vec3>& p) {
-  if (p.size() != 4) return false;
-  const Vec3 diag = (p[0] + p[2]) - (p[1] + p[3]);
-  const double scale = Length(p[2] - p[0]) + Length(p[3] - p[1]);
-  return Length(diag) <= 1e-9 * scale;
-}
-
 }  // namespace
 
 void SampleSource(const std::vector<Vec3>& polygon, const Vec3& source_normal, const Vec3& x,
                   const Vec3& n, const SourceSamplingOptions& options, uint64_t seed,
                   std::vector<SourceSample>* samples) {
   samples->clear();
-  SamplerContext ctx{source_normal, x, n, options, seed, samples};
+  SamplerContext ctx{source_normal, x, n, options, seed, samples, 0, InsetMap()};
   // The source's own constants (edge inset, parallelogram test: a dozen square roots) are the
   // same for every receiver of a shot; each thread keeps those of the last source it sampled.
   // The memo holds a copy of the vertices and is used only when they are equal: same results.
   struct SourceShape {
     std::vector<Vec3> polygon;
     double inset = NAN;
-    Vec3 centre{0.0};
-    double shrink = 0;
+    InsetMap map;
     bool parallelogram = false;
   };
   thread_local SourceShape shape;
   if (!(shape.inset == options.edge_inset) || shape.polygon != polygon) {
     shape.polygon = polygon;
     shape.inset = options.edge_inset;
-    shape.shrink = InsetShrink(polygon, options.edge_inset, &shape.centre);
+    shape.map = MakeInsetMap(polygon, options.edge_inset);
     shape.parallelogram = IsParallelogram(polygon);
   }
-  ctx.shrink = shape.shrink;
-  ctx.centre = shape.centre;
+  ctx.inset = shape.map;
   if (shape.parallelogram) {
     const Vec3 a = polygon[1] - polygon[0], b = polygon[3] - polygon[0];
     Subdivide(ctx, {polygon[0], a, b, false, Length(Cross(a, b))}, 0);

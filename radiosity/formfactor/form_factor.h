@@ -41,7 +41,7 @@ struct SourceSamplingOptions {
   int max_depth = 4;    ///< at most 4^max_depth samples (F_unoccluded is exact: rays only estimate
                         ///< the visible fraction)
   /// Metres: samples keep at least this far from the source's edges (the
-  /// source shrunk about its vertex centroid). Where another surface meets the
+  /// source shrunk by MakeInsetMap). Where another surface meets the
   /// source along an edge (a wall on a floor, the walls of a closed box), a
   /// sample closer to it than the shadow ray's shortening (ray_epsilon) lets
   /// the shortened ray end on the far side of that surface: light through the
@@ -56,17 +56,31 @@ struct SourceSamplingOptions {
 /// sub-piece by the counter-based generator seeded with `seed` (so the same
 /// (seed, shooter, receiver) always gives the same samples, whatever the
 /// thread). Samples behind the receiver or the source get no entry. With
-/// options.edge_inset > 0 every position is pulled towards the vertex
-/// centroid c, y ← c + (1 − k)(y − c), k = min(1/2, inset / min distance from
-/// c to an edge), which keeps it at least `inset` from every edge of a convex
-/// source (or half its inradius-like distance on slivers narrower than that).
+/// options.edge_inset > 0 every position is mapped into the source shrunk by the
+/// inset, y ← MakeInsetMap(polygon, inset).Apply(y), which keeps it at least
+/// `inset` from every edge of a convex source (or half the source's height on
+/// slivers narrower than twice the inset).
 void SampleSource(const std::vector<Vec3>& polygon, const Vec3& source_normal, const Vec3& x,
                   const Vec3& n, const SourceSamplingOptions& options, uint64_t seed,
                   std::vector<SourceSample>* samples);
 
-/// The polygon SampleSource's positions all lie in for `edge_inset`: `polygon` shrunk about its
-/// vertex centroid c by the same k, v ← c + (1 − k)(v − c) (every sample is such an image of a
-/// point of the polygon). The contact tests of the cullers (docs/VISIBILITY.md) use its vertices.
+/// The edge inset as an affine map of the source's plane onto the region its samples lie in,
+/// y ← centre + linear·(y − centre). A parallelogram moves each edge inwards by the inset (each
+/// pair of opposite edges along its own height: a 2 m × 5 cm strip light loses the inset at its
+/// ends, not 9 % of its length), a triangle shrinks about its incentre by (r − inset)/r, other
+/// convex polygons about their vertex centroid by the nearest edge's distance; never by more
+/// than half (slivers keep at least a quarter of their height from the edges).
+struct InsetMap {
+  Vec3 centre{0.0};
+  glm::dmat3 linear{1.0};
+  bool identity = true;
+  Vec3 Apply(const Vec3& y) const { return identity ? y : centre + linear * (y - centre); }
+};
+InsetMap MakeInsetMap(const std::vector<Vec3>& polygon, double inset);
+
+/// The polygon SampleSource's positions all lie in for `edge_inset`: the image of `polygon` by
+/// MakeInsetMap (every sample is the image of a point of the polygon, and the map is affine).
+/// The contact tests of the cullers (docs/VISIBILITY.md) use its vertices.
 std::vector<Vec3> SampledRegion(const std::vector<Vec3>& polygon, double edge_inset);
 
 /// Wallace's disk-approximation estimate Σ_k cosθ_v cosθ_s ΔA_k/(π r_k² + ΔA_k)

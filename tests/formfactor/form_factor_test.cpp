@@ -179,5 +179,52 @@ TEST(SourceSampling, DeterministicAndWithinTheSource) {
   }
 }
 
+// Distance from x to the line through a, b (in the plane z = const).
+double LineDistance(const Vec3& x, const Vec3& a, const Vec3& b) {
+  return Length(Cross(b - a, x - a)) / Length(b - a);
+}
+
+// The edge inset moves every edge inwards by the inset: a 2 m × 5 cm strip light keeps its
+// length but for the inset at each end (the old uniform shrink about the centroid took 9 % of it
+// at a 2.3 mm inset), a triangle's edges move by the inset too, and every sample of every shape
+// (a pentagon included) keeps at least the inset from every edge (brute force over the samples).
+TEST(SourceSampling, EdgeInsetMovesEveryEdgeInwardsByTheInset) {
+  const double inset = 0.0023;
+  const std::vector<std::vector<Vec3>> shapes = {
+      {{0, 0, 2}, {2, 0, 2}, {2, 0.05, 2}, {0, 0.05, 2}},                     // strip
+      {{0, 0, 2}, {1.5, 0.3, 2}, {1.7, 1.1, 2}, {0.2, 0.8, 2}},               // parallelogram
+      {{0, 0, 2}, {1, 0, 2}, {0.2, 0.4, 2}},                                  // triangle
+      {{0, 0, 2}, {1, 0, 2}, {1.3, 0.6, 2}, {0.5, 1.0, 2}, {-0.2, 0.5, 2}}};  // pentagon
+  for (size_t k = 0; k < shapes.size(); ++k) {
+    const std::vector<Vec3>& shape = shapes[k];
+    const size_t n = shape.size();
+    const std::vector<Vec3> region = SampledRegion(shape, inset);
+    ASSERT_EQ(region.size(), n);
+    if (k == 0) {  // the strip keeps its length but for the inset at each end
+      EXPECT_NEAR(region[1].x - region[0].x, 2.0 - 2 * inset, 1e-12);
+    }
+    if (k < 3) {  // parallelograms and triangles: each edge exactly the inset inwards, parallel
+      for (size_t i = 0; i < n; ++i) {
+        const Vec3 &a = shape[i], &b = shape[(i + 1) % n];
+        EXPECT_NEAR(LineDistance(region[i], a, b), inset, 1e-12) << "shape " << k << " edge " << i;
+        EXPECT_NEAR(LineDistance(region[(i + 1) % n], a, b), inset, 1e-12)
+            << "shape " << k << " edge " << i;
+      }
+    }
+    SourceSamplingOptions options;
+    options.edge_inset = inset;
+    options.min_depth = 3;
+    std::vector<SourceSample> samples;
+    SampleSource(shape, Vec3(0, 0, -1), Vec3(0.4, 0.3, 0), kUp, options, 7, &samples);
+    ASSERT_FALSE(samples.empty());
+    double nearest = INFINITY;
+    for (const SourceSample& sample : samples) {
+      for (size_t i = 0; i < n; ++i)
+        nearest = std::min(nearest, LineDistance(sample.position, shape[i], shape[(i + 1) % n]));
+    }
+    EXPECT_GE(nearest, inset - 1e-12) << "shape " << k;
+  }
+}
+
 }  // namespace
 }  // namespace beamrad

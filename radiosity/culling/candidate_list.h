@@ -36,7 +36,7 @@
 //       test's kMiss) nor any exact arithmetic can find it crossing the piece. This drops a wall
 //       a floor receiver touches (its origins are ε off the floor and ε into their elements, so
 //       off the wall's plane), coplanar neighbours of the receiver, a wall that shares an edge
-//       with the source (the samples keep 2ε from that edge), and a piece lying in the plane
+//       with the source (samples keep EdgeInset(ε) from that edge), and a piece lying in the plane
 //       through a receiver edge and a source edge.
 //   (2) The source's plane, closed. A piece with every vertex at most `front` in front of the
 //       source's plane, or behind it: every cast segment ends ε·cosθ in front of that plane (θ at

@@ -84,7 +84,8 @@ beamrad_library(transport
   PUBLIC_LINK TBB::tbb)
 
 beamrad_library(measure
-  SOURCES measure/sensors.cpp measure/sensor_culling.cpp measure/workplane.cpp
+  SOURCES measure/sensors.cpp measure/sensor_culling.cpp measure/visible_source.cpp
+          measure/workplane.cpp
           measure/falsecolor.cpp
           measure/export_builder.cpp measure/orientation.cpp measure/plan_geometry.cpp
           measure/rooms.cpp measure/room_workplanes.cpp measure/en12464.cpp
@@ -92,7 +93,7 @@ beamrad_library(measure
           measure/shell_orientation.cpp
   USES transport culling formfactor visibility mesh io scene util
   PUBLIC_LINK nlohmann_json::nlohmann_json
-  PRIVATE_LINK PkgConfig::STB)
+  PRIVATE_LINK PkgConfig::STB CGAL::CGAL)
 
 beamrad_library(display
   SOURCES display/render.cpp display/render_beams.cpp display/render_shading.cpp

@@ -80,6 +80,7 @@ beamrad_test_area(measure
   room_report_test.cpp
   rooms_test.cpp
   sensor_culling_test.cpp
+  visible_source_test.cpp
   workplane_test.cpp)
 beamrad_test_area(display
   auto_camera_test.cpp

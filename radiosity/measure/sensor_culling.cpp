@@ -18,6 +18,7 @@
 #include "culling/candidate_list.h"
 #include "formfactor/form_factor.h"
 #include "measure/sensors.h"
+#include "measure/visible_source.h"
 #include "transport/luminaires.h"
 
 namespace beamrad {
@@ -339,6 +340,8 @@ void GatherSensorsCulled(const Scene& scene, const Mesh& mesh, const Visibility&
   ProgressCounter gathered(&progress, sensors.size(), "points");
   tbb::enumerable_thread_specific<Scratch> scratch;
   const CandidatePieces& pieces = gather.pieces();
+  std::vector<uint32_t> every_piece(pieces.size());
+  for (uint32_t id = 0; id < every_piece.size(); ++id) every_piece[id] = id;
   tbb::parallel_for(size_t(0), clusters.size(), [&](size_t k) {
     const Cluster& c = clusters[k];
     Scratch& s = scratch.local();
@@ -350,6 +353,7 @@ void GatherSensorsCulled(const Scene& scene, const Mesh& mesh, const Visibility&
     for (size_t j = 0; j < n; ++j) seeds[j] = HashCombine(seed ^ 0x5e4507ull, c.points[j]);
     std::vector<Rgb> light(n, Rgb(0.0));
     std::vector<Sight> sights(n);
+    std::vector<uint32_t> sorted;
     uint64_t rays = 0;
     for (uint32_t p = 0; p < mesh.patches.size(); ++p) {
       const PatchInfo& info = gather.patch(p);
@@ -409,11 +413,34 @@ void GatherSensorsCulled(const Scene& scene, const Mesh& mesh, const Visibility&
         return EstimateFormFactor(origin, origin, normal, polygon, centre, surface.normal, sampling,
                                   source_seed, *vis, source_surface, &s.samples, &rays);
       };
-      if (info.emitter)
-        for (size_t j = 0; j < n; ++j)
-          light[j] += material.Exitance() * estimate(j, patch.polygon, patch.centroid,
-                                                     gather.direct_sampling(),
-                                                     HashCombine(seeds[j], p), patch.surface);
+      // The direct light: exact where rays would be cast (the penumbra, visible_source.h) with
+      // the shaft's list (sorted: the same set, the same bits) or, where the list does not hold
+      // (no shaft, too many pieces, the patch cut by the point's plane), every piece.
+      if (info.emitter) {
+        sorted.assign(s.list.begin(), s.list.end());
+        std::sort(sorted.begin(), sorted.end());
+        for (size_t j = 0; j < n; ++j) {
+          const Sight point_sight = sights[j];
+          if (point_sight == Sight::kHidden) continue;
+          const Vec3& normal = sensors[c.points[j]].normal;
+          const Vec3& origin = c.origins[j];
+          bool cut = false;
+          for (const Vec3& y : patch.polygon) cut |= !(Dot(normal, y - origin) > 0);
+          double f = 0;
+          if (!SourceFacesReceiver(origin, normal, patch.polygon, patch.centroid, surface.normal)) {
+            f = 0;
+          } else if (!cut && point_sight == Sight::kVisible) {
+            f = PointToPolygonFormFactor(origin, normal, patch.polygon);
+          } else {
+            const bool listed = !cut && point_sight == Sight::kList;
+            f = VisibleSourceFormFactor(origin, normal, patch.polygon, surface.normal,
+                                        patch.surface, pieces, listed ? sorted : every_piece,
+                                        ray_epsilon);
+            ++s.counts.exact;
+          }
+          light[j] += material.Exitance() * (f > 0 ? f : 0.0);
+        }
+      }
       if (!info.reflects) continue;
       for (uint32_t e = patch.first_element; e < patch.first_element + patch.element_count; ++e)
         for (size_t j = 0; j < n; ++j) {
@@ -450,6 +477,7 @@ void GatherSensorsCulled(const Scene& scene, const Mesh& mesh, const Visibility&
       counts->rays += s.counts.rays;
       counts->shafts += s.counts.shafts;
       counts->clusters += s.counts.clusters;
+      counts->exact += s.counts.exact;
     }
   }
 }

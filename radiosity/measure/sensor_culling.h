@@ -74,6 +74,7 @@ struct SensorCullCounts {
   uint64_t rays = 0;      ///< rays with the scene's back end
   uint64_t shafts = 0;    ///< (cluster, patch) shafts built
   uint64_t clusters = 0;  ///< clusters of points
+  uint64_t exact = 0;     ///< (point, emitting patch) pairs whose direct light is exact (penumbra)
 };
 
 /// The per-point part of the gather both paths share: the sampling options of the direct and

@@ -12,7 +12,9 @@
 #include <sstream>
 
 #include "beams/epsilon.h"
+#include "culling/candidate_list.h"
 #include "formfactor/form_factor.h"
+#include "measure/visible_source.h"
 #include "transport/luminaires.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -174,6 +176,16 @@ void SensorField::GatherFull(const Scene& scene, const Mesh& mesh, const Visibil
     element_centre[e] = PolygonCentroidOfVertices(element_polygon[e]);
   }
 
+  // The direct light's occluders: every piece of the scene (visible_source.h).
+  CandidatePieces pieces;
+  {
+    AABB box = scene.Bounds();
+    for (const Sensor& s : sensors) box.Extend(s.position + ray_epsilon * s.normal);
+    pieces.Build(scene, box, 0, ListRayMargin(scene));
+  }
+  std::vector<uint32_t> every_piece(pieces.size());
+  for (uint32_t id = 0; id < every_piece.size(); ++id) every_piece[id] = id;
+
   direct_.assign(sensors.size(), Rgb(0.0));
   std::vector<std::vector<std::pair<uint32_t, double>>>& lists = *lists_out;
   ProgressCounter gathered(&progress, sensors.size(), "points");
@@ -189,10 +201,12 @@ void SensorField::GatherFull(const Scene& scene, const Mesh& mesh, const Visibil
       const Surface& surface = scene.surfaces[patch.surface];
       const Material& material = scene.materials[surface.material];
       if (!material.IsEmitter()) continue;
-      const double f = EstimateFormFactor(
-          origin, origin, sensor.normal, patch.polygon, patch.centroid, surface.normal,
-          direct_sampling, HashCombine(sensor_seed, p), visibility, patch.surface, &samples, &rays);
-      direct += material.Exitance() * f;
+      if (!SourceFacesReceiver(origin, sensor.normal, patch.polygon, patch.centroid,
+                               surface.normal))
+        continue;
+      const double f = VisibleSourceFormFactor(origin, sensor.normal, patch.polygon, surface.normal,
+                                               patch.surface, pieces, every_piece, ray_epsilon);
+      direct += material.Exitance() * (f > 0 ? f : 0.0);
     }
     if (luminaires)
       for (const PlacedLuminaire& l : *luminaires)

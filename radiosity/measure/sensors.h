@@ -93,6 +93,8 @@ class SensorField {
   std::vector<SensorReading> Read(const Scene& scene, const Mesh& mesh,
                                   const ProgressiveSolver& solver) const;
   size_t Points() const { return direct_.size(); }
+  /// Each point's direct irradiance (emitting patches and luminaires), W/m².
+  const std::vector<Rgb>& Direct() const { return direct_; }
   size_t Entries() const { return element_.size(); }
   /// The culled gather's route counts (all zero for kFull).
   const SensorCullCounts& CullCounts() const { return cull_counts_; }

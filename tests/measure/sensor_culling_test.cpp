@@ -1,11 +1,13 @@
 // tests/measure/sensor_culling_test.cpp — the culled sensor gather (measure/sensor_culling.h)
 // against the full one (SensorGather::kFull: every element, the scene's back end): the same
-// readings bit for bit on scenes with occluders (the bundled office, a furnished room of the
-// generated office floor), on solver states of every --cull mode, and whatever the thread count;
+// element lists and readings (to rounding in the exact penumbra direct light) on scenes with
+// occluders (the bundled office, a furnished room of the generated office floor), on solver
+// states of every --cull mode, and bit for bit whatever the thread count;
 // and the culled gather does decide pairs without rays (else the test would test nothing).
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -52,8 +54,28 @@ std::unique_ptr<Solved> Solve(const Scene& scene, CullMode mode, double mesh_siz
   return s;
 }
 
-// Every reading's irradiances equal, bit for bit.
+// Every reading's irradiances equal up to rounding in the direct part: both gathers make the
+// penumbra's direct light exact (measure/visible_source.h), one with the shaft's candidates, the
+// other with every piece, and the slivers the rounding of the projections leaves differ
+// (≈ 1e-16 of the light); 1e-12 of the largest direct reading is far below any estimate's error.
 void ExpectSameReadings(const std::vector<SensorReading>& a, const std::vector<SensorReading>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  double scale = 0;
+  for (const SensorReading& r : b)
+    for (int c = 0; c < 3; ++c) scale = std::max(scale, r.direct_irradiance[c]);
+  const double tolerance = 1e-12 * scale;
+  for (size_t i = 0; i < a.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      ASSERT_NEAR(a[i].direct_irradiance[c], b[i].direct_irradiance[c], tolerance) << "point " << i;
+      ASSERT_NEAR(a[i].irradiance_shot[c], b[i].irradiance_shot[c], tolerance) << "point " << i;
+      ASSERT_NEAR(a[i].irradiance[c], b[i].irradiance[c], tolerance) << "point " << i;
+    }
+  }
+}
+
+// Every reading's irradiances equal, bit for bit.
+void ExpectIdenticalReadings(const std::vector<SensorReading>& a,
+                             const std::vector<SensorReading>& b) {
   ASSERT_EQ(a.size(), b.size());
   for (size_t i = 0; i < a.size(); ++i) {
     for (int c = 0; c < 3; ++c) {
@@ -152,7 +174,7 @@ TEST(SensorCulling, ThreadCountIndependent) {
     one_thread = SensorField(scene, s->mesh, *s->visibility, sensors, s->eps, 3)
                      .Read(scene, s->mesh, *s->solver);
   }
-  ExpectSameReadings(many.Read(scene, s->mesh, *s->solver), one_thread);
+  ExpectIdenticalReadings(many.Read(scene, s->mesh, *s->solver), one_thread);
 }
 
 }  // namespace

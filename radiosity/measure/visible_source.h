@@ -1,0 +1,34 @@
+// radiosity/measure/visible_source.h — the exact direct light of a sensor in the penumbra
+// (issue #18): Lambert's form factor of the part of an emitting polygon a point sees.
+//
+// For a point o (the sensor's ray origin, unit normal n) and a convex source polygon P (plane π,
+// unit normal m): P is clipped to o's front half-space (as PointToPolygonFormFactor does), each
+// occluding piece is clipped to the pyramid from o over that part and to the slab between o's
+// plane parallel to π and π itself less `plane_gap` (pieces within plane_gap of π — the source's
+// own ceiling, a wall along its edge — block nothing, as the shortened shadow rays), projected
+// centrally from o onto π, and the union of the projections is taken away from P with exact 2-D
+// Booleans (CGAL, exact constructions; the only CGAL of this library is in visible_source.cpp).
+// The result is Lambert's contour integral over the oriented boundary of what is left (outer
+// contours and the reversed contours of the holes: the integral is additive over edges).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "beams/math.h"
+#include "culling/candidate_list.h"
+
+namespace beamrad {
+
+/// F from o (normal n) to the part of `source` (convex, unit normal source_normal) not hidden by
+/// the pieces `ids` of `pieces` (in the order given; callers pass them sorted, so the same set
+/// gives the same bits; pieces of `source_surface` are skipped, as the back end skips them;
+/// extra pieces that hide nothing change nothing). When no piece hides a part of positive area,
+/// the value is PointToPolygonFormFactor(o, n, source) bit for bit; when the pieces hide all of
+/// it, 0. `hidden_any` (may be null) is set to whether some part of positive area was hidden.
+double VisibleSourceFormFactor(const Vec3& o, const Vec3& n, const std::vector<Vec3>& source,
+                               const Vec3& source_normal, uint32_t source_surface,
+                               const CandidatePieces& pieces, const std::vector<uint32_t>& ids,
+                               double plane_gap, bool* hidden_any = nullptr);
+
+}  // namespace beamrad

@@ -433,9 +433,9 @@ void GatherSensorsCulled(const Scene& scene, const Mesh& mesh, const Visibility&
             f = PointToPolygonFormFactor(origin, normal, patch.polygon);
           } else {
             const bool listed = !cut && point_sight == Sight::kList;
-            f = VisibleSourceFormFactor(origin, normal, patch.polygon, surface.normal,
-                                        patch.surface, pieces, listed ? sorted : every_piece,
-                                        ray_epsilon);
+            f = VisibleSourceFormFactor(sensors[c.points[j]].position, origin, normal,
+                                        patch.polygon, surface.normal, patch.surface, pieces,
+                                        listed ? sorted : every_piece, ray_epsilon);
             ++s.counts.exact;
           }
           light[j] += material.Exitance() * (f > 0 ? f : 0.0);

@@ -204,8 +204,9 @@ void SensorField::GatherFull(const Scene& scene, const Mesh& mesh, const Visibil
       if (!SourceFacesReceiver(origin, sensor.normal, patch.polygon, patch.centroid,
                                surface.normal))
         continue;
-      const double f = VisibleSourceFormFactor(origin, sensor.normal, patch.polygon, surface.normal,
-                                               patch.surface, pieces, every_piece, ray_epsilon);
+      const double f =
+          VisibleSourceFormFactor(sensor.position, origin, sensor.normal, patch.polygon,
+                                  surface.normal, patch.surface, pieces, every_piece, ray_epsilon);
       direct += material.Exitance() * (f > 0 ? f : 0.0);
     }
     if (luminaires)

@@ -58,13 +58,14 @@ double ContourSum(const Vec3& o, const Vec3& n, const std::vector<Vec3>& contour
 
 }  // namespace
 
-double VisibleSourceFormFactor(const Vec3& o, const Vec3& n, const std::vector<Vec3>& source,
-                               const Vec3& source_normal, uint32_t source_surface,
-                               const CandidatePieces& pieces, const std::vector<uint32_t>& ids,
-                               double plane_gap, bool* hidden_any) {
+double VisibleSourceFormFactor(const Vec3& x, const Vec3& o, const Vec3& n,
+                               const std::vector<Vec3>& source, const Vec3& source_normal,
+                               uint32_t source_surface, const CandidatePieces& pieces,
+                               const std::vector<uint32_t>& ids, double plane_gap,
+                               bool* hidden_any) {
   if (hidden_any) *hidden_any = false;
   const double unoccluded = PointToPolygonFormFactor(o, n, source);
-  const std::vector<Vec3> front = ClipPolygonToHalfSpace(source, o, n);
+  const std::vector<Vec3> front = ClipPolygonToHalfSpace(source, x, n);
   if (front.size() < 3 || !(unoccluded > 0)) return unoccluded;
   Frame frame;
   frame.q = source[0];
@@ -72,10 +73,13 @@ double VisibleSourceFormFactor(const Vec3& o, const Vec3& n, const std::vector<V
   frame.u = Normalize(std::fabs(frame.m.x) < 0.9 ? Cross(frame.m, Vec3(1, 0, 0))
                                                  : Cross(frame.m, Vec3(0, 1, 0)));
   frame.v = Cross(frame.m, frame.u);
-  const double d0 = Dot(frame.m, o - frame.q);
-  if (!(std::fabs(d0) > plane_gap)) return unoccluded;
+  const double d0 = Dot(frame.m, x - frame.q);  // the centre of projection's height over π
   const double side = d0 > 0 ? 1.0 : -1.0;
-  const Vec3 toward = side * frame.m;  // from π towards o
+  const Vec3 toward = side * frame.m;  // from π towards x
+  // The slab's far side: the plane parallel to π through x or through o, the nearer to π.
+  const double reach = std::min(std::fabs(d0), side * Dot(frame.m, o - frame.q));
+  if (!(reach > plane_gap)) return unoccluded;
+  const Vec3 far_plane = frame.q + reach * toward;
 
   // The pyramid from o over the front part: planes through o and each edge, inward.
   Vec3 centre(0.0);
@@ -83,9 +87,9 @@ double VisibleSourceFormFactor(const Vec3& o, const Vec3& n, const std::vector<V
   centre = centre / double(front.size());
   std::vector<Vec3> walls;
   for (size_t i = 0; i < front.size(); ++i) {
-    Vec3 w = Cross(front[i] - o, front[(i + 1) % front.size()] - o);
+    Vec3 w = Cross(front[i] - x, front[(i + 1) % front.size()] - x);
     if (!(Length(w) > 0)) continue;
-    if (Dot(w, centre - o) < 0) w = -1.0 * w;
+    if (Dot(w, centre - x) < 0) w = -1.0 * w;
     walls.push_back(w);
   }
   std::vector<Point2> points;
@@ -106,19 +110,19 @@ double VisibleSourceFormFactor(const Vec3& o, const Vec3& n, const std::vector<V
       lo = std::min(lo, h);
       hi = std::max(hi, h);
     }
-    if (hi <= plane_gap || lo >= std::fabs(d0)) continue;
+    if (hi <= plane_gap || lo >= reach) continue;
     std::vector<Vec3> clipped = ClipPolygonToHalfSpace(piece.vertices, near_plane, toward);
-    clipped = ClipPolygonToHalfSpace(clipped, o, -1.0 * toward);
+    clipped = ClipPolygonToHalfSpace(clipped, far_plane, -1.0 * toward);
     for (const Vec3& w : walls) {
       if (clipped.size() < 3) break;
-      clipped = ClipPolygonToHalfSpace(clipped, o, w);
+      clipped = ClipPolygonToHalfSpace(clipped, x, w);
     }
     if (clipped.size() < 3) continue;
     points.clear();
     for (const Vec3& y : clipped) {
       const double denominator = d0 - Dot(frame.m, y - frame.q);    // same sign as d0
-      if (!(denominator * side > 1e-12 * std::fabs(d0))) continue;  // at o itself
-      points.push_back(frame.To2(o + (d0 / denominator) * (y - o)));
+      if (!(denominator * side > 1e-12 * std::fabs(d0))) continue;  // at x itself
+      points.push_back(frame.To2(x + (d0 / denominator) * (y - x)));
     }
     if (points.size() < 3) continue;
     const Polygon2 projection = ConvexPolygon(points);
@@ -142,14 +146,15 @@ double VisibleSourceFormFactor(const Vec3& o, const Vec3& n, const std::vector<V
     contour.clear();
     for (auto it = polygon.vertices_begin(); it != polygon.vertices_end(); ++it)
       contour.push_back(frame.To3(*it));
-    sum += ContourSum(o, n, contour);
+    sum += ContourSum(x, n, contour);
   };
   for (const PolygonWithHoles2& region : regions) {
     add(region.outer_boundary());
     for (auto hole = region.holes_begin(); hole != region.holes_end(); ++hole) add(*hole);
   }
   const double f = std::fabs(sum) / (2.0 * M_PI);
-  return f < unoccluded ? f : unoccluded;
+  const double whole = PointToPolygonFormFactor(x, n, source);
+  return f < whole ? f : whole;
 }
 
 }  // namespace beamrad

@@ -1,15 +1,18 @@
 // radiosity/measure/visible_source.h — the exact direct light of a sensor in the penumbra
 // (issue #18): Lambert's form factor of the part of an emitting polygon a point sees.
 //
-// For a point o (the sensor's ray origin, unit normal n) and a convex source polygon P (plane π,
-// unit normal m): P is clipped to o's front half-space (as PointToPolygonFormFactor does), each
-// occluding piece is clipped to the pyramid from o over that part and to the slab between o's
-// plane parallel to π and π itself less `plane_gap` (pieces within plane_gap of π — the source's
-// own ceiling, a wall along its edge — block nothing, as the shortened shadow rays), projected
-// centrally from o onto π, and the union of the projections is taken away from P with exact 2-D
-// Booleans (CGAL, exact constructions; the only CGAL of this library is in visible_source.cpp).
-// The result is Lambert's contour integral over the oriented boundary of what is left (outer
-// contours and the reversed contours of the holes: the integral is additive over edges).
+// For a sensor point x (unit normal n, shadow rays from o = x + ε·n) and a convex source polygon
+// P (plane π, unit normal m): P is clipped to x's front half-space, each occluding piece is
+// clipped to the pyramid from x over that part and to the slab between π and the nearer to π of
+// the planes parallel to it through x and o, less `plane_gap` at π (pieces within plane_gap of π
+// — the source's own ceiling, a wall along its edge — block nothing, as the shortened shadow rays
+// find), projected centrally from x onto π, and the union of the projections is taken away from
+// P with exact 2-D Booleans (CGAL, exact constructions; the only CGAL of this library is in
+// visible_source.cpp). The result is Lambert's contour integral from x over the oriented boundary
+// of what is left (outer contours and the reversed contours of the holes: the integral is
+// additive over edges). The slab keeps the surface x lies on out (it is behind o); the form
+// factor is x's, not o's: seen from o, a 2 cm strip of a luminaire under a desk is 4 % smaller
+// than from x (ε = 2.4e-4 m in a 10 × 6 × 3 m room).
 #pragma once
 
 #include <cstdint>
@@ -20,15 +23,18 @@
 
 namespace beamrad {
 
-/// F from o (normal n) to the part of `source` (convex, unit normal source_normal) not hidden by
-/// the pieces `ids` of `pieces` (in the order given; callers pass them sorted, so the same set
-/// gives the same bits; pieces of `source_surface` are skipped, as the back end skips them;
-/// extra pieces that hide nothing change nothing). When no piece hides a part of positive area,
-/// the value is PointToPolygonFormFactor(o, n, source) bit for bit; when the pieces hide all of
-/// it, 0. `hidden_any` (may be null) is set to whether some part of positive area was hidden.
-double VisibleSourceFormFactor(const Vec3& o, const Vec3& n, const std::vector<Vec3>& source,
-                               const Vec3& source_normal, uint32_t source_surface,
-                               const CandidatePieces& pieces, const std::vector<uint32_t>& ids,
-                               double plane_gap, bool* hidden_any = nullptr);
+/// F from x (normal n; rays from o) to the part of `source` (convex, unit normal source_normal)
+/// not hidden by the pieces `ids` of `pieces` (in the order given; callers pass them sorted, so
+/// the same set gives the same bits; pieces of `source_surface` are skipped, as the back end skips
+/// them; extra pieces that hide nothing change nothing). When no piece hides a part of positive
+/// area, the value is PointToPolygonFormFactor(o, n, source) bit for bit (the wholly visible
+/// source's value, from o as before; it differs from x's by O(ε / distance)); when the pieces hide
+/// all of it, 0. `hidden_any` (may be null) is set to whether some part of positive area was
+/// hidden.
+double VisibleSourceFormFactor(const Vec3& x, const Vec3& o, const Vec3& n,
+                               const std::vector<Vec3>& source, const Vec3& source_normal,
+                               uint32_t source_surface, const CandidatePieces& pieces,
+                               const std::vector<uint32_t>& ids, double plane_gap,
+                               bool* hidden_any = nullptr);
 
 }  // namespace beamrad

@@ -1,6 +1,7 @@
 // tests/measure/visible_source_test.cpp — the exact direct light of sensors in the penumbra
 // (issue #18, measure/visible_source.h): a 1 × 1 m emitter (z = 2, facing down, Kd 0) over black
-// occluders at z = 1, sensors at z = 0 facing up. The closed form is Howell B-3 (a point under a
+// occluders at z = 1, sensors at z = 0 facing up; the penumbra's F is the point's own (not its
+// ray origin's, ε above). The closed form is Howell B-3 (a point under a
 // corner of a parallel rectangle) superposed over the visible rectangle, written here,
 // independent of the engine's form factors; the old estimator (F_unoccluded · V̂ with the
 // sensors' 64+ shadow rays) is shown off where the new reading is exact, and equal, bit for bit,
@@ -121,24 +122,19 @@ std::vector<double> Direct(const Box& b, const std::vector<Sensor>& sensors,
   return out;
 }
 
-// (1) The occluder's shadow edge (seen from the ray origin) halves the emitter at x = 0.5.
+// (1) The occluder's shadow edge (seen from the point) halves the emitter at x = 0.5.
 TEST(VisibleSource, OccluderHidingHalfTheEmitterGivesTheVisibleHalf) {
   const Vec3 x(0.3, 0.4, 0.0);
-  // Origin height ε: a point p at z = 1 lands on z = 2 at o + (2 − ε)/(1 − ε) (p − o).
-  auto probe = MakeBox({{0.4, 1.5, -1, 2}});
-  const double eps = probe->eps;
-  const double edge = 0.3 + 0.2 * (1 - eps) / (2 - eps);
-  auto b = MakeBox({{edge, 1.5, -1, 2}});
-  ASSERT_EQ(b->eps, eps);  // the same bounding box
+  // A point p at z = 1 lands on z = 2 at x + 2 (p − x): the edge at 0.4 lands on 0.5.
+  auto b = MakeBox({{0.4, 1.5, -1, 2}});
   const std::vector<Sensor> sensors = {{x, Vec3(0, 0, 1)}};
   SensorCullCounts counts;
   const double e = Direct(*b, sensors, &counts)[0];
-  const double h = 2 - eps;
-  const double f = Rectangle(x.x, x.y, 0, 0.5, 0, 1, h);
+  const double f = Rectangle(x.x, x.y, 0, 0.5, 0, 1, 2);
   EXPECT_NEAR(e, kPi * kKe * f, 1e-9 * kPi * kKe * f);
   EXPECT_GT(counts.exact, 0u);  // the penumbra route was taken
   // The whole emitter's F is about twice as much: the occluder does hide half.
-  EXPECT_GT(Rectangle(x.x, x.y, 0, 1, 0, 1, h), 1.5 * f);
+  EXPECT_GT(Rectangle(x.x, x.y, 0, 1, 0, 1, 2), 1.5 * f);
   // The 64-ray estimate is off by far more than the new reading's error.
   const double old = OldEstimate(*b, sensors[0], 12345);
   EXPECT_GT(std::fabs(old - f), 1e-4 * f) << "old " << old << " exact " << f;
@@ -147,16 +143,12 @@ TEST(VisibleSource, OccluderHidingHalfTheEmitterGivesTheVisibleHalf) {
 // (2) Through a 2 cm slit between two occluders (a point under a desk seeing a strip).
 TEST(VisibleSource, SlitBetweenTwoOccludersGivesTheStrip) {
   const Vec3 x(0.45, 0.5, 0.0);
-  auto probe = MakeBox({{-1, 0.5, -1, 2}, {0.51, 2, -1, 2}});
-  const double eps = probe->eps;
-  // Occluder edges a, b at z = 1 whose shadows bound the strip [0.6, 0.62] on the emitter.
-  const double k = (1 - eps) / (2 - eps);
-  const double a = x.x + (0.6 - x.x) * k, c = x.x + (0.62 - x.x) * k;
+  // Occluder edges a, c at z = 1 whose shadows bound the strip [0.6, 0.62] on the emitter.
+  const double a = x.x + (0.6 - x.x) / 2, c = x.x + (0.62 - x.x) / 2;
   auto b = MakeBox({{-1, a, -1, 2}, {c, 2, -1, 2}});
-  ASSERT_EQ(b->eps, eps);
   const std::vector<Sensor> sensors = {{x, Vec3(0, 0, 1)}};
   const double e = Direct(*b, sensors)[0];
-  const double f = Rectangle(x.x, x.y, 0.6, 0.62, 0, 1, 2 - eps);
+  const double f = Rectangle(x.x, x.y, 0.6, 0.62, 0, 1, 2);
   EXPECT_NEAR(e, kPi * kKe * f, 1e-9 * kPi * kKe * f);
   const double old = OldEstimate(*b, sensors[0], 777);
   EXPECT_GT(std::fabs(old - f), 1e-3 * f) << "old " << old << " exact " << f;
@@ -164,12 +156,9 @@ TEST(VisibleSource, SlitBetweenTwoOccludersGivesTheStrip) {
   const Vec3 n = Normalize(Vec3(0.3, -0.2, 1));
   const std::vector<Sensor> tilted = {{x, n}};
   const double et = Direct(*b, tilted)[0];
-  const Vec3 o = x + eps * n;
-  // The strip's corners on z = 2, seen from the tilted origin: project the occluder edges.
-  const auto shadow = [&](double xe) { return o.x + (xe - o.x) * (2 - o.z) / (1 - o.z); };
-  const std::vector<Vec3> strip = {Vec3(shadow(a), 0, 2), Vec3(shadow(c), 0, 2),
-                                   Vec3(shadow(c), 1, 2), Vec3(shadow(a), 1, 2)};
-  const double ft = PointToPolygonFormFactor(o, n, strip);
+  const std::vector<Vec3> strip = {Vec3(0.6, 0, 2), Vec3(0.62, 0, 2), Vec3(0.62, 1, 2),
+                                   Vec3(0.6, 1, 2)};
+  const double ft = PointToPolygonFormFactor(x, n, strip);
   EXPECT_NEAR(et, kPi * kKe * ft, 1e-9 * kPi * kKe * ft);
 }
 
@@ -178,7 +167,6 @@ TEST(VisibleSource, SlitBetweenTwoOccludersGivesTheStrip) {
 // which are checked against the closed form instead).
 TEST(VisibleSource, WhollyVisibleReadingsUnchanged) {
   auto b = MakeBox({{0.9, 1.3, -1, 2}});
-  const double eps = b->eps;
   std::vector<Sensor> sensors;
   for (double px = 0.05; px < 0.97; px += 0.04)
     for (double py = 0.1; py < 1; py += 0.3) sensors.push_back({Vec3(px, py, 0), Vec3(0, 0, 1)});
@@ -190,13 +178,13 @@ TEST(VisibleSource, WhollyVisibleReadingsUnchanged) {
   int visible = 0, partial = 0;
   for (size_t i = 0; i < sensors.size(); ++i) {
     const Vec3& x = sensors[i].position;
-    const double edge = x.x + (0.9 - x.x) * (2 - eps) / (1 - eps);  // the shadow's edge on z = 2
+    const double edge = x.x + (0.9 - x.x) * 2;  // the shadow's edge on z = 2
     if (edge > 1 + 1e-3) {
       ++visible;
       EXPECT_EQ(e[i], m.Exitance().r * OldEstimate(*b, sensors[i], 99 + i)) << "point " << i;
     } else if (edge < 1 - 1e-3) {
       ++partial;
-      const double f = Rectangle(x.x, x.y, 0, edge, 0, 1, 2 - eps);
+      const double f = Rectangle(x.x, x.y, 0, edge, 0, 1, 2);
       EXPECT_NEAR(e[i], kPi * kKe * f, 1e-9 * kPi * kKe * f) << "point " << i;
     }
   }

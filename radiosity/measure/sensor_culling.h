@@ -31,12 +31,15 @@
 //             the scene's back end answers; a point whose own origin is clear of every listed
 //             piece (rules (1) and (2) for that origin alone) counts as kVisible.
 //   kRays     no shaft (degenerate) or more than kSensorListLimit candidates: the back end.
+// The direct light of an emitting patch casts no rays: kList and kRays pairs (and patches the
+// point's plane cuts) take the exact visible part (measure/visible_source.h) with the list as the
+// occluders for kList, every piece of the scene otherwise (counted in SensorCullCounts::exact).
 // An element that the point's plane cuts (some vertex not strictly in front of it) always goes
 // to the estimator with the scene's back end: when every sample falls behind the plane, the
 // estimator aims one ray at the centroid of the part in front, which need not lie in the region.
 //
 // Whatever the verdict, each (point, element) value is the one the full gather computes, bit for
-// bit (tests/measure/sensor_culling_test.cpp); the clusters only choose the route, so the
+// bit, and the direct light the same to rounding (tests/measure/sensor_culling_test.cpp); the clusters only choose the route, so the
 // readings do not depend on the clustering or the thread count.
 #pragma once
 

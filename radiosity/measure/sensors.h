@@ -17,9 +17,12 @@
 // lux.
 //
 // Gathering (with visibility; measure/sensor_culling.h decides first, exactly, which patches each
-// point sees wholly, partly or not at all): direct light from every emitting patch with the
-// F_unoccluded · V̂ estimator at a fine source sampling (κ = 0.125, ≥ 64 rays,
-// so direct light is exact up to the penumbra estimate), plus the indirect
+// point sees wholly, partly or not at all): direct light from every emitting patch, exact — a
+// patch seen wholly gives Lambert's formula from the ray origin, one hidden gives 0, and one in
+// the penumbra Lambert's formula from the point on the part of it the point sees (the patch less
+// the projections of the occluding pieces, exact polygon Booleans: measure/visible_source.h;
+// tests/measure/visible_source_test.cpp against Howell B-3); the luminaires' (IES) direct light
+// with their own sampling (transport/luminaires.h); plus the indirect
 // light from every element's reflected radiosity (mean of its vertices,
 // adaptive sampling κ = 0.25), plus the light still unshot: every element's
 // radiosity grows by ρ·X (the mean of its vertices' unshot estimate X, solver.h).
@@ -70,7 +73,9 @@ Rgb SensorGrowthBound(const Scene& scene, const Mesh& mesh, const ProgressiveSol
 /// How SensorField gathers: kCulled decides what each point sees by exact shafts from clusters of
 /// points to the patches (measure/sensor_culling.h: hidden patches cost no rays, fully visible
 /// ones need none); kFull asks the estimator and the scene's back end for every (point,
-/// element). Both give the same readings, bit for bit (tests/measure/sensor_culling_test.cpp);
+/// element), and takes every piece of the scene as the penumbra's occluders. Both give the same
+/// readings, bit for bit for the indirect light, to rounding (1e-12) for the penumbra's direct
+/// light (tests/measure/sensor_culling_test.cpp);
 /// kFull is kept as the reference for that test; the environment variable
 /// BEAMRAD_SENSOR_GATHER=full makes every SensorField use it (timings side by side).
 enum class SensorGather { kCulled, kFull };

@@ -11,8 +11,9 @@
 // visible_source.cpp). The result is Lambert's contour integral from x over the oriented boundary
 // of what is left (outer contours and the reversed contours of the holes: the integral is
 // additive over edges). The slab keeps the surface x lies on out (it is behind o); the form
-// factor is x's, not o's: seen from o, a 2 cm strip of a luminaire under a desk is 4 % smaller
-// than from x (ε = 2.4e-4 m in a 10 × 6 × 3 m room).
+// factor is x's, not o's: seen from o, the strip of the luminaire that the floor point under
+// the desk of validation/box_rooms.py's furnished room sees is 4.3 % smaller than from x
+// (ε = 2.4e-4 m in that 10 × 6 × 3 m room; check_rooms.py's closed form with x raised by ε).
 #pragma once
 
 #include <cstdint>

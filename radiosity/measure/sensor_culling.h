@@ -39,8 +39,9 @@
 // estimator aims one ray at the centroid of the part in front, which need not lie in the region.
 //
 // Whatever the verdict, each (point, element) value is the one the full gather computes, bit for
-// bit, and the direct light the same to rounding (tests/measure/sensor_culling_test.cpp); the clusters only choose the route, so the
-// readings do not depend on the clustering or the thread count.
+// bit, and the direct light the same to rounding (tests/measure/sensor_culling_test.cpp); the
+// clusters only choose the route, so the readings do not depend on the thread count, and on the
+// clustering only to rounding in the penumbra's direct light (its list of occluders).
 #pragma once
 
 #include <cstdint>

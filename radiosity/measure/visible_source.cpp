@@ -97,8 +97,7 @@ double VisibleSourceFormFactor(const Vec3& x, const Vec3& o, const Vec3& n,
   const Polygon2 visible_front = ConvexPolygon(points);
   if (visible_front.is_empty()) return unoccluded;
 
-  PolygonSet2 hidden;
-  bool any = false;
+  std::vector<Polygon2> shadows;  // each clipped to the pyramid, so (to rounding) inside the front
   const Vec3 near_plane = frame.q + plane_gap * toward;
   for (uint32_t id : ids) {
     const CandidatePiece& piece = pieces[id];
@@ -125,21 +124,25 @@ double VisibleSourceFormFactor(const Vec3& x, const Vec3& o, const Vec3& n,
       points.push_back(frame.To2(x + (d0 / denominator) * (y - x)));
     }
     if (points.size() < 3) continue;
-    const Polygon2 projection = ConvexPolygon(points);
-    if (projection.is_empty()) continue;
-    if (!CGAL::do_intersect(projection, visible_front)) continue;
-    PolygonSet2 part(projection);
-    part.intersection(visible_front);
-    if (part.is_empty()) continue;
-    hidden.join(part);
-    any = true;
+    Polygon2 projection = ConvexPolygon(points);
+    if (!projection.is_empty()) shadows.push_back(std::move(projection));
   }
-  if (!any) return unoccluded;
-  if (hidden_any) *hidden_any = true;
+  if (shadows.empty()) return unoccluded;
+  PolygonSet2 hidden;
+  hidden.join(shadows.begin(), shadows.end());
   PolygonSet2 visible(visible_front);
   visible.difference(hidden);
   std::vector<PolygonWithHoles2> regions;
   visible.polygons_with_holes(std::back_inserter(regions));
+  // Nothing of positive area hidden (the shadows only touch the front or lie beside it): the
+  // wholly visible value. Compared exactly.
+  Kernel::FT area = 0;
+  for (const PolygonWithHoles2& region : regions) {
+    area += region.outer_boundary().area();
+    for (auto hole = region.holes_begin(); hole != region.holes_end(); ++hole) area += hole->area();
+  }
+  if (area == visible_front.area()) return unoccluded;
+  if (hidden_any) *hidden_any = true;
   double sum = 0;
   std::vector<Vec3> contour;
   const auto add = [&](const Polygon2& polygon) {

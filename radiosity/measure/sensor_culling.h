@@ -31,13 +31,17 @@
 //             the scene's back end answers; a point whose own origin is clear of every listed
 //             piece (rules (1) and (2) for that origin alone) counts as kVisible.
 //   kRays     no shaft (degenerate) or more than kSensorListLimit candidates: the back end.
+// The direct light of an emitting patch casts no rays: kList and kRays pairs (and patches the
+// point's plane cuts) take the exact visible part (measure/visible_source.h) with the list as the
+// occluders for kList, every piece of the scene otherwise (counted in SensorCullCounts::exact).
 // An element that the point's plane cuts (some vertex not strictly in front of it) always goes
 // to the estimator with the scene's back end: when every sample falls behind the plane, the
 // estimator aims one ray at the centroid of the part in front, which need not lie in the region.
 //
 // Whatever the verdict, each (point, element) value is the one the full gather computes, bit for
-// bit (tests/measure/sensor_culling_test.cpp); the clusters only choose the route, so the
-// readings do not depend on the clustering or the thread count.
+// bit, and the direct light the same to rounding (tests/measure/sensor_culling_test.cpp); the
+// clusters only choose the route, so the readings do not depend on the thread count, and on the
+// clustering only to rounding in the penumbra's direct light (its list of occluders).
 #pragma once
 
 #include <cstdint>
@@ -74,6 +78,7 @@ struct SensorCullCounts {
   uint64_t rays = 0;      ///< rays with the scene's back end
   uint64_t shafts = 0;    ///< (cluster, patch) shafts built
   uint64_t clusters = 0;  ///< clusters of points
+  uint64_t exact = 0;     ///< (point, emitting patch) pairs whose direct light is exact (penumbra)
 };
 
 /// The per-point part of the gather both paths share: the sampling options of the direct and

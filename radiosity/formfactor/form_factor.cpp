@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "beams/check.h"
 #include "visibility/visibility.h"
 
 namespace beamrad {
@@ -79,10 +80,12 @@ namespace {
 
 // A piece of the source: a parallelogram origin + s·a + t·b (s, t ∈ [0,1]) or
 // the triangle origin + s·a + t·b (s + t ≤ 1).
+// pa, pb and po are the same piece in the source's parameters (SourceFrame).
 struct SourcePiece {
   Vec3 origin, a, b;
   bool triangle;
   double area;
+  double po[2] = {0, 0}, pa[2] = {1, 0}, pb[2] = {0, 1};
 };
 
 struct SamplerContext {
@@ -90,6 +93,7 @@ struct SamplerContext {
   SourceSamplingOptions options;
   uint64_t seed;
   std::vector<SourceSample>* samples;
+  const SourceRadiosity* radiosity = nullptr;
   uint64_t counter = 0;
   Vec3 centre{0.0};   ///< the source's vertex centroid (edge inset)
   double shrink = 0;  ///< k of the edge inset: y ← centre + (1 − k)(y − centre)
@@ -143,7 +147,27 @@ void EmitSample(SamplerContext& ctx, const SourcePiece& piece) {
   const double cos_s = -Dot(ctx.source_normal, d) / r;
   if (cos_v <= 0 || cos_s <= 0) return;
   const double w = cos_v * cos_s * piece.area / (M_PI * r2 + piece.area);
-  if (w > 0) ctx.samples->push_back({y, w});
+  if (!(w > 0)) return;
+  ctx.samples->push_back({y, w});
+  if (ctx.radiosity)
+    ctx.samples->back().radiosity =
+        ctx.radiosity->PieceMean(piece.po, piece.pa, piece.pb, piece.triangle);
+}
+
+// The four children of a piece, in 3-D and in the parameters alike.
+SourcePiece Child(const SourcePiece& p, double sa, double sb, double ka, double kb) {
+  SourcePiece c;
+  c.origin = p.origin + sa * p.a + sb * p.b;
+  c.a = ka * p.a;
+  c.b = kb * p.b;
+  c.triangle = p.triangle;
+  c.area = 0.25 * p.area;
+  for (int i = 0; i < 2; ++i) {
+    c.po[i] = p.po[i] + sa * p.pa[i] + sb * p.pb[i];
+    c.pa[i] = ka * p.pa[i];
+    c.pb[i] = kb * p.pb[i];
+  }
+  return c;
 }
 
 void Subdivide(SamplerContext& ctx, const SourcePiece& piece, int depth) {
@@ -157,19 +181,17 @@ void Subdivide(SamplerContext& ctx, const SourcePiece& piece, int depth) {
     EmitSample(ctx, piece);
     return;
   }
-  const Vec3 ha = 0.5 * piece.a, hb = 0.5 * piece.b;
-  const double qa = 0.25 * piece.area;
   if (piece.triangle) {
     // Midpoint subdivision: three corner triangles and the inverted middle one.
-    Subdivide(ctx, {piece.origin, ha, hb, true, qa}, depth + 1);
-    Subdivide(ctx, {piece.origin + ha, ha, hb, true, qa}, depth + 1);
-    Subdivide(ctx, {piece.origin + hb, ha, hb, true, qa}, depth + 1);
-    Subdivide(ctx, {piece.origin + ha + hb, -ha, -hb, true, qa}, depth + 1);
+    Subdivide(ctx, Child(piece, 0, 0, 0.5, 0.5), depth + 1);
+    Subdivide(ctx, Child(piece, 0.5, 0, 0.5, 0.5), depth + 1);
+    Subdivide(ctx, Child(piece, 0, 0.5, 0.5, 0.5), depth + 1);
+    Subdivide(ctx, Child(piece, 0.5, 0.5, -0.5, -0.5), depth + 1);
   } else {
-    Subdivide(ctx, {piece.origin, ha, hb, false, qa}, depth + 1);
-    Subdivide(ctx, {piece.origin + ha, ha, hb, false, qa}, depth + 1);
-    Subdivide(ctx, {piece.origin + hb, ha, hb, false, qa}, depth + 1);
-    Subdivide(ctx, {piece.origin + ha + hb, ha, hb, false, qa}, depth + 1);
+    Subdivide(ctx, Child(piece, 0, 0, 0.5, 0.5), depth + 1);
+    Subdivide(ctx, Child(piece, 0.5, 0, 0.5, 0.5), depth + 1);
+    Subdivide(ctx, Child(piece, 0, 0.5, 0.5, 0.5), depth + 1);
+    Subdivide(ctx, Child(piece, 0.5, 0.5, 0.5, 0.5), depth + 1);
   }
 }
 
@@ -184,9 +206,10 @@ bool IsParallelogram(const std::vector<Vec3>& p) {
 
 void SampleSource(const std::vector<Vec3>& polygon, const Vec3& source_normal, const Vec3& x,
                   const Vec3& n, const SourceSamplingOptions& options, uint64_t seed,
-                  std::vector<SourceSample>* samples) {
+                  std::vector<SourceSample>* samples, const SourceRadiosity* radiosity) {
   samples->clear();
   SamplerContext ctx{source_normal, x, n, options, seed, samples};
+  ctx.radiosity = radiosity;
   // The source's own constants (edge inset, parallelogram test: a dozen square roots) are the
   // same for every receiver of a shot; each thread keeps those of the last source it sampled.
   // The memo holds a copy of the vertices and is used only when they are equal: same results.
@@ -206,6 +229,11 @@ void SampleSource(const std::vector<Vec3>& polygon, const Vec3& source_normal, c
   }
   ctx.shrink = shape.shrink;
   ctx.centre = shape.centre;
+  BEAMRAD_CHECK(
+      !radiosity || (radiosity->layout() == SourceRadiosity::Layout::kGrid ? shape.parallelogram
+                                                                           : polygon.size() == 3),
+      "a source radiosity's layout matches its polygon (grid: parallelogram, lattice: "
+      "triangle)");
   if (shape.parallelogram) {
     const Vec3 a = polygon[1] - polygon[0], b = polygon[3] - polygon[0];
     Subdivide(ctx, {polygon[0], a, b, false, Length(Cross(a, b))}, 0);
@@ -262,6 +290,148 @@ double EstimateFormFactor(const Vec3& position, const Vec3& ray_origin, const Ve
   const double unoccluded = PointToPolygonFormFactor(position, normal, source);
   if (!(unoccluded > 0)) return 0.0;
   return unoccluded * (visible / total);
+}
+
+bool SourceFrame(const std::vector<Vec3>& polygon, Vec3* origin, Vec3* a, Vec3* b, bool* triangle) {
+  if (polygon.size() == 3) {
+    *triangle = true;
+  } else if (IsParallelogram(polygon)) {
+    *triangle = false;
+  } else {
+    return false;
+  }
+  *origin = polygon[0];
+  *a = polygon[1] - polygon[0];
+  *b = (*triangle ? polygon[2] : polygon[3]) - polygon[0];
+  return true;
+}
+
+SourceRadiosity::SourceRadiosity(Layout layout, int na, int nb, std::vector<Rgb> cells)
+    : layout_(layout), na_(na), nb_(nb), cells_(std::move(cells)) {
+  BEAMRAD_CHECK(na > 0 && nb > 0, "a source radiosity has cells");
+  if (layout_ == Layout::kTriangle) {
+    BEAMRAD_CHECK(na == nb && cells_.size() == size_t(2 * na * na),
+                  "a triangle source radiosity has 2 k² slots");
+    return;
+  }
+  BEAMRAD_CHECK(cells_.size() == size_t(na) * size_t(nb),
+                "a grid source radiosity has na·nb cells");
+  // prefix_[j (na+1) + i] = Σ of the cells (i', j') with i' < i and j' < j.
+  prefix_.assign(size_t(na + 1) * size_t(nb + 1), Rgb(0.0));
+  for (int j = 0; j < nb; ++j) {
+    Rgb row(0.0);
+    for (int i = 0; i < na; ++i) {
+      row += cells_[size_t(j) * na + i];
+      prefix_[size_t(j + 1) * (na + 1) + (i + 1)] = prefix_[size_t(j) * (na + 1) + (i + 1)] + row;
+    }
+  }
+}
+
+int SourceRadiosity::GridCellAt(int na, int nb, double alpha, double beta) {
+  const int i = std::clamp(int(std::floor(alpha * na)), 0, na - 1);
+  const int j = std::clamp(int(std::floor(beta * nb)), 0, nb - 1);
+  return j * na + i;
+}
+
+int SourceRadiosity::TriangleCellAt(int k, double alpha, double beta) {
+  const double x = alpha * k, y = beta * k;
+  const int i = std::clamp(int(std::floor(x)), 0, k - 1);
+  int j = std::clamp(int(std::floor(y)), 0, k - 1);
+  if (i + j > k - 1) j = k - 1 - i;  // rounding put the point just outside the triangle
+  const bool down = i + j + 1 < k && (x - i) + (y - j) > 1;
+  return TriangleCell(k, i, j, down);
+}
+
+Rgb SourceRadiosity::GridIntegral(double x, double y) const {
+  x = std::clamp(x, 0.0, double(na_));
+  y = std::clamp(y, 0.0, double(nb_));
+  const int i = std::min(int(x), na_ - 1), j = std::min(int(y), nb_ - 1);
+  const double fx = x - i, fy = y - j;
+  const size_t row = size_t(na_ + 1);
+  const Rgb& p00 = prefix_[j * row + i];
+  const Rgb& p10 = prefix_[j * row + i + 1];
+  const Rgb& p01 = prefix_[(j + 1) * row + i];
+  return p00 + (p10 - p00) * fx + (p01 - p00) * fy + cells_[size_t(j) * na_ + i] * (fx * fy);
+}
+
+Rgb SourceRadiosity::PieceMean(const double o[2], const double a[2], const double b[2],
+                               bool triangle) const {
+  Rgb mean(0.0);
+  if (layout_ == Layout::kGrid) {
+    // The grid's pieces are the parameter rectangle's dyadic cells: exact from the table.
+    const double x0 = std::min(o[0], o[0] + a[0] + b[0]) * na_;
+    const double x1 = std::max(o[0], o[0] + a[0] + b[0]) * na_;
+    const double y0 = std::min(o[1], o[1] + a[1] + b[1]) * nb_;
+    const double y1 = std::max(o[1], o[1] + a[1] + b[1]) * nb_;
+    const double area = (x1 - x0) * (y1 - y0);
+    if (!(area > 0))
+      return cells_[size_t(GridCellAt(na_, nb_, 0.5 * (x0 + x1) / na_, 0.5 * (y0 + y1) / nb_))];
+    mean = (GridIntegral(x1, y1) - GridIntegral(x0, y1) - GridIntegral(x1, y0) +
+            GridIntegral(x0, y0)) /
+           area;
+  } else {
+    // The mean of the centroids of the piece's own m-lattice, m ≥ 2 k × the piece's size.
+    const double size = std::max(std::hypot(a[0], a[1]), std::hypot(b[0], b[1]));
+    const int m = std::clamp(int(std::ceil(2 * na_ * size - 1e-9)), 1, 64);
+    int count = 0;
+    auto add = [&](double s, double t) {
+      const double alpha = o[0] + (s * a[0] + t * b[0]) / m;
+      const double beta = o[1] + (s * a[1] + t * b[1]) / m;
+      mean += cells_[size_t(TriangleCellAt(na_, alpha, beta))];
+      ++count;
+    };
+    for (int j = 0; j < m; ++j) {
+      for (int i = 0; i < m; ++i) {
+        if (triangle && i + j >= m) break;
+        add(i + 1.0 / 3, j + 1.0 / 3);
+        if (triangle && i + j + 1 < m) add(i + 2.0 / 3, j + 2.0 / 3);
+        if (!triangle) add(i + 2.0 / 3, j + 2.0 / 3);
+      }
+    }
+    mean /= double(count);
+  }
+  return Rgb(std::max(mean.r, 0.0), std::max(mean.g, 0.0), std::max(mean.b, 0.0));
+}
+
+double EstimateShot(const Vec3& position, const Vec3& ray_origin, const Vec3& normal,
+                    const std::vector<Vec3>& source, const Vec3& source_centroid,
+                    const Vec3& source_normal, const SourceSamplingOptions& options, uint64_t seed,
+                    const Visibility* visibility, uint32_t source_surface,
+                    const SourceRadiosity& radiosity, const Rgb& fallback,
+                    std::vector<SourceSample>* samples, uint64_t* rays, Rgb* irradiance) {
+  *irradiance = Rgb(0.0);
+  if (!SourceFacesReceiver(position, normal, source, source_centroid, source_normal)) return 0.0;
+  SampleSource(source, source_normal, position, normal, options, seed, samples, &radiosity);
+  if (samples->empty()) {
+    const std::vector<Vec3> clipped = ClipPolygonToHalfSpace(source, position, normal);
+    samples->push_back({PolygonCentroidOfVertices(clipped), 1.0, fallback});
+  }
+  // The same sums in the same order as EstimateFormFactor (so F is bit-identical to it).
+  double visible = 0, total = 0;
+  Rgb shot(0.0), shot_total(0.0);
+  for (const SourceSample& s : *samples) {
+    total += s.weight;
+    const Rgb weighted = s.radiosity * s.weight;
+    shot_total += weighted;
+    if (!visibility || !visibility->Occluded(ray_origin, s.position, source_surface)) {
+      visible += s.weight;
+      shot += weighted;
+    }
+  }
+  if (visibility) *rays += samples->size();
+  if (!(visible > 0)) return 0.0;
+  const double unoccluded = PointToPolygonFormFactor(position, normal, source);
+  if (!(unoccluded > 0)) return 0.0;
+  const double fraction = visible / total;
+  Rgb exact(0.0);
+  for (size_t e = 0; e < radiosity.element_polygons.size(); ++e) {
+    const Rgb& value = radiosity.element_radiosity[e];
+    if (value.r == 0 && value.g == 0 && value.b == 0) continue;
+    exact += value * PointToPolygonFormFactor(position, normal, radiosity.element_polygons[e]);
+  }
+  for (int c = 0; c < 3; ++c)
+    (*irradiance)[c] = exact[c] * (shot_total[c] > 0 ? shot[c] / shot_total[c] : fraction);
+  return unoccluded * fraction;
 }
 
 }  // namespace beamrad

@@ -17,6 +17,7 @@
 
 #include "beams/epsilon.h"
 #include "beams/math.h"
+#include "util/rgb.h"
 
 namespace beamrad {
 
@@ -32,7 +33,50 @@ double PointToPolygonFormFactor(const Vec3& x, const Vec3& n, const std::vector<
 /// One shadow-ray target on a source.
 struct SourceSample {
   Vec3 position;
-  double weight;  ///< Wallace's disk term, > 0
+  double weight;       ///< Wallace's disk term, > 0
+  Rgb radiosity{0.0};  ///< the source's mean radiosity over the sample's piece (SourceRadiosity)
+};
+
+/// The parameter frame of a patch-shaped source: y = origin + α a + β b with a = p1 − p0 and
+/// b = p3 − p0 for a parallelogram (α, β ∈ [0, 1]), b = p2 − p0 for a triangle (α + β ≤ 1).
+/// False for any other polygon. SampleSource's pieces are laid out in this frame.
+bool SourceFrame(const std::vector<Vec3>& polygon, Vec3* origin, Vec3* a, Vec3* b, bool* triangle);
+
+/// A source's (unshot) radiosity, piecewise constant on its elements (ALGORITHMS.md §1, "each
+/// patch shoots its elements' own unshot radiosity"), in SourceFrame's parameters: a parallelogram
+/// cut into na × nb equal cells (cell (i, j), α ∈ [i, i+1]/na, β ∈ [j, j+1]/nb, at index
+/// j·na + i), or a triangle cut into the k² triangles of its k-lattice (TriangleCell).
+/// PieceMean gives SampleSource each sample's radiosity: the mean over the sample's whole piece
+/// of the adaptive subdivision (not the value at the jittered point, which would add noise):
+/// exact for the grid (a summed-area table of the cells), the mean of m² points of the piece's
+/// own midpoint lattice (m ≥ 2 k × the piece's size) for the triangle.
+class SourceRadiosity {
+ public:
+  enum class Layout { kGrid, kTriangle };
+  /// Grid: na · nb cells; triangle: na = nb = k and 2 k² slots indexed by TriangleCell.
+  SourceRadiosity(Layout layout, int na, int nb, std::vector<Rgb> cells);
+  Layout layout() const { return layout_; }
+  /// The slot of lattice triangle (i, j) (i + j < k), upward (corners (i, j), (i+1, j),
+  /// (i, j+1) over k) or downward ((i+1, j), (i+1, j+1), (i, j+1); only for i + j + 1 < k).
+  static int TriangleCell(int k, int i, int j, bool down) {
+    return 2 * (j * k + i) + (down ? 1 : 0);
+  }
+  /// The cell a point (α, β) of the source lies in (clamped onto the source).
+  static int GridCellAt(int na, int nb, double alpha, double beta);
+  static int TriangleCellAt(int k, double alpha, double beta);
+  /// Mean over the parameter-space piece o + s a + t b, s, t ∈ [0, 1] (s + t ≤ 1 for a triangle
+  /// piece); each channel ≥ 0.
+  Rgb PieceMean(const double o[2], const double a[2], const double b[2], bool triangle) const;
+
+  /// The elements themselves (EstimateShot's exact unoccluded part): polygon and radiosity.
+  std::vector<std::vector<Vec3>> element_polygons;
+  std::vector<Rgb> element_radiosity;
+
+ private:
+  Rgb GridIntegral(double x, double y) const;  ///< ∫ over [0, x] × [0, y], in cell units
+  Layout layout_;
+  int na_, nb_;
+  std::vector<Rgb> cells_, prefix_;
 };
 
 struct SourceSamplingOptions {
@@ -60,9 +104,12 @@ struct SourceSamplingOptions {
 /// centroid c, y ← c + (1 − k)(y − c), k = min(1/2, inset / min distance from
 /// c to an edge), which keeps it at least `inset` from every edge of a convex
 /// source (or half its inradius-like distance on slivers narrower than that).
+/// With `radiosity` (whose layout must match the polygon: a grid for a parallelogram, a lattice
+/// for a triangle) every sample also gets the mean radiosity over its piece; the positions and
+/// weights do not depend on it.
 void SampleSource(const std::vector<Vec3>& polygon, const Vec3& source_normal, const Vec3& x,
                   const Vec3& n, const SourceSamplingOptions& options, uint64_t seed,
-                  std::vector<SourceSample>* samples);
+                  std::vector<SourceSample>* samples, const SourceRadiosity* radiosity = nullptr);
 
 /// The polygon SampleSource's positions all lie in for `edge_inset`: `polygon` shrunk about its
 /// vertex centroid c by the same k, v ← c + (1 − k)(v − c) (every sample is such an image of a
@@ -93,6 +140,25 @@ double EstimateFormFactor(const Vec3& position, const Vec3& ray_origin, const Ve
                           const Vec3& source_normal, const SourceSamplingOptions& options,
                           uint64_t seed, const Visibility& visibility, uint32_t source_surface,
                           std::vector<SourceSample>* samples, uint64_t* rays);
+
+/// EstimateFormFactor for a source of non-uniform radiosity (a patch shooting its elements' own
+/// unshot radiosity): returns F as EstimateFormFactor does (same samples, same rays) and sets,
+/// per channel,
+///     *irradiance = Σ_e ΔB_e F_unoccluded(x → e) · V̂_ΔB,
+///     V̂_ΔB = Σ_k w_k δ_k ΔB_k / Σ_k w_k ΔB_k,
+/// the exact unoccluded irradiance from the elements (Lambert on each, §6a) times the visible
+/// fraction of the rays weighted by the radiosity ΔB_k of the piece each sample stands for
+/// (SourceRadiosity::PieceMean; the source's mean `fallback` for the one centroid ray of a
+/// source cut by the receiver's plane; V̂ = Σ w δ / Σ w where Σ_k w_k ΔB_k is 0). Exact whenever
+/// the source is fully visible, as F is. With `visibility` null every sample counts as visible
+/// and no ray is cast (a culler's kVisible): bit-identical to a call whose every ray got
+/// through.
+double EstimateShot(const Vec3& position, const Vec3& ray_origin, const Vec3& normal,
+                    const std::vector<Vec3>& source, const Vec3& source_centroid,
+                    const Vec3& source_normal, const SourceSamplingOptions& options, uint64_t seed,
+                    const Visibility* visibility, uint32_t source_surface,
+                    const SourceRadiosity& radiosity, const Rgb& fallback,
+                    std::vector<SourceSample>* samples, uint64_t* rays, Rgb* irradiance);
 
 /// SplitMix64-style counter hash: the project's deterministic random numbers.
 inline uint64_t HashMix(uint64_t x) {

@@ -15,7 +15,7 @@ namespace {
 
 constexpr char kMagic[16] = {'B', 'E', 'A', 'M', 'R',  'A', 'D', '-',
                              'C', 'K', 'P', 'T', '\n', 0,   0,   0};
-constexpr uint32_t kFormatVersion = 2;
+constexpr uint32_t kFormatVersion = 3;
 
 uint64_t Fnv1a(const char* data, size_t size, uint64_t h = 0xcbf29ce484222325ull) {
   for (size_t i = 0; i < size; ++i) {
@@ -169,6 +169,7 @@ void WriteCheckpoint(const std::string& path, const Checkpoint& checkpoint) {
   for (const Rgb& v : s.back_face_surface) w.Colour(v);
   w.U64(s.unshot_emitted.size());
   for (const Rgb& v : s.unshot_emitted) w.Colour(v);
+  w.U64(s.unshot_reflected.size());
   for (const Rgb& v : s.unshot_reflected) w.Colour(v);
   w.U64(s.direct.size());
   for (const Rgb& v : s.direct) w.Colour(v);
@@ -224,10 +225,9 @@ Checkpoint ReadCheckpoint(const std::string& path) {
   s.back_face = r.Colour();
   s.back_face_surface.resize(r.Count(24));
   for (Rgb& v : s.back_face_surface) v = r.Colour();
-  const uint64_t patches = r.Count(2 * 24);
-  s.unshot_emitted.resize(patches);
-  s.unshot_reflected.resize(patches);
+  s.unshot_emitted.resize(r.Count(24));
   for (Rgb& v : s.unshot_emitted) v = r.Colour();
+  s.unshot_reflected.resize(r.Count(24));
   for (Rgb& v : s.unshot_reflected) v = r.Colour();
   const uint64_t vertices = r.Count(2 * 24 + 8);
   s.direct.resize(vertices);

@@ -6,7 +6,8 @@
 // state continues bitwise as if it had never stopped (solver.h): the shot
 // index is part of the state and seeds the next shot's samples.
 //
-// File layout (version 2; version 1 had no back-face power), all integers little-endian, doubles as
+// File layout (version 3; version 2 kept the unshot reflected radiosity per patch, version 1 had
+// no back-face power), all integers little-endian, doubles as
 // their IEEE bit patterns (so values come back bit-exactly):
 //   "BEAMRAD-CKPT\n\0\0\0"              16 bytes of magic
 //   u32 format version
@@ -14,7 +15,7 @@
 //   u64 × 7 statistics counters, f64 × 2 statistics times
 //   f64 × 3 absorbed, f64 × 3 escaped, f64 × 3 back_face
 //   u64 S, f64 × 3S back_face per surface (SolverState::back_face_surface)
-//   u64 P, f64 × 3P unshot_emitted, f64 × 3P unshot_reflected
+//   u64 P, f64 × 3P unshot_emitted (per patch), u64 E, f64 × 3E unshot_reflected (per element)
 //   u64 V, f64 × 3V direct, f64 × 3V indirect, f64 × V form_factor
 //   u64 FNV-1a hash of every byte before it
 // where str = u32 length + bytes. Files are written with WriteFileAtomically,

@@ -47,10 +47,16 @@ ProgressiveSolver::ProgressiveSolver(const Scene& scene, const Mesh& mesh,
   indirect_.assign(vertex_count, Rgb(0.0));
   form_factor_.assign(vertex_count, 0.0);
 
+  shot_reflected_.assign(vertex_count, Rgb(0.0));
+  shot_irradiance_.assign(vertex_count, Rgb(0.0));
+  element_unshot_.assign(mesh.elements.size(), Rgb(0.0));
+  element_gathered_.assign(mesh.elements.size(), Rgb(0.0));
+
   const size_t patch_count = mesh.patches.size();
   patch_reflectance_.resize(patch_count);
   unshot_emitted_.resize(patch_count);
-  unshot_reflected_.assign(patch_count, Rgb(0.0));
+  patch_reflected_power_.assign(patch_count, Rgb(0.0));
+  BuildPatchLayouts();
   for (size_t p = 0; p < patch_count; ++p) {
     const Material& m = scene.materials[scene.surfaces[mesh.patches[p].surface].material];
     patch_reflectance_[p] = m.reflectance;
@@ -58,10 +64,74 @@ ProgressiveSolver::ProgressiveSolver(const Scene& scene, const Mesh& mesh,
     emitted_power_ += m.Exitance() * mesh.patches[p].area;
   }
   emitted_luminance_ = Luminance709(emitted_power_);
-  gathered_.assign(patch_count, 0.0);
   back_face_surface_.assign(scene.surfaces.size(), Rgb(0.0));
   probe_offset_ = RayEpsilon(scene);
   probe_length_ = 4 * scene.Bounds().Diagonal() + 1;
+}
+
+void ProgressiveSolver::BuildPatchLayouts() {
+  // Each element's cell in its patch's SourceRadiosity layout, from the parameters of its
+  // vertex centroid; a patch whose elements do not fill the layout's cells one to one is shot
+  // uniformly (none such comes out of mesh.cpp: it is a guard, not a case).
+  patch_layout_.assign(mesh_.patches.size(), PatchLayout());
+  element_cell_.assign(mesh_.elements.size(), -1);
+  for (size_t p = 0; p < mesh_.patches.size(); ++p) {
+    const Patch& patch = mesh_.patches[p];
+    Vec3 origin, a, b;
+    bool triangle = false;
+    if (patch.element_count < 2 || !SourceFrame(patch.polygon, &origin, &a, &b, &triangle))
+      continue;
+    const double aa = Dot(a, a), ab = Dot(a, b), bb = Dot(b, b), det = aa * bb - ab * ab;
+    if (!(det > 0)) continue;
+    auto params = [&](const Vec3& y, double* alpha, double* beta) {
+      const Vec3 d = y - origin;
+      const double da = Dot(d, a), db = Dot(d, b);
+      *alpha = (bb * da - ab * db) / det;
+      *beta = (aa * db - ab * da) / det;
+    };
+    PatchLayout layout;
+    const uint32_t first = patch.first_element, count = patch.element_count;
+    if (triangle) {
+      const int k = int(std::lround(std::sqrt(double(count))));
+      if (size_t(k) * size_t(k) != count) continue;
+      layout = {1, k, k};
+    } else {
+      const Element& e = mesh_.elements[first];
+      double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+      for (int i = 0; i < e.count; ++i) {
+        double ab_[2];
+        params(mesh_.vertices[e.v[i]].position, &ab_[0], &ab_[1]);
+        for (int c = 0; c < 2; ++c) {
+          lo[c] = std::min(lo[c], ab_[c]);
+          hi[c] = std::max(hi[c], ab_[c]);
+        }
+      }
+      if (!(hi[0] > lo[0] && hi[1] > lo[1])) continue;
+      const long na = std::lround(1 / (hi[0] - lo[0])), nb = std::lround(1 / (hi[1] - lo[1]));
+      if (na < 1 || nb < 1 || size_t(na) * size_t(nb) != count) continue;
+      layout = {0, int(na), int(nb)};
+    }
+    std::vector<char> used(layout.kind == 1 ? 2 * count : count, 0);
+    bool ok = true;
+    for (uint32_t e = first; e < first + count && ok; ++e) {
+      const Element& el = mesh_.elements[e];
+      Vec3 c(0.0);
+      for (int i = 0; i < el.count; ++i) c += mesh_.vertices[el.v[i]].position;
+      double alpha, beta;
+      params(c / double(el.count), &alpha, &beta);
+      const int cell = layout.kind == 1
+                           ? SourceRadiosity::TriangleCellAt(layout.na, alpha, beta)
+                           : SourceRadiosity::GridCellAt(layout.na, layout.nb, alpha, beta);
+      ok = !used[size_t(cell)];
+      used[size_t(cell)] = 1;
+      element_cell_[e] = cell;
+    }
+    if (ok) {
+      patch_layout_[p] = layout;
+    } else {
+      for (uint32_t e = first; e < first + count; ++e) element_cell_[e] = -1;
+    }
+  }
 }
 
 void ProgressiveSolver::ProbeRay(const Vec3& from, const Vec3& dir, double weight,
@@ -228,13 +298,52 @@ bool ProgressiveSolver::Shoot() {
     stats_.time_culling_s += SecondsSince(start);
   }
   const uint64_t shot_seed = HashCombine(options_.seed, shot);
+  const Rgb shot_power =
+      unshot_emitted_[shooter] * mesh_.patches[shooter].area + patch_reflected_power_[shooter];
   ShotFormFactors(shooter, shot, shot_seed);
-  const Rgb shot_radiosity = DistributeToVertices(shooter);
+  DistributeToVertices(shooter);
+  const Rgb booked = GatherToElements();
   Probe probe;
-  const double scale = GatherToPatches(shooter, shot_seed, &probe);
-  ReceiveShot(shooter, shot_radiosity, scale, probe);
+  const Rgb scale = CloseShot(shooter, shot_power, shot_seed, booked, &probe);
+  const Rgb received = ReceiveShot(scale);
+  BookLost(shot_power - received, probe);  // closed shots: rounding only
   ++stats_.shots;
   return true;
+}
+
+std::unique_ptr<SourceRadiosity> ProgressiveSolver::ShooterRadiosity(uint32_t shooter,
+                                                                     Rgb* uniform) const {
+  // Uniform (the patch mean, shot as F · ΔB): a patch without a layout, or whose elements all
+  // carry the same bits (one element, nothing received yet, a furnace).
+  const Patch& patch = mesh_.patches[shooter];
+  const uint32_t first = patch.first_element, count = patch.element_count;
+  *uniform = patch_reflected_power_[shooter] / patch.area;
+  const PatchLayout& layout = patch_layout_[shooter];
+  if (layout.kind < 0) return nullptr;
+  bool same = true;
+  for (uint32_t e = first + 1; e < first + count && same; ++e) {
+    const Rgb& a = element_unshot_[e];
+    const Rgb& b = element_unshot_[first];
+    same = a.r == b.r && a.g == b.g && a.b == b.b;
+  }
+  if (same) {
+    *uniform = element_unshot_[first];
+    return nullptr;
+  }
+  std::vector<Rgb> cells(layout.kind == 1 ? 2 * count : count, Rgb(0.0));
+  for (uint32_t e = first; e < first + count; ++e)
+    cells[size_t(element_cell_[e])] = element_unshot_[e];
+  auto radiosity = std::make_unique<SourceRadiosity>(
+      layout.kind == 1 ? SourceRadiosity::Layout::kTriangle : SourceRadiosity::Layout::kGrid,
+      layout.na, layout.nb, std::move(cells));
+  for (uint32_t e = first; e < first + count; ++e) {
+    const Element& el = mesh_.elements[e];
+    std::vector<Vec3> polygon(el.count);
+    for (int k = 0; k < el.count; ++k) polygon[k] = mesh_.vertices[el.v[k]].position;
+    radiosity->element_polygons.push_back(std::move(polygon));
+    radiosity->element_radiosity.push_back(element_unshot_[e]);
+  }
+  return radiosity;
 }
 
 void ProgressiveSolver::ShotFormFactors(uint32_t shooter, uint64_t shot, uint64_t shot_seed) {
@@ -242,6 +351,8 @@ void ProgressiveSolver::ShotFormFactors(uint32_t shooter, uint64_t shot, uint64_
   const Patch& patch = mesh_.patches[shooter];
   const auto start = std::chrono::steady_clock::now();
   const Vec3 shooter_normal = scene_.surfaces[patch.surface].normal;
+  Rgb uniform(0.0);
+  const std::unique_ptr<SourceRadiosity> radiosity = ShooterRadiosity(shooter, &uniform);
   std::atomic<uint64_t> rays{0}, rejected{0}, hidden{0}, visible{0}, blocked{0};
   tbb::enumerable_thread_specific<std::vector<SourceSample>> scratch;
   const size_t vertex_count = mesh_.vertices.size();
@@ -253,6 +364,7 @@ void ProgressiveSolver::ShotFormFactors(uint32_t shooter, uint64_t shot, uint64_
                  local_blocked = 0;
         for (size_t v = range.begin(); v != range.end(); ++v) {
           double f = 0;
+          Rgb reflected(0.0);
           const MeshVertex& vertex = mesh_.vertices[v];
           if (vertex.surface == patch.surface ||
               !SourceFacesReceiver(vertex.ray_origin, vertex_normal_[v], patch.polygon,
@@ -264,19 +376,34 @@ void ProgressiveSolver::ShotFormFactors(uint32_t shooter, uint64_t shot, uint64_
               ++local_hidden;
             } else if (verdict == Verdict::kVisible) {
               ++local_visible;
-              f = PointToPolygonFormFactor(vertex.ray_origin, vertex_normal_[v], patch.polygon);
+              // Every ray would get through: the same samples without rays (EstimateShot).
+              if (radiosity)
+                f = EstimateShot(vertex.ray_origin, vertex.ray_origin, vertex_normal_[v],
+                                 patch.polygon, patch.centroid, shooter_normal, options_.sampling,
+                                 HashCombine(shot_seed, v), nullptr, patch.surface, *radiosity,
+                                 uniform, &samples, &local_rays, &reflected);
+              else
+                f = PointToPolygonFormFactor(vertex.ray_origin, vertex_normal_[v], patch.polygon);
             } else {
               // Evaluated at the nudged point: a vertex exactly on a wall/floor edge
               // would see the adjacent wall edge-on (F = 0); the nudge gives the
               // limit from inside the element, which is what the element represents.
               const uint64_t rays_before = local_rays;
               const Visibility* rays_with = culler_ ? culler_->RayVisibility(uint32_t(v)) : nullptr;
-              f = FormFactorAt(vertex.ray_origin, vertex.ray_origin, vertex_normal_[v], shooter,
-                               HashCombine(shot_seed, v), &samples, &local_rays, rays_with);
+              if (radiosity)
+                f = EstimateShot(vertex.ray_origin, vertex.ray_origin, vertex_normal_[v],
+                                 patch.polygon, patch.centroid, shooter_normal, options_.sampling,
+                                 HashCombine(shot_seed, v), rays_with ? rays_with : &visibility_,
+                                 patch.surface, *radiosity, uniform, &samples, &local_rays,
+                                 &reflected);
+              else
+                f = FormFactorAt(vertex.ray_origin, vertex.ray_origin, vertex_normal_[v], shooter,
+                                 HashCombine(shot_seed, v), &samples, &local_rays, rays_with);
               if (f == 0 && local_rays > rays_before) ++local_blocked;
             }
           }
           form_factor_[v] = f;
+          shot_reflected_[v] = radiosity ? reflected : uniform * f;
         }
         rays += local_rays;
         rejected += local_rejected;
@@ -295,67 +422,93 @@ void ProgressiveSolver::ShotFormFactors(uint32_t shooter, uint64_t shot, uint64_
 
 Rgb ProgressiveSolver::DistributeToVertices(uint32_t shooter) {
   // Vertex irradiance keeps the emitted (direct) and reflected (indirect) parts of the
-  // shooter's unshot radiosity apart.
+  // shooter's unshot radiosity apart; shot_irradiance_ gets their sum (the patch gather).
   const Rgb shot_emitted = unshot_emitted_[shooter];
-  const Rgb shot_reflected = unshot_reflected_[shooter];
-  const Rgb shot_radiosity = shot_emitted + shot_reflected;
   const bool has_direct = shot_emitted.r > 0 || shot_emitted.g > 0 || shot_emitted.b > 0;
-  const bool has_indirect = shot_reflected.r > 0 || shot_reflected.g > 0 || shot_reflected.b > 0;
   for (size_t v = 0; v < mesh_.vertices.size(); ++v) {
     const double f = form_factor_[v];
     BEAMRAD_DCHECK(f >= 0 && std::isfinite(f), "a vertex-to-source form factor is finite and >= 0");
-    if (f == 0) continue;
-    if (has_direct) direct_[v] += shot_emitted * f;
-    if (has_indirect) indirect_[v] += shot_reflected * f;
+    if (f == 0) {
+      shot_irradiance_[v] = Rgb(0.0);
+      continue;
+    }
+    const Rgb& reflected = shot_reflected_[v];
+    const Rgb direct = has_direct ? shot_emitted * f : Rgb(0.0);
+    if (has_direct) direct_[v] += direct;
+    if (reflected.r > 0 || reflected.g > 0 || reflected.b > 0) indirect_[v] += reflected;
+    shot_irradiance_[v] = direct + reflected;
   }
+  const Patch& patch = mesh_.patches[shooter];
+  for (uint32_t e = patch.first_element; e < patch.first_element + patch.element_count; ++e)
+    element_unshot_[e] = Rgb(0.0);
   unshot_emitted_[shooter] = Rgb(0.0);
-  unshot_reflected_[shooter] = Rgb(0.0);
-  return shot_radiosity;
+  patch_reflected_power_[shooter] = Rgb(0.0);
+  return shot_emitted;
 }
 
-double ProgressiveSolver::GatherToPatches(uint32_t shooter, uint64_t shot_seed, Probe* probe) {
-  // Patch gather in a fixed order (ALGORITHMS.md §1): received irradiance
-  // power R_p = A_p ΔB_s Σ_k w_pk F_k; ρ R_p becomes unshot, (1 − ρ) R_p is absorbed.
-  const Patch& patch = mesh_.patches[shooter];
-  double booked_area = 0;  // Σ_p A_p F̄_p: A_s when the booking closes
-  for (size_t p = 0; p < mesh_.patches.size(); ++p) {
-    double gathered = 0;
-    for (uint32_t k = mesh_.patch_gather_offset[p]; k < mesh_.patch_gather_offset[p + 1]; ++k)
-      gathered += mesh_.patch_gather_weight[k] * form_factor_[mesh_.patch_gather_vertex[k]];
-    gathered_[p] = gathered;
-    booked_area += gathered * mesh_.patches[p].area;
+Rgb ProgressiveSolver::GatherToElements() {
+  // ALGORITHMS.md §1: an element receives the mean of its vertices' irradiance (the exact area
+  // mean of the linear / bilinear interpolant); fixed order, so any thread count books alike.
+  Rgb booked(0.0);
+  for (size_t e = 0; e < mesh_.elements.size(); ++e) {
+    const Element& el = mesh_.elements[e];
+    Rgb sum(0.0);
+    for (int k = 0; k < el.count; ++k) sum += shot_irradiance_[el.v[k]];
+    const Rgb irradiance = sum / double(el.count);
+    element_gathered_[e] = irradiance;
+    booked += irradiance * el.area;
   }
+  return booked;
+}
+
+Rgb ProgressiveSolver::CloseShot(uint32_t shooter, const Rgb& shot_power, uint64_t shot_seed,
+                                 const Rgb& booked, Probe* probe) {
   // Closure (header comment): a shooter none of whose probes leaves the model delivers all its
-  // power, less the share its probes lose on back faces.
+  // power, less the share its probes lose on back faces — per channel, since a patch's elements
+  // need not carry the same colour.
   uint64_t probe_rays = 0;
   *probe = ProbeShooter(shooter, shot_seed, &probe_rays);
   stats_.closure_rays += probe_rays;
-  double scale = 1;
+  Rgb scale(1.0);
   const double hits = probe->front + probe->back;
-  if (booked_area > 0 && probe->escaped == 0 && hits > 0) {
-    const double target = probe->back == 0 ? patch.area : patch.area * (probe->front / hits);
-    if (std::fabs(booked_area / target - 1) < kClosureTolerance) {
-      scale = target / booked_area;
-      ++stats_.shots_closed;
-      stats_.closure_scale_min = std::min(stats_.closure_scale_min, scale);
-      stats_.closure_scale_max = std::max(stats_.closure_scale_max, scale);
-    }
+  if (probe->escaped != 0 || !(hits > 0)) return scale;
+  const double share = probe->back == 0 ? 1.0 : probe->front / hits;
+  bool closes = false;
+  for (int c = 0; c < 3; ++c) {
+    const double target = shot_power[c] * share;
+    if (!(target > 0)) continue;
+    if (!(booked[c] > 0) || !(std::fabs(booked[c] / target - 1) < kClosureTolerance))
+      return Rgb(1.0);
+    scale[c] = target / booked[c];
+    closes = true;
+  }
+  if (!closes) return Rgb(1.0);
+  ++stats_.shots_closed;
+  for (int c = 0; c < 3; ++c) {
+    if (!(shot_power[c] * share > 0)) continue;
+    stats_.closure_scale_min = std::min(stats_.closure_scale_min, scale[c]);
+    stats_.closure_scale_max = std::max(stats_.closure_scale_max, scale[c]);
   }
   return scale;
 }
 
-void ProgressiveSolver::ReceiveShot(uint32_t shooter, const Rgb& shot_radiosity, double scale,
-                                    const Probe& probe) {
-  const Patch& patch = mesh_.patches[shooter];
+Rgb ProgressiveSolver::ReceiveShot(const Rgb& scale) {
+  // ρ_e E_e becomes the element's unshot radiosity, (1 − ρ_e) E_e A_e is absorbed.
   Rgb received_total(0.0), absorbed_now(0.0);
   for (size_t p = 0; p < mesh_.patches.size(); ++p) {
-    const double gathered = gathered_[p] * scale;
-    if (gathered == 0) continue;
-    const Rgb irradiance = shot_radiosity * gathered;
-    const Rgb received = irradiance * mesh_.patches[p].area;
-    unshot_reflected_[p] += Multiply(patch_reflectance_[p], irradiance);
-    received_total += received;
-    absorbed_now += Multiply(Rgb(1.0) - patch_reflectance_[p], received);
+    const Patch& patch = mesh_.patches[p];
+    bool any = false;
+    for (uint32_t e = patch.first_element; e < patch.first_element + patch.element_count; ++e) {
+      const Rgb& gathered = element_gathered_[e];
+      if (gathered.r == 0 && gathered.g == 0 && gathered.b == 0) continue;
+      any = true;
+      const Rgb irradiance = gathered * scale;
+      const Rgb received = irradiance * mesh_.elements[e].area;
+      element_unshot_[e] += Multiply(patch_reflectance_[p], irradiance);
+      received_total += received;
+      absorbed_now += Multiply(Rgb(1.0) - patch_reflectance_[p], received);
+    }
+    if (any) UpdatePatchPower(uint32_t(p));
   }
   // Energy is never negative: received and absorbed power, per channel.
   for (int c = 0; c < 3; ++c)
@@ -363,7 +516,15 @@ void ProgressiveSolver::ReceiveShot(uint32_t shooter, const Rgb& shot_radiosity,
         received_total[c] >= 0 && absorbed_now[c] >= 0 && std::isfinite(received_total[c]),
         "received and absorbed power of a shot are finite and >= 0");
   absorbed_ += absorbed_now;
-  BookLost(shot_radiosity * patch.area - received_total, probe);  // closed shots: rounding only
+  return received_total;
+}
+
+void ProgressiveSolver::UpdatePatchPower(uint32_t p) {
+  const Patch& patch = mesh_.patches[p];
+  Rgb power(0.0);
+  for (uint32_t e = patch.first_element; e < patch.first_element + patch.element_count; ++e)
+    power += element_unshot_[e] * mesh_.elements[e].area;
+  patch_reflected_power_[p] = power;
 }
 
 void ProgressiveSolver::ShootLuminaire(size_t k) {
@@ -417,23 +578,14 @@ void ProgressiveSolver::ShootLuminaire(size_t k) {
   stats_.vertex_shots_rejected += rejected;
   stats_.vertex_shots_hidden += hidden;
   stats_.vertex_shots_visible += visible;
-  for (size_t v = 0; v < vertex_count; ++v)
+  for (size_t v = 0; v < vertex_count; ++v) {
     if (form_factor_[v] != 0) direct_[v] += Rgb(form_factor_[v]);
-
-  // Patch gather as in Shoot(), with the irradiance itself in form_factor_.
-  Rgb received_total(0.0), absorbed_now(0.0);
-  for (size_t p = 0; p < mesh_.patches.size(); ++p) {
-    double gathered = 0;
-    for (uint32_t i = mesh_.patch_gather_offset[p]; i < mesh_.patch_gather_offset[p + 1]; ++i)
-      gathered += mesh_.patch_gather_weight[i] * form_factor_[mesh_.patch_gather_vertex[i]];
-    if (gathered == 0) continue;
-    const Rgb irradiance(gathered);
-    const Rgb received = irradiance * mesh_.patches[p].area;
-    unshot_reflected_[p] += Multiply(patch_reflectance_[p], irradiance);
-    received_total += received;
-    absorbed_now += Multiply(Rgb(1.0) - patch_reflectance_[p], received);
+    shot_irradiance_[v] = Rgb(form_factor_[v]);
   }
-  absorbed_ += absorbed_now;
+
+  // Element gather as in Shoot(), with the irradiance itself in form_factor_; never scaled.
+  GatherToElements();
+  const Rgb received_total = ReceiveShot(Rgb(1.0));
   uint64_t probe_rays = 0;
   const Probe probe = ProbeLuminaire(k, &probe_rays);
   stats_.closure_rays += probe_rays;
@@ -467,7 +619,7 @@ Rgb ProgressiveSolver::Ambient() const {
 SolverState ProgressiveSolver::State() const {
   SolverState state;
   state.unshot_emitted = unshot_emitted_;
-  state.unshot_reflected = unshot_reflected_;
+  state.unshot_reflected = element_unshot_;
   state.direct = direct_;
   state.indirect = indirect_;
   state.form_factor = form_factor_;
@@ -481,15 +633,17 @@ SolverState ProgressiveSolver::State() const {
 
 void ProgressiveSolver::RestoreState(SolverState state) {
   const size_t patches = mesh_.patches.size(), vertices = mesh_.vertices.size();
-  if (state.unshot_emitted.size() != patches || state.unshot_reflected.size() != patches ||
-      state.direct.size() != vertices || state.indirect.size() != vertices ||
-      state.form_factor.size() != vertices ||
+  if (state.unshot_emitted.size() != patches ||
+      state.unshot_reflected.size() != mesh_.elements.size() || state.direct.size() != vertices ||
+      state.indirect.size() != vertices || state.form_factor.size() != vertices ||
       state.back_face_surface.size() != scene_.surfaces.size())
     throw std::invalid_argument("solver state does not match the mesh (" + std::to_string(patches) +
-                                " patches, " + std::to_string(vertices) + " vertices, " +
+                                " patches, " + std::to_string(mesh_.elements.size()) +
+                                " elements, " + std::to_string(vertices) + " vertices, " +
                                 std::to_string(scene_.surfaces.size()) + " surfaces)");
   unshot_emitted_ = std::move(state.unshot_emitted);
-  unshot_reflected_ = std::move(state.unshot_reflected);
+  element_unshot_ = std::move(state.unshot_reflected);
+  for (uint32_t p = 0; p < patches; ++p) UpdatePatchPower(p);
   direct_ = std::move(state.direct);
   indirect_ = std::move(state.indirect);
   form_factor_ = std::move(state.form_factor);
@@ -508,7 +662,7 @@ EnergyBalance ProgressiveSolver::Energy() const {
   e.escaped = escaped_;
   e.back_face = back_face_;
   for (size_t p = 0; p < mesh_.patches.size(); ++p)
-    e.unshot += PatchUnshot(uint32_t(p)) * mesh_.patches[p].area;
+    e.unshot += unshot_emitted_[p] * mesh_.patches[p].area + patch_reflected_power_[p];
   e.unshot += LuminairesUnshot();
   return e;
 }

@@ -4,8 +4,16 @@
 // Each shot takes the patch with the largest unshot power (Rec.709 luminance
 // of ΔB·A), computes for every element vertex the vertex-to-source form factor
 // F_v = F_unoccluded · V̂ (form_factor.h), and distributes
-//     ΔH_v = ΔB_s F_v            (irradiance, W/m²; B_v = E_v + ρ_v H_v)
-//     ΔB_p += ρ_p Σ_k w_pk ΔH_k  (patch gather, mesh.h)
+//     ΔH_v = E_s F_v + F_unoccluded Σ_k w_k δ_k ΔB_e(k) / Σ_k w_k   (irradiance, W/m²;
+//                                                  B_v = E_v + ρ_v H_v)
+//     ΔB_e += ρ_e mean_{v ∈ e} ΔH_v    (every receiving element)
+// The unshot reflected radiosity is kept per element (ALGORITHMS.md §1): the
+// shooter's emission E_s is uniform, but the light it received is not, so each
+// source sample k of the shot (EstimateShot) carries the mean unshot radiosity of
+// the shooter's elements over its piece of the source (SourceRadiosity), not the
+// patch mean — next to a room corner the part of a wall a point sees most is
+// darker than the wall patch's mean. A patch's unshot power (selection, stop
+// rule, energy) is the sum over its elements.
 // Trivial rejection (receiver behind the shooter's plane, or the shooter wholly
 // behind the receiver's plane) is part of the plain solver. Everything else
 // that avoids rays lives behind ShotCuller (culling.h) and must be exact.
@@ -48,6 +56,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -128,11 +137,12 @@ constexpr int kLuminaireProbes = 1024;
 /// solver built from the same scene, mesh and options continues the solve
 /// bitwise: a shot depends only on this state and its index (stats.shots).
 struct SolverState {
-  std::vector<Rgb> unshot_emitted, unshot_reflected;  ///< per patch, W/m²
-  std::vector<Rgb> direct, indirect;                  ///< per vertex, W/m²
-  std::vector<double> form_factor;                    ///< per vertex, last shot
-  Rgb absorbed{0.0}, escaped{0.0}, back_face{0.0};    ///< watts per channel
-  std::vector<Rgb> back_face_surface;                 ///< per surface, W: back_face's parts
+  std::vector<Rgb> unshot_emitted;                  ///< per patch, W/m²
+  std::vector<Rgb> unshot_reflected;                ///< per element, W/m²
+  std::vector<Rgb> direct, indirect;                ///< per vertex, W/m²
+  std::vector<double> form_factor;                  ///< per vertex, last shot
+  Rgb absorbed{0.0}, escaped{0.0}, back_face{0.0};  ///< watts per channel
+  std::vector<Rgb> back_face_surface;               ///< per surface, W: back_face's parts
   SolverStatistics stats;
 };
 
@@ -181,8 +191,13 @@ class ProgressiveSolver {
   /// The area each vertex stands for (Σ over its elements of A_e / n_e), m².
   const std::vector<double>& VertexArea() const { return vertex_area_; }
   const Rgb& VertexReflectance(uint32_t v) const { return vertex_reflectance_[v]; }
-  /// Unshot radiosity per patch (emitted part + reflected part), W/m².
-  Rgb PatchUnshot(uint32_t p) const { return unshot_emitted_[p] + unshot_reflected_[p]; }
+  /// Unshot radiosity per patch (emitted part + the area mean of its elements' reflected part),
+  /// W/m².
+  Rgb PatchUnshot(uint32_t p) const {
+    return unshot_emitted_[p] + patch_reflected_power_[p] / mesh_.patches[p].area;
+  }
+  /// The unshot reflected radiosity of one element, W/m².
+  const Rgb& ElementUnshot(uint32_t e) const { return element_unshot_[e]; }
 
   EnergyBalance Energy() const;
   /// Per surface (scene index), the power lost on its back so far, W per channel; the sum is
@@ -223,11 +238,19 @@ class ProgressiveSolver {
   // The steps of a patch's shot (Shoot): the per-vertex form factors into form_factor_; the
   // vertex irradiance (returns the shot's radiosity ΔB_s, and clears the shooter's unshot); the
   // patch gather into gathered_ (returns the closure scale); the patches' received power.
+  // The shooter's reflected unshot radiosity over its elements (null: uniform, `*uniform`).
+  std::unique_ptr<SourceRadiosity> ShooterRadiosity(uint32_t shooter, Rgb* uniform) const;
   void ShotFormFactors(uint32_t shooter, uint64_t shot, uint64_t shot_seed);
   Rgb DistributeToVertices(uint32_t shooter);
-  double GatherToPatches(uint32_t shooter, uint64_t shot_seed, Probe* probe);
-  void ReceiveShot(uint32_t shooter, const Rgb& shot_radiosity, double scale, const Probe& probe);
-  Rgb LuminairesUnshot() const;  ///< W per channel of the luminaires not yet shot
+  /// Σ_e A_e mean_{v∈e} shot_irradiance_[v] into element_gathered_; returns the booked power.
+  Rgb GatherToElements();
+  Rgb CloseShot(uint32_t shooter, const Rgb& shot_power, uint64_t shot_seed, const Rgb& booked,
+                Probe* probe);
+  /// Books element_gathered_ · scale as received (ρ unshot, 1 − ρ absorbed); returns the total.
+  Rgb ReceiveShot(const Rgb& scale);
+  void UpdatePatchPower(uint32_t p);  ///< patch_reflected_power_[p] from its elements
+  void BuildPatchLayouts();           ///< patch_layout_ and element_cell_ (constructor)
+  Rgb LuminairesUnshot() const;       ///< W per channel of the luminaires not yet shot
 
   const Scene& scene_;
   const Mesh& mesh_;
@@ -240,10 +263,21 @@ class ProgressiveSolver {
   std::vector<Vec3> vertex_normal_;
   std::vector<double> vertex_area_;
   std::vector<Rgb> patch_reflectance_;
-  std::vector<Rgb> unshot_emitted_, unshot_reflected_;  ///< per patch, W/m²
-  std::vector<Rgb> direct_, indirect_;                  ///< per vertex, W/m²
-  std::vector<double> form_factor_;                     ///< per vertex, last shot
-  std::vector<double> gathered_;                        ///< per patch, scratch of a shot
+  std::vector<Rgb> unshot_emitted_;         ///< per patch, W/m²
+  std::vector<Rgb> element_unshot_;         ///< per element, reflected unshot radiosity, W/m²
+  std::vector<Rgb> patch_reflected_power_;  ///< per patch, Σ_e A_e element_unshot_, W
+  std::vector<Rgb> direct_, indirect_;      ///< per vertex, W/m²
+  std::vector<double> form_factor_;         ///< per vertex, last shot
+  // Scratch of a shot: per vertex the irradiance of the reflected part (EstimateShot), then the
+  // whole shot's; per element its vertices' mean.
+  std::vector<Rgb> shot_reflected_, shot_irradiance_, element_gathered_;
+  // Where each element lies in its patch's SourceRadiosity layout (constructor; −1: no layout).
+  struct PatchLayout {
+    int kind = -1;  ///< −1 none (shot uniform), 0 grid, 1 triangle lattice
+    int na = 0, nb = 0;
+  };
+  std::vector<PatchLayout> patch_layout_;
+  std::vector<int32_t> element_cell_;
   // Unshot estimate caches (unshot_estimate.cpp): the patch matrix (geometry
   // only) and the estimate of shot `estimate_shot_`.
   mutable std::vector<float> patch_factor_;  ///< P × P, row p = receiver

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 namespace beamrad {
 namespace {
@@ -176,6 +177,109 @@ TEST(SourceSampling, DeterministicAndWithinTheSource) {
     EXPECT_GE(a[i].position.x, -1e-12);
     EXPECT_GE(a[i].position.y, -1e-12);
     EXPECT_LE(a[i].position.x + a[i].position.y, 1 + 1e-12);
+  }
+}
+
+// SourceRadiosity (the per-element unshot radiosity a patch shoots): the mean over a piece of
+// the adaptive subdivision against an independent fine midpoint quadrature of the cells.
+TEST(SourceRadiosity, GridPieceMeanIsTheExactIntegral) {
+  const int na = 3, nb = 5;
+  std::vector<Rgb> cells;
+  for (int c = 0; c < na * nb; ++c) cells.push_back(Rgb(1 + c % 4, 0.5 * c, (c * 7) % 3));
+  const SourceRadiosity radiosity(SourceRadiosity::Layout::kGrid, na, nb, cells);
+  // Dyadic pieces of depths 0..4 at every position, as SampleSource makes them.
+  for (int depth = 0; depth <= 4; ++depth) {
+    const int n = 1 << depth;
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i < n; ++i) {
+        const double o[2] = {double(i) / n, double(j) / n}, a[2] = {1.0 / n, 0},
+                     b[2] = {0, 1.0 / n};
+        Rgb brute(0.0);
+        const int q = 240;  // a multiple of 3 and 5 per piece: the midpoint rule is exact
+        for (int v = 0; v < q; ++v)
+          for (int u = 0; u < q; ++u)
+            brute += cells[size_t(SourceRadiosity::GridCellAt(na, nb, o[0] + (u + 0.5) / q / n,
+                                                              o[1] + (v + 0.5) / q / n))];
+        brute /= double(q) * q;
+        const Rgb mean = radiosity.PieceMean(o, a, b, false);
+        for (int c = 0; c < 3; ++c)
+          ASSERT_NEAR(mean[c], brute[c], 1e-9) << "depth " << depth << " piece " << i << "," << j;
+      }
+    }
+  }
+}
+
+TEST(SourceRadiosity, TriangleLatticeMeans) {
+  // k = 3 lattice, each of its 9 triangles its own value: the whole triangle's mean is the plain
+  // mean (equal areas), and each lattice triangle taken as a piece gives back its own value.
+  const int k = 3;
+  std::vector<Rgb> cells(2 * k * k, Rgb(-1.0));  // unused slots poison the mean if ever read
+  double sum = 0;
+  int count = 0;
+  for (int j = 0; j < k; ++j)
+    for (int i = 0; i + j < k; ++i)
+      for (int down = 0; down < 2; ++down) {
+        if (down && i + j + 1 >= k) continue;
+        const double value = 1 + i + 3 * j + 10 * down;
+        cells[size_t(SourceRadiosity::TriangleCell(k, i, j, down))] = Rgb(value);
+        sum += value;
+        ++count;
+      }
+  ASSERT_EQ(count, k * k);
+  const SourceRadiosity radiosity(SourceRadiosity::Layout::kTriangle, k, k, cells);
+  const double o[2] = {0, 0}, a[2] = {1, 0}, b[2] = {0, 1};
+  EXPECT_NEAR(radiosity.PieceMean(o, a, b, true).g, sum / count, 1e-12);
+  for (int j = 0; j < k; ++j)
+    for (int i = 0; i + j < k; ++i) {
+      const double po[2] = {double(i) / k, double(j) / k}, pa[2] = {1.0 / k, 0},
+                   pb[2] = {0, 1.0 / k};
+      EXPECT_DOUBLE_EQ(radiosity.PieceMean(po, pa, pb, true).g, 1 + i + 3 * j);
+      if (i + j + 1 < k) {
+        const double qo[2] = {double(i + 1) / k, double(j + 1) / k}, qa[2] = {-1.0 / k, 0},
+                     qb[2] = {0, -1.0 / k};
+        EXPECT_DOUBLE_EQ(radiosity.PieceMean(qo, qa, qb, true).g, 11 + i + 3 * j);
+      }
+    }
+}
+
+TEST(SourceRadiosity, UnoccludedShotIsExactAndSamplesKeepTheirPositions) {
+  // A unit square of 4 × 4 elements lit (ΔB = (1, 0.5, 0)) on its half x < 0.5 only: unoccluded,
+  // EstimateShot delivers ΔB · F(x → half) (Lambert, §6a) — the uniform rule would deliver
+  // ΔB/2 · F(x → square) — and the samples' positions and weights are those without radiosity.
+  const std::vector<Vec3> square = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)};
+  const std::vector<Vec3> half = {Vec3(0, 0, 0), Vec3(0.5, 0, 0), Vec3(0.5, 1, 0), Vec3(0, 1, 0)};
+  const Rgb lit(1.0, 0.5, 0.0);
+  std::vector<Rgb> cells(16);
+  for (int c = 0; c < 16; ++c) cells[size_t(c)] = c % 4 < 2 ? lit : Rgb(0.0);
+  SourceRadiosity radiosity(SourceRadiosity::Layout::kGrid, 4, 4, cells);
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) {
+      const double x0 = 0.25 * i, y0 = 0.25 * j;
+      radiosity.element_polygons.push_back({Vec3(x0, y0, 0), Vec3(x0 + 0.25, y0, 0),
+                                            Vec3(x0 + 0.25, y0 + 0.25, 0), Vec3(x0, y0 + 0.25, 0)});
+      radiosity.element_radiosity.push_back(cells[size_t(j * 4 + i)]);
+    }
+  const SourceSamplingOptions options;
+  const Vec3 down(0, 0, -1), up(0, 0, 1);
+  for (const Vec3& x :
+       {Vec3(0.25, 0.5, 0.3), Vec3(0.1, 0.5, 0.2), Vec3(0.9, 0.2, 0.4), Vec3(-0.3, 0.5, 0.5)}) {
+    std::vector<SourceSample> plain, carried;
+    SampleSource(square, up, x, down, options, 7, &plain);
+    SampleSource(square, up, x, down, options, 7, &carried, &radiosity);
+    ASSERT_EQ(plain.size(), carried.size());
+    for (size_t k = 0; k < plain.size(); ++k) {
+      ASSERT_TRUE(plain[k].position == carried[k].position);
+      ASSERT_EQ(plain[k].weight, carried[k].weight);
+    }
+    Rgb irradiance;
+    uint64_t rays = 0;
+    const double f = EstimateShot(x, x, down, square, Vec3(0.5, 0.5, 0), up, options, 7, nullptr, 0,
+                                  radiosity, Rgb(0.0), &carried, &rays, &irradiance);
+    EXPECT_EQ(rays, 0u);
+    EXPECT_DOUBLE_EQ(f, PointToPolygonFormFactor(x, down, square));
+    const double f_half = PointToPolygonFormFactor(x, down, half);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(irradiance[c], lit[c] * f_half, 1e-12);
+    EXPECT_GT(std::fabs(0.5 * f / f_half - 1), 0.05) << "the uniform rule would pass here";
   }
 }
 

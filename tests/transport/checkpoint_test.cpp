@@ -120,6 +120,8 @@ TEST(Checkpoint, SolverStateRoundTripContinuesBitwise) {
     EXPECT_EQ(differing, 0u) << "of " << setup->mesh.vertices.size() << " vertices";
     for (uint32_t p = 0; p < setup->mesh.patches.size(); ++p)
       ASSERT_TRUE(SameBits(resumed.PatchUnshot(p), whole.PatchUnshot(p))) << "patch " << p;
+    for (uint32_t e = 0; e < setup->mesh.elements.size(); ++e)
+      ASSERT_TRUE(SameBits(resumed.ElementUnshot(e), whole.ElementUnshot(e))) << "element " << e;
     EXPECT_TRUE(SameBits(resumed.Energy().absorbed, whole.Energy().absorbed));
     EXPECT_TRUE(SameBits(resumed.Energy().escaped, whole.Energy().escaped));
     EXPECT_TRUE(SameBits(resumed.Energy().back_face, whole.Energy().back_face));

@@ -44,7 +44,11 @@ TEST(Solver, WhiteFurnace) {
   double worst = 0;
   for (uint32_t v = 0; v < s->mesh.vertices.size(); ++v)
     worst = std::max(worst, std::fabs(s->solver->VertexRadiosity(v).g / expected - 1));
-  EXPECT_LT(worst, 0.005) << "largest relative error over " << s->mesh.vertices.size()
+  // 0.6 %: the worst are the box's 8 corner vertices (−0.57 %; the median |error| is 0.02 %).
+  // Each shot's receipts are scaled to close its booking (closure scales 0.956–1.027 on these
+  // 0.5 m patches of 2 × 2 elements), and since the elements shoot their own unshot radiosity
+  // that per-shot scale is no longer averaged out over each patch.
+  EXPECT_LT(worst, 0.006) << "largest relative error over " << s->mesh.vertices.size()
                           << " vertices";
 }
 
@@ -327,6 +331,79 @@ TEST(Solver, ReciprocityOfTheEstimator) {
   }
   EXPECT_NEAR(2.0 * f[0] / (1.0 * f[1]), 1.0, 0.02);
   EXPECT_NEAR(f[0], 0.116426, 0.003);  // Howell C-14, W = 2, H = 1
+}
+
+// A patch shoots its elements' own unshot radiosity (ALGORITHMS.md §1): a 1 m patch of 4 × 4
+// elements carrying ΔB only on its half x < 0.5 must deliver to each receiver vertex what that
+// half alone would, ΔB · F(v → half) (Lambert's closed form, §6a). Shooting the patch mean
+// uniformly (ΔB/2 · F(v → patch)) is off by 25–80 % at these vertices and fails.
+TEST(Solver, PatchShootsItsElementsOwnUnshotRadiosity) {
+  SceneBuilder b;
+  const uint32_t grey = b.AddMaterial("grey", Rgb(0.5));
+  const uint32_t light = b.AddMaterial("light", Rgb(0.0), Rgb(1.0));
+  b.AddRect(2, 0.0, Vec3(0, 0, 0), Vec3(1, 1, 0), +1, grey, "shooter");
+  b.AddRect(2, 0.3, Vec3(-0.5, 0, 0.3), Vec3(1.5, 1, 0.3), -1, grey, "receiver");
+  // An emitter out of everyone's sight, so that the solver has an emitted power to stop on.
+  b.AddRect(2, -5.0, Vec3(0, 0, -5), Vec3(0.1, 0.1, -5), -1, light, "light");
+  Scene scene = b.scene();
+  MeshOptions mo;
+  mo.mesh_size = 0.25;
+  mo.patch_size = 1.0;
+  const double eps = RayEpsilon(scene);
+  const Mesh mesh = BuildMesh(scene, mo, eps);
+  const auto visibility = MakeEmbreeVisibility(scene, eps);
+  SolverOptions so;
+  so.converge = 1e-12;
+  ProgressiveSolver solver(scene, mesh, *visibility, so);
+
+  uint32_t shooter = UINT32_MAX;
+  for (uint32_t p = 0; p < mesh.patches.size(); ++p)
+    if (mesh.patches[p].surface == 0) shooter = p;
+  ASSERT_NE(shooter, UINT32_MAX);
+  ASSERT_EQ(mesh.patches[shooter].element_count, 16u);
+  const Rgb lit(1.0, 0.5, 0.25);
+  SolverState state = solver.State();
+  for (Rgb& e : state.unshot_emitted) e = Rgb(0.0);
+  const Patch& patch = mesh.patches[shooter];
+  int lit_elements = 0;
+  for (uint32_t e = patch.first_element; e < patch.first_element + patch.element_count; ++e) {
+    Vec3 c(0.0);
+    for (int k = 0; k < mesh.elements[e].count; ++k)
+      c += mesh.vertices[mesh.elements[e].v[k]].position;
+    if (c.x / mesh.elements[e].count < 0.5) {
+      state.unshot_reflected[e] = lit;
+      ++lit_elements;
+    }
+  }
+  ASSERT_EQ(lit_elements, 8);
+  solver.RestoreState(state);
+  EXPECT_NEAR(solver.PatchUnshot(shooter).r, 0.5, 1e-12);  // the patch's unshot is the area mean
+  ASSERT_TRUE(solver.Shoot());
+
+  const std::vector<Vec3> half = {Vec3(0, 0, 0), Vec3(0.5, 0, 0), Vec3(0.5, 1, 0), Vec3(0, 1, 0)};
+  double worst = 0, worst_uniform = 0;
+  int checked = 0;
+  for (uint32_t v = 0; v < mesh.vertices.size(); ++v) {
+    const MeshVertex& vertex = mesh.vertices[v];
+    if (vertex.surface != 1) continue;
+    const Vec3 n(0, 0, -1);
+    const double f_half = PointToPolygonFormFactor(vertex.ray_origin, n, half);
+    const double f_patch = PointToPolygonFormFactor(vertex.ray_origin, n, patch.polygon);
+    if (f_half < 0.02) continue;  // far beyond the patch's dark side: relative error meaningless
+    ++checked;
+    const Rgb got = solver.IndirectIrradiance()[v];
+    for (int c = 0; c < 3; ++c) {
+      const double expected = lit[c] * f_half;
+      worst = std::max(worst, std::fabs(got[c] / expected - 1));
+      worst_uniform = std::max(worst_uniform, std::fabs(0.5 * lit[c] * f_patch / expected - 1));
+    }
+  }
+  EXPECT_GT(checked, 20);
+  EXPECT_LT(worst, 0.02) << "largest relative error over " << checked << " receiver vertices";
+  EXPECT_GT(worst_uniform, 0.2) << "the test would not tell the uniform rule apart";
+  // The shooter's elements are shot: nothing of it stays unshot.
+  for (uint32_t e = patch.first_element; e < patch.first_element + patch.element_count; ++e)
+    EXPECT_EQ(solver.ElementUnshot(e).r, 0.0);
 }
 
 }  // namespace

@@ -393,6 +393,27 @@ Rgb SourceRadiosity::PieceMean(const double o[2], const double a[2], const doubl
   return Rgb(std::max(mean.r, 0.0), std::max(mean.g, 0.0), std::max(mean.b, 0.0));
 }
 
+Rgb UnoccludedShot(const Vec3& position, const Vec3& normal, double unoccluded,
+                   const SourceRadiosity& radiosity) {
+  Rgb sum = radiosity.mean * unoccluded;
+  for (size_t e = 0; e < radiosity.element_polygons.size(); ++e) {
+    const Rgb deviation = radiosity.element_radiosity[e] - radiosity.mean;
+    if (deviation.r == 0 && deviation.g == 0 && deviation.b == 0) continue;
+    const Vec3 d = radiosity.element_centroid[e] - position;
+    const double r2 = LengthSquared(d), area = radiosity.element_area[e];
+    double f = 0;
+    if (area > kNearElement * kNearElement * r2) {
+      f = PointToPolygonFormFactor(position, normal, radiosity.element_polygons[e]);
+    } else {
+      const double r = std::sqrt(r2);
+      const double cos_x = Dot(normal, d) / r, cos_e = -Dot(radiosity.normal, d) / r;
+      if (cos_x > 0 && cos_e > 0) f = cos_x * cos_e * area / (M_PI * r2 + area);
+    }
+    sum += deviation * f;
+  }
+  return Rgb(std::max(sum.r, 0.0), std::max(sum.g, 0.0), std::max(sum.b, 0.0));
+}
+
 double EstimateShot(const Vec3& position, const Vec3& ray_origin, const Vec3& normal,
                     const std::vector<Vec3>& source, const Vec3& source_centroid,
                     const Vec3& source_normal, const SourceSamplingOptions& options, uint64_t seed,
@@ -423,12 +444,7 @@ double EstimateShot(const Vec3& position, const Vec3& ray_origin, const Vec3& no
   const double unoccluded = PointToPolygonFormFactor(position, normal, source);
   if (!(unoccluded > 0)) return 0.0;
   const double fraction = visible / total;
-  Rgb exact(0.0);
-  for (size_t e = 0; e < radiosity.element_polygons.size(); ++e) {
-    const Rgb& value = radiosity.element_radiosity[e];
-    if (value.r == 0 && value.g == 0 && value.b == 0) continue;
-    exact += value * PointToPolygonFormFactor(position, normal, radiosity.element_polygons[e]);
-  }
+  const Rgb exact = UnoccludedShot(position, normal, unoccluded, radiosity);
   for (int c = 0; c < 3; ++c)
     (*irradiance)[c] = exact[c] * (shot_total[c] > 0 ? shot[c] / shot_total[c] : fraction);
   return unoccluded * fraction;

@@ -68,9 +68,14 @@ class SourceRadiosity {
   /// piece); each channel ≥ 0.
   Rgb PieceMean(const double o[2], const double a[2], const double b[2], bool triangle) const;
 
-  /// The elements themselves (EstimateShot's exact unoccluded part): polygon and radiosity.
+  /// The elements themselves (EstimateShot's unoccluded part): polygon, centroid, area,
+  /// radiosity; the source's normal and its mean radiosity (Σ_e ΔB_e A_e / Σ_e A_e).
   std::vector<std::vector<Vec3>> element_polygons;
+  std::vector<Vec3> element_centroid;
+  std::vector<double> element_area;
   std::vector<Rgb> element_radiosity;
+  Vec3 normal{0.0};
+  Rgb mean{0.0};
 
  private:
   Rgb GridIntegral(double x, double y) const;  ///< ∫ over [0, x] × [0, y], in cell units
@@ -144,15 +149,26 @@ double EstimateFormFactor(const Vec3& position, const Vec3& ray_origin, const Ve
 /// EstimateFormFactor for a source of non-uniform radiosity (a patch shooting its elements' own
 /// unshot radiosity): returns F as EstimateFormFactor does (same samples, same rays) and sets,
 /// per channel,
-///     *irradiance = Σ_e ΔB_e F_unoccluded(x → e) · V̂_ΔB,
+///     *irradiance = Σ_e ΔB_e F_unoccluded(x → e) · V̂_ΔB   (UnoccludedShot's sum),
 ///     V̂_ΔB = Σ_k w_k δ_k ΔB_k / Σ_k w_k ΔB_k,
 /// the exact unoccluded irradiance from the elements (Lambert on each, §6a) times the visible
 /// fraction of the rays weighted by the radiosity ΔB_k of the piece each sample stands for
 /// (SourceRadiosity::PieceMean; the source's mean `fallback` for the one centroid ray of a
 /// source cut by the receiver's plane; V̂ = Σ w δ / Σ w where Σ_k w_k ΔB_k is 0). Exact whenever
 /// the source is fully visible, as F is. With `visibility` null every sample counts as visible
-/// and no ray is cast (a culler's kVisible): bit-identical to a call whose every ray got
-/// through.
+/// and no ray is cast: bit-identical to a call whose every ray got through, and to
+/// UnoccludedShot.
+/// Σ_e ΔB_e F_unoccluded(x → e) over the source's elements, evaluated as
+///     ΔB̄ F_unoccluded(x → source) + Σ_e (ΔB_e − ΔB̄) F̃_e,
+/// F̃_e Lambert's exact factor (§6a) for an element near x (√A_e > kNearElement · r_e, r_e to
+/// its centroid) and the disk term cosθ_x cosθ_e A_e / (π r_e² + A_e) for the others: exact for
+/// a uniform source and for the near elements, where the light's shape matters; ≥ 0. This is
+/// EstimateShot's irradiance when every ray gets through (V̂_ΔB = 1 exactly), without samples —
+/// a culler's kVisible (bit-identical). `unoccluded` is F_unoccluded(x → source).
+constexpr double kNearElement = 0.25;
+Rgb UnoccludedShot(const Vec3& position, const Vec3& normal, double unoccluded,
+                   const SourceRadiosity& radiosity);
+
 double EstimateShot(const Vec3& position, const Vec3& ray_origin, const Vec3& normal,
                     const std::vector<Vec3>& source, const Vec3& source_centroid,
                     const Vec3& source_normal, const SourceSamplingOptions& options, uint64_t seed,

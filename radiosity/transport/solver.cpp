@@ -340,9 +340,13 @@ std::unique_ptr<SourceRadiosity> ProgressiveSolver::ShooterRadiosity(uint32_t sh
     const Element& el = mesh_.elements[e];
     std::vector<Vec3> polygon(el.count);
     for (int k = 0; k < el.count; ++k) polygon[k] = mesh_.vertices[el.v[k]].position;
+    radiosity->element_centroid.push_back(PolygonCentroidOfVertices(polygon));
     radiosity->element_polygons.push_back(std::move(polygon));
+    radiosity->element_area.push_back(el.area);
     radiosity->element_radiosity.push_back(element_unshot_[e]);
   }
+  radiosity->normal = scene_.surfaces[patch.surface].normal;
+  radiosity->mean = *uniform;
   return radiosity;
 }
 
@@ -376,14 +380,10 @@ void ProgressiveSolver::ShotFormFactors(uint32_t shooter, uint64_t shot, uint64_
               ++local_hidden;
             } else if (verdict == Verdict::kVisible) {
               ++local_visible;
-              // Every ray would get through: the same samples without rays (EstimateShot).
-              if (radiosity)
-                f = EstimateShot(vertex.ray_origin, vertex.ray_origin, vertex_normal_[v],
-                                 patch.polygon, patch.centroid, shooter_normal, options_.sampling,
-                                 HashCombine(shot_seed, v), nullptr, patch.surface, *radiosity,
-                                 uniform, &samples, &local_rays, &reflected);
-              else
-                f = PointToPolygonFormFactor(vertex.ray_origin, vertex_normal_[v], patch.polygon);
+              // Every ray would get through: V̂ = V̂_ΔB = 1 exactly (EstimateShot).
+              f = PointToPolygonFormFactor(vertex.ray_origin, vertex_normal_[v], patch.polygon);
+              if (radiosity && f > 0)
+                reflected = UnoccludedShot(vertex.ray_origin, vertex_normal_[v], f, *radiosity);
             } else {
               // Evaluated at the nudged point: a vertex exactly on a wall/floor edge
               // would see the adjacent wall edge-on (F = 0); the nudge gives the

@@ -37,7 +37,9 @@
 // cosine-distributed rays from points on the shooter: when every ray hits a
 // surface (the shooter is enclosed) and the booked sum is within
 // kClosureTolerance of A_s (of A_s·f, f the share of the probes that met a front,
-// when some met a back), the patch receipts are scaled to deliver exactly the
+// when some met a back), the element receipts are scaled, channel by channel (the
+// shooter's elements need not share a colour; each channel's booked power is
+// compared with that channel's shot power), to deliver exactly the
 // shot power less that back-face share (`shots_closed`), and nothing escapes. (Measured shortfalls:
 // 0.5–2 % on 1 m patches, up to 11 % on 0.1 m sliver patches meeting a floor at a coarse mesh. A
 // hole covering a share f of the hemisphere escapes all the probes with probability (1 − f)^256:

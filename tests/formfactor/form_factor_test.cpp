@@ -257,8 +257,12 @@ TEST(SourceRadiosity, UnoccludedShotIsExactAndSamplesKeepTheirPositions) {
       const double x0 = 0.25 * i, y0 = 0.25 * j;
       radiosity.element_polygons.push_back({Vec3(x0, y0, 0), Vec3(x0 + 0.25, y0, 0),
                                             Vec3(x0 + 0.25, y0 + 0.25, 0), Vec3(x0, y0 + 0.25, 0)});
+      radiosity.element_centroid.push_back(Vec3(x0 + 0.125, y0 + 0.125, 0));
+      radiosity.element_area.push_back(0.0625);
       radiosity.element_radiosity.push_back(cells[size_t(j * 4 + i)]);
     }
+  radiosity.normal = Vec3(0, 0, 1);
+  radiosity.mean = 0.5 * lit;
   const SourceSamplingOptions options;
   const Vec3 down(0, 0, -1), up(0, 0, 1);
   for (const Vec3& x :
@@ -278,7 +282,8 @@ TEST(SourceRadiosity, UnoccludedShotIsExactAndSamplesKeepTheirPositions) {
     EXPECT_EQ(rays, 0u);
     EXPECT_DOUBLE_EQ(f, PointToPolygonFormFactor(x, down, square));
     const double f_half = PointToPolygonFormFactor(x, down, half);
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(irradiance[c], lit[c] * f_half, 1e-12);
+    // Exact but for the far elements' disk terms (UnoccludedShot): within 1 % here.
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(irradiance[c], lit[c] * f_half, 0.01 * lit.r * f_half);
     EXPECT_GT(std::fabs(0.5 * f / f_half - 1), 0.05) << "the uniform rule would pass here";
   }
 }

@@ -134,6 +134,39 @@ Shaft BuildPolygonShaft(const std::vector<Vec3>& a, const Vec3& na, const std::v
   return shaft;
 }
 
+std::vector<Vec3> EnclosingPolygonWithEdgesOf(const std::vector<Vec3>& polygon, const Vec3& n,
+                                              const std::vector<Vec3>& points) {
+  const size_t count = polygon.size();
+  if (points.empty() || count < 3) return {};
+  double height = 0;
+  for (const Vec3& o : points) height += Dot(n, o - polygon[0]);
+  height /= double(points.size());
+  // Edge lines m·x ≥ c with inward unit normals m (in 3D, within the plane).
+  std::vector<Vec3> m(count);
+  std::vector<double> c(count);
+  for (size_t i = 0; i < count; ++i) {
+    const Vec3 inward = Cross(n, polygon[(i + 1) % count] - polygon[i]);
+    if (!(Length(inward) > 0)) return {};
+    m[i] = Normalize(inward);
+    c[i] = INFINITY;
+    for (const Vec3& o : points) c[i] = std::min(c[i], Dot(m[i], o));
+  }
+  // Corner i: the lines of edges i − 1 and i, solved in the plane.
+  std::vector<Vec3> out(count);
+  const Vec3 base = polygon[0] + height * n;
+  for (size_t i = 0; i < count; ++i) {
+    const size_t j = (i + count - 1) % count;
+    // x = base + a·u + b·v with u = m[j], v = n × m[j]; m[i]·x = c[i], m[j]·x = c[j].
+    const Vec3 u = m[j], v = Cross(n, m[j]);
+    const double a = c[j] - Dot(m[j], base);
+    const double mv = Dot(m[i], v);
+    if (!(std::fabs(mv) > 1e-9)) return {};
+    const double b = (c[i] - Dot(m[i], base) - a * Dot(m[i], u)) / mv;
+    out[i] = base + a * u + b * v;
+  }
+  return out;
+}
+
 std::vector<Vec3> ConvexHullOnPlane(const std::vector<Vec3>& points, const Vec3& normal) {
   // Frame: u, v in the plane with u × v = normal.
   const Vec3 helper = std::fabs(normal.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0);

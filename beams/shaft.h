@@ -55,6 +55,15 @@ Shaft BuildPolygonShaft(const std::vector<Vec3>& a, const Vec3& na, const std::v
 /// dropped; fewer than 3 points come back as they are (deduplicated).
 std::vector<Vec3> ConvexHullOnPlane(const std::vector<Vec3>& points, const Vec3& normal);
 
+/// The tightest polygon with the edge directions of the convex `polygon` (unit normal `n`) that
+/// holds every point of `points` (lying in its plane, within rounding): each edge line moved to
+/// the outermost point, the corners solved in the plane at the points' mean height. Empty when
+/// there are no points, fewer than 3 edges, or a degenerate edge or corner (the callers then
+/// fall back on the points' hull). Used on both ends of the shafts: a receiver patch's ray
+/// origins (the pyramid culler) and the region a patch's samples lie in (the sensors).
+std::vector<Vec3> EnclosingPolygonWithEdgesOf(const std::vector<Vec3>& polygon, const Vec3& n,
+                                              const std::vector<Vec3>& points);
+
 /// The box-box shaft of §2 (extent box planes + joining planes), grown by `slack`.
 Shaft BuildBoxShaft(const AABB& a, const AABB& b, double slack);
 

@@ -19,36 +19,8 @@ namespace beamrad::pyramid_internal {
 std::vector<Vec3> EnclosingPolygon(const std::vector<Vec3>& polygon, const Vec3& n,
                                    const std::vector<Vec3>& origins) {
   if (origins.empty()) return {};
-  const size_t count = polygon.size();
-  if (count < 3) return ConvexHullOnPlane(origins, n);
-  double height = 0;
-  for (const Vec3& o : origins) height += Dot(n, o - polygon[0]);
-  height /= double(origins.size());
-  // Edge lines m·x ≥ c with inward unit normals m (in 3D, within the plane).
-  std::vector<Vec3> m(count);
-  std::vector<double> c(count);
-  for (size_t i = 0; i < count; ++i) {
-    const Vec3 edge = polygon[(i + 1) % count] - polygon[i];
-    const Vec3 inward = Cross(n, edge);
-    if (!(Length(inward) > 0)) return ConvexHullOnPlane(origins, n);
-    m[i] = Normalize(inward);
-    c[i] = INFINITY;
-    for (const Vec3& o : origins) c[i] = std::min(c[i], Dot(m[i], o));
-  }
-  // Corner i: the lines of edges i − 1 and i, solved in the plane.
-  std::vector<Vec3> out(count);
-  const Vec3 base = polygon[0] + height * n;
-  for (size_t i = 0; i < count; ++i) {
-    const size_t j = (i + count - 1) % count;
-    // x = base + a·u + b·v with u = m[j], v = n × m[j]; m[i]·x = c[i], m[j]·x = c[j].
-    const Vec3 u = m[j], v = Cross(n, m[j]);
-    const double a = c[j] - Dot(m[j], base);
-    const double mv = Dot(m[i], v);
-    if (!(std::fabs(mv) > 1e-9)) return ConvexHullOnPlane(origins, n);
-    const double b = (c[i] - Dot(m[i], base) - a * Dot(m[i], u)) / mv;
-    out[i] = base + a * u + b * v;
-  }
-  return out;
+  std::vector<Vec3> out = EnclosingPolygonWithEdgesOf(polygon, n, origins);
+  return out.empty() ? ConvexHullOnPlane(origins, n) : out;
 }
 
 bool PyramidCuller::GridCandidates(const Shaft& shaft, double cos_bound, size_t limit,

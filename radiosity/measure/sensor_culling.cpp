@@ -29,38 +29,18 @@ enum class Sight : uint8_t { kRays, kHidden, kVisible, kList };
 // How many of a list's first candidates (largest Choi f) are tried as umbrae (as the pyramids').
 constexpr size_t kUmbraCandidates = 2;
 
-// The tightest polygon with the edge directions of the convex `polygon` (normal n) that holds
-// every point of `points` (lying in its plane, within rounding): each edge line moved to the
-// outermost point. The pyramid culler's EnclosingPolygon does the same for ray
-// origins; this one is the source's end: the region every sample of the patch lies in. Empty
-// when degenerate (the caller then uses the hull of the points).
+// The source's end of a sensor shaft: the region every sample of the patch lies in, as
+// EnclosingPolygonWithEdgesOf (beams/shaft.h; the pyramid culler uses it on the receivers' ray
+// origins), with the corners' rounding guarded. Empty when degenerate (the caller then uses the
+// hull of the points).
 std::vector<Vec3> EnclosingRegion(const std::vector<Vec3>& polygon, const Vec3& n,
                                   const std::vector<Vec3>& points) {
+  const std::vector<Vec3> out = EnclosingPolygonWithEdgesOf(polygon, n, points);
+  if (out.empty()) return {};
   const size_t count = polygon.size();
-  if (points.empty() || count < 3) return {};
-  double height = 0;
-  for (const Vec3& o : points) height += Dot(n, o - polygon[0]);
-  height /= double(points.size());
   std::vector<Vec3> m(count);
-  std::vector<double> c(count);
-  for (size_t i = 0; i < count; ++i) {
-    const Vec3 inward = Cross(n, polygon[(i + 1) % count] - polygon[i]);
-    if (!(Length(inward) > 0)) return {};
-    m[i] = Normalize(inward);
-    c[i] = INFINITY;
-    for (const Vec3& o : points) c[i] = std::min(c[i], Dot(m[i], o));
-  }
-  std::vector<Vec3> out(count);
-  const Vec3 base = polygon[0] + height * n;
-  for (size_t i = 0; i < count; ++i) {
-    const size_t j = (i + count - 1) % count;
-    const Vec3 u = m[j], v = Cross(n, m[j]);
-    const double a = c[j] - Dot(m[j], base);
-    const double mv = Dot(m[i], v);
-    if (!(std::fabs(mv) > 1e-9)) return {};
-    const double b = (c[i] - Dot(m[i], base) - a * Dot(m[i], u)) / mv;
-    out[i] = base + a * u + b * v;
-  }
+  for (size_t i = 0; i < count; ++i)
+    m[i] = Normalize(Cross(n, polygon[(i + 1) % count] - polygon[i]));
   // Guard the rounding of the corners: every point must be inside (else the hull is used).
   for (const Vec3& o : points)
     for (size_t i = 0; i < count; ++i)

@@ -116,6 +116,7 @@ bool ListRays::Occluded(const Vec3& from, const Vec3& to, uint32_t target_surfac
 
 bool ListRays::OccludedList(const Vec3& from, const Vec3& to, uint32_t target_surface) const {
   ++rays_;
+  unlisted_rays_ += list_ == nullptr;
   const Vec3 d = to - from;
   const double len = Length(d);
   if (!(len > ray_epsilon_)) {

@@ -248,6 +248,7 @@ class ListRays final : public Visibility {
   int verify_state_ = -1;  ///< debug (BEAMRAD_PYRAMID_VERIFY): a state to check against exact_
 
   mutable uint64_t rays_ = 0;            ///< every ray asked
+  mutable uint64_t unlisted_rays_ = 0;   ///< of those, rays of a receiver without a list
   mutable uint64_t list_rays_ = 0;       ///< decided by the list (or the caches, for a list)
   mutable uint64_t embree_rays_ = 0;     ///< handed to the exact back end
   mutable uint64_t ambiguous_rays_ = 0;  ///< of those, because a list test was ambiguous

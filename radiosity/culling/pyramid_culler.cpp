@@ -81,10 +81,41 @@ PyramidCuller::PyramidCuller(const Scene& scene, const Mesh& mesh, const Visibil
 
 // The steps of one shot in ALGORITHMS.md §4 order: the payoff model's rest, the per-surface
 // shafts, the per-patch umbrae and shafts, the payoff of what they decided.
+void PyramidCuller::UpdateCachePayoff() {
+  uint64_t hits = 0, hidden = 0, rays = 0;
+  for (const ListRays& lv : lists_) {
+    hits += lv.cache_hits_;
+    hidden += lv.cache_hidden_;
+    rays += lv.unlisted_rays_;
+  }
+  const uint64_t new_hits = hits - cache_seen_hits_, new_hidden = hidden - cache_seen_hidden_,
+                 new_rays = rays - cache_seen_rays_;
+  cache_seen_hits_ = hits, cache_seen_hidden_ = hidden, cache_seen_rays_ = rays;
+  if (caches_resting_) {  // a resting shot measures nothing
+    caches_resting_ = --cache_rest_shots_ > 0;
+    cache_shots_resting_ += caches_resting_;
+    return;
+  }
+  if (!options_.adaptive || new_rays == 0) return;
+  const double saved =
+      kEmbreeRayNs * double(new_hits) +
+      (kSavedNsPerDecidedVertex + kRaysPerVertex * kEmbreeRayNs) * double(new_hidden);
+  const double cost = kCacheTestNsPerRay * double(new_rays);
+  if (saved < cost) {
+    cache_rest_shots_ = cache_rest_length_;
+    cache_rest_length_ = std::min(cache_rest_length_ * 2, kMaxRestShots);
+    caches_resting_ = true;
+    ++cache_shots_resting_;
+  } else {
+    cache_rest_length_ = kRestShots;
+  }
+}
+
 void PyramidCuller::BeginShot(uint32_t shooter_patch, uint64_t shot) {
   if (first_) first_->BeginShot(shooter_patch, shot);
   beams_hid_ = first_ && first_->HiddenThisShot() > 0;
   const auto start = std::chrono::steady_clock::now();
+  UpdateCachePayoff();
   shot_ = shot;
   shooter_ = shooter_patch;
   luminaire_shot_ = false;
@@ -118,6 +149,7 @@ void PyramidCuller::BeginLuminaireShot(const std::vector<Vec3>& source, uint64_t
   if (first_) first_->BeginLuminaireShot(source, shot);
   beams_hid_ = first_ && first_->HiddenThisShot() > 0;
   const auto start = std::chrono::steady_clock::now();
+  UpdateCachePayoff();
   shot_ = shot;
   luminaire_shot_ = true;
   luminaire_source_ = source;
@@ -295,7 +327,8 @@ Verdict PyramidCuller::Classify(uint32_t vertex) const {
   }
   // One of the thread's last blockers may hide the whole shooter from this vertex (the source
   // volume's vertices decide for a luminaire as a patch's corners do: ListRays::HidesShooter).
-  if (lv.HidesShooter(mesh_.vertices[vertex].ray_origin,
+  if (!caches_resting_ &&
+      lv.HidesShooter(mesh_.vertices[vertex].ray_origin,
                       luminaire_shot_ ? luminaire_source_ : mesh_.patches[shooter_].polygon)) {
     ++lv.cache_hidden_;
     return Verdict::kHidden;
@@ -308,6 +341,7 @@ const Visibility* PyramidCuller::RayVisibility(uint32_t vertex) const {
   lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot_);
   const uint32_t g = vertex_group_[vertex];
   const bool listed = g != UINT32_MAX && group_state_[g] == GroupState::kList;
+  if (!listed && caches_resting_ && !verify_) return nullptr;  // straight to the exact back end
   lv.BeginReceiver(listed ? &group_list_[g] : nullptr);
   if (verify_) lv.verify_state_ = g == UINT32_MAX ? 0 : int(group_state_[g]);
   return &lv;
@@ -360,6 +394,7 @@ void PyramidCuller::AddStatistics(nlohmann::json* stats) const {
   (*stats)["candidates_mean"] = shafts_ ? double(candidates_) / double(shafts_) : 0.0;
   (*stats)["time_pyramids_s"] = time_s_;
   (*stats)["pyramid_shots_resting"] = shots_resting_;
+  (*stats)["pyramid_cache_shots_resting"] = cache_shots_resting_;
   (*stats)["pyramid_luminaire_shots"] = luminaire_shots_;
   (*stats)["pyramid_pieces"] = pieces_.size();
   (*stats)["pyramid_max_candidates"] = options_.pyramid_max_candidates;

@@ -46,6 +46,14 @@ constexpr size_t kSurfaceTopCandidates = 8;
 constexpr double kSavedNsPerDecidedVertex = 600, kRaysPerVertex = 6, kEmbreeRayNs = 150,
                  kListTestNs = 8, kNsPerShaft = 1500, kNsPerItemTest = 15;
 constexpr int kRestShots = 8, kMaxRestShots = 512;
+// Payoff model of the last-occluder caches on the rays of receivers without a list (the shots
+// the pyramids rest, the patches they leave to Embree): a hit saves an Embree ray, a vertex the
+// caches hide its form factor and rays; every such ray first tries a few cached pieces. Where
+// they cost more than they save (among furniture, where a ray's last blocker seldom blocks the
+// next), they rest as the shafts do, kRestShots doubling to kMaxRestShots, then measure one shot.
+// Their counts depend on which thread saw which vertex, so with several threads the rests may
+// fall on other shots: the answers cannot change (a cache hit is exact), only these statistics.
+constexpr double kCacheTestNsPerRay = 40;
 // A measuring shot that follows a rest (and the first shot) probes: it builds the shafts of one
 // surface in kProbeStride only, and a win makes the next shot measure in full. On the random cubes
 // the measuring shots were 4 % of the solve; probing cuts that to about a sixth.
@@ -258,6 +266,13 @@ class PyramidCuller final : public ShotCuller {
   uint64_t surface_shafts_this_shot_ = 0, shots_measured_ = 0, shots_resting_ = 0;
   double payoff_saved_ = 0, payoff_cost_ = 0;
   int rest_shots_ = 0, rest_length_ = kRestShots;
+  // The caches' payoff model (kCacheTestNsPerRay): resting this shot, the rest left and its next
+  // length, the counts at the last shot's start, shots rested.
+  bool caches_resting_ = false;
+  int cache_rest_shots_ = 0, cache_rest_length_ = kRestShots;
+  uint64_t cache_seen_hits_ = 0, cache_seen_hidden_ = 0, cache_seen_rays_ = 0;
+  uint64_t cache_shots_resting_ = 0;
+  void UpdateCachePayoff();
   bool probe_ = options_.adaptive;
   double time_s_ = 0;
 };

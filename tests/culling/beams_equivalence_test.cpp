@@ -27,7 +27,7 @@ struct Result {
 };
 
 Result SolveWith(const Scene& scene, CullMode mode, double mesh_size, double converge,
-                 uint64_t max_shots, int occluders = 16) {
+                 uint64_t max_shots, int occluders = 16, bool adaptive = true) {
   MeshOptions mo;
   mo.mesh_size = mesh_size;
   mo.patch_size = 4 * mesh_size;
@@ -38,6 +38,7 @@ Result SolveWith(const Scene& scene, CullMode mode, double mesh_size, double con
   co.ray_epsilon = eps;
   co.edge_inset = EdgeInset(eps);
   co.occluders = occluders;
+  co.adaptive = adaptive;
   auto culler = MakeShotCuller(mode, scene, mesh, co, visibility.get());
   SolverOptions so;
   so.sampling.edge_inset = EdgeInset(eps);
@@ -123,6 +124,19 @@ TEST(ContactCulling, ContactScenesSameAnswerInEveryMode) {
   }
 }
 
+// Among furniture a ray's last blocker seldom blocks the next: the caches' payoff model rests
+// them on some shots (their rays go straight to Embree), and the answer stays that of none.
+TEST(PyramidCulling, CachesRestWhereTheyMissAndTheAnswerStays) {
+  const Scene scene = LoadScene(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/contact-furnished.obj");
+  const Result none = SolveWith(scene, CullMode::kNone, 0.25, 0.02, 120);
+  const Result pyramids = SolveWith(scene, CullMode::kPyramids, 0.25, 0.02, 120);
+  EXPECT_GT(pyramids.culler_stats["pyramid_cache_shots_resting"].get<uint64_t>(), 0u);
+  ASSERT_EQ(none.radiosity.size(), pyramids.radiosity.size());
+  for (size_t v = 0; v < none.radiosity.size(); ++v)
+    for (int c = 0; c < 3; ++c)
+      ASSERT_EQ(none.radiosity[v][c], pyramids.radiosity[v][c]) << "vertex " << v;
+}
+
 // `beamrad gen cubes` with 400 cubes, written under the test's temporary folder `name`.
 Scene RandomCubes(const std::string& name) {
   const std::string dir = ::testing::TempDir() + "/" + name;
@@ -139,10 +153,16 @@ TEST(PyramidCulling, RandomCubesSameAnswerWithTheCache) {
   const Scene scene = RandomCubes("beamrad_cubes_pyramids");
   for (CullMode mode : {CullMode::kPyramids, CullMode::kAll})
     ExpectSameRadiosity(scene, 1.0, 0.01, 60, false, mode, 1e-5);
-  const Result pyramids = SolveWith(scene, CullMode::kPyramids, 1.0, 0.01, 60);
+  // The payoff models may rest the caches on shots where they miss; they still answer many rays.
+  const Result adaptive = SolveWith(scene, CullMode::kPyramids, 1.0, 0.01, 60);
+  const uint64_t adaptive_hits = adaptive.culler_stats["rays_cache_hits"].get<uint64_t>();
+  EXPECT_GT(adaptive_hits, adaptive.stats.rays_cast / 10);
+  // At full strength (no rests) every ray goes through the caches: answered there, by a list,
+  // or by Embree.
+  const Result pyramids = SolveWith(scene, CullMode::kPyramids, 1.0, 0.01, 60, 16, false);
+  EXPECT_EQ(pyramids.culler_stats["pyramid_cache_shots_resting"].get<uint64_t>(), 0u);
   const uint64_t hits = pyramids.culler_stats["rays_cache_hits"].get<uint64_t>();
-  EXPECT_GT(hits, pyramids.stats.rays_cast / 10) << hits << " of " << pyramids.stats.rays_cast;
-  // Every ray went through the caches: answered there, by a list, or by Embree.
+  EXPECT_GT(hits, 0u);
   const uint64_t forwarded = pyramids.culler_stats.at("rays_list_forwarded").get<uint64_t>();
   const uint64_t listed = pyramids.culler_stats.at("rays_list_tested").get<uint64_t>();
   EXPECT_LE(hits + forwarded + listed, pyramids.stats.rays_cast);
@@ -162,6 +182,7 @@ TEST(PyramidCulling, VerticesTheCacheHidesWouldHaveBeenFullyBlocked) {
   auto visibility = MakeEmbreeVisibility(scene, eps);
   CullOptions co;
   co.ray_epsilon = eps;
+  co.adaptive = false;  // the caches at full strength on every shot (no rests)
   auto culler = MakeShotCuller(CullMode::kPyramids, scene, mesh, co, visibility.get());
   ProgressiveSolver solver(scene, mesh, *visibility, SolverOptions());
   size_t checked = 0;

@@ -94,6 +94,11 @@ beamrad_library(measure
   USES transport culling formfactor visibility mesh io scene util
   PUBLIC_LINK nlohmann_json::nlohmann_json
   PRIVATE_LINK PkgConfig::STB CGAL::CGAL)
+# GCC 12 at -O1 with the sanitizers (the CI's ASan+UBSan build) reports a maybe-uninitialized
+# std::pair inside CGAL's Epic_converter (CGAL/Epic_converter.h), a false positive in a header
+# we do not own; -Werror would stop the build on it.
+set_source_files_properties(measure/visible_source.cpp PROPERTIES COMPILE_OPTIONS
+                            "-Wno-maybe-uninitialized")
 
 beamrad_library(display
   SOURCES display/render.cpp display/render_beams.cpp display/render_shading.cpp

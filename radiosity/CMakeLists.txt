@@ -94,11 +94,13 @@ beamrad_library(measure
   USES transport culling formfactor visibility mesh io scene util
   PUBLIC_LINK nlohmann_json::nlohmann_json
   PRIVATE_LINK PkgConfig::STB CGAL::CGAL)
-# GCC 12 at -O1 with the sanitizers (the CI's ASan+UBSan build) reports a maybe-uninitialized
-# std::pair inside CGAL's Epic_converter (CGAL/Epic_converter.h), a false positive in a header
-# we do not own; -Werror would stop the build on it.
+# CGAL's arrangements in this file, under the CI's ASan+UBSan build: GCC 12 at -O1 reports a
+# maybe-uninitialized std::pair inside CGAL/Epic_converter.h (a false positive in a header we do
+# not own; -Werror would stop the build), and UBSan's vptr check rejects the DCEL's static
+# downcasts of its faces (CGAL/Arrangement_2/Arrangement_2_iterators.h), which CGAL does by
+# design. Both are turned off for this one file only.
 set_source_files_properties(measure/visible_source.cpp PROPERTIES COMPILE_OPTIONS
-                            "-Wno-maybe-uninitialized")
+                            "-Wno-maybe-uninitialized;-fno-sanitize=vptr")
 
 beamrad_library(display
   SOURCES display/render.cpp display/render_beams.cpp display/render_shading.cpp

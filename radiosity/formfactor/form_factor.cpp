@@ -477,4 +477,56 @@ double EstimateShot(const Vec3& position, const Vec3& ray_origin, const Vec3& no
   return unoccluded * fraction;
 }
 
+bool ElementVertexShares(const Vec3& x, const Vec3& n, const Vec3* polygon, int count, int m,
+                         double shares[4]) {
+  double sum[4] = {0, 0, 0, 0}, total = 0;
+  Vec3 clipped[8], u[8];
+  auto cell = [&](const Vec3* corners, size_t corner_count, const double phi[4]) {
+    const size_t k = ClipToHalfSpace(corners, corner_count, x, n, clipped);
+    const double f = k >= 3 ? LambertFormFactor(x, n, clipped, k, u) : 0.0;
+    if (!(f > 0)) return;
+    total += f;
+    for (int v = 0; v < count; ++v) sum[v] += f * phi[v];
+  };
+  const Vec3 o = polygon[0];
+  if (count == 4) {
+    // Parallelogram o + s a + t b; φ = (1−s)(1−t), s(1−t), s t, (1−s) t at the cell's centre.
+    const Vec3 a = polygon[1] - o, b = polygon[3] - o;
+    for (int j = 0; j < m; ++j)
+      for (int i = 0; i < m; ++i) {
+        const double s0 = double(i) / m, s1 = double(i + 1) / m;
+        const double t0 = double(j) / m, t1 = double(j + 1) / m;
+        const Vec3 corners[4] = {o + s0 * a + t0 * b, o + s1 * a + t0 * b, o + s1 * a + t1 * b,
+                                 o + s0 * a + t1 * b};
+        const double s = 0.5 * (s0 + s1), t = 0.5 * (t0 + t1);
+        const double phi[4] = {(1 - s) * (1 - t), s * (1 - t), s * t, (1 - s) * t};
+        cell(corners, 4, phi);
+      }
+  } else {
+    // Triangle o + s a + t b (s + t ≤ 1); φ = 1 − s − t, s, t at the cell's centroid.
+    const Vec3 a = polygon[1] - o, b = polygon[2] - o;
+    auto point = [&](double s, double t) { return o + s * a + t * b; };
+    for (int j = 0; j < m; ++j)
+      for (int i = 0; i + j < m; ++i) {
+        for (int down = 0; down < 2; ++down) {
+          if (down && i + j + 1 >= m) continue;
+          double s[3], t[3];
+          if (!down) {
+            s[0] = i, t[0] = j, s[1] = i + 1, t[1] = j, s[2] = i, t[2] = j + 1;
+          } else {
+            s[0] = i + 1, t[0] = j, s[1] = i + 1, t[1] = j + 1, s[2] = i, t[2] = j + 1;
+          }
+          const Vec3 corners[3] = {point(s[0] / m, t[0] / m), point(s[1] / m, t[1] / m),
+                                   point(s[2] / m, t[2] / m)};
+          const double sc = (s[0] + s[1] + s[2]) / (3.0 * m), tc = (t[0] + t[1] + t[2]) / (3.0 * m);
+          const double phi[4] = {1 - sc - tc, sc, tc, 0};
+          cell(corners, 3, phi);
+        }
+      }
+  }
+  if (!(total > 0)) return false;
+  for (int v = 0; v < count; ++v) shares[v] = sum[v] / total;
+  return true;
+}
+
 }  // namespace beamrad

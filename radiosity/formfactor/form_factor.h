@@ -190,6 +190,20 @@ double EstimateShot(const Vec3& position, const Vec3& ray_origin, const Vec3& no
                     const SourceRadiosity& radiosity, const Rgb& fallback,
                     std::vector<SourceSample>* samples, uint64_t* rays, Rgb* irradiance);
 
+/// The shares of an element's vertices in the unoccluded form factor from a point x (normal n) to
+/// the element when its radiosity is the interpolation of its vertex values (ALGORITHMS.md §1:
+/// linear on a triangle, bilinear on a parallelogram, vertices counter-clockwise):
+///     shares[k] = ∫ φ_k dF / ∫ dF,   Σ_k shares[k] = 1,
+/// φ_k vertex k's interpolation weight. Evaluated on the element cut into m × m cells (a
+/// parallelogram's grid, a triangle's m-lattice), each with Lambert's exact factor (§6a) and
+/// φ_k at the cell's centroid (the exact mean of a linear or bilinear φ_k over the cell). Where
+/// x is far from the element (√A ≪ r) every share tends to 1/count, the element's mean; near it
+/// (a ceiling point 0.5 m from a partition that its luminaire lights from 0 at the ceiling up)
+/// the factor weights the element's vertices unevenly, and the mean of the vertices misreads
+/// it. False (shares untouched) where the unoccluded factor is 0. count is 3 or 4, m ≥ 1.
+bool ElementVertexShares(const Vec3& x, const Vec3& n, const Vec3* polygon, int count, int m,
+                         double shares[4]);
+
 /// SplitMix64-style counter hash: the project's deterministic random numbers.
 inline uint64_t HashMix(uint64_t x) {
   x += 0x9e3779b97f4a7c15ull;

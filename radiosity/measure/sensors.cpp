@@ -157,6 +157,45 @@ SensorField::SensorField(const Scene& scene, const Mesh& mesh, const Visibility&
       element_[offset_[i] + k] = lists[i][k].first;
       factor_[offset_[i] + k] = lists[i][k].second;
     }
+  BuildVertexShares(mesh, sensors);
+}
+
+// The radiosity the elements send a point is their vertex values interpolated (§1), and near the
+// point the form factor weights those vertices unevenly (ElementVertexShares): a ceiling point
+// 0.5 m from a partition whose radiosity rises from the ceiling down reads its 0.25 m elements'
+// lower vertices more than their mean. Geometry only, after either gather: every cull mode gets
+// the same shares.
+void SensorField::BuildVertexShares(const Mesh& mesh, const std::vector<Sensor>& sensors) {
+  std::vector<std::vector<std::pair<uint32_t, double>>> corrections(sensors.size());
+  tbb::parallel_for(size_t(0), sensors.size(), [&](size_t i) {
+    const Vec3& x = sensors[i].position;
+    for (size_t k = offset_[i]; k < offset_[i + 1]; ++k) {
+      const Element& el = mesh.elements[element_[k]];
+      Vec3 polygon[4], centre(0.0);
+      for (int v = 0; v < el.count; ++v) {
+        polygon[v] = mesh.vertices[el.v[v]].position;
+        centre += polygon[v];
+      }
+      centre /= double(el.count);
+      const double r = Length(centre - x), size = std::sqrt(el.area);
+      if (!(size > kNearShares * r)) continue;
+      const int m = std::min(kMaxShareCells, std::max(2, int(std::ceil(kShareCells * size / r))));
+      double shares[4];
+      if (!ElementVertexShares(x, sensors[i].normal, polygon, el.count, m, shares)) continue;
+      for (int v = 0; v < el.count; ++v)
+        corrections[i].push_back({el.v[v], factor_[k] * (shares[v] - 1.0 / el.count)});
+    }
+  });
+  share_offset_.assign(sensors.size() + 1, 0);
+  for (size_t i = 0; i < sensors.size(); ++i)
+    share_offset_[i + 1] = share_offset_[i] + corrections[i].size();
+  share_vertex_.resize(share_offset_.back());
+  share_weight_.resize(share_offset_.back());
+  for (size_t i = 0; i < sensors.size(); ++i)
+    for (size_t k = 0; k < corrections[i].size(); ++k) {
+      share_vertex_[share_offset_[i] + k] = corrections[i][k].first;
+      share_weight_[share_offset_[i] + k] = corrections[i][k].second;
+    }
 }
 
 void SensorField::GatherFull(const Scene& scene, const Mesh& mesh, const Visibility& visibility,
@@ -260,6 +299,11 @@ std::vector<SensorReading> SensorField::Read(const Scene& scene, const Mesh& mes
     for (size_t k = offset_[i]; k < offset_[i + 1]; ++k) {
       indirect += element_radiosity[element_[k]] * factor_[k];
       future += element_unshot[element_[k]] * factor_[k];
+    }
+    for (size_t k = share_offset_[i]; k < share_offset_[i + 1]; ++k) {
+      const uint32_t v = share_vertex_[k];
+      indirect += solver.VertexReflected(v) * share_weight_[k];
+      future += solver.VertexReflectance(v) * unshot.irradiance[v] * share_weight_[k];
     }
     readings[i].direct_irradiance = direct_[i];
     readings[i].irradiance_shot = direct_[i] + indirect;

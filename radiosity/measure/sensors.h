@@ -111,12 +111,27 @@ class SensorField {
                   const std::vector<PlacedLuminaire>* luminaires, const ProgressCallback& progress,
                   std::vector<std::vector<std::pair<uint32_t, double>>>* lists);
 
+  /// share_offset_/share_vertex_/share_weight_ from the (element, F) lists.
+  void BuildVertexShares(const Mesh& mesh, const std::vector<Sensor>& sensors);
+
   std::vector<Rgb> direct_;        ///< per point, W/m²
   std::vector<size_t> offset_;     ///< per point, into element_/factor_
   std::vector<uint32_t> element_;  ///< elements the point faces with F > 0
   std::vector<double> factor_;     ///< F(point → element)
   SensorCullCounts cull_counts_;
+  /// The interpolation correction of the near elements (ElementVertexShares): per point, into
+  /// share_vertex_/share_weight_, F·(share_k − 1/count) for each vertex k of every element with
+  /// √A > kNearShares · r; Read adds Σ weight · B_vertex to the elements' mean-radiosity sum.
+  std::vector<size_t> share_offset_;
+  std::vector<uint32_t> share_vertex_;
+  std::vector<double> share_weight_;
 };
+
+/// Elements nearer a sensor than this (√A_e > kNearShares · r_e, r_e to the centroid) are read
+/// with their vertex shares (ElementVertexShares), on an m × m grid with m = ⌈kShareCells · √A/r⌉
+/// cells (at least 2, at most kMaxShareCells).
+constexpr double kNearShares = 0.25, kShareCells = 2.0;
+constexpr int kMaxShareCells = 16;
 
 /// The solve's tolerance rule (solve_job.h --tolerance): the estimated relative
 /// error kErrorEstimateFactor · X / (H + X), area-weighted over the mesh's

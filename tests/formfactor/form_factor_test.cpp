@@ -337,3 +337,65 @@ TEST(SourceRadiosity, UnoccludedShotIsExactAndSamplesKeepTheirPositions) {
 
 }  // namespace
 }  // namespace beamrad
+
+namespace beamrad {
+namespace {
+
+// ElementVertexShares against a brute-force midpoint rule of the point kernel
+// cosθ_x cosθ_y / (π r²) times the interpolation weight φ_k (an independent
+// evaluation: no Lambert formula, a 400 × 400 lattice).
+void BruteShares(const Vec3& x, const Vec3& n, const Vec3* poly, int count, double out[4]) {
+  const int m = 400;
+  const Vec3 o = poly[0], a = poly[1] - o, b = (count == 4 ? poly[3] : poly[2]) - o;
+  const Vec3 normal = Normalize(Cross(a, b));
+  double sum[4] = {0, 0, 0, 0}, total = 0;
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < m; ++i) {
+      const double s = (i + 0.5) / m, t = (j + 0.5) / m;
+      if (count == 3 && s + t > 1) continue;
+      const Vec3 y = o + s * a + t * b, d = y - x;
+      const double r2 = Dot(d, d), cx = Dot(n, d), cy = -Dot(normal, d);
+      if (cx <= 0 || cy <= 0) continue;
+      const double w = cx * cy / (r2 * r2);
+      const double phi[4] = {count == 4 ? (1 - s) * (1 - t) : 1 - s - t,
+                             count == 4 ? s * (1 - t) : s, count == 4 ? s * t : t,
+                             count == 4 ? (1 - s) * t : 0};
+      total += w;
+      for (int k = 0; k < count; ++k) sum[k] += w * phi[k];
+    }
+  for (int k = 0; k < count; ++k) out[k] = sum[k] / total;
+}
+
+TEST(ElementVertexShares, MatchBruteForceNearAQuadAndATriangle) {
+  // A partition's top element (x = 0 plane, facing +x, z ∈ [2.75, 3]) seen from a ceiling
+  // point 0.5 m away facing down: its lower vertices weigh more.
+  const Vec3 quad[4] = {{0, 0, 2.75}, {0, 0.25, 2.75}, {0, 0.25, 3}, {0, 0, 3}};
+  const Vec3 x(0.5, 0.1, 3), n(0, 0, -1);
+  double shares[4], brute[4];
+  ASSERT_TRUE(ElementVertexShares(x, n, quad, 4, 16, shares));
+  BruteShares(x, n, quad, 4, brute);
+  double sum = 0;
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(shares[k], brute[k], 2e-3) << k;
+    sum += shares[k];
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-12);
+  EXPECT_GT(shares[0] + shares[1], 0.6);  // the bottom edge, away from the ceiling plane
+  const Vec3 tri[3] = {{0, 0, 2.5}, {0, 0.3, 2.6}, {0, 0.1, 2.95}};
+  ASSERT_TRUE(ElementVertexShares(x, n, tri, 3, 16, shares));
+  BruteShares(x, n, tri, 3, brute);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(shares[k], brute[k], 2e-3) << k;
+}
+
+TEST(ElementVertexShares, FarAwayTheSharesAreTheMeanAndBehindThereAreNone) {
+  const Vec3 quad[4] = {{0, 0, 0}, {0.25, 0, 0}, {0.25, 0.25, 0}, {0, 0.25, 0}};
+  double shares[4] = {-1, -1, -1, -1};
+  ASSERT_TRUE(ElementVertexShares(Vec3(0.125, 0.125, 100), Vec3(0, 0, -1), quad, 4, 4, shares));
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(shares[k], 0.25, 1e-6);
+  double untouched[4] = {7, 7, 7, 7};
+  EXPECT_FALSE(ElementVertexShares(Vec3(0.1, 0.1, 1), Vec3(0, 0, 1), quad, 4, 4, untouched));
+  EXPECT_EQ(untouched[0], 7);
+}
+
+}  // namespace
+}  // namespace beamrad

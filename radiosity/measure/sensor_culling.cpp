@@ -75,6 +75,7 @@ struct Scratch {
   ListRays rays;
   SensorCullCounts counts;
   uint64_t items = 0;
+  std::vector<std::vector<std::pair<uint32_t, double>>> point_lists;  // a cluster's, reused
 };
 
 class CulledGather {
@@ -88,14 +89,7 @@ class CulledGather {
     SensorSamplingOptions(ray_epsilon, &direct_sampling_, &indirect_sampling_);
     inset_ = indirect_sampling_.edge_inset;  // the same for both (sensors.cpp)
 
-    element_polygon_.resize(mesh.elements.size());
-    element_centre_.resize(mesh.elements.size());
-    for (size_t e = 0; e < mesh.elements.size(); ++e) {
-      const Element& el = mesh.elements[e];
-      for (int k = 0; k < el.count; ++k)
-        element_polygon_[e].push_back(mesh.vertices[el.v[k]].position);
-      element_centre_[e] = PolygonCentroidOfVertices(element_polygon_[e]);
-    }
+    elements_ = MakeSensorElements(scene, mesh);
     patches_.resize(mesh.patches.size());
     for (uint32_t p = 0; p < mesh.patches.size(); ++p) {
       const Patch& patch = mesh.patches[p];
@@ -113,9 +107,9 @@ class CulledGather {
       double off = 0;
       for (const Vec3& y : patch.polygon) off = std::max(off, std::fabs(info.plane.Eval(y)));
       for (uint32_t e = patch.first_element; e < patch.first_element + patch.element_count; ++e) {
-        for (const Vec3& y : SampledRegion(element_polygon_[e], inset_)) points.push_back(y);
-        off = std::max(off, std::fabs(info.plane.Eval(element_centre_[e])));
-        for (const Vec3& y : element_polygon_[e])
+        for (const Vec3& y : SampledRegion(elements_[e].polygon, inset_)) points.push_back(y);
+        off = std::max(off, std::fabs(info.plane.Eval(elements_[e].centre)));
+        for (const Vec3& y : elements_[e].polygon)
           off = std::max(off, std::fabs(info.plane.Eval(y)));
       }
       info.region = EnclosingRegion(patch.polygon, surface.normal, points);
@@ -136,8 +130,7 @@ class CulledGather {
   const CandidatePieces& pieces() const { return pieces_; }
   const Visibility& exact() const { return exact_; }
   double ray_epsilon() const { return ray_epsilon_; }
-  const std::vector<Vec3>& element_polygon(uint32_t e) const { return element_polygon_[e]; }
-  const Vec3& element_centre(uint32_t e) const { return element_centre_[e]; }
+  const SensorElement& element(uint32_t e) const { return elements_[e]; }
   const PatchInfo& patch(uint32_t p) const { return patches_[p]; }
 
   // False when no ray of the estimator can leave a point of the cluster for an element of patch
@@ -237,8 +230,7 @@ class CulledGather {
   const Visibility& exact_;
   double ray_epsilon_, plane_eps_ = 0, inside_eps_ = 0, margin_ = 0, inset_ = 0;
   SourceSamplingOptions direct_sampling_, indirect_sampling_;
-  std::vector<std::vector<Vec3>> element_polygon_;
-  std::vector<Vec3> element_centre_;
+  std::vector<SensorElement> elements_;
   std::vector<PatchInfo> patches_;
   CandidatePieces pieces_;
 };
@@ -301,6 +293,116 @@ void SensorSamplingOptions(double ray_epsilon, SourceSamplingOptions* direct,
   direct->edge_inset = indirect->edge_inset = EdgeInset(ray_epsilon);  // form_factor.h
 }
 
+namespace {
+// Gauss–Legendre on [0, 1] with 2, 3 and 4 nodes: (node, weight) pairs.
+const double kGauss2[2][2] = {{0.21132486540518711775, 0.5}, {0.78867513459481288225, 0.5}};
+const double kGauss3[3][2] = {
+    {0.11270166537925831148, 5.0 / 18.0}, {0.5, 8.0 / 18.0}, {0.88729833462074168852, 5.0 / 18.0}};
+const double kGauss4[4][2] = {{0.06943184420297371239, 0.17392742256872692869},
+                              {0.33000947820757186760, 0.32607257743127307131},
+                              {0.66999052179242813240, 0.32607257743127307131},
+                              {0.93056815579702628761, 0.17392742256872692869}};
+
+template <int kNodes>
+double GaussSum(const SensorElement& element, const Vec3& origin, const Vec3& normal,
+                const double (&rule)[kNodes][2]) {
+  const Vec3 o = element.corner - origin;
+  double sum = 0;
+  for (int i = 0; i < kNodes; ++i) {
+    const Vec3 row = o + rule[i][0] * element.a;
+    double inner = 0;
+    for (int j = 0; j < kNodes; ++j) {
+      const Vec3 r = row + rule[j][0] * element.b;
+      const double r2 = Dot(r, r);
+      inner += rule[j][1] * Dot(normal, r) / (r2 * r2);
+    }
+    sum += rule[i][1] * inner;
+  }
+  return sum;
+}
+}  // namespace
+
+std::vector<SensorElement> MakeSensorElements(const Scene& scene, const Mesh& mesh) {
+  std::vector<SensorElement> out(mesh.elements.size());
+  for (size_t e = 0; e < mesh.elements.size(); ++e) {
+    const Element& el = mesh.elements[e];
+    SensorElement& s = out[e];
+    for (int k = 0; k < el.count; ++k) s.polygon.push_back(mesh.vertices[el.v[k]].position);
+    s.centre = PolygonCentroidOfVertices(s.polygon);
+    s.surface = el.surface;
+    s.normal = scene.surfaces[el.surface].normal;
+    for (const Vec3& y : s.polygon) s.radius = std::max(s.radius, Length(y - s.centre));
+    if (s.polygon.size() != 4) continue;
+    const std::vector<Vec3>& p = s.polygon;
+    const Vec3 a = p[1] - p[0], b = p[3] - p[0];
+    const double area = Length(Cross(a, b));
+    // A parallelogram (as form_factor.cpp's IsParallelogram), in its surface's plane.
+    const double scale = Length(p[2] - p[0]) + Length(p[3] - p[1]);
+    if (!(Length((p[0] + p[2]) - (p[1] + p[3])) <= 1e-9 * scale) || !(area > 0)) continue;
+    if (!(std::fabs(Dot(s.normal, p[2] - p[0])) <= 1e-9 * scale)) continue;
+    s.parallelogram = true;
+    s.corner = p[0];
+    s.a = a;
+    s.b = b;
+    s.scale = area / M_PI;
+  }
+  return out;
+}
+
+bool SensorFarFieldFormFactor(const SensorElement& element, const Vec3& origin, const Vec3& normal,
+                              double* f) {
+  if (!element.parallelogram) return false;
+  const Vec3 d = element.centre - origin;
+  if (!(Dot(element.normal, d) < 0)) return false;  // the origin behind the element's plane
+  const double reach = std::min(Dot(normal, d), Length(d));
+  if (!(element.radius <= kSensorFarRatio * reach)) return false;
+  const int nodes = element.radius <= kSensorFarRatio4 * reach   ? 4
+                    : element.radius <= kSensorFarRatio9 * reach ? 9
+                                                                 : 16;
+  *f = SensorGaussFormFactor(element, origin, normal, nodes);
+  return *f > 0;
+}
+
+double SensorGaussFormFactor(const SensorElement& element, const Vec3& origin, const Vec3& normal,
+                             int nodes) {
+  const double sum = nodes == 4   ? GaussSum(element, origin, normal, kGauss2)
+                     : nodes == 9 ? GaussSum(element, origin, normal, kGauss3)
+                                  : GaussSum(element, origin, normal, kGauss4);
+  return Dot(element.normal, origin - element.centre) * element.scale * sum;
+}
+
+double SensorElementFormFactor(const SensorElement& element, const Vec3& origin, const Vec3& normal,
+                               const SourceSamplingOptions& sampling, uint64_t seed,
+                               const Visibility* visibility, std::vector<SourceSample>* samples,
+                               uint64_t* rays) {
+  if (!SourceFacesReceiver(origin, normal, element.polygon, element.centre, element.normal))
+    return 0.0;
+  double far = 0;
+  const bool is_far = SensorFarFieldFormFactor(element, origin, normal, &far);
+  if (!visibility) {
+    const double f = is_far ? far : PointToPolygonFormFactor(origin, normal, element.polygon);
+    return f > 0 ? f : 0.0;
+  }
+  if (!is_far)  // Lambert's formula times V̂: the estimator itself
+    return EstimateFormFactor(origin, origin, normal, element.polygon, element.centre,
+                              element.normal, sampling, seed, *visibility, element.surface, samples,
+                              rays);
+  // The estimator's rays (the same samples and seeds), the far-field rule's F_u.
+  SampleSource(element.polygon, element.normal, origin, normal, sampling, seed, samples);
+  if (samples->empty()) {
+    const std::vector<Vec3> clipped = ClipPolygonToHalfSpace(element.polygon, origin, normal);
+    samples->push_back({PolygonCentroidOfVertices(clipped), 1.0});
+  }
+  double visible = 0, total = 0;
+  for (const SourceSample& s : *samples) {
+    total += s.weight;
+    if (!visibility->Occluded(origin, s.position, element.surface)) visible += s.weight;
+  }
+  *rays += samples->size();
+  if (!(visible > 0)) return 0.0;
+  return far * (visible / total);
+}
+
 void GatherSensorsCulled(const Scene& scene, const Mesh& mesh, const Visibility& visibility,
                          const std::vector<Sensor>& sensors, double ray_epsilon, uint64_t seed,
                          const std::vector<PlacedLuminaire>* luminaires,
@@ -329,6 +431,8 @@ void GatherSensorsCulled(const Scene& scene, const Mesh& mesh, const Visibility&
     s.rays.Configure(&pieces, &visibility, ray_epsilon);
     ++s.counts.clusters;
     const size_t n = c.points.size();
+    if (s.point_lists.size() < n) s.point_lists.resize(n);
+    for (size_t j = 0; j < n; ++j) s.point_lists[j].clear();
     std::vector<uint64_t> seeds(n);
     for (size_t j = 0; j < n; ++j) seeds[j] = HashCombine(seed ^ 0x5e4507ull, c.points[j]);
     std::vector<Rgb> light(n, Rgb(0.0));
@@ -367,31 +471,26 @@ void GatherSensorsCulled(const Scene& scene, const Mesh& mesh, const Visibility&
             break;
         }
       }
-      // One source (the patch for the direct light, an element for the indirect) seen from
-      // point j: the full gather's EstimateFormFactor value, by the route the verdict allows.
-      // Source by source, then point by point: the sampler's per-source memo (form_factor.cpp)
-      // holds for all the cluster's points.
-      const auto estimate = [&](size_t j, const std::vector<Vec3>& polygon, const Vec3& centre,
-                                const SourceSamplingOptions& sampling, uint64_t source_seed,
-                                uint32_t source_surface) {
+      // One element seen from point j: the full gather's SensorElementFormFactor value, by the
+      // route the verdict allows (no rays where all would get through). Element by element,
+      // then point by point: the sampler's per-source memo (form_factor.cpp) holds for all the
+      // cluster's points.
+      const auto estimate = [&](size_t j, const SensorElement& element, uint64_t source_seed) {
         const Sight point_sight = sights[j];
         if (point_sight == Sight::kHidden) return 0.0;
         const Vec3& normal = sensors[c.points[j]].normal;
         const Vec3& origin = c.origins[j];
         bool cut = false;
-        for (const Vec3& y : polygon) cut |= !(Dot(normal, y - origin) > 0);
+        for (const Vec3& y : element.polygon) cut |= !(Dot(normal, y - origin) > 0);
         const Visibility* vis = &visibility;
         if (!cut && point_sight == Sight::kVisible) {
-          if (!SourceFacesReceiver(origin, normal, polygon, centre, surface.normal)) return 0.0;
-          const double f = PointToPolygonFormFactor(origin, normal, polygon);
-          return f > 0 ? f : 0.0;
-        }
-        if (!cut && point_sight == Sight::kList) {
+          vis = nullptr;
+        } else if (!cut && point_sight == Sight::kList) {
           s.rays.BeginReceiver(&s.list);
           vis = &s.rays;
         }
-        return EstimateFormFactor(origin, origin, normal, polygon, centre, surface.normal, sampling,
-                                  source_seed, *vis, source_surface, &s.samples, &rays);
+        return SensorElementFormFactor(element, origin, normal, gather.indirect_sampling(),
+                                       source_seed, vis, &s.samples, &rays);
       };
       // The direct light: exact where rays would be cast (the penumbra, visible_source.h) with
       // the shaft's list (sorted: the same set, the same bits) or, where the list does not hold
@@ -424,10 +523,8 @@ void GatherSensorsCulled(const Scene& scene, const Mesh& mesh, const Visibility&
       if (!info.reflects) continue;
       for (uint32_t e = patch.first_element; e < patch.first_element + patch.element_count; ++e)
         for (size_t j = 0; j < n; ++j) {
-          const double f = estimate(j, gather.element_polygon(e), gather.element_centre(e),
-                                    gather.indirect_sampling(), HashCombine(seeds[j], ~uint64_t(e)),
-                                    mesh.elements[e].surface);
-          if (f > 0) (*lists)[c.points[j]].push_back({e, f});
+          const double f = estimate(j, gather.element(e), HashCombine(seeds[j], ~uint64_t(e)));
+          if (f > 0) s.point_lists[j].push_back({e, f});
         }
     }
     for (size_t j = 0; j < n; ++j) {
@@ -440,8 +537,9 @@ void GatherSensorsCulled(const Scene& scene, const Mesh& mesh, const Visibility&
                                         gather.direct_sampling().kappa, &visibility, &rays) /
                    kLumensPerWatt);
       (*direct)[c.points[j]] = d;
-      auto& list = (*lists)[c.points[j]];
-      std::sort(list.begin(), list.end());
+      auto& list = s.point_lists[j];  // in element order already where patches number theirs so
+      if (!std::is_sorted(list.begin(), list.end())) std::sort(list.begin(), list.end());
+      (*lists)[c.points[j]].assign(list.begin(), list.end());
     }
     gathered.Add(n);
   });

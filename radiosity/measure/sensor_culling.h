@@ -49,6 +49,7 @@
 #include <vector>
 
 #include "beams/math.h"
+#include "formfactor/form_factor.h"
 #include "mesh/mesh.h"
 #include "scene/scene.h"
 #include "util/progress.h"
@@ -59,7 +60,6 @@ namespace beamrad {
 
 struct Sensor;
 struct PlacedLuminaire;
-struct SourceSamplingOptions;
 
 /// Metres: the side of a cluster's cell (a 0.8 m work plane at the EN 12464 spacing of a room
 /// puts 1–4 points in it; a fine grid or sensor CSV up to kSensorClusterPoints).
@@ -85,6 +85,56 @@ struct SensorCullCounts {
 /// the indirect light (sensors.h header comment).
 void SensorSamplingOptions(double ray_epsilon, SourceSamplingOptions* direct,
                            SourceSamplingOptions* indirect);
+
+/// Far-field rule of the indirect light (README "Sensors"): an element is far from a point x
+/// (unit normal n) when its radius ρ (largest distance from its vertex centroid c to a vertex)
+/// is at most kSensorFarRatio · min(|c − x|, n·(c − x)). Its unoccluded form factor is then
+/// a Gauss–Legendre product rule on the parallelogram (2 × 2 nodes where ρ is at most
+/// kSensorFarRatio4 · min(…), 3 × 3 up to kSensorFarRatio9 · min(…), 4 × 4 beyond) of
+///     F = (h / π) ∫ n·(y − x) / |y − x|⁴ dA,   h = m·(x − y), the height of x above the element
+/// (m its unit normal; h is the same for every y of the plane), instead of Lambert's formula
+/// (four atan2 after a clip). Its relative error is below kSensorFarError (measured on random
+/// configurations against Lambert, tests/measure/sensor_culling_test.cpp: at most 3.6e-5); a far
+/// element lies wholly in front of the point's plane (n·(y − x) ≥ (1 − ρ/…) > 0), so no clip.
+/// Triangles and non-parallelograms keep Lambert's formula.
+constexpr double kSensorFarRatio = 0.4;
+constexpr double kSensorFarRatio9 = 0.25;
+constexpr double kSensorFarRatio4 = 0.085;
+constexpr double kSensorFarError = 1e-4;
+
+/// One element as the sensors' indirect gather sees it.
+struct SensorElement {
+  std::vector<Vec3> polygon;
+  Vec3 centre{0.0};  ///< the vertex centroid
+  Vec3 normal{0.0};  ///< its surface's, unit
+  uint32_t surface = 0;
+  bool parallelogram = false;        ///< the far-field rule applies
+  double radius = 0;                 ///< ρ: the largest |vertex − centre|
+  Vec3 corner{0.0}, a{0.0}, b{0.0};  ///< y = corner + α a + β b, α, β ∈ [0, 1]
+  double scale = 0;                  ///< area / π
+};
+std::vector<SensorElement> MakeSensorElements(const Scene& scene, const Mesh& mesh);
+
+/// The far-field rule (kSensorFarRatio): true and *f = the element's unoccluded form factor
+/// from `origin` when the element is far, false otherwise (the caller uses Lambert's formula).
+bool SensorFarFieldFormFactor(const SensorElement& element, const Vec3& origin, const Vec3& normal,
+                              double* f);
+/// The rule's quadrature alone, 2 × 2, 3 × 3 or 4 × 4 (`nodes` 4, 9 or 16) nodes, whatever
+/// the distance (tests).
+double SensorGaussFormFactor(const SensorElement& element, const Vec3& origin, const Vec3& normal,
+                             int nodes);
+
+/// The per-element value both gathers use (the one function to change for the indirect light's
+/// form factor): 0 when the element does not face the point (SourceFacesReceiver); else
+/// F = F_u · V̂, F_u the far-field rule's value where it applies and Lambert's otherwise, V̂ the
+/// share of the estimator's weighted shadow rays (formfactor/form_factor.h EstimateFormFactor,
+/// whose value it is for a near element) that `visibility` lets through. With visibility null
+/// every ray counts as visible and none is cast: F = F_u, bit for bit the value a call whose
+/// rays all got through returns.
+double SensorElementFormFactor(const SensorElement& element, const Vec3& origin, const Vec3& normal,
+                               const SourceSamplingOptions& sampling, uint64_t seed,
+                               const Visibility* visibility, std::vector<SourceSample>* samples,
+                               uint64_t* rays);
 
 /// The culled gather (file comment): for every point its direct irradiance (emitting patches,
 /// then the luminaires) and its (element, F) pairs with F > 0 in element order, equal to the

@@ -167,14 +167,7 @@ void SensorField::GatherFull(const Scene& scene, const Mesh& mesh, const Visibil
   SourceSamplingOptions direct_sampling, indirect_sampling;
   SensorSamplingOptions(ray_epsilon, &direct_sampling, &indirect_sampling);
 
-  std::vector<std::vector<Vec3>> element_polygon(mesh.elements.size());
-  std::vector<Vec3> element_centre(mesh.elements.size());
-  for (size_t e = 0; e < mesh.elements.size(); ++e) {
-    const Element& el = mesh.elements[e];
-    for (int k = 0; k < el.count; ++k)
-      element_polygon[e].push_back(mesh.vertices[el.v[k]].position);
-    element_centre[e] = PolygonCentroidOfVertices(element_polygon[e]);
-  }
+  const std::vector<SensorElement> elements = MakeSensorElements(scene, mesh);
 
   // The direct light's occluders: every piece of the scene (visible_source.h).
   CandidatePieces pieces;
@@ -225,10 +218,9 @@ void SensorField::GatherFull(const Scene& scene, const Mesh& mesh, const Visibil
       const Surface& surface = scene.surfaces[el.surface];
       const Rgb& rho = scene.materials[surface.material].reflectance;
       if (!(rho.r > 0 || rho.g > 0 || rho.b > 0)) continue;
-      const double f = EstimateFormFactor(origin, origin, sensor.normal, element_polygon[e],
-                                          element_centre[e], surface.normal, indirect_sampling,
-                                          HashCombine(sensor_seed, ~uint64_t(e)), visibility,
-                                          el.surface, &samples, &rays);
+      const double f = SensorElementFormFactor(
+          elements[e], origin, sensor.normal, indirect_sampling,
+          HashCombine(sensor_seed, ~uint64_t(e)), &visibility, &samples, &rays);
       if (f > 0) lists[i].push_back({uint32_t(e), f});
     }
     gathered.Add();

@@ -8,8 +8,11 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -175,6 +178,104 @@ TEST(SensorCulling, ThreadCountIndependent) {
                      .Read(scene, s->mesh, *s->solver);
   }
   ExpectIdenticalReadings(many.Read(scene, s->mesh, *s->solver), one_thread);
+}
+
+// The far-field rule (sensor_culling.h) against Lambert's exact formula on random
+// parallelograms (any orientation, sides 0.05–1, aspect up to 20) and random points and normals
+// in front of them, from 1.5 to 60 radii away: wherever the rule applies its relative error is
+// below kSensorFarError, every tier (4, 9 and 16 nodes) is used, and the quadrature is worse
+// than the bound beyond the rule's reach (so the comparison can fail).
+SensorElement RandomParallelogram(std::mt19937_64* rng) {
+  std::uniform_real_distribution<double> u(-1, 1), side(0.05, 1);
+  std::normal_distribution<double> g;
+  const Vec3 m = Normalize(Vec3(g(*rng), g(*rng), g(*rng)));
+  const Vec3 t = Normalize(Cross(m, std::fabs(m.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0)));
+  const Vec3 w = Cross(m, t);
+  const double angle = 0.3 + 2.5 * (u(*rng) + 1) / 2;  // between the sides: 0.3–2.8 rad
+  SensorElement e;
+  e.a = side(*rng) * t;
+  e.b = side(*rng) * (std::cos(angle) * t + std::sin(angle) * w);
+  e.corner = Vec3(u(*rng), u(*rng), u(*rng));
+  e.polygon = {e.corner, e.corner + e.a, e.corner + e.a + e.b, e.corner + e.b};
+  e.normal = Normalize(Cross(e.a, e.b));
+  e.centre = PolygonCentroidOfVertices(e.polygon);
+  for (const Vec3& y : e.polygon) e.radius = std::max(e.radius, Length(y - e.centre));
+  e.parallelogram = true;
+  e.scale = Length(Cross(e.a, e.b)) / M_PI;
+  return e;
+}
+
+TEST(SensorFarField, WithinItsBoundOfLambert) {
+  std::mt19937_64 rng(20261218);
+  std::normal_distribution<double> g;
+  std::uniform_real_distribution<double> log_reach(std::log(1.5), std::log(60.0));
+  size_t used[17] = {}, beyond_bad = 0;
+  double worst = 0;
+  for (int trial = 0; trial < 200000; ++trial) {
+    const SensorElement e = RandomParallelogram(&rng);
+    Vec3 dir = Normalize(Vec3(g(rng), g(rng), g(rng)));
+    if (Dot(dir, e.normal) < 0) dir = -dir;
+    const Vec3 x = e.centre + e.radius * std::exp(log_reach(rng)) * dir;
+    Vec3 n = Normalize(Vec3(g(rng), g(rng), g(rng)));
+    if (Dot(n, e.centre - x) < 0) n = -n;
+    const double exact = PointToPolygonFormFactor(x, n, e.polygon);
+    double f = 0;
+    const Vec3 d = e.centre - x;
+    const double reach = std::min(Dot(n, d), Length(d));
+    if (SensorFarFieldFormFactor(e, x, n, &f)) {
+      ASSERT_GT(exact, 0);
+      ASSERT_LE(e.radius, kSensorFarRatio * reach);
+      worst = std::max(worst, std::fabs(f / exact - 1));
+      const int nodes = e.radius <= kSensorFarRatio4 * reach   ? 4
+                        : e.radius <= kSensorFarRatio9 * reach ? 9
+                                                               : 16;
+      ++used[nodes];
+      EXPECT_EQ(f, SensorGaussFormFactor(e, x, n, nodes));
+    } else {
+      EXPECT_FALSE(e.radius <= kSensorFarRatio * reach && Dot(e.normal, d) < 0);
+      // Beyond the rule's reach (ρ up to 2 × kSensorFarRatio · reach, in front): 2 × 2 nodes
+      // there are far off the bound.
+      if (reach > 0 && exact > 0 && e.radius <= 2 * kSensorFarRatio * reach &&
+          std::fabs(SensorGaussFormFactor(e, x, n, 4) / exact - 1) > 10 * kSensorFarError)
+        ++beyond_bad;
+    }
+  }
+  EXPECT_LT(worst, kSensorFarError);
+  EXPECT_GT(worst, 0);
+  EXPECT_GT(used[4], 1000u);
+  EXPECT_GT(used[9], 1000u);
+  EXPECT_GT(used[16], 1000u);
+  EXPECT_GT(beyond_bad, 100u);
+  std::printf("far-field rule: worst relative error %.3g over %zu + %zu + %zu pairs\n", worst,
+              used[4], used[9], used[16]);
+}
+
+// The real elements of the bundled office (MakeSensorElements: the parallelograms' frames) from
+// points of a grid with up and sideways normals: the rule's value within its bound of Lambert's.
+TEST(SensorFarField, OfficeElementsWithinBound) {
+  const Scene scene = LoadScene(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/office.obj");
+  MeshOptions mo;
+  mo.mesh_size = 0.25;
+  mo.patch_size = 1.0;
+  const Mesh mesh = BuildMesh(scene, mo, RayEpsilon(scene));
+  const std::vector<SensorElement> elements = MakeSensorElements(scene, mesh);
+  size_t far = 0, parallelograms = 0;
+  double worst = 0;
+  for (const SensorElement& e : elements) parallelograms += e.parallelogram;
+  for (double x = 0.3; x < 7; x += 0.9)
+    for (double y = 0.3; y < 3.4; y += 0.7)
+      for (const Vec3& n : {Vec3(0, 0, 1), Normalize(Vec3(1, 1, 1)), Vec3(0, -1, 0)}) {
+        const Vec3 p(x, y, 0.8);
+        for (const SensorElement& e : elements) {
+          double f = 0;
+          if (!SensorFarFieldFormFactor(e, p, n, &f)) continue;
+          ++far;
+          worst = std::max(worst, std::fabs(f / PointToPolygonFormFactor(p, n, e.polygon) - 1));
+        }
+      }
+  EXPECT_GT(parallelograms, elements.size() / 2);
+  EXPECT_GT(far, 10000u);
+  EXPECT_LT(worst, kSensorFarError);
 }
 
 }  // namespace

@@ -71,6 +71,36 @@ std::vector<OccluderCandidate> MergeCoplanarNeighbours(const std::vector<Occlude
                                                        double eps,
                                                        std::vector<std::vector<uint32_t>>* groups);
 
+/// Bounds of FuseCoplanarOccluders (the cost per group is at most about
+/// max_rectangles × max_coordinates³ cell steps plus max_coordinates² cells × pieces clips).
+struct OccluderFusionOptions {
+  size_t max_rectangles = 8;  ///< fused polygons a group gives at most
+  size_t max_coordinates =
+      33;                  ///< distinct u or v coordinates of a group's vertices (else unfused)
+  size_t max_pieces = 64;  ///< pieces in a group (larger groups stay unfused)
+};
+
+/// Occluder fusion for coplanar pieces (§3.6): pieces in one plane (every vertex within `eps` of
+/// it, either orientation) that touch along collinear edges overlapping over more than `eps` —
+/// T-junctions included, end points need not be shared — form a group; in the plane of each group
+/// (u along its longest edge, v across) the grid of its vertices' coordinates is laid over the
+/// union, a cell counts as covered when the pieces cover it up to slivers thinner than `eps`, and
+/// the largest covered rectangles are chosen greedily, each covering a cell the ones before did
+/// not (at most options.max_rectangles; each is maximal in the grid). In the plane of a wall cut
+/// by a door these are the maximal rectangles of the union: the parts beside the door and the
+/// band above it across the whole wall. Every rectangle lies inside the union (up to gaps and
+/// slivers below `eps`), so its umbra hides only what the pieces hide together: conservative, and
+/// convex as BuildUmbra needs. The output: the input candidates not wholly inside one chosen
+/// rectangle (in input order), then the rectangles (groups in the order of their first piece);
+/// `groups[i]` lists the input candidates output i stands for (a rectangle: its whole group,
+/// ascending); ids are renumbered 0..n−1. Deterministic (counts and comparisons only).
+/// eps: a length well below the float precision of the ray kernel (the beam culler uses 10⁻³ of
+/// the scene epsilon, ≈ 10⁻⁹ of the scene diagonal), since it bridges gaps.
+std::vector<OccluderCandidate> FuseCoplanarOccluders(const std::vector<OccluderCandidate>& in,
+                                                     double eps,
+                                                     const OccluderFusionOptions& options,
+                                                     std::vector<std::vector<uint32_t>>* groups);
+
 /// Ω ≈ A |n·u| / d² for an occluder of area A and unit normal n seen from `from` at centroid `to`
 /// (ALGORITHMS.md §3.4). Zero when from == to.
 double SolidAngleEstimate(double area, const Vec3& unit_normal, const Vec3& from, const Vec3& to);

@@ -35,6 +35,7 @@ endfunction()
 # tests/<lib>/ tests radiosity/<lib>/ (beams/: tests/beams/; apps/: the tool
 # run as a user runs it). tests/common/ holds what several areas share.
 beamrad_test_area(beams
+  occluder_fusion_test.cpp
   occluders_test.cpp
   polytope_test.cpp
   shaft_test.cpp
@@ -67,7 +68,8 @@ beamrad_test_area(culling
   beams_equivalence_test.cpp
   compose_test.cpp
   contact_test.cpp
-  list_ray_agreement_test.cpp)
+  list_ray_agreement_test.cpp
+  occluder_fusion_test.cpp)
 beamrad_test_area(transport
   checkpoint_test.cpp
   closed_room_test.cpp

@@ -47,7 +47,7 @@ class BeamCuller final : public BeamStage {
     inside_epsilon_ = std::max(options.ray_epsilon, plane_epsilon_);
     // Occluders: convex pieces of the modelling polygons (§3.4), then coplanar
     // neighbours whose union is convex merged into one (wall panels that meet
-    // edge to edge, the triangles of a concave polygon).
+    // edge to edge, the triangles of a concave polygon), then coplanar groups fused.
     std::vector<OccluderCandidate> pieces;
     std::vector<uint32_t> piece_surface;
     for (uint32_t s = 0; s < scene.surfaces.size(); ++s) {
@@ -70,12 +70,25 @@ class BeamCuller final : public BeamStage {
           add({surface.polygon[t[0]], surface.polygon[t[1]], surface.polygon[t[2]]});
       }
     }
-    std::vector<std::vector<uint32_t>> groups;
-    candidates_ = MergeCoplanarNeighbours(pieces, SceneEpsilon(scene), &groups);
+    std::vector<std::vector<uint32_t>> merge_groups, fuse_groups;
+    const std::vector<OccluderCandidate> merged =
+        MergeCoplanarNeighbours(pieces, SceneEpsilon(scene), &merge_groups);
+    merged_pieces_ = pieces.size() - merged.size();
+    // Occluder fusion (§3.6): coplanar pieces that touch along edges (T-junctions included) give
+    // large rectangles inside their union (a wall cut by a door: the parts beside it and the band
+    // above it), so that one umbra hides what the wall hides. The gap it bridges is 10⁻³ of the
+    // scene epsilon, far below what the float ray kernel resolves.
+    candidates_ = FuseCoplanarOccluders(merged, 1e-3 * SceneEpsilon(scene), OccluderFusionOptions(),
+                                        &fuse_groups);
     candidate_surfaces_.resize(candidates_.size());
-    for (size_t c = 0; c < candidates_.size(); ++c)
-      for (uint32_t piece : groups[c]) candidate_surfaces_[c].push_back(piece_surface[piece]);
-    merged_pieces_ = pieces.size() - candidates_.size();
+    for (size_t c = 0; c < candidates_.size(); ++c) {
+      std::vector<uint32_t>& surfaces = candidate_surfaces_[c];
+      for (uint32_t m : fuse_groups[c])
+        for (uint32_t piece : merge_groups[m]) surfaces.push_back(piece_surface[piece]);
+      std::sort(surfaces.begin(), surfaces.end());
+      surfaces.erase(std::unique(surfaces.begin(), surfaces.end()), surfaces.end());
+      fused_rectangles_ += fuse_groups[c].size() > 1;
+    }
     // Receivers: the vertices' ray origins, where the rays start.
     AABB box = scene.Bounds();
     for (const MeshVertex& v : mesh.vertices) box.Extend(v.ray_origin);
@@ -180,6 +193,7 @@ class BeamCuller final : public BeamStage {
     (*stats)["occluders_per_shot_mean"] = shots_ ? double(active_sum_) / double(shots_) : 0.0;
     (*stats)["occluder_candidates"] = candidates_.size();
     (*stats)["occluder_pieces_merged"] = merged_pieces_;
+    (*stats)["occluder_rectangles_fused"] = fused_rectangles_;
     const auto& r = grid_.resolution();
     (*stats)["grid_resolution"] = nlohmann::json::array({r[0], r[1], r[2]});
     (*stats)["occluders_per_shot"] = options_.occluders;
@@ -345,6 +359,7 @@ class BeamCuller final : public BeamStage {
   std::vector<OccluderCandidate> candidates_;
   std::vector<std::vector<uint32_t>> candidate_surfaces_;  ///< the surfaces a candidate covers
   size_t merged_pieces_ = 0;
+  size_t fused_rectangles_ = 0;  ///< candidates that fuse a group of coplanar pieces
   VoxelGrid grid_;
   size_t vertex_count_ = 0;
   std::vector<ConvexPolytope> umbrae_;                     ///< this shot's beams

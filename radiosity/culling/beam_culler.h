@@ -20,9 +20,12 @@
 // the ray epsilon (not the much smaller plane epsilon) as its margin, so
 // Embree's float arithmetic cannot disagree on points near the boundary.
 //
-// Limits (§3.6): the union of single-occluder umbras misses what several
-// occluders hide only together (occluder fusion): a wall split in panels, a
-// floor cut into tiles. Such receivers are simply not culled (they get rays).
+// Occluder fusion (§3.6): coplanar pieces that touch along edges, T-junctions
+// included (a wall cut by a door into the parts beside it and above it, panels,
+// tiles), are fused into the largest rectangles inside their union
+// (FuseCoplanarOccluders, beams/occluders.h), each an occluder of its own.
+// Limits: what occluders in different planes hide only together (a corner, a
+// wall and a cupboard) is still missed; such receivers simply get rays.
 #pragma once
 
 #include <memory>

@@ -13,6 +13,7 @@
 #include "io/scene_io.h"
 #include "mesh/mesh.h"
 #include "tests/common/test_scenes.h"
+#include "tests/culling/door_wall_scene.h"
 #include "transport/luminaires.h"
 #include "transport/solver.h"
 #include "visibility/visibility.h"
@@ -217,6 +218,15 @@ TEST(PyramidCulling, VerticesTheCacheHidesWouldHaveBeenFullyBlocked) {
 
 TEST(BeamCulling, TwoRoomsSameAnswer) {
   ExpectSameRadiosity(testing::TwoRoomsSharingAWall(), 0.25, 0.01, 0, true);
+}
+
+// Occluder fusion: the wall with a door, its faces cut into pieces at T-junctions (fused into
+// the rectangles of their union) or one polygon with the hole; every mode gives none's answer.
+TEST(BeamCulling, DoorWallPiecesAndPolygonSameAnswer) {
+  for (bool pieces : {true, false})
+    for (CullMode mode : {CullMode::kBeams, CullMode::kAll})
+      ExpectSameRadiosity(testing::DoorWallRooms(pieces), 0.25, 0.01, 0, true, mode,
+                          mode == CullMode::kBeams ? 1e-6 : 1e-5);
 }
 
 TEST(BeamCulling, BundledOfficeSameAnswer) {

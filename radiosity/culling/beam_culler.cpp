@@ -92,6 +92,24 @@ class BeamCuller final : public BeamStage {
     // Receivers: the vertices' ray origins, where the rays start.
     AABB box = scene.Bounds();
     for (const MeshVertex& v : mesh.vertices) box.Extend(v.ray_origin);
+    // An occluder in a face of that box (the floor, the ceiling, an outer wall of a building)
+    // has every receiver on the shooter's side: its umbra, behind it, holds none. It would only
+    // take an umbra's place in the budget, so it is no candidate.
+    {
+      std::vector<OccluderCandidate> kept;
+      std::vector<std::vector<uint32_t>> kept_surfaces;
+      for (size_t c = 0; c < candidates_.size(); ++c) {
+        if (OnBoxFace(candidates_[c], box)) {
+          ++bounding_candidates_;
+          continue;
+        }
+        kept.push_back(std::move(candidates_[c]));
+        kept.back().id = uint32_t(kept.size() - 1);
+        kept_surfaces.push_back(std::move(candidate_surfaces_[c]));
+      }
+      candidates_ = std::move(kept);
+      candidate_surfaces_ = std::move(kept_surfaces);
+    }
     const Vec3 pad(std::max(1e-6, 1e-6 * box.Diagonal()));
     grid_ = VoxelGrid(AABB{box.lo - pad, box.hi + pad});
     for (uint32_t v = 0; v < mesh.vertices.size(); ++v) {
@@ -194,6 +212,7 @@ class BeamCuller final : public BeamStage {
     (*stats)["occluder_candidates"] = candidates_.size();
     (*stats)["occluder_pieces_merged"] = merged_pieces_;
     (*stats)["occluder_rectangles_fused"] = fused_rectangles_;
+    (*stats)["occluder_candidates_on_bounds"] = bounding_candidates_;
     const auto& r = grid_.resolution();
     (*stats)["grid_resolution"] = nlohmann::json::array({r[0], r[1], r[2]});
     (*stats)["occluders_per_shot"] = options_.occluders;
@@ -201,6 +220,20 @@ class BeamCuller final : public BeamStage {
   }
 
  private:
+  // Whether the candidate lies in a face of `box` (its normal along an axis, every vertex on
+  // that face exactly): then no point of the box is strictly behind it.
+  static bool OnBoxFace(const OccluderCandidate& c, const AABB& box) {
+    for (int k = 0; k < 3; ++k) {
+      if (std::fabs(c.normal[k]) != Length(c.normal)) continue;
+      for (double face : {box.lo[k], box.hi[k]}) {
+        bool on = true;
+        for (const Vec3& v : c.vertices) on &= v[k] == face;
+        if (on) return true;
+      }
+    }
+    return false;
+  }
+
   // What a shot's walks came to: voxels visited, vertices marked hidden (and of those, the ones
   // the solver would have cast rays for), points tested in partial voxels.
   struct WalkCounts {
@@ -359,7 +392,8 @@ class BeamCuller final : public BeamStage {
   std::vector<OccluderCandidate> candidates_;
   std::vector<std::vector<uint32_t>> candidate_surfaces_;  ///< the surfaces a candidate covers
   size_t merged_pieces_ = 0;
-  size_t fused_rectangles_ = 0;  ///< candidates that fuse a group of coplanar pieces
+  size_t fused_rectangles_ = 0;     ///< candidates that fuse a group of coplanar pieces
+  size_t bounding_candidates_ = 0;  ///< dropped: in a face of the receivers' box
   VoxelGrid grid_;
   size_t vertex_count_ = 0;
   std::vector<ConvexPolytope> umbrae_;                     ///< this shot's beams

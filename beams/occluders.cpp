@@ -571,4 +571,76 @@ std::vector<OccluderCandidate> FuseCoplanarOccluders(const std::vector<OccluderC
   return out;
 }
 
+namespace {
+
+// Whether p lies on convex planar `poly` (unit normal n) within eps.
+bool OnConvexPolygon(const std::vector<Vec3>& poly, const Vec3& n, const Vec3& p, double eps) {
+  if (std::abs(Dot(n, p - poly[0])) > eps) return false;
+  for (size_t k = 0; k < poly.size(); ++k) {
+    const Vec3& a = poly[k];
+    const Vec3 e = poly[(k + 1) % poly.size()] - a;
+    const double len = Length(e);
+    if (!(len > 0)) continue;
+    if (Dot(Cross(e, p - a), n) < -eps * len) return false;
+  }
+  return true;
+}
+
+// Whether `poly` is convex about n (straight angles allowed) and counter-clockwise.
+bool ConvexAbout(const std::vector<Vec3>& poly, const Vec3& n) {
+  const size_t m = poly.size();
+  for (size_t i = 0; i < m; ++i) {
+    const Vec3& prev = poly[(i + m - 1) % m];
+    const Vec3& cur = poly[i];
+    const Vec3& next = poly[(i + 1) % m];
+    const double scale = Length(cur - prev) * Length(next - cur);
+    if (Dot(Cross(cur - prev, next - cur), n) < -1e-12 * scale) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool ExtendIntoUmbra(std::vector<Vec3>* occluder, const std::vector<Vec3>& other,
+                     const ConvexPolytope& other_umbra, double eps, double margin,
+                     double max_length) {
+  OccluderCandidate c, o;
+  c.vertices = *occluder;
+  o.vertices = other;
+  Vec3 n, n_other;
+  double area;
+  if (!CandidateNormalArea(c, &n, &area) || !CandidateNormalArea(o, &n_other, &area)) return false;
+  if (Dot(NewellNormal(other), n_other) < 0) n_other = -n_other;
+  std::vector<Vec3> poly = *occluder;
+  if (Dot(NewellNormal(poly), n) < 0) n = -n;  // poly counter-clockwise about n
+  bool extended = false;
+  for (size_t k = 0; k < poly.size(); ++k) {
+    const Vec3 a = poly[k];
+    const Vec3 b = poly[(k + 1) % poly.size()];
+    const Vec3 e = b - a;
+    const double len = Length(e);
+    if (!(len > 0) || !OnConvexPolygon(other, n_other, a, eps) ||
+        !OnConvexPolygon(other, n_other, b, eps))
+      continue;
+    const Vec3 t = Normalize(Cross(e, n));  // outward: the polygon is to the left of a→b
+    for (int halving = 0; halving < 8; ++halving) {
+      const double l = max_length / double(1 << halving);
+      const Vec3 far_a = a + l * t + 0.02 * e, far_b = b + l * t - 0.02 * e;
+      if (!(MinEval(other_umbra, far_a) > margin && MinEval(other_umbra, far_b) > margin)) continue;
+      std::vector<Vec3> next(poly.begin(), poly.begin() + std::ptrdiff_t(k + 1));
+      next.push_back(far_a);
+      next.push_back(far_b);
+      next.insert(next.end(), poly.begin() + std::ptrdiff_t(k + 1), poly.end());
+      if (ConvexAbout(next, n)) {
+        poly = std::move(next);
+        k += 2;  // past the new edges
+        extended = true;
+      }
+      break;
+    }
+  }
+  if (extended) *occluder = std::move(poly);
+  return extended;
+}
+
 }  // namespace beamrad

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "beams/math.h"
+#include "beams/polytope.h"
 
 namespace beamrad {
 
@@ -100,6 +101,20 @@ std::vector<OccluderCandidate> FuseCoplanarOccluders(const std::vector<OccluderC
                                                      double eps,
                                                      const OccluderFusionOptions& options,
                                                      std::vector<std::vector<uint32_t>>* groups);
+
+/// Occluder fusion across planes (a virtual occluder, §3.6): extends convex planar `occluder` in
+/// its own plane across each of its edges that lies on convex planar `other` (both end points
+/// within eps of it: the corner where two walls meet), by a strip whose far corners lie inside
+/// `other_umbra` — the umbra of `other` from the shooter (BuildUmbra) — by more than `margin`.
+/// The strip's near edge lies on `other`, so the whole strip lies in the closed umbra: every
+/// segment from the shooter to a point of it meets `other`, and the extended polygon hides only
+/// what the two hide together (conservative; a receiver in its umbra is hidden by `occluder` or
+/// by `other`). The strip runs max_length / 2^k out for the least k < 8 that fits, its far edge
+/// shrunk by 2 % of the edge at each end; an extension that would leave the polygon non-convex is
+/// not made. Returns whether an edge was extended.
+bool ExtendIntoUmbra(std::vector<Vec3>* occluder, const std::vector<Vec3>& other,
+                     const ConvexPolytope& other_umbra, double eps, double margin,
+                     double max_length);
 
 /// Ω ≈ A |n·u| / d² for an occluder of area A and unit normal n seen from `from` at centroid `to`
 /// (ALGORITHMS.md §3.4). Zero when from == to.

@@ -78,8 +78,9 @@ class BeamCuller final : public BeamStage {
     // large rectangles inside their union (a wall cut by a door: the parts beside it and the band
     // above it), so that one umbra hides what the wall hides. The gap it bridges is 10⁻³ of the
     // scene epsilon, far below what the float ray kernel resolves.
-    candidates_ = FuseCoplanarOccluders(merged, 1e-3 * SceneEpsilon(scene), OccluderFusionOptions(),
-                                        &fuse_groups);
+    fusion_epsilon_ = 1e-3 * SceneEpsilon(scene);
+    candidates_ =
+        FuseCoplanarOccluders(merged, fusion_epsilon_, OccluderFusionOptions(), &fuse_groups);
     candidate_surfaces_.resize(candidates_.size());
     for (size_t c = 0; c < candidates_.size(); ++c) {
       std::vector<uint32_t>& surfaces = candidate_surfaces_[c];
@@ -112,6 +113,7 @@ class BeamCuller final : public BeamStage {
     }
     const Vec3 pad(std::max(1e-6, 1e-6 * box.Diagonal()));
     grid_ = VoxelGrid(AABB{box.lo - pad, box.hi + pad});
+    max_extension_ = box.Diagonal();
     for (uint32_t v = 0; v < mesh.vertices.size(); ++v) {
       AABB point;
       point.Extend(mesh.vertices[v].ray_origin);
@@ -213,6 +215,7 @@ class BeamCuller final : public BeamStage {
     (*stats)["occluder_pieces_merged"] = merged_pieces_;
     (*stats)["occluder_rectangles_fused"] = fused_rectangles_;
     (*stats)["occluder_candidates_on_bounds"] = bounding_candidates_;
+    (*stats)["umbrae_extended"] = umbrae_extended_;
     const auto& r = grid_.resolution();
     (*stats)["grid_resolution"] = nlohmann::json::array({r[0], r[1], r[2]});
     (*stats)["occluders_per_shot"] = options_.occluders;
@@ -249,6 +252,7 @@ class BeamCuller final : public BeamStage {
     rank.eps = plane_epsilon_;
     const std::vector<RankedOccluder> ranked = RankOccluders(shooter.polygon, candidates_, rank);
     umbrae_.clear();
+    chosen_.clear();
     for (const RankedOccluder& r : ranked) {
       if (int(umbrae_.size()) >= budget) break;
       const OccluderCandidate& occluder = candidates_[r.index];
@@ -263,7 +267,36 @@ class BeamCuller final : public BeamStage {
       if (too_close) continue;
       std::optional<ConvexPolytope> umbra =
           BuildUmbra(shooter.polygon, occluder.vertices, plane_epsilon_);
-      if (umbra) umbrae_.push_back(std::move(*umbra));
+      if (umbra) {
+        umbrae_.push_back(std::move(*umbra));
+        chosen_.push_back(r.index);
+      }
+    }
+    ExtendUmbrae(shooter.polygon);
+  }
+
+  // Occluder fusion across planes (beams/occluders.h ExtendIntoUmbra): each chosen occluder is
+  // extended in its plane across an edge it shares with another chosen occluder, into that one's
+  // umbra (a wall past the corner where it meets the next wall), and its umbra rebuilt. Serial,
+  // in rank order, against the unextended umbrae: deterministic.
+  void ExtendUmbrae(const std::vector<Vec3>& source) {
+    const size_t n = umbrae_.size();
+    if (n < 2) return;
+    original_umbrae_ = umbrae_;
+    for (size_t j = 0; j < n; ++j) {
+      std::vector<Vec3> polygon = candidates_[chosen_[j]].vertices;
+      bool changed = false;
+      for (size_t i = 0; i < n; ++i)
+        if (i != j)
+          changed |=
+              ExtendIntoUmbra(&polygon, candidates_[chosen_[i]].vertices, original_umbrae_[i],
+                              fusion_epsilon_, inside_epsilon_, max_extension_);
+      if (!changed) continue;
+      std::optional<ConvexPolytope> umbra = BuildUmbra(source, polygon, plane_epsilon_);
+      if (umbra) {
+        umbrae_[j] = std::move(*umbra);
+        ++umbrae_extended_;
+      }
     }
   }
 
@@ -295,11 +328,16 @@ class BeamCuller final : public BeamStage {
     const size_t keep = std::min(ranked.size(), size_t(budget) * 2 + 4);
     std::partial_sort(ranked.begin(), ranked.begin() + long(keep), ranked.end());
     umbrae_.clear();
+    chosen_.clear();
     for (size_t k = 0; k < keep && int(umbrae_.size()) < budget; ++k) {
       std::optional<ConvexPolytope> umbra =
           BuildUmbra(source, candidates_[ranked[k].second].vertices, plane_epsilon_);
-      if (umbra) umbrae_.push_back(std::move(*umbra));
+      if (umbra) {
+        umbrae_.push_back(std::move(*umbra));
+        chosen_.push_back(ranked[k].second);
+      }
     }
+    ExtendUmbrae(source);
   }
 
   // Walks the voxels of every umbra of the shot (in parallel in large scenes) and stamps the
@@ -396,7 +434,11 @@ class BeamCuller final : public BeamStage {
   size_t bounding_candidates_ = 0;  ///< dropped: in a face of the receivers' box
   VoxelGrid grid_;
   size_t vertex_count_ = 0;
-  std::vector<ConvexPolytope> umbrae_;                     ///< this shot's beams
+  std::vector<ConvexPolytope> umbrae_;           ///< this shot's beams
+  std::vector<size_t> chosen_;                   ///< the candidate of each of umbrae_
+  std::vector<ConvexPolytope> original_umbrae_;  ///< umbrae_ before ExtendUmbrae
+  double fusion_epsilon_ = 0, max_extension_ = 0;
+  uint64_t umbrae_extended_ = 0;
   tbb::enumerable_thread_specific<Mailbox> mailboxes_;     ///< one per worker thread
   std::unique_ptr<std::atomic<uint64_t>[]> hidden_stamp_;  ///< == stamp_: hidden this shot
   uint64_t stamp_ = 0;

@@ -23,9 +23,11 @@
 // Occluder fusion (§3.6): coplanar pieces that touch along edges, T-junctions
 // included (a wall cut by a door into the parts beside it and above it, panels,
 // tiles), are fused into the largest rectangles inside their union
-// (FuseCoplanarOccluders, beams/occluders.h), each an occluder of its own.
-// Limits: what occluders in different planes hide only together (a corner, a
-// wall and a cupboard) is still missed; such receivers simply get rays.
+// (FuseCoplanarOccluders, beams/occluders.h), each an occluder of its own; per
+// shot, a chosen occluder that meets another along an edge (a room's corner) is
+// extended past it into that one's umbra (ExtendIntoUmbra). Limits: what
+// occluders that do not meet along an edge hide only together (a wall and a
+// cupboard) is still missed; such receivers simply get rays.
 #pragma once
 
 #include <memory>

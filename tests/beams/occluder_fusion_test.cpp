@@ -223,3 +223,74 @@ TEST(OccluderFusion, UmbraeHideWhatTheWallWithTheHoleHidesAndNothingTheDoorShows
 
 }  // namespace
 }  // namespace beamrad
+
+namespace beamrad {
+namespace {
+
+// A room's corner: wall W1 in x = 4 (y ∈ [0, 3]) and wall W2 in y = 3 (x ∈ [0, 4]), z ∈ [0, 2.5],
+// meeting along x = 4, y = 3. Seen from a shooter inside (x < 4, y < 3), W2 extended past the
+// corner into W1's umbra hides points of the diagonal quadrant (x > 4, y > 3) that neither wall
+// hides alone, and only points every segment to the shooter reaches a wall on the way to.
+TEST(OccluderFusion, WallExtendedPastACornerIntoTheNextWallsUmbra) {
+  const std::vector<Vec3> w1 = {Vec3(4, 0, 0), Vec3(4, 3, 0), Vec3(4, 3, 2.5), Vec3(4, 0, 2.5)};
+  const std::vector<Vec3> w2 = {Vec3(0, 3, 0), Vec3(0, 3, 2.5), Vec3(4, 3, 2.5), Vec3(4, 3, 0)};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  size_t hidden = 0, hidden_alone = 0, extended = 0, samples = 0;
+  for (int s = 0; s < 30; ++s) {
+    // A ceiling patch (z = 2.5, facing down) or a floor patch, somewhere in the room.
+    const double x = 0.5 + 2.8 * unit(rng), y = 0.3 + 2.2 * unit(rng), h = 0.1 + 0.2 * unit(rng);
+    const double z = s % 2 ? 2.5 : 0.0;
+    const std::vector<Vec3> shooter = {Vec3(x - h, y - h, z), Vec3(x + h, y - h, z),
+                                       Vec3(x + h, y + h, z), Vec3(x - h, y + h, z)};
+    const auto u1 = BuildUmbra(shooter, w1, kEps);
+    const auto u2 = BuildUmbra(shooter, w2, kEps);
+    ASSERT_TRUE(u1 && u2);
+    std::vector<Vec3> w2x = w2;
+    const bool grew = ExtendIntoUmbra(&w2x, w1, *u1, kEps, 1e-7, 20.0);
+    extended += grew;
+    std::vector<ConvexPolytope> umbrae = {*u1};
+    if (grew) {
+      EXPECT_GT(PolygonArea(w2x), PolygonArea(w2));
+      for (const Vec3& v : w2x) EXPECT_EQ(v.y, 3.0);
+      const auto u2x = BuildUmbra(shooter, w2x, kEps);
+      ASSERT_TRUE(u2x);
+      umbrae.push_back(*u2x);
+    } else {
+      umbrae.push_back(*u2);
+    }
+    for (int k = 0; k < 300; ++k) {
+      const Vec3 p(4.05 + 6 * unit(rng), 3.05 + 6 * unit(rng), 2.5 * unit(rng));
+      ++samples;
+      const bool alone = InAny({*u1, *u2}, p);
+      hidden_alone += alone;
+      if (!InAny(umbrae, p)) {
+        ASSERT_FALSE(alone);
+        continue;
+      }
+      ++hidden;
+      // Brute force: every segment to a sample of the shooter crosses x = 4 inside W1 or
+      // y = 3 inside W2 before it reaches p.
+      for (int i = 0; i <= 10; ++i)
+        for (int j = 0; j <= 10; ++j) {
+          const Vec3 e = shooter[0] + (i / 10.0) * (shooter[1] - shooter[0]) +
+                         (j / 10.0) * (shooter[3] - shooter[0]);
+          const double f1 = (4 - e.x) / (p.x - e.x), f2 = (3 - e.y) / (p.y - e.y);
+          const Vec3 x1 = e + f1 * (p - e), x2 = e + f2 * (p - e);
+          const bool through_w1 = x1.y >= 0 && x1.y <= 3 && x1.z >= 0 && x1.z <= 2.5;
+          const bool through_w2 = x2.x >= 0 && x2.x <= 4 && x2.z >= 0 && x2.z <= 2.5;
+          ASSERT_TRUE(through_w1 || through_w2) << "shooter " << s << " point " << k;
+        }
+    }
+  }
+  EXPECT_GT(extended, 20u);
+  // Every point of the quadrant is hidden (the walls close the corner): the walls alone miss
+  // those whose segments cross both; with the extension nearly none is missed.
+  EXPECT_GT(hidden, hidden_alone + hidden_alone / 10);
+  EXPECT_GT(hidden, samples * 98 / 100);
+  std::printf("  %zu of %zu points hidden with the extension, %zu by the walls alone\n", hidden,
+              samples, hidden_alone);
+}
+
+}  // namespace
+}  // namespace beamrad

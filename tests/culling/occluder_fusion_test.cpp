@@ -1,7 +1,8 @@
-// Occluder fusion in the beam culler (beams/occluders.h FuseCoplanarOccluders; ALGORITHMS.md
-// §3.6): a wall whose faces are cut by a door and a grid into pieces meeting at T-junctions hides,
-// shot by shot, exactly the receivers that the same wall modelled as one polygon with the hole
-// hides, and every receiver the beams hide gets F = 0 from the Embree and the brute-force rays.
+// Occluder fusion in the beam culler (beams/occluders.h FuseCoplanarOccluders, ExtendIntoUmbra;
+// ALGORITHMS.md §3.6): a wall whose faces are cut by a door and a grid into pieces meeting at
+// T-junctions hides, shot by shot, exactly the receivers that the same wall modelled as one polygon
+// with the hole hides, and every receiver the beams hide gets F = 0 from the Embree and the
+// brute-force rays.
 #include <gtest/gtest.h>
 
 #include <map>
@@ -59,6 +60,9 @@ TEST(OccluderFusion, WallPiecesHideWhatTheWallWithTheHoleHides) {
   // Each face of the wall: the two parts beside the door and the band above it; and the two
   // ceilings with the wall's top between them (z = 2.5, touching along x = 4 and x = 4.2): one.
   EXPECT_EQ(stats["occluder_rectangles_fused"].get<size_t>(), 7u);
+  // In a face of the receivers' box, no candidates: the floor, the fused ceiling, the six outer
+  // walls.
+  EXPECT_EQ(stats["occluder_candidates_on_bounds"].get<size_t>(), 8u);
   stats = nlohmann::json();
   whole->culler->AddStatistics(&stats);
   EXPECT_EQ(stats["occluder_rectangles_fused"].get<size_t>(), 7u);
@@ -97,6 +101,9 @@ TEST(OccluderFusion, WallPiecesHideWhatTheWallWithTheHoleHides) {
       ASSERT_EQ(brute_rays.VertexFormFactor(v, p, 12345), 0.0) << "vertex " << v << " patch " << p;
     }
   }
+  stats = nlohmann::json();
+  cut->culler->AddStatistics(&stats);
+  EXPECT_GT(stats["umbrae_extended"].get<uint64_t>(), 0u);  // past the room's corners
   EXPECT_GT(shots, 60u);
   EXPECT_GT(compared, shots * 500);
   EXPECT_GT(hidden_in_b, compared / 20);

@@ -60,9 +60,9 @@ TEST(OccluderFusion, WallPiecesHideWhatTheWallWithTheHoleHides) {
   // Each face of the wall: the two parts beside the door and the band above it; and the two
   // ceilings with the wall's top between them (z = 2.5, touching along x = 4 and x = 4.2): one.
   EXPECT_EQ(stats["occluder_rectangles_fused"].get<size_t>(), 7u);
-  // In a face of the receivers' box, no candidates: the floor, the fused ceiling, the six outer
-  // walls.
-  EXPECT_EQ(stats["occluder_candidates_on_bounds"].get<size_t>(), 8u);
+  // In a face of the receivers' box, no candidates: the floor and the six outer walls (not the
+  // fused ceiling: the ray origins of the wall's top, facing up, lie above it).
+  EXPECT_EQ(stats["occluder_candidates_on_bounds"].get<size_t>(), 7u);
   stats = nlohmann::json();
   whole->culler->AddStatistics(&stats);
   EXPECT_EQ(stats["occluder_rectangles_fused"].get<size_t>(), 7u);

@@ -47,7 +47,7 @@ class BeamCuller final : public BeamStage {
     inside_epsilon_ = std::max(options.ray_epsilon, plane_epsilon_);
     // Occluders: convex pieces of the modelling polygons (§3.4), then coplanar
     // neighbours whose union is convex merged into one (wall panels that meet
-    // edge to edge, the triangles of a concave polygon).
+    // edge to edge, the triangles of a concave polygon), then coplanar groups fused.
     std::vector<OccluderCandidate> pieces;
     std::vector<uint32_t> piece_surface;
     for (uint32_t s = 0; s < scene.surfaces.size(); ++s) {
@@ -70,17 +70,50 @@ class BeamCuller final : public BeamStage {
           add({surface.polygon[t[0]], surface.polygon[t[1]], surface.polygon[t[2]]});
       }
     }
-    std::vector<std::vector<uint32_t>> groups;
-    candidates_ = MergeCoplanarNeighbours(pieces, SceneEpsilon(scene), &groups);
+    std::vector<std::vector<uint32_t>> merge_groups, fuse_groups;
+    const std::vector<OccluderCandidate> merged =
+        MergeCoplanarNeighbours(pieces, SceneEpsilon(scene), &merge_groups);
+    merged_pieces_ = pieces.size() - merged.size();
+    // Occluder fusion (§3.6): coplanar pieces that touch along edges (T-junctions included) give
+    // large rectangles inside their union (a wall cut by a door: the parts beside it and the band
+    // above it), so that one umbra hides what the wall hides. The gap it bridges is 10⁻³ of the
+    // scene epsilon, far below what the float ray kernel resolves.
+    fusion_epsilon_ = 1e-3 * SceneEpsilon(scene);
+    candidates_ =
+        FuseCoplanarOccluders(merged, fusion_epsilon_, OccluderFusionOptions(), &fuse_groups);
     candidate_surfaces_.resize(candidates_.size());
-    for (size_t c = 0; c < candidates_.size(); ++c)
-      for (uint32_t piece : groups[c]) candidate_surfaces_[c].push_back(piece_surface[piece]);
-    merged_pieces_ = pieces.size() - candidates_.size();
+    for (size_t c = 0; c < candidates_.size(); ++c) {
+      std::vector<uint32_t>& surfaces = candidate_surfaces_[c];
+      for (uint32_t m : fuse_groups[c])
+        for (uint32_t piece : merge_groups[m]) surfaces.push_back(piece_surface[piece]);
+      std::sort(surfaces.begin(), surfaces.end());
+      surfaces.erase(std::unique(surfaces.begin(), surfaces.end()), surfaces.end());
+      fused_rectangles_ += fuse_groups[c].size() > 1;
+    }
     // Receivers: the vertices' ray origins, where the rays start.
     AABB box = scene.Bounds();
     for (const MeshVertex& v : mesh.vertices) box.Extend(v.ray_origin);
+    // An occluder in a face of that box (the floor, the ceiling, an outer wall of a building)
+    // has every receiver on the shooter's side: its umbra, behind it, holds none. It would only
+    // take an umbra's place in the budget, so it is no candidate.
+    {
+      std::vector<OccluderCandidate> kept;
+      std::vector<std::vector<uint32_t>> kept_surfaces;
+      for (size_t c = 0; c < candidates_.size(); ++c) {
+        if (OnBoxFace(candidates_[c], box)) {
+          ++bounding_candidates_;
+          continue;
+        }
+        kept.push_back(std::move(candidates_[c]));
+        kept.back().id = uint32_t(kept.size() - 1);
+        kept_surfaces.push_back(std::move(candidate_surfaces_[c]));
+      }
+      candidates_ = std::move(kept);
+      candidate_surfaces_ = std::move(kept_surfaces);
+    }
     const Vec3 pad(std::max(1e-6, 1e-6 * box.Diagonal()));
     grid_ = VoxelGrid(AABB{box.lo - pad, box.hi + pad});
+    max_extension_ = box.Diagonal();
     for (uint32_t v = 0; v < mesh.vertices.size(); ++v) {
       AABB point;
       point.Extend(mesh.vertices[v].ray_origin);
@@ -180,6 +213,9 @@ class BeamCuller final : public BeamStage {
     (*stats)["occluders_per_shot_mean"] = shots_ ? double(active_sum_) / double(shots_) : 0.0;
     (*stats)["occluder_candidates"] = candidates_.size();
     (*stats)["occluder_pieces_merged"] = merged_pieces_;
+    (*stats)["occluder_rectangles_fused"] = fused_rectangles_;
+    (*stats)["occluder_candidates_on_bounds"] = bounding_candidates_;
+    (*stats)["umbrae_extended"] = umbrae_extended_;
     const auto& r = grid_.resolution();
     (*stats)["grid_resolution"] = nlohmann::json::array({r[0], r[1], r[2]});
     (*stats)["occluders_per_shot"] = options_.occluders;
@@ -187,6 +223,20 @@ class BeamCuller final : public BeamStage {
   }
 
  private:
+  // Whether the candidate lies in a face of `box` (its normal along an axis, every vertex on
+  // that face exactly): then no point of the box is strictly behind it.
+  static bool OnBoxFace(const OccluderCandidate& c, const AABB& box) {
+    for (int k = 0; k < 3; ++k) {
+      if (std::fabs(c.normal[k]) != Length(c.normal)) continue;
+      for (double face : {box.lo[k], box.hi[k]}) {
+        bool on = true;
+        for (const Vec3& v : c.vertices) on &= v[k] == face;
+        if (on) return true;
+      }
+    }
+    return false;
+  }
+
   // What a shot's walks came to: voxels visited, vertices marked hidden (and of those, the ones
   // the solver would have cast rays for), points tested in partial voxels.
   struct WalkCounts {
@@ -202,6 +252,7 @@ class BeamCuller final : public BeamStage {
     rank.eps = plane_epsilon_;
     const std::vector<RankedOccluder> ranked = RankOccluders(shooter.polygon, candidates_, rank);
     umbrae_.clear();
+    chosen_.clear();
     for (const RankedOccluder& r : ranked) {
       if (int(umbrae_.size()) >= budget) break;
       const OccluderCandidate& occluder = candidates_[r.index];
@@ -216,7 +267,36 @@ class BeamCuller final : public BeamStage {
       if (too_close) continue;
       std::optional<ConvexPolytope> umbra =
           BuildUmbra(shooter.polygon, occluder.vertices, plane_epsilon_);
-      if (umbra) umbrae_.push_back(std::move(*umbra));
+      if (umbra) {
+        umbrae_.push_back(std::move(*umbra));
+        chosen_.push_back(r.index);
+      }
+    }
+    ExtendUmbrae(shooter.polygon);
+  }
+
+  // Occluder fusion across planes (beams/occluders.h ExtendIntoUmbra): each chosen occluder is
+  // extended in its plane across an edge it shares with another chosen occluder, into that one's
+  // umbra (a wall past the corner where it meets the next wall), and its umbra rebuilt. Serial,
+  // in rank order, against the unextended umbrae: deterministic.
+  void ExtendUmbrae(const std::vector<Vec3>& source) {
+    const size_t n = umbrae_.size();
+    if (n < 2) return;
+    original_umbrae_ = umbrae_;
+    for (size_t j = 0; j < n; ++j) {
+      std::vector<Vec3> polygon = candidates_[chosen_[j]].vertices;
+      bool changed = false;
+      for (size_t i = 0; i < n; ++i)
+        if (i != j)
+          changed |=
+              ExtendIntoUmbra(&polygon, candidates_[chosen_[i]].vertices, original_umbrae_[i],
+                              fusion_epsilon_, inside_epsilon_, max_extension_);
+      if (!changed) continue;
+      std::optional<ConvexPolytope> umbra = BuildUmbra(source, polygon, plane_epsilon_);
+      if (umbra) {
+        umbrae_[j] = std::move(*umbra);
+        ++umbrae_extended_;
+      }
     }
   }
 
@@ -248,11 +328,16 @@ class BeamCuller final : public BeamStage {
     const size_t keep = std::min(ranked.size(), size_t(budget) * 2 + 4);
     std::partial_sort(ranked.begin(), ranked.begin() + long(keep), ranked.end());
     umbrae_.clear();
+    chosen_.clear();
     for (size_t k = 0; k < keep && int(umbrae_.size()) < budget; ++k) {
       std::optional<ConvexPolytope> umbra =
           BuildUmbra(source, candidates_[ranked[k].second].vertices, plane_epsilon_);
-      if (umbra) umbrae_.push_back(std::move(*umbra));
+      if (umbra) {
+        umbrae_.push_back(std::move(*umbra));
+        chosen_.push_back(ranked[k].second);
+      }
     }
+    ExtendUmbrae(source);
   }
 
   // Walks the voxels of every umbra of the shot (in parallel in large scenes) and stamps the
@@ -345,9 +430,15 @@ class BeamCuller final : public BeamStage {
   std::vector<OccluderCandidate> candidates_;
   std::vector<std::vector<uint32_t>> candidate_surfaces_;  ///< the surfaces a candidate covers
   size_t merged_pieces_ = 0;
+  size_t fused_rectangles_ = 0;     ///< candidates that fuse a group of coplanar pieces
+  size_t bounding_candidates_ = 0;  ///< dropped: in a face of the receivers' box
   VoxelGrid grid_;
   size_t vertex_count_ = 0;
-  std::vector<ConvexPolytope> umbrae_;                     ///< this shot's beams
+  std::vector<ConvexPolytope> umbrae_;           ///< this shot's beams
+  std::vector<size_t> chosen_;                   ///< the candidate of each of umbrae_
+  std::vector<ConvexPolytope> original_umbrae_;  ///< umbrae_ before ExtendUmbrae
+  double fusion_epsilon_ = 0, max_extension_ = 0;
+  uint64_t umbrae_extended_ = 0;
   tbb::enumerable_thread_specific<Mailbox> mailboxes_;     ///< one per worker thread
   std::unique_ptr<std::atomic<uint64_t>[]> hidden_stamp_;  ///< == stamp_: hidden this shot
   uint64_t stamp_ = 0;

@@ -25,6 +25,7 @@ namespace beamrad {
 namespace {
 
 enum class Sight : uint8_t { kRays, kHidden, kVisible, kList };
+constexpr uint32_t kNoPiece = ~uint32_t(0);
 
 // How many of a list's first candidates (largest Choi f) are tried as umbrae (as the pyramids').
 constexpr size_t kUmbraCandidates = 2;
@@ -67,6 +68,13 @@ struct Cluster {
   double low = 0;             // min over the origins of normal·o
 };
 
+// The umbra of one piece lit by a whole patch (beams/umbra.h), kept for the next clusters of a
+// run (kSensorRunClusters).
+struct Umbra {
+  bool valid = false;
+  ConvexPolytope polytope;
+};
+
 struct Scratch {
   Mailbox mailbox;
   std::vector<uint32_t> list;
@@ -76,6 +84,7 @@ struct Scratch {
   SensorCullCounts counts;
   uint64_t items = 0;
   std::vector<std::vector<std::pair<uint32_t, double>>> point_lists;  // a cluster's, reused
+  std::vector<Umbra> hiders;  // per patch: the last umbra that hid it from a cluster of the run
 };
 
 class CulledGather {
@@ -145,7 +154,8 @@ class CulledGather {
     return top >= c.low - info.tolerance - plane_eps_;
   }
 
-  Sight Classify(const Cluster& c, uint32_t p, Scratch* s) const {
+  Sight Classify(const Cluster& c, uint32_t p, Scratch* s, Umbra* hider,
+                 uint32_t* hider_piece) const {
     const Patch& patch = mesh_.patches[p];
     const PatchInfo& info = patches_[p];
     const Vec3& normal = scene_.surfaces[patch.surface].normal;
@@ -187,12 +197,22 @@ class CulledGather {
     std::sort(ranked.begin(), ranked.end());
     for (size_t k = 0; k < ranked.size(); ++k) list[k] = ranked[k].second;
     for (size_t k = 0; k < std::min(ranked.size(), kUmbraCandidates); ++k)
-      if (HiddenBy(list[k], patch, c.origins)) return Sight::kHidden;
+      if (HiddenBy(list[k], patch, c.origins, hider)) {
+        *hider_piece = list[k];
+        return Sight::kHidden;
+      }
     return Sight::kList;
   }
 
   // Contact rules (1) and (2) for one origin against the list (the pyramid culler's
   // VertexClearOfList): true when no listed piece can meet a ray from `origin` to the patch.
+  // Every origin strictly inside the umbra (as HiddenBy): every ray to the patch is blocked.
+  bool InUmbra(const ConvexPolytope& umbra, const std::vector<Vec3>& origins) const {
+    for (const Vec3& o : origins)
+      if (!ContainsPoint(umbra, o, inside_eps_)) return false;
+    return true;
+  }
+
   bool ClearOfList(const std::vector<uint32_t>& list, uint32_t p, const Vec3& origin) const {
     const PatchInfo& info = patches_[p];
     double r2 = 0;
@@ -211,20 +231,22 @@ class CulledGather {
     return true;
   }
 
- private:
-  bool HiddenBy(uint32_t id, const Patch& patch, const std::vector<Vec3>& origins) const {
+  bool HiddenBy(uint32_t id, const Patch& patch, const std::vector<Vec3>& origins,
+                Umbra* hider) const {
     const CandidatePiece& piece = pieces_[id];
     const Plane plane{piece.normal, -Dot(piece.normal, piece.vertices[0])};
     for (const Vec3& y : patch.polygon)
       if (std::fabs(plane.Eval(y)) <= 4 * ray_epsilon_) return false;
-    const std::optional<ConvexPolytope> umbra =
-        BuildUmbra(patch.polygon, piece.vertices, plane_eps_);
-    if (!umbra) return false;
-    for (const Vec3& o : origins)
-      if (!ContainsPoint(*umbra, o, inside_eps_)) return false;
+    std::optional<ConvexPolytope> umbra = BuildUmbra(patch.polygon, piece.vertices, plane_eps_);
+    if (!umbra || !InUmbra(*umbra, origins)) return false;
+    if (hider) {
+      hider->polytope = std::move(*umbra);
+      hider->valid = true;
+    }
     return true;
   }
 
+ private:
   const Scene& scene_;
   const Mesh& mesh_;
   const Visibility& exact_;
@@ -424,124 +446,149 @@ void GatherSensorsCulled(const Scene& scene, const Mesh& mesh, const Visibility&
   const CandidatePieces& pieces = gather.pieces();
   std::vector<uint32_t> every_piece(pieces.size());
   for (uint32_t id = 0; id < every_piece.size(); ++id) every_piece[id] = id;
-  tbb::parallel_for(size_t(0), clusters.size(), [&](size_t k) {
-    const Cluster& c = clusters[k];
+  const size_t runs = (clusters.size() + kSensorRunClusters - 1) / kSensorRunClusters;
+  tbb::parallel_for(size_t(0), runs, [&](size_t run) {
     Scratch& s = scratch.local();
     s.mailbox.Resize(pieces.size());
     s.rays.Configure(&pieces, &visibility, ray_epsilon);
-    ++s.counts.clusters;
-    const size_t n = c.points.size();
-    if (s.point_lists.size() < n) s.point_lists.resize(n);
-    for (size_t j = 0; j < n; ++j) s.point_lists[j].clear();
-    std::vector<uint64_t> seeds(n);
-    for (size_t j = 0; j < n; ++j) seeds[j] = HashCombine(seed ^ 0x5e4507ull, c.points[j]);
-    std::vector<Rgb> light(n, Rgb(0.0));
-    std::vector<Sight> sights(n);
-    std::vector<uint32_t> sorted;
-    uint64_t rays = 0;
-    for (uint32_t p = 0; p < mesh.patches.size(); ++p) {
-      const PatchInfo& info = gather.patch(p);
-      if (!info.used) continue;
-      if (!gather.MayFace(c, p)) {
-        s.counts.skipped += n;
-        continue;
-      }
-      const Patch& patch = mesh.patches[p];
-      const Surface& surface = scene.surfaces[patch.surface];
-      const Material& material = scene.materials[surface.material];
-      const Sight sight = gather.Classify(c, p, &s);
-      for (size_t j = 0; j < n; ++j) {
-        Sight& point_sight = sights[j];
-        point_sight = sight;
-        if (sight == Sight::kList && gather.ClearOfList(s.list, p, c.origins[j]))
-          point_sight = Sight::kVisible;
-        ++s.counts.pairs;
-        switch (point_sight) {
-          case Sight::kVisible:
-            ++s.counts.visible;
-            break;
-          case Sight::kHidden:
-            ++s.counts.hidden;
-            break;
-          case Sight::kList:
-            ++s.counts.list;
-            break;
-          case Sight::kRays:
-            ++s.counts.rays;
-            break;
+    s.hiders.assign(mesh.patches.size(),
+                    Umbra());  // a run starts afresh: the same at any thread count
+    const size_t run_end = std::min(clusters.size(), (run + 1) * kSensorRunClusters);
+    for (size_t k = run * kSensorRunClusters; k < run_end; ++k) {
+      const Cluster& c = clusters[k];
+      ++s.counts.clusters;
+      const size_t n = c.points.size();
+      if (s.point_lists.size() < n) s.point_lists.resize(n);
+      for (size_t j = 0; j < n; ++j) s.point_lists[j].clear();
+      std::vector<uint64_t> seeds(n);
+      for (size_t j = 0; j < n; ++j) seeds[j] = HashCombine(seed ^ 0x5e4507ull, c.points[j]);
+      std::vector<Rgb> light(n, Rgb(0.0));
+      std::vector<Sight> sights(n);
+      std::vector<uint32_t> sorted;
+      uint64_t rays = 0;
+      uint32_t last_hider = kNoPiece;
+      for (uint32_t p = 0; p < mesh.patches.size(); ++p) {
+        const PatchInfo& info = gather.patch(p);
+        if (!info.used) continue;
+        if (!gather.MayFace(c, p)) {
+          s.counts.skipped += n;
+          continue;
         }
-      }
-      // One element seen from point j: the full gather's SensorElementFormFactor value, by the
-      // route the verdict allows (no rays where all would get through). Element by element,
-      // then point by point: the sampler's per-source memo (form_factor.cpp) holds for all the
-      // cluster's points.
-      const auto estimate = [&](size_t j, const SensorElement& element, uint64_t source_seed) {
-        const Sight point_sight = sights[j];
-        if (point_sight == Sight::kHidden) return 0.0;
-        const Vec3& normal = sensors[c.points[j]].normal;
-        const Vec3& origin = c.origins[j];
-        bool cut = false;
-        for (const Vec3& y : element.polygon) cut |= !(Dot(normal, y - origin) > 0);
-        const Visibility* vis = &visibility;
-        if (!cut && point_sight == Sight::kVisible) {
-          vis = nullptr;
-        } else if (!cut && point_sight == Sight::kList) {
-          s.rays.BeginReceiver(&s.list);
-          vis = &s.rays;
+        const Patch& patch = mesh.patches[p];
+        const Surface& surface = scene.surfaces[patch.surface];
+        const Material& material = scene.materials[surface.material];
+        // A patch hidden from the run's previous cluster by one piece's umbra is often hidden by
+        // it from this one too (a wall between rooms): tested first, no shaft.
+        Umbra& hider = s.hiders[p];
+        Sight sight;
+        if (hider.valid && gather.InUmbra(hider.polytope, c.origins)) {
+          sight = Sight::kHidden;
+          ++s.counts.reused;
+        } else {
+          hider.valid = false;
+          // The piece that last hid a patch from this cluster often hides the next patch too (the
+          // patches of one wall behind it): its umbra is tried before a shaft is built.
+          if (last_hider != kNoPiece && gather.HiddenBy(last_hider, patch, c.origins, &hider)) {
+            sight = Sight::kHidden;
+            ++s.counts.reused;
+          } else {
+            sight = gather.Classify(c, p, &s, &hider, &last_hider);
+          }
         }
-        return SensorElementFormFactor(element, origin, normal, gather.indirect_sampling(),
-                                       source_seed, vis, &s.samples, &rays);
-      };
-      // The direct light: exact where rays would be cast (the penumbra, visible_source.h) with
-      // the shaft's list (sorted: the same set, the same bits) or, where the list does not hold
-      // (no shaft, too many pieces, the patch cut by the point's plane), every piece.
-      if (info.emitter) {
-        sorted.assign(s.list.begin(), s.list.end());
-        std::sort(sorted.begin(), sorted.end());
         for (size_t j = 0; j < n; ++j) {
+          Sight& point_sight = sights[j];
+          point_sight = sight;
+          if (sight == Sight::kList && gather.ClearOfList(s.list, p, c.origins[j]))
+            point_sight = Sight::kVisible;
+          ++s.counts.pairs;
+          switch (point_sight) {
+            case Sight::kVisible:
+              ++s.counts.visible;
+              break;
+            case Sight::kHidden:
+              ++s.counts.hidden;
+              break;
+            case Sight::kList:
+              ++s.counts.list;
+              break;
+            case Sight::kRays:
+              ++s.counts.rays;
+              break;
+          }
+        }
+        // One element seen from point j: the full gather's SensorElementFormFactor value, by the
+        // route the verdict allows (no rays where all would get through). Element by element,
+        // then point by point: the sampler's per-source memo (form_factor.cpp) holds for all the
+        // cluster's points.
+        const auto estimate = [&](size_t j, const SensorElement& element, uint64_t source_seed) {
           const Sight point_sight = sights[j];
-          if (point_sight == Sight::kHidden) continue;
+          if (point_sight == Sight::kHidden) return 0.0;
           const Vec3& normal = sensors[c.points[j]].normal;
           const Vec3& origin = c.origins[j];
           bool cut = false;
-          for (const Vec3& y : patch.polygon) cut |= !(Dot(normal, y - origin) > 0);
-          double f = 0;
-          if (!SourceFacesReceiver(origin, normal, patch.polygon, patch.centroid, surface.normal)) {
-            f = 0;
-          } else if (!cut && point_sight == Sight::kVisible) {
-            f = PointToPolygonFormFactor(origin, normal, patch.polygon);
-          } else {
-            const bool listed = !cut && point_sight == Sight::kList;
-            f = VisibleSourceFormFactor(sensors[c.points[j]].position, origin, normal,
-                                        patch.polygon, surface.normal, patch.surface, pieces,
-                                        listed ? sorted : every_piece, ray_epsilon);
-            ++s.counts.exact;
+          for (const Vec3& y : element.polygon) cut |= !(Dot(normal, y - origin) > 0);
+          const Visibility* vis = &visibility;
+          if (!cut && point_sight == Sight::kVisible) {
+            vis = nullptr;
+          } else if (!cut && point_sight == Sight::kList) {
+            s.rays.BeginReceiver(&s.list);
+            vis = &s.rays;
           }
-          light[j] += material.Exitance() * (f > 0 ? f : 0.0);
+          return SensorElementFormFactor(element, origin, normal, gather.indirect_sampling(),
+                                         source_seed, vis, &s.samples, &rays);
+        };
+        // The direct light: exact where rays would be cast (the penumbra, visible_source.h) with
+        // the shaft's list (sorted: the same set, the same bits) or, where the list does not hold
+        // (no shaft, too many pieces, the patch cut by the point's plane), every piece.
+        if (info.emitter) {
+          sorted.assign(s.list.begin(), s.list.end());
+          std::sort(sorted.begin(), sorted.end());
+          for (size_t j = 0; j < n; ++j) {
+            const Sight point_sight = sights[j];
+            if (point_sight == Sight::kHidden) continue;
+            const Vec3& normal = sensors[c.points[j]].normal;
+            const Vec3& origin = c.origins[j];
+            bool cut = false;
+            for (const Vec3& y : patch.polygon) cut |= !(Dot(normal, y - origin) > 0);
+            double f = 0;
+            if (!SourceFacesReceiver(origin, normal, patch.polygon, patch.centroid,
+                                     surface.normal)) {
+              f = 0;
+            } else if (!cut && point_sight == Sight::kVisible) {
+              f = PointToPolygonFormFactor(origin, normal, patch.polygon);
+            } else {
+              const bool listed = !cut && point_sight == Sight::kList;
+              f = VisibleSourceFormFactor(sensors[c.points[j]].position, origin, normal,
+                                          patch.polygon, surface.normal, patch.surface, pieces,
+                                          listed ? sorted : every_piece, ray_epsilon);
+              ++s.counts.exact;
+            }
+            light[j] += material.Exitance() * (f > 0 ? f : 0.0);
+          }
         }
+        if (!info.reflects) continue;
+        for (uint32_t e = patch.first_element; e < patch.first_element + patch.element_count; ++e)
+          for (size_t j = 0; j < n; ++j) {
+            const double f = estimate(j, gather.element(e), HashCombine(seeds[j], ~uint64_t(e)));
+            if (f > 0) s.point_lists[j].push_back({e, f});
+          }
       }
-      if (!info.reflects) continue;
-      for (uint32_t e = patch.first_element; e < patch.first_element + patch.element_count; ++e)
-        for (size_t j = 0; j < n; ++j) {
-          const double f = estimate(j, gather.element(e), HashCombine(seeds[j], ~uint64_t(e)));
-          if (f > 0) s.point_lists[j].push_back({e, f});
-        }
+      for (size_t j = 0; j < n; ++j) {
+        const Sensor& sensor = sensors[c.points[j]];
+        const Vec3& origin = c.origins[j];
+        Rgb d = light[j];
+        if (luminaires)
+          for (const PlacedLuminaire& l : *luminaires)
+            d += Rgb(LuminaireIlluminance(l, sensor.position, origin, sensor.normal,
+                                          gather.direct_sampling().kappa, &visibility, &rays) /
+                     kLumensPerWatt);
+        (*direct)[c.points[j]] = d;
+        auto& list = s.point_lists[j];  // in element order already where patches number theirs so
+        if (!std::is_sorted(list.begin(), list.end())) std::sort(list.begin(), list.end());
+        (*lists)[c.points[j]].assign(list.begin(), list.end());
+      }
+      gathered.Add(n);
     }
-    for (size_t j = 0; j < n; ++j) {
-      const Sensor& sensor = sensors[c.points[j]];
-      const Vec3& origin = c.origins[j];
-      Rgb d = light[j];
-      if (luminaires)
-        for (const PlacedLuminaire& l : *luminaires)
-          d += Rgb(LuminaireIlluminance(l, sensor.position, origin, sensor.normal,
-                                        gather.direct_sampling().kappa, &visibility, &rays) /
-                   kLumensPerWatt);
-      (*direct)[c.points[j]] = d;
-      auto& list = s.point_lists[j];  // in element order already where patches number theirs so
-      if (!std::is_sorted(list.begin(), list.end())) std::sort(list.begin(), list.end());
-      (*lists)[c.points[j]].assign(list.begin(), list.end());
-    }
-    gathered.Add(n);
   });
   gathered.Finish();
   if (counts) {
@@ -556,6 +603,7 @@ void GatherSensorsCulled(const Scene& scene, const Mesh& mesh, const Visibility&
       counts->shafts += s.counts.shafts;
       counts->clusters += s.counts.clusters;
       counts->exact += s.counts.exact;
+      counts->reused += s.counts.reused;
     }
   }
 }

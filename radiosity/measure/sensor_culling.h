@@ -65,6 +65,10 @@ struct PlacedLuminaire;
 /// puts 1–4 points in it; a fine grid or sensor CSV up to kSensorClusterPoints).
 constexpr double kSensorClusterCell = 0.25;
 constexpr size_t kSensorClusterPoints = 64;
+/// Clusters are gathered in runs of this many consecutive ones (in the clusters' order: cells of
+/// one normal by x, then y, then z); within a run, the umbra that hid a patch from one cluster is
+/// tried first on the next (file comment). A run's result does not depend on the thread count.
+constexpr size_t kSensorRunClusters = 32;
 /// A patch whose shaft lists more pieces than this casts its rays with the scene's back end.
 constexpr size_t kSensorListLimit = 48;
 
@@ -79,6 +83,7 @@ struct SensorCullCounts {
   uint64_t shafts = 0;    ///< (cluster, patch) shafts built
   uint64_t clusters = 0;  ///< clusters of points
   uint64_t exact = 0;     ///< (point, emitting patch) pairs whose direct light is exact (penumbra)
+  uint64_t reused = 0;    ///< (cluster, patch) pairs hidden by the run's kept umbra: no shaft
 };
 
 /// The per-point part of the gather both paths share: the sampling options of the direct and

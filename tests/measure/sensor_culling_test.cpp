@@ -165,6 +165,37 @@ TEST(SensorCulling, FurnishedRoomEveryCullMode) {
   }
 }
 
+// Two rooms of the generated floor: the patches of one room are mostly hidden from the points of
+// the other by the wall between them, and the umbra kept from a cluster (or from the cluster's
+// previous patch) decides them without a shaft (SensorCullCounts::reused); the readings still
+// equal the full gather's, and do not depend on the thread count.
+TEST(SensorCulling, NeighbouringRoomsReuseTheirUmbrae) {
+  const std::string dir = ::testing::TempDir() + "/beamrad_sensor_culling";
+  std::filesystem::create_directories(dir);
+  GeneratorOptions go;
+  go.rooms_x = 2;
+  go.rooms_y = 1;
+  GenerateScene("office-floor", go, dir + "/rooms.obj");
+  const Scene scene = LoadScene(dir + "/rooms.obj");
+  const AABB box = scene.Bounds();
+  std::vector<Sensor> sensors;
+  const double dx = box.hi.x - box.lo.x, dy = box.hi.y - box.lo.y;
+  AddGrid(box.lo.x + 0.03 * dx, box.lo.y + 0.05 * dy, box.hi.x - 0.03 * dx, box.hi.y - 0.05 * dy,
+          box.lo.z + 0.8, 0.27, &sensors);
+  const auto s = Solve(scene, CullMode::kNone, 0.4, 20);
+  const SensorCullCounts counts = ExpectCulledEqualsFull(scene, *s, sensors);
+  EXPECT_GT(counts.reused, 0u);
+  EXPECT_GT(counts.hidden, counts.reused / 2);
+  const SensorField many(scene, s->mesh, *s->visibility, sensors, s->eps, 5);
+  std::vector<SensorReading> one_thread;
+  {
+    tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    one_thread = SensorField(scene, s->mesh, *s->visibility, sensors, s->eps, 5)
+                     .Read(scene, s->mesh, *s->solver);
+  }
+  ExpectIdenticalReadings(many.Read(scene, s->mesh, *s->solver), one_thread);
+}
+
 TEST(SensorCulling, ThreadCountIndependent) {
   const Scene scene = LoadScene(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/office.obj");
   const auto s = Solve(scene, CullMode::kNone, 0.25, 10);

@@ -26,7 +26,12 @@
 //             computes it (SourceFacesReceiver, PointToPolygonFormFactor): no samples, no rays.
 //   kHidden   every origin is inside the umbra of one of the first listed pieces lit by the
 //             whole patch polygon (beams/umbra.h; pieces within 4ε of a patch vertex's plane cast
-//             none, as in the pyramid culler): every ray is blocked, F = 0.
+//             none, as in the pyramid culler): every ray is blocked, F = 0. Before a shaft is
+//             built, two umbrae are tried (no list needed: an umbra that holds every origin
+//             decides alone): the one that hid this patch from the previous cluster of the run
+//             (kSensorRunClusters consecutive clusters, a wall between rooms hides a room's
+//             patches from many clusters) and the one of the piece that hid the cluster's
+//             previous patch (SensorCullCounts::reused).
 //   kList     the rays go to ListRays (candidate_list.h) with that list: it answers exactly what
 //             the scene's back end answers; a point whose own origin is clear of every listed
 //             piece (rules (1) and (2) for that origin alone) counts as kVisible.

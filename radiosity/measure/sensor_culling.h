@@ -26,7 +26,12 @@
 //             computes it (SourceFacesReceiver, PointToPolygonFormFactor): no samples, no rays.
 //   kHidden   every origin is inside the umbra of one of the first listed pieces lit by the
 //             whole patch polygon (beams/umbra.h; pieces within 4ε of a patch vertex's plane cast
-//             none, as in the pyramid culler): every ray is blocked, F = 0.
+//             none, as in the pyramid culler): every ray is blocked, F = 0. Before a shaft is
+//             built, two umbrae are tried (no list needed: an umbra that holds every origin
+//             decides alone): the one that hid this patch from the previous cluster of the run
+//             (kSensorRunClusters consecutive clusters, a wall between rooms hides a room's
+//             patches from many clusters) and the one of the piece that hid the cluster's
+//             previous patch (SensorCullCounts::reused).
 //   kList     the rays go to ListRays (candidate_list.h) with that list: it answers exactly what
 //             the scene's back end answers; a point whose own origin is clear of every listed
 //             piece (rules (1) and (2) for that origin alone) counts as kVisible.
@@ -65,6 +70,10 @@ struct PlacedLuminaire;
 /// puts 1–4 points in it; a fine grid or sensor CSV up to kSensorClusterPoints).
 constexpr double kSensorClusterCell = 0.25;
 constexpr size_t kSensorClusterPoints = 64;
+/// Clusters are gathered in runs of this many consecutive ones (in the clusters' order: cells of
+/// one normal by x, then y, then z); within a run, the umbra that hid a patch from one cluster is
+/// tried first on the next (file comment). A run's result does not depend on the thread count.
+constexpr size_t kSensorRunClusters = 32;
 /// A patch whose shaft lists more pieces than this casts its rays with the scene's back end.
 constexpr size_t kSensorListLimit = 48;
 
@@ -79,6 +88,7 @@ struct SensorCullCounts {
   uint64_t shafts = 0;    ///< (cluster, patch) shafts built
   uint64_t clusters = 0;  ///< clusters of points
   uint64_t exact = 0;     ///< (point, emitting patch) pairs whose direct light is exact (penumbra)
+  uint64_t reused = 0;    ///< (cluster, patch) pairs hidden by the run's kept umbra: no shaft
 };
 
 /// The per-point part of the gather both paths share: the sampling options of the direct and

@@ -139,6 +139,7 @@ void PyramidCuller::BeginShot(uint32_t shooter_patch, uint64_t shot) {
   if (first_) first_->SettleShot(counts.beams_marginal);
   receivers_lit_ += counts.lit;
   receivers_hidden_ += counts.hidden;
+  receivers_hidden_own_ += counts.hidden_marginal;
   shafts_ += counts.shafts;
   candidates_ += counts.candidates;
   for (ListRays& lv : lists_) lv.Configure(&pieces_, &exact_, options_.ray_epsilon, shot);
@@ -222,14 +223,16 @@ uint64_t PyramidCuller::ClassifySurfaces(const Patch& shooter, const Vec3& shoot
 ShotCounts PyramidCuller::ClassifyGroups(const Patch& shooter, const Vec3& shooter_normal,
                                          const Plane& shooter_plane, bool probe, uint64_t shot) {
   std::atomic<uint64_t> items{0}, list_work{0}, list_vertices{0}, beams_marginal{0};
-  std::atomic<uint64_t> lit{0}, hidden{0}, shafts{0}, candidates{0}, embree_groups{0};
+  std::atomic<uint64_t> lit{0}, hidden{0}, shafts{0}, candidates{0}, embree_groups{0},
+      hidden_marginal{0};
   tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh_.patches.size(), 16),
                     [&](const tbb::blocked_range<size_t>& range) {
                       ThreadScratch& scratch = scratch_.local();
                       scratch.mailbox.Resize(pieces_.size());
                       uint64_t local_lit = 0, local_hidden = 0, local_shafts = 0,
                                local_candidates = 0, local_embree = 0, local_list_work = 0,
-                               local_list_vertices = 0, local_marginal = 0;
+                               local_list_vertices = 0, local_marginal = 0,
+                               local_hidden_marginal = 0;
                       for (size_t g = range.begin(); g != range.end(); ++g) {
                         if (!InProbe(mesh_.patches[g].surface, probe, shot)) {
                           group_state_[g] = GroupState::kEmbree;
@@ -238,17 +241,20 @@ ShotCounts PyramidCuller::ClassifyGroups(const Patch& shooter, const Vec3& shoot
                           if (beams_hid_) local_marginal += BeamsHid(group_vertices_[g], &hidden);
                           continue;
                         }
+                        uint64_t beams_also = 0;
                         const GroupState state = ClassifyGroup(
                             uint32_t(g), shooter, shooter_normal, shooter_plane, &scratch,
-                            &local_shafts, &local_candidates, &local_marginal);
+                            &local_shafts, &local_candidates, &local_marginal, &beams_also);
                         group_state_[g] = state;
                         const uint64_t n = group_vertices_[g].size();
                         if (state == GroupState::kVisible) local_lit += n;
                         if (state == GroupState::kHidden) local_hidden += n;
+                        if (state == GroupState::kHidden) local_hidden_marginal += n - beams_also;
                         if (state == GroupState::kEmbree) local_embree += n;
+                        // The beams answer the vertices they hid before any list (Classify).
                         if (state == GroupState::kList)
-                          local_list_work += n * group_list_[g].size();
-                        if (state == GroupState::kList) local_list_vertices += n;
+                          local_list_work += (n - beams_also) * group_list_[g].size();
+                        if (state == GroupState::kList) local_list_vertices += n - beams_also;
                       }
                       items += scratch.items;
                       scratch.items = 0;
@@ -257,6 +263,7 @@ ShotCounts PyramidCuller::ClassifyGroups(const Patch& shooter, const Vec3& shoot
                       beams_marginal += local_marginal;
                       lit += local_lit;
                       hidden += local_hidden;
+                      hidden_marginal += local_hidden_marginal;
                       shafts += local_shafts;
                       candidates += local_candidates;
                       embree_groups += local_embree;
@@ -264,6 +271,7 @@ ShotCounts PyramidCuller::ClassifyGroups(const Patch& shooter, const Vec3& shoot
   ShotCounts counts;
   counts.lit = lit;
   counts.hidden = hidden;
+  counts.hidden_marginal = hidden_marginal;
   counts.shafts = shafts;
   counts.candidates = candidates;
   counts.embree = embree_groups;
@@ -278,9 +286,11 @@ void PyramidCuller::UpdatePayoff(const ShotCounts& counts, bool probe) {
   // Payoff (deterministic: counts only, like the beams' adaptive count); a probe's counts
   // stand for kProbeStride times as many surfaces.
   const double scale = probe ? double(kProbeStride) : 1.0;
-  const double saved = scale * (kSavedNsPerDecidedVertex * double(counts.lit + counts.hidden) +
-                                kRaysPerVertex * (kEmbreeRayNs * double(counts.list_vertices) -
-                                                  kListTestNs * double(counts.list_work)));
+  // Under --cull all a patch the pyramids hide saves only what the beams had not hidden in it.
+  const double saved =
+      scale * (kSavedNsPerDecidedVertex * double(counts.lit + counts.hidden_marginal) +
+               kRaysPerVertex * (kEmbreeRayNs * double(counts.list_vertices) -
+                                 kListTestNs * double(counts.list_work)));
   const double cost = scale * (kNsPerShaft * double(counts.shafts + surface_shafts_this_shot_) +
                                kNsPerItemTest * double(counts.items));
   payoff_saved_ = shots_measured_ ? 0.8 * payoff_saved_ + 0.2 * saved : saved;
@@ -380,6 +390,8 @@ void PyramidCuller::AddStatistics(nlohmann::json* stats) const {
   (*stats)["culled_by_pyramids"] = group_decided + cache_hidden + vertex_visible;
   (*stats)["receivers_fully_lit"] = receivers_lit_;
   (*stats)["receivers_fully_hidden"] = receivers_hidden_;
+  // Of those, the vertices the beams had not hidden (--cull all): what the payoff model counts.
+  (*stats)["receivers_fully_hidden_own"] = receivers_hidden_own_;
   (*stats)["rays_list_tested"] = list_rays;
   // Rays the exact back end cast: all of them but those the lists decided.
   if (stats->contains("rays_cast"))

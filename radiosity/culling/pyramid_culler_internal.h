@@ -89,6 +89,9 @@ struct ShotCounts {
   uint64_t lit = 0, hidden = 0, shafts = 0, candidates = 0, embree = 0;
   uint64_t items = 0, list_work = 0, list_vertices = 0;
   uint64_t beams_marginal = 0;  ///< --cull all: vertices the beams hid that the rays would need
+  /// Of `hidden`, the vertices the beams had not hidden already (--cull all; all of them
+  /// otherwise): the pyramids' own savings, for their payoff model.
+  uint64_t hidden_marginal = 0;
 };
 
 // The patch's polygon with each edge line moved to the outermost ray origin
@@ -209,10 +212,12 @@ class PyramidCuller final : public ShotCuller {
 
   // Phase 2: the patch's own shaft, its candidates, its verdict.
   // `beams_marginal` (--cull all): plus the vertices of the patch the beams hid that the
-  // pyramids would have left to the rays.
+  // pyramids would have left to the rays; `beams_also_hidden`: of the patch's vertices, those
+  // the beams hid too (when it comes out hidden or listed, not the pyramids' savings).
   GroupState ClassifyGroup(uint32_t g, const Patch& shooter, const Vec3& shooter_normal,
                            const Plane& shooter_plane, ThreadScratch* scratch, uint64_t* shafts,
-                           uint64_t* candidate_count, uint64_t* beams_marginal);
+                           uint64_t* candidate_count, uint64_t* beams_marginal,
+                           uint64_t* beams_also_hidden);
   // --cull all: how many of `vertices` the beams hid this shot (*hidden), and, returned, how
   // many of those the solver would have cast rays for (the beams' own rule for "useful": not on
   // the shooter's surface, some shooter vertex in front of the vertex).
@@ -263,6 +268,7 @@ class PyramidCuller final : public ShotCuller {
   uint64_t luminaire_shots_ = 0;
   bool verify_ = getenv("BEAMRAD_PYRAMID_VERIFY") != nullptr;
   uint64_t receivers_lit_ = 0, receivers_hidden_ = 0, shafts_ = 0, candidates_ = 0;
+  uint64_t receivers_hidden_own_ = 0;  ///< of receivers_hidden_, those the beams had not hidden
   uint64_t surface_shafts_this_shot_ = 0, shots_measured_ = 0, shots_resting_ = 0;
   double payoff_saved_ = 0, payoff_cost_ = 0;
   int rest_shots_ = 0, rest_length_ = kRestShots;

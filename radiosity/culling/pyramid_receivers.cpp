@@ -84,8 +84,10 @@ bool PyramidCuller::ClassifySurface(uint32_t s, const Patch& shooter, const Vec3
 GroupState PyramidCuller::ClassifyGroup(uint32_t g, const Patch& shooter,
                                         const Vec3& shooter_normal, const Plane& shooter_plane,
                                         ThreadScratch* scratch, uint64_t* shafts,
-                                        uint64_t* candidate_count, uint64_t* beams_marginal) {
+                                        uint64_t* candidate_count, uint64_t* beams_marginal,
+                                        uint64_t* beams_also_hidden) {
   const std::vector<uint32_t>& vertices = group_vertices_[g];
+  *beams_also_hidden = 0;
   const std::vector<Vec3>& hull = group_hull_[g];
   if (vertices.empty() || hull.empty() || hull.size() > 64) return GroupState::kEmbree;
   const Patch& receiver = mesh_.patches[g];
@@ -95,11 +97,15 @@ GroupState PyramidCuller::ClassifyGroup(uint32_t g, const Patch& shooter,
   // The whole surface decided in phase 1: no per-vertex beam query (a lit verdict is not
   // proven again; a hidden one is the pyramids' own, the beams' there are not marginal).
   if (surface_list_ok_[receiver.surface] == kSurfaceVisible) return GroupState::kVisible;
-  if (surface_list_ok_[receiver.surface] == kSurfaceHidden) return GroupState::kHidden;
+  if (surface_list_ok_[receiver.surface] == kSurfaceHidden) {
+    if (beams_hid_) BeamsHid(vertices, beams_also_hidden);
+    return GroupState::kHidden;
+  }
   // --cull all: how many of the patch's vertices the beams hid (asked only on a shot where
   // they hid some vertex).
   uint64_t beam_hidden = 0;
   const uint64_t beam_useful = beams_hid_ ? BeamsHid(vertices, &beam_hidden) : 0;
+  *beams_also_hidden = beam_hidden;
   // A patch inside the umbra of one of its surface's largest-f candidates is hidden without a
   // shaft of its own (the umbra proves it whatever list the piece came from).
   if (surface_list_ok_[receiver.surface] == 1 &&

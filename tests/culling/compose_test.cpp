@@ -100,6 +100,38 @@ TEST(ComposedCulling, EachStageCountsItsOwnDecisionsAndTheRaysAgree) {
 
 // A whole solve with the payoff models on: the stages' counts add up to the solver's decided
 // vertex-shots, in --cull all and in --cull pyramids alone.
+// Under --cull all a patch the pyramids hide saves only what the beams had not hidden in it, and
+// that is what the pyramids' payoff model counts (receivers_fully_hidden_own): behind a shared
+// wall the beams hide most of the other room first. Alone, the pyramids' hides are all their own.
+TEST(ComposedCulling, PyramidsCountOnlyTheHidesTheBeamsLeft) {
+  const Scene scene = testing::TwoRoomsSharingAWall();
+  MeshOptions mo;
+  mo.mesh_size = 0.5;
+  mo.patch_size = 1.0;
+  const double eps = RayEpsilon(scene);
+  const Mesh mesh = BuildMesh(scene, mo, eps);
+  auto visibility = MakeEmbreeVisibility(scene, eps);
+  CullOptions co;
+  co.ray_epsilon = eps;
+  co.edge_inset = EdgeInset(eps);
+  co.adaptive = false;
+  uint64_t hidden[2] = {0, 0}, own[2] = {0, 0};
+  const CullMode modes[2] = {CullMode::kPyramids, CullMode::kAll};
+  for (int m = 0; m < 2; ++m) {
+    auto culler = MakeShotCuller(modes[m], scene, mesh, co, visibility.get());
+    uint64_t shot = 0;
+    for (uint32_t p = 0; p < mesh.patches.size(); p += 3) culler->BeginShot(p, shot++);
+    nlohmann::json stats;
+    culler->AddStatistics(&stats);
+    hidden[m] = stats.at("receivers_fully_hidden").get<uint64_t>();
+    own[m] = stats.at("receivers_fully_hidden_own").get<uint64_t>();
+  }
+  EXPECT_GT(hidden[0], 0u);
+  EXPECT_EQ(own[0], hidden[0]) << "--cull pyramids: every hide is the pyramids' own";
+  EXPECT_GT(hidden[1], 0u);
+  EXPECT_LT(own[1], hidden[1]) << "--cull all: the beams hid some of those vertices first";
+}
+
 TEST(ComposedCulling, StageCountsAddUpToTheSolversDecisions) {
   const Scene scene = testing::TwoRoomsSharingAWall();
   MeshOptions mo;

@@ -134,6 +134,19 @@ bool MergeAcrossEdge(const std::vector<Vec3>& p, size_t pa, const std::vector<Ve
   return true;
 }
 
+// One output candidate of the mergers, numbered by its position, and the inputs it covers.
+void AppendCandidate(std::vector<Vec3> vertices, const Vec3& normal, double area,
+                     std::vector<uint32_t> members, std::vector<OccluderCandidate>* out,
+                     std::vector<std::vector<uint32_t>>* groups) {
+  OccluderCandidate c;
+  c.id = uint32_t(out->size());
+  c.vertices = std::move(vertices);
+  c.normal = normal;
+  c.area = area;
+  out->push_back(std::move(c));
+  if (groups) groups->push_back(std::move(members));
+}
+
 }  // namespace
 
 std::vector<OccluderCandidate> MergeCoplanarNeighbours(const std::vector<OccluderCandidate>& in,
@@ -206,13 +219,7 @@ std::vector<OccluderCandidate> MergeCoplanarNeighbours(const std::vector<Occlude
   for (Piece& p : pieces) {
     if (!p.alive) continue;
     std::sort(p.members.begin(), p.members.end());
-    OccluderCandidate c;
-    c.id = uint32_t(out.size());
-    c.vertices = std::move(p.vertices);
-    c.normal = p.normal;
-    c.area = p.area;
-    out.push_back(std::move(c));
-    if (groups) groups->push_back(std::move(p.members));
+    AppendCandidate(std::move(p.vertices), p.normal, p.area, std::move(p.members), &out, groups);
   }
   return out;
 }
@@ -559,15 +566,8 @@ std::vector<OccluderCandidate> FuseCoplanarOccluders(const std::vector<OccluderC
     out.push_back(std::move(c));
     if (groups) groups->push_back({i});
   }
-  for (Fused& f : fused) {
-    OccluderCandidate c;
-    c.id = uint32_t(out.size());
-    c.vertices = std::move(f.vertices);
-    c.normal = f.normal;
-    c.area = f.area;
-    out.push_back(std::move(c));
-    if (groups) groups->push_back(std::move(f.members));
-  }
+  for (Fused& f : fused)
+    AppendCandidate(std::move(f.vertices), f.normal, f.area, std::move(f.members), &out, groups);
   return out;
 }
 

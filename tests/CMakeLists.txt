@@ -73,6 +73,7 @@ beamrad_test_area(culling
 beamrad_test_area(transport
   checkpoint_test.cpp
   closed_room_test.cpp
+  element_mean_test.cpp
   robustness_test.cpp
   solver_test.cpp
   two_sided_test.cpp)

@@ -269,19 +269,18 @@ void SensorField::GatherFull(const Scene& scene, const Mesh& mesh, const Visibil
 
 std::vector<SensorReading> SensorField::Read(const Scene& scene, const Mesh& mesh,
                                              const ProgressiveSolver& solver) const {
-  // Reflected radiosity per element: the mean of its vertices (exact area
-  // average for linear triangles and bilinear parallelograms, §1), and what the
-  // light still unshot adds to it, ρ_v X_v (solver.h UnshotEstimate).
+  // Reflected radiosity per element: its area mean as the solver books it (the mean of its
+  // vertices — exact for linear triangles and bilinear parallelograms, §1 — plus the centroid
+  // quadrature's part of the emitter shots, §1.1b), and what the light still unshot adds to it,
+  // ρ_v X_v (solver.h UnshotEstimate).
   const UnshotEstimate& unshot = solver.EstimateUnshot();
   std::vector<Rgb> element_radiosity(mesh.elements.size(), Rgb(0.0));
   std::vector<Rgb> element_unshot(mesh.elements.size(), Rgb(0.0));
   for (size_t e = 0; e < mesh.elements.size(); ++e) {
     const Element& el = mesh.elements[e];
-    for (int k = 0; k < el.count; ++k) {
-      element_radiosity[e] += solver.VertexReflected(el.v[k]);
+    element_radiosity[e] = solver.ElementReflected(uint32_t(e));
+    for (int k = 0; k < el.count; ++k)
       element_unshot[e] += solver.VertexReflectance(el.v[k]) * unshot.irradiance[el.v[k]];
-    }
-    element_radiosity[e] /= double(el.count);
     element_unshot[e] /= double(el.count);
   }
   const Rgb growth_bound = SensorGrowthBound(scene, mesh, solver);

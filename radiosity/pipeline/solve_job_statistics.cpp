@@ -99,6 +99,8 @@ void AddEnergyStatistics(const JobRecord& r, nlohmann::json* stats) {
   s["back_face_power_w"] = ToJson(energy.back_face);
   s["shots_closed"] = st.shots_closed;
   s["closure_rays"] = st.closure_rays;
+  s["centroid_shots"] = st.centroid_shots;
+  s["centroid_rays"] = st.centroid_rays;
   s["closure_scale"] = nlohmann::json::array({st.closure_scale_min, st.closure_scale_max});
   s["escaped_fraction"] =  // luminous-weighted, of the emitted power
       IlluminanceLux(energy.emitted) > 0

@@ -15,7 +15,7 @@ namespace {
 
 constexpr char kMagic[16] = {'B', 'E', 'A', 'M', 'R',  'A', 'D', '-',
                              'C', 'K', 'P', 'T', '\n', 0,   0,   0};
-constexpr uint32_t kFormatVersion = 3;
+constexpr uint32_t kFormatVersion = 4;
 
 uint64_t Fnv1a(const char* data, size_t size, uint64_t h = 0xcbf29ce484222325ull) {
   for (size_t i = 0; i < size; ++i) {
@@ -171,6 +171,8 @@ void WriteCheckpoint(const std::string& path, const Checkpoint& checkpoint) {
   for (const Rgb& v : s.unshot_emitted) w.Colour(v);
   w.U64(s.unshot_reflected.size());
   for (const Rgb& v : s.unshot_reflected) w.Colour(v);
+  w.U64(s.element_offset.size());
+  for (const Rgb& v : s.element_offset) w.Colour(v);
   w.U64(s.direct.size());
   for (const Rgb& v : s.direct) w.Colour(v);
   for (const Rgb& v : s.indirect) w.Colour(v);
@@ -229,6 +231,8 @@ Checkpoint ReadCheckpoint(const std::string& path) {
   for (Rgb& v : s.unshot_emitted) v = r.Colour();
   s.unshot_reflected.resize(r.Count(24));
   for (Rgb& v : s.unshot_reflected) v = r.Colour();
+  s.element_offset.resize(r.Count(24));
+  for (Rgb& v : s.element_offset) v = r.Colour();
   const uint64_t vertices = r.Count(2 * 24 + 8);
   s.direct.resize(vertices);
   s.indirect.resize(vertices);

@@ -51,6 +51,21 @@ ProgressiveSolver::ProgressiveSolver(const Scene& scene, const Mesh& mesh,
   shot_irradiance_.assign(vertex_count, Rgb(0.0));
   element_unshot_.assign(mesh.elements.size(), Rgb(0.0));
   element_gathered_.assign(mesh.elements.size(), Rgb(0.0));
+  centroid_irradiance_.assign(mesh.elements.size(), Rgb(-1.0));
+  element_offset_.assign(mesh.elements.size(), Rgb(0.0));
+  centroid_origin_.resize(mesh.elements.size());
+  {
+    // The centroid (the vertex mean, for triangles and parallelograms alike), nudged by the ray
+    // epsilon along the normal as the vertices are; it lies inside its element, so no nudge
+    // along the surface is needed.
+    const double nudge = RayEpsilon(scene);
+    for (size_t e = 0; e < mesh.elements.size(); ++e) {
+      const Element& el = mesh.elements[e];
+      Vec3 c(0.0);
+      for (int k = 0; k < el.count; ++k) c += mesh.vertices[el.v[k]].position;
+      centroid_origin_[e] = c / double(el.count) + nudge * scene.surfaces[el.surface].normal;
+    }
+  }
 
   const size_t patch_count = mesh.patches.size();
   patch_reflectance_.resize(patch_count);
@@ -411,13 +426,66 @@ void ProgressiveSolver::ShotFormFactors(uint32_t shooter, uint64_t shot, uint64_
         visible += local_visible;
         blocked += local_blocked;
       });
-  stats_.time_visibility_s += SecondsSince(start);
   stats_.rays_cast += rays;
   stats_.vertex_shots += vertex_count;
   stats_.vertex_shots_rejected += rejected;
   stats_.vertex_shots_hidden += hidden;
   stats_.vertex_shots_visible += visible;
   stats_.vertex_shots_blocked += blocked;
+
+  // §1.1b: a shot of emitted light is also received at the centroids (header comment).
+  const Rgb emitted = unshot_emitted_[shooter];
+  if (emitted.r > 0 || emitted.g > 0 || emitted.b > 0) {
+    const uint64_t centroid_seed = HashCombine(shot_seed, 0xce177e0dull);
+    ShotCentroids([&](size_t e, std::vector<SourceSample>* samples, uint64_t* local_rays) {
+      const Element& el = mesh_.elements[e];
+      const Vec3& x = centroid_origin_[e];
+      const Vec3& n = scene_.surfaces[el.surface].normal;
+      if (el.surface == patch.surface ||
+          !SourceFacesReceiver(x, n, patch.polygon, patch.centroid, shooter_normal))
+        return Rgb(0.0);
+      Rgb reflected(0.0);
+      const double f =
+          radiosity
+              ? EstimateShot(x, x, n, patch.polygon, patch.centroid, shooter_normal,
+                             options_.sampling, HashCombine(centroid_seed, e), &visibility_,
+                             patch.surface, *radiosity, uniform, samples, local_rays, &reflected)
+              : FormFactorAt(x, x, n, shooter, HashCombine(centroid_seed, e), samples, local_rays);
+      if (!radiosity) reflected = uniform * f;
+      return emitted * f + reflected;
+    });
+  }
+  stats_.time_visibility_s += SecondsSince(start);
+}
+
+template <typename PointIrradiance>
+void ProgressiveSolver::ShotCentroids(PointIrradiance&& point) {
+  // Only elements some vertex of which received the shot: the vertex form factors are the same
+  // in every cull mode (the culling is exact), so is this choice; the centroids themselves use
+  // the scene's rays, never the culler's.
+  std::atomic<uint64_t> rays{0}, evaluated{0};
+  tbb::enumerable_thread_specific<std::vector<SourceSample>> scratch;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh_.elements.size(), 256),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      std::vector<SourceSample>& samples = scratch.local();
+                      uint64_t local_rays = 0, local_evaluated = 0;
+                      for (size_t e = range.begin(); e != range.end(); ++e) {
+                        const Element& el = mesh_.elements[e];
+                        bool received = false;
+                        for (int k = 0; k < el.count && !received; ++k)
+                          received = form_factor_[el.v[k]] > 0;
+                        if (!received) {
+                          centroid_irradiance_[e] = Rgb(-1.0);
+                          continue;
+                        }
+                        ++local_evaluated;
+                        centroid_irradiance_[e] = point(e, &samples, &local_rays);
+                      }
+                      rays += local_rays;
+                      evaluated += local_evaluated;
+                    });
+  stats_.centroid_rays += rays;  // not in rays_cast: those are the rays the culling decides on
+  stats_.centroid_shots += evaluated;
 }
 
 Rgb ProgressiveSolver::DistributeToVertices(uint32_t shooter) {
@@ -448,13 +516,24 @@ Rgb ProgressiveSolver::DistributeToVertices(uint32_t shooter) {
 
 Rgb ProgressiveSolver::GatherToElements() {
   // ALGORITHMS.md §1: an element receives the mean of its vertices' irradiance (the exact area
-  // mean of the linear / bilinear interpolant); fixed order, so any thread count books alike.
+  // mean of the linear / bilinear interpolant), and where an emitter shot reached its centroid
+  // (§1.1b) the centroid's part w_c (ΔH_c − mean_v ΔH_v), which stays in element_offset_; a
+  // convex combination of values >= 0, so never negative. Fixed order, so any thread count books
+  // alike.
   Rgb booked(0.0);
   for (size_t e = 0; e < mesh_.elements.size(); ++e) {
     const Element& el = mesh_.elements[e];
     Rgb sum(0.0);
     for (int k = 0; k < el.count; ++k) sum += shot_irradiance_[el.v[k]];
-    const Rgb irradiance = sum / double(el.count);
+    Rgb irradiance = sum / double(el.count);
+    Rgb& centroid = centroid_irradiance_[e];
+    if (centroid.r >= 0) {
+      const double weight = el.count == 4 ? 2.0 / 3.0 : 3.0 / 4.0;
+      const Rgb part = weight * (centroid - irradiance);
+      irradiance += part;
+      element_offset_[e] += part;
+      centroid = Rgb(-1.0);  // consumed: the next shot evaluates its own
+    }
     element_gathered_[e] = irradiance;
     booked += irradiance * el.area;
   }
@@ -582,6 +661,14 @@ void ProgressiveSolver::ShootLuminaire(size_t k) {
     if (form_factor_[v] != 0) direct_[v] += Rgb(form_factor_[v]);
     shot_irradiance_[v] = Rgb(form_factor_[v]);
   }
+  // §1.1b: the luminaire's light also at the centroids of the elements it reached.
+  ShotCentroids([&](size_t e, std::vector<SourceSample>*, uint64_t* local_rays) {
+    const Vec3& x = centroid_origin_[e];
+    const Vec3& n = scene_.surfaces[mesh_.elements[e].surface].normal;
+    return Rgb(LuminaireIlluminance(luminaire, x, x, n, options_.sampling.kappa, &visibility_,
+                                    local_rays) /
+               kLumensPerWatt);
+  });
 
   // Element gather as in Shoot(), with the irradiance itself in form_factor_; never scaled.
   GatherToElements();
@@ -591,6 +678,17 @@ void ProgressiveSolver::ShootLuminaire(size_t k) {
   stats_.closure_rays += probe_rays;
   BookLost(luminaire.Power() - received_total, probe);
   ++stats_.shots;
+}
+
+Rgb ProgressiveSolver::ElementIrradiance(uint32_t e) const {
+  const Element& el = mesh_.elements[e];
+  Rgb sum(0.0);
+  for (int k = 0; k < el.count; ++k) sum += direct_[el.v[k]] + indirect_[el.v[k]];
+  return sum / double(el.count) + element_offset_[e];
+}
+
+Rgb ProgressiveSolver::ElementReflected(uint32_t e) const {
+  return Multiply(patch_reflectance_[mesh_.elements[e].patch], ElementIrradiance(e));
 }
 
 Rgb ProgressiveSolver::VertexReflected(uint32_t v) const {
@@ -620,6 +718,7 @@ SolverState ProgressiveSolver::State() const {
   SolverState state;
   state.unshot_emitted = unshot_emitted_;
   state.unshot_reflected = element_unshot_;
+  state.element_offset = element_offset_;
   state.direct = direct_;
   state.indirect = indirect_;
   state.form_factor = form_factor_;
@@ -634,7 +733,8 @@ SolverState ProgressiveSolver::State() const {
 void ProgressiveSolver::RestoreState(SolverState state) {
   const size_t patches = mesh_.patches.size(), vertices = mesh_.vertices.size();
   if (state.unshot_emitted.size() != patches ||
-      state.unshot_reflected.size() != mesh_.elements.size() || state.direct.size() != vertices ||
+      state.unshot_reflected.size() != mesh_.elements.size() ||
+      state.element_offset.size() != mesh_.elements.size() || state.direct.size() != vertices ||
       state.indirect.size() != vertices || state.form_factor.size() != vertices ||
       state.back_face_surface.size() != scene_.surfaces.size())
     throw std::invalid_argument("solver state does not match the mesh (" + std::to_string(patches) +
@@ -643,6 +743,7 @@ void ProgressiveSolver::RestoreState(SolverState state) {
                                 std::to_string(scene_.surfaces.size()) + " surfaces)");
   unshot_emitted_ = std::move(state.unshot_emitted);
   element_unshot_ = std::move(state.unshot_reflected);
+  element_offset_ = std::move(state.element_offset);
   for (uint32_t p = 0; p < patches; ++p) UpdatePatchPower(p);
   direct_ = std::move(state.direct);
   indirect_ = std::move(state.indirect);

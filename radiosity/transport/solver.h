@@ -6,7 +6,22 @@
 // F_v = F_unoccluded · V̂ (form_factor.h), and distributes
 //     ΔH_v = E_s F_v + F_unoccluded Σ_k w_k δ_k ΔB_e(k) / Σ_k w_k   (irradiance, W/m²;
 //                                                  B_v = E_v + ρ_v H_v)
-//     ΔB_e += ρ_e mean_{v ∈ e} ΔH_v    (every receiving element)
+//     ΔB_e += ρ_e mean_e ΔH           (every receiving element)
+// where mean_e is the area mean of the vertices' linear (triangle) or bilinear
+// (parallelogram) interpolant, and, for a shot of emitted light (an emitting
+// patch or a photometric luminaire: the direct light, whose profile bends most),
+// a quadrature that also reads the element's centroid c (ALGORITHMS.md §1.1b):
+//     mean_e ΔH = mean_v ΔH_v + w_c (ΔH_c − mean_v ΔH_v),
+// w_c = 2/3 for a parallelogram (corners 1/12 each: exact to cubics), 3/4 for a
+// triangle (vertices 1/12 each: exact to quadratics). The vertex mean alone is
+// the trapezoid rule: on a wall lit by a flush ceiling luminaire, whose light
+// falls to 0 at the ceiling and is concave there, it read the top 0.25 m
+// elements 1–2.4 % low. The centroid's part, w_c (ΔH_c − mean_v ΔH_v), is kept
+// per element (ElementIrradianceOffset) so that the element's radiosity reads
+// the same mean wherever it is used (shooting, bookkeeping, sensors); vertex
+// values stay point values. A centroid is evaluated, without the culler and
+// with the scene's own rays (so every cull mode computes the same), only on
+// elements some vertex of which receives the shot.
 // The unshot reflected radiosity is kept per element (ALGORITHMS.md §1): the
 // shooter's emission E_s is uniform, but the light it received is not, so each
 // source sample k of the shot (EstimateShot) carries the mean unshot radiosity of
@@ -124,7 +139,9 @@ struct SolverStatistics {
   // Closure counters (informational; a checkpoint does not keep them, a resumed
   // solve counts from its resume).
   uint64_t shots_closed = 0;  ///< shots whose hemisphere probes all hit (receipts scaled to close)
-  uint64_t closure_rays = 0;  ///< hemisphere probe rays
+  uint64_t centroid_shots = 0;  ///< (element centroid, emitter shot) pairs evaluated (§1.1b)
+  uint64_t centroid_rays = 0;   ///< their shadow rays (not in rays_cast: no culler sees them)
+  uint64_t closure_rays = 0;    ///< hemisphere probe rays
   double closure_scale_min = 1, closure_scale_max = 1;  ///< A_s / Σ A_p F̄_p over the closed shots
 };
 
@@ -141,6 +158,7 @@ constexpr int kLuminaireProbes = 1024;
 struct SolverState {
   std::vector<Rgb> unshot_emitted;                  ///< per patch, W/m²
   std::vector<Rgb> unshot_reflected;                ///< per element, W/m²
+  std::vector<Rgb> element_offset;                  ///< per element, W/m² (centroid quadrature)
   std::vector<Rgb> direct, indirect;                ///< per vertex, W/m²
   std::vector<double> form_factor;                  ///< per vertex, last shot
   Rgb absorbed{0.0}, escaped{0.0}, back_face{0.0};  ///< watts per channel
@@ -200,6 +218,14 @@ class ProgressiveSolver {
   }
   /// The unshot reflected radiosity of one element, W/m².
   const Rgb& ElementUnshot(uint32_t e) const { return element_unshot_[e]; }
+  /// What the centroid quadrature of the emitter shots adds to an element's mean irradiance
+  /// over its vertices' mean (header comment), W/m²; zero where no emitter shot reached it.
+  const Rgb& ElementIrradianceOffset(uint32_t e) const { return element_offset_[e]; }
+  /// An element's mean irradiance, shot so far: its vertices' mean of H_direct + H_indirect
+  /// plus ElementIrradianceOffset, W/m².
+  Rgb ElementIrradiance(uint32_t e) const;
+  /// Its mean reflected radiosity ρ_e · ElementIrradiance(e), W/m² (what it re-emits).
+  Rgb ElementReflected(uint32_t e) const;
 
   EnergyBalance Energy() const;
   /// Per surface (scene index), the power lost on its back so far, W per channel; the sum is
@@ -243,8 +269,15 @@ class ProgressiveSolver {
   // The shooter's reflected unshot radiosity over its elements (null: uniform, `*uniform`).
   std::unique_ptr<SourceRadiosity> ShooterRadiosity(uint32_t shooter, Rgb* uniform) const;
   void ShotFormFactors(uint32_t shooter, uint64_t shot, uint64_t shot_seed);
+  /// The emitter shot's irradiance at the centroids of the elements some vertex of which received
+  /// it (header comment), into centroid_irradiance_ (−1 in .r: not evaluated). `point` computes
+  /// one centroid's irradiance (W/m² per channel) and counts its rays.
+  template <typename PointIrradiance>
+  void ShotCentroids(PointIrradiance&& point);
   Rgb DistributeToVertices(uint32_t shooter);
-  /// Σ_e A_e mean_{v∈e} shot_irradiance_[v] into element_gathered_; returns the booked power.
+  /// Σ_e A_e mean_e of the shot's irradiance into element_gathered_ (the vertices' mean, with
+  /// the centroid's part where centroid_irradiance_ holds one; that part is also added to
+  /// element_offset_); returns the booked power.
   Rgb GatherToElements();
   Rgb CloseShot(uint32_t shooter, const Rgb& shot_power, uint64_t shot_seed, const Rgb& booked,
                 Probe* probe);
@@ -273,6 +306,9 @@ class ProgressiveSolver {
   // Scratch of a shot: per vertex the irradiance of the reflected part (EstimateShot), then the
   // whole shot's; per element its vertices' mean.
   std::vector<Rgb> shot_reflected_, shot_irradiance_, element_gathered_;
+  std::vector<Rgb> centroid_irradiance_;  ///< per element, this shot (ShotCentroids)
+  std::vector<Vec3> centroid_origin_;     ///< per element: centroid + ε n (constructor)
+  std::vector<Rgb> element_offset_;       ///< per element, W/m² (ElementIrradianceOffset)
   // Where each element lies in its patch's SourceRadiosity layout (constructor; −1: no layout).
   struct PatchLayout {
     int kind = -1;  ///< −1 none (shot uniform), 0 grid, 1 triangle lattice

@@ -149,6 +149,12 @@ TEST(Solver, SealedDarkRoomStaysExactlyZero) {
   for (uint32_t v = 0; v < s->mesh.vertices.size(); ++v) {
     const Vec3& p = s->mesh.vertices[v].position;
     if (p.x < 4.2 - 1e-9) continue;  // room A or inside the wall
+    // The copy of a foot vertex that belongs to the floor's element under the wall starts its
+    // rays inside the wall (mesh.h: nudged into its own element), not in room B: a ray from there
+    // that grazes the wall's open end along y = 0 can reach room A (4.8e-6 of a form factor at
+    // (4.2, 0, 0) from a south A patch, once the shots' order changed with §1.1b). It is not a
+    // point of room B; room B's own copy of the same position is checked.
+    if (s->mesh.vertices[v].ray_origin.x < 4.2) continue;
     ++dark_vertices;
     if (std::fabs(p.x - 4.2) < 1e-9 && p.z == 0) ++at_junction;
     const Rgb h = s->solver->DirectIrradiance()[v] + s->solver->IndirectIrradiance()[v];

@@ -125,6 +125,23 @@ class PointFields {
       : options_(options), loaded_(loaded), meshed_(meshed), stack_(stack), points_(points) {}
 
   void Build() {
+    const auto start = Clock::now();
+    BuildFields();
+    gather_s_ += SecondsSince(start);
+  }
+  ToleranceCheck Check() {
+    Build();
+    const auto start = Clock::now();
+    ToleranceCheck check = CheckTolerance(loaded_.scene, meshed_.mesh, *stack_.solver,
+                                          sensors_.get(), workplanes_.get());
+    check_s_ += SecondsSince(start);
+    return check;
+  }
+  /// Seconds in the gathers (wherever they ran: inside the shot loop at the first tolerance
+  /// check, or after it) and in the tolerance checks' reads.
+  double GatherSeconds() const { return gather_s_; }
+  double CheckSeconds() const { return check_s_; }
+  void BuildFields() {
     const Scene& scene = loaded_.scene;
     const Mesh& mesh = meshed_.mesh;
     const std::vector<PlacedLuminaire>* luminaires = stack_.solver->Luminaires();
@@ -141,11 +158,6 @@ class PointFields {
           scene, mesh, *stack_.visibility, points_.workplane_points, meshed_.ray_epsilon,
           options_.solver.seed ^ 0x3091a7eull, luminaires, bar.Callback());
     }
-  }
-  ToleranceCheck Check() {
-    Build();
-    return CheckTolerance(loaded_.scene, meshed_.mesh, *stack_.solver, sensors_.get(),
-                          workplanes_.get());
   }
   // The readings at the sensors and, grid by grid, on the work planes.
   void Read(std::vector<SensorReading>* readings, std::vector<WorkplaneGrid>* grids) {
@@ -168,6 +180,7 @@ class PointFields {
   const SolverStack& stack_;
   const PointSets& points_;
   std::unique_ptr<SensorField> sensors_, workplanes_;
+  double gather_s_ = 0, check_s_ = 0;
 };
 
 // The shot loop (not solver.Run(): it must be able to stop between two shots). The tolerance
@@ -481,11 +494,22 @@ nlohmann::json RunSolveJob(const SolveJobOptions& requested) {
     render = std::make_unique<RenderOutcome>(
         Render(options, loaded, meshed, stack, options.renders.empty()));
 
-  const JobRecord record{options,    loaded,       meshed,
-                         stack,      loop,         readings,
-                         workplanes, render.get(), points.sensors.size(),
-                         threads,    tolerance,    resumed_from_shot,
-                         time_load,  time_sensors};
+  const JobRecord record{options,
+                         loaded,
+                         meshed,
+                         stack,
+                         loop,
+                         readings,
+                         workplanes,
+                         render.get(),
+                         points.sensors.size(),
+                         threads,
+                         tolerance,
+                         resumed_from_shot,
+                         time_load,
+                         time_sensors,
+                         fields.GatherSeconds(),
+                         fields.CheckSeconds()};
   nlohmann::json stats = solve_job::Statistics(record);
   AddDecisions(loaded.scene, solver, back_faces, cull, requested.cull, &stats);
   t = Clock::now();

@@ -75,6 +75,9 @@ struct JobRecord {
   double tolerance = 0;
   uint64_t resumed_from_shot = 0;
   double time_load_s = 0, time_sensors_s = 0;
+  /// The sensors' and work planes' gathers, and the tolerance checks (inside time_solve_s where
+  /// they ran in the shot loop).
+  double time_point_gather_s = 0, time_tolerance_checks_s = 0;
 };
 
 /// The statistics of a finished job, before the writing (solve_job.h lists them in the README).

@@ -167,6 +167,10 @@ void AddWorkStatistics(const JobRecord& r, nlohmann::json* stats) {
   s["time_visibility_s"] = st.time_visibility_s;
   s["time_culling_s"] = st.time_culling_s;
   s["time_sensors_s"] = r.time_sensors_s;
+  // The gathers of the sensors and work planes, wherever they ran (the tolerance rule builds them
+  // at its first check, inside time_solve_s), and the checks' reads.
+  s["time_point_gather_s"] = r.time_point_gather_s;
+  s["time_tolerance_checks_s"] = r.time_tolerance_checks_s;
   s["rays_per_second"] = st.time_visibility_s > 0 ? st.rays_cast / st.time_visibility_s : 0.0;
   s["time_culler_setup_s"] = r.stack.time_culler_setup_s;
 }

@@ -548,10 +548,14 @@ Rgb ProgressiveSolver::CloseShot(uint32_t shooter, const Rgb& shot_power, uint64
   uint64_t probe_rays = 0;
   *probe = ProbeShooter(shooter, shot_seed, &probe_rays);
   stats_.closure_rays += probe_rays;
+  return ClosureScale(shot_power, booked, *probe);
+}
+
+Rgb ProgressiveSolver::ClosureScale(const Rgb& shot_power, const Rgb& booked, const Probe& probe) {
   Rgb scale(1.0);
-  const double hits = probe->front + probe->back;
-  if (probe->escaped != 0 || !(hits > 0)) return scale;
-  const double share = probe->back == 0 ? 1.0 : probe->front / hits;
+  const double hits = probe.front + probe.back;
+  if (probe.escaped != 0 || !(hits > 0)) return scale;
+  const double share = probe.back == 0 ? 1.0 : probe.front / hits;
   bool closes = false;
   for (int c = 0; c < 3; ++c) {
     const double target = shot_power[c] * share;
@@ -670,12 +674,15 @@ void ProgressiveSolver::ShootLuminaire(size_t k) {
                kLumensPerWatt);
   });
 
-  // Element gather as in Shoot(), with the irradiance itself in form_factor_; never scaled.
-  GatherToElements();
-  const Rgb received_total = ReceiveShot(Rgb(1.0));
+  // Element gather as in Shoot(), with the irradiance itself in form_factor_, closed as a patch's
+  // shot is (header comment): a luminaire inside a closed room loses nothing. (Unscaled, the
+  // quadrature of a luminaire 10 cm under a ceiling fell 1.2 % short in a closed box, booked as
+  // escaped.)
+  const Rgb booked = GatherToElements();
   uint64_t probe_rays = 0;
   const Probe probe = ProbeLuminaire(k, &probe_rays);
   stats_.closure_rays += probe_rays;
+  const Rgb received_total = ReceiveShot(ClosureScale(luminaire.Power(), booked, probe));
   BookLost(luminaire.Power() - received_total, probe);
   ++stats_.shots;
 }

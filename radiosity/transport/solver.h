@@ -69,7 +69,7 @@
 // behind in the ratio of their probes (BackFacePower). With no such probe (a booking shortfall
 // beyond the tolerance in an enclosure) it stays escaped. A luminaire's shot is probed the same way
 // by kLuminaireProbes directions, uniform over the sphere from its centre and weighted by its
-// intensity. The vertex irradiances are point values and are never scaled.
+// intensity, and closed alike. The vertex irradiances are point values and are never scaled.
 #pragma once
 
 #include <cstdint>
@@ -281,6 +281,9 @@ class ProgressiveSolver {
   Rgb GatherToElements();
   Rgb CloseShot(uint32_t shooter, const Rgb& shot_power, uint64_t shot_seed, const Rgb& booked,
                 Probe* probe);
+  /// The closure's scale (header comment) of a shot of `shot_power` that booked `booked`, from
+  /// what its probes met; counts a closed shot in the statistics.
+  Rgb ClosureScale(const Rgb& shot_power, const Rgb& booked, const Probe& probe);
   /// Books element_gathered_ · scale as received (ρ unshot, 1 − ρ absorbed); returns the total.
   Rgb ReceiveShot(const Rgb& scale);
   void UpdatePatchPower(uint32_t p);  ///< patch_reflected_power_[p] from its elements

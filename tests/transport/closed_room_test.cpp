@@ -7,11 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "beams/epsilon.h"
 #include "mesh/mesh.h"
 #include "solve_helpers.h"
 #include "tests/common/test_scenes.h"
+#include "transport/luminaires.h"
 #include "transport/solver.h"
 #include "visibility/visibility.h"
 
@@ -164,6 +166,50 @@ TEST(UnshotEstimate, EnergyConsistentAndCloserToConverged) {
   EXPECT_LT(std::fabs(shadow_est / shadow_ref - 1), 0.5 * std::fabs(shadow_shot / shadow_ref - 1))
       << "shadowed floor: shot " << shadow_shot / shadow_ref - 1 << ", with the estimate "
       << shadow_est / shadow_ref - 1;
+}
+
+}  // namespace
+}  // namespace beamrad
+
+namespace beamrad {
+namespace {
+
+// A photometric luminaire's shot is closed as a patch's is (solver.h): inside a closed box it
+// loses nothing. (Before, its element receipts were booked unscaled and the quadrature's
+// shortfall — 1.2 % for examp1.ies 10 cm under the ceiling — went to `escaped`.) Each of the
+// bundled files, hung 10 cm under the ceiling (near field: the steepest profile) and in the
+// middle of the box.
+TEST(ClosedRoom, PhotometricLuminairesLoseNothing) {
+  const std::string lum = std::string(BEAMRAD_SOURCE_DIR) + "/scenes/luminaires/";
+  for (const char* file : {"examp1.ies", "wallwasher.ies", "asymmetric.ldt"}) {
+    for (double z : {2.9, 1.5}) {
+      SceneBuilder b;
+      const uint32_t grey = b.AddMaterial("grey", Rgb(0.5));
+      b.AddBox(Vec3(0.0), Vec3(6, 4, 3), /*inward=*/true, grey);
+      const Scene scene = b.scene();
+      LuminairePlacement placement;
+      placement.file = lum + file;
+      placement.position = Vec3(3, 2, z);
+      placement.source = "test";
+      LuminaireSet set;
+      set.Add({placement});
+      MeshOptions mo;
+      mo.mesh_size = 0.25;
+      mo.patch_size = 1.0;
+      const double eps = RayEpsilon(scene);
+      const Mesh mesh = BuildMesh(scene, mo, eps);
+      auto visibility = MakeEmbreeVisibility(scene, eps);
+      SolverOptions so;
+      so.sampling.edge_inset = EdgeInset(eps);
+      so.converge = 0.05;
+      ProgressiveSolver solver(scene, mesh, *visibility, so);
+      solver.SetLuminaires(&set.Luminaires());
+      solver.Run([](const ProgressiveSolver&) {});
+      EXPECT_LT(EscapedFraction(solver), 1e-5) << file << " at z = " << z;
+      EXPECT_EQ(solver.Statistics().shots_closed, solver.Shots()) << file << " at z = " << z;
+      ExpectBalanceCloses(solver);
+    }
+  }
 }
 
 }  // namespace

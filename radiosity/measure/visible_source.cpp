@@ -1,15 +1,14 @@
 // radiosity/measure/visible_source.cpp — see visible_source.h. The library's one CGAL unit.
 #include "measure/visible_source.h"
 
-#include <CGAL/Boolean_set_operations_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Polygon_2.h>
-#include <CGAL/Polygon_set_2.h>
-#include <CGAL/Polygon_with_holes_2.h>
 #include <CGAL/convex_hull_2.h>
 
 #include <cmath>
 #include <iterator>
+#include <utility>
+#include <vector>
 
 #include "formfactor/form_factor.h"
 
@@ -19,8 +18,16 @@ namespace {
 using Kernel = CGAL::Exact_predicates_exact_constructions_kernel;
 using Point2 = Kernel::Point_2;
 using Polygon2 = CGAL::Polygon_2<Kernel>;
-using PolygonWithHoles2 = CGAL::Polygon_with_holes_2<Kernel>;
-using PolygonSet2 = CGAL::Polygon_set_2<Kernel>;
+// A line through two input points (doubles, as the frame gives them: no construction).
+struct Line {
+  Point2 a, b;
+};
+// A convex polygon of positive area, counter-clockwise; edge i (points i → i + 1) lies on
+// lines[i].
+struct Ring {
+  std::vector<Point2> points;
+  std::vector<Line> lines;
+};
 
 // The 2-D frame of π: origin q, axes u, v (u × v = m).
 struct Frame {
@@ -40,6 +47,90 @@ Polygon2 ConvexPolygon(const std::vector<Point2>& points) {
   if (polygon.size() < 3 || polygon.area() == 0) return Polygon2();
   if (polygon.is_clockwise_oriented()) polygon.reverse_orientation();
   return polygon;
+}
+
+// The intersection of the lines p1p2 and ab (not parallel), from the four input points alone:
+// every vertex of a ring is at most one construction away from the input doubles, so an exact
+// evaluation (when a filter fails) stays small.
+Point2 Meet(const Line& l, const Line& m) {
+  const Kernel::FT dx = l.b.x() - l.a.x(), dy = l.b.y() - l.a.y();
+  const Kernel::FT ex = m.b.x() - m.a.x(), ey = m.b.y() - m.a.y();
+  const Kernel::FT t = ((m.a.x() - l.a.x()) * ey - (m.a.y() - l.a.y()) * ex) / (dx * ey - dy * ex);
+  return Point2(l.a.x() + t * dx, l.a.y() + t * dy);
+}
+
+// The part of the convex ring (positive area, counter-clockwise) on one side of the directed
+// line `cut`: `left` keeps the closed left half-plane, else the closed right one. `side[i]` is
+// CGAL::orientation(cut.a, cut.b, ring vertex i) (exact). The result has positive area exactly
+// when some vertex lies strictly on the kept side (the ring is convex with positive area), and
+// is empty otherwise. Each output edge keeps its supporting line (the ring's or `cut`).
+void ClipRing(const Ring& ring, const std::vector<CGAL::Orientation>& side, const Line& cut,
+              bool left, Ring* out) {
+  out->points.clear();
+  out->lines.clear();
+  const CGAL::Orientation keep = left ? CGAL::LEFT_TURN : CGAL::RIGHT_TURN;
+  const CGAL::Orientation drop = left ? CGAL::RIGHT_TURN : CGAL::LEFT_TURN;
+  bool strictly = false;
+  for (CGAL::Orientation o : side) strictly |= o == keep;
+  if (!strictly) return;
+  const size_t count = ring.points.size();
+  for (size_t i = 0; i < count; ++i) {
+    const size_t j = (i + 1) % count;
+    const CGAL::Orientation si = side[i], sj = side[j];
+    if (si == keep) {
+      out->points.push_back(ring.points[i]);
+      out->lines.push_back(ring.lines[i]);
+      if (sj == drop) {  // leaves the half-plane strictly between i and j
+        out->points.push_back(Meet(ring.lines[i], cut));
+        out->lines.push_back(cut);
+      }
+    } else if (si == CGAL::COLLINEAR) {
+      out->points.push_back(ring.points[i]);
+      out->lines.push_back(sj == drop ? cut : ring.lines[i]);
+    } else if (sj == keep) {  // enters strictly between i and j
+      out->points.push_back(Meet(ring.lines[i], cut));
+      out->lines.push_back(ring.lines[i]);
+    }
+  }
+}
+
+// `pieces` (disjoint convex rings) less the convex polygon `shadow`: each piece P is cut into
+// P ∩ (right of edge 0), P ∩ (left of edge 0) ∩ (right of edge 1), …, the last remainder (P ∩
+// shadow) dropped; a piece the shadow misses comes out whole (it lies right of some edge). Every
+// piece kept has positive area. Returns whether some part of positive area was taken away.
+bool SubtractConvex(const Polygon2& shadow, std::vector<Ring>* pieces) {
+  std::vector<Ring> out;
+  bool removed = false;
+  Ring rest, cut;
+  std::vector<CGAL::Orientation> side;
+  const size_t edges = shadow.size();
+  for (Ring& piece : *pieces) {
+    rest = std::move(piece);
+    bool inside = true;  // the remainder (rest) still has positive area
+    for (size_t e = 0; e < edges; ++e) {
+      const Line line{shadow.vertex(e), shadow.vertex((e + 1) % edges)};
+      side.resize(rest.points.size());
+      bool any_right = false, any_left = false;
+      for (size_t i = 0; i < rest.points.size(); ++i) {
+        side[i] = CGAL::orientation(line.a, line.b, rest.points[i]);
+        any_right |= side[i] == CGAL::RIGHT_TURN;
+        any_left |= side[i] == CGAL::LEFT_TURN;
+      }
+      if (!any_left) {  // wholly outside this edge: the rest of the piece is not hidden
+        out.push_back(std::move(rest));
+        inside = false;
+        break;
+      }
+      if (!any_right) continue;  // wholly inside this edge's half-plane
+      ClipRing(rest, side, line, false, &cut);
+      out.push_back(cut);
+      ClipRing(rest, side, line, true, &cut);
+      std::swap(rest, cut);
+    }
+    if (inside) removed = true;  // rest = P ∩ shadow, of positive area: hidden
+  }
+  *pieces = std::move(out);
+  return removed;
 }
 
 // Lambert's contour sum Σ θ_i n·ĉ_i over one closed contour (not yet divided by 2π).
@@ -128,32 +219,29 @@ double VisibleSourceFormFactor(const Vec3& x, const Vec3& o, const Vec3& n,
     if (!projection.is_empty()) shadows.push_back(std::move(projection));
   }
   if (shadows.empty()) return unoccluded;
-  PolygonSet2 hidden;
-  hidden.join(shadows.begin(), shadows.end());
-  PolygonSet2 visible(visible_front);
-  visible.difference(hidden);
-  std::vector<PolygonWithHoles2> regions;
-  visible.polygons_with_holes(std::back_inserter(regions));
-  // Nothing of positive area hidden (the shadows only touch the front or lie beside it): the
-  // wholly visible value. Compared exactly.
-  Kernel::FT area = 0;
-  for (const PolygonWithHoles2& region : regions) {
-    area += region.outer_boundary().area();
-    for (auto hole = region.holes_begin(); hole != region.holes_end(); ++hole) area += hole->area();
+  // The front less the union of the shadows, as disjoint convex pieces (exact: every vertex is
+  // a constructed point of the exact kernel, every side test an exact predicate), taken away
+  // shadow by shadow in the order given.
+  std::vector<Ring> parts(1);
+  parts[0].points.assign(visible_front.vertices_begin(), visible_front.vertices_end());
+  for (size_t i = 0; i < parts[0].points.size(); ++i)
+    parts[0].lines.push_back(
+        {parts[0].points[i], parts[0].points[(i + 1) % parts[0].points.size()]});
+  bool hidden = false;
+  for (const Polygon2& shadow : shadows) {
+    if (parts.empty()) break;
+    hidden |= SubtractConvex(shadow, &parts);
   }
-  if (area == visible_front.area()) return unoccluded;
+  // Nothing of positive area hidden (the shadows only touch the front or lie beside it): the
+  // wholly visible value.
+  if (!hidden) return unoccluded;
   if (hidden_any) *hidden_any = true;
   double sum = 0;
   std::vector<Vec3> contour;
-  const auto add = [&](const Polygon2& polygon) {
+  for (const Ring& part : parts) {
     contour.clear();
-    for (auto it = polygon.vertices_begin(); it != polygon.vertices_end(); ++it)
-      contour.push_back(frame.To3(*it));
+    for (const Point2& p : part.points) contour.push_back(frame.To3(p));
     sum += ContourSum(x, n, contour);
-  };
-  for (const PolygonWithHoles2& region : regions) {
-    add(region.outer_boundary());
-    for (auto hole = region.holes_begin(); hole != region.holes_end(); ++hole) add(*hole);
   }
   const double f = std::fabs(sum) / (2.0 * M_PI);
   const double whole = PointToPolygonFormFactor(x, n, source);

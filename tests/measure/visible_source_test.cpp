@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <memory>
@@ -190,6 +191,61 @@ TEST(VisibleSource, WhollyVisibleReadingsUnchanged) {
   }
   EXPECT_GT(visible, 10);
   EXPECT_GT(partial, 2);
+}
+
+// The visible part of the emitter [0, 1]² from x (up-facing, z = 0) with the occluders at z = 1
+// (each [x0, x1] × [y0, y1]): their shadows on z = 2 are x + 2 (o − x); the emitter is cut along
+// every shadow edge into cells, and F sums Howell B-3 over the cells no shadow covers.
+double VisibleByCells(const Vec3& x, const std::vector<std::vector<double>>& occluders) {
+  std::vector<double> xs = {0, 1}, ys = {0, 1};
+  std::vector<std::vector<double>> shadows;
+  for (const std::vector<double>& o : occluders) {
+    shadows.push_back({x.x + 2 * (o[0] - x.x), x.x + 2 * (o[1] - x.x), x.y + 2 * (o[2] - x.y),
+                       x.y + 2 * (o[3] - x.y)});
+    for (int k = 0; k < 2; ++k) xs.push_back(std::min(1.0, std::max(0.0, shadows.back()[k])));
+    for (int k = 2; k < 4; ++k) ys.push_back(std::min(1.0, std::max(0.0, shadows.back()[k])));
+  }
+  std::sort(xs.begin(), xs.end());
+  std::sort(ys.begin(), ys.end());
+  double f = 0;
+  for (size_t i = 0; i + 1 < xs.size(); ++i)
+    for (size_t j = 0; j + 1 < ys.size(); ++j) {
+      if (!(xs[i + 1] > xs[i]) || !(ys[j + 1] > ys[j])) continue;
+      const double cx = 0.5 * (xs[i] + xs[i + 1]), cy = 0.5 * (ys[j] + ys[j + 1]);
+      bool covered = false;
+      for (const std::vector<double>& s : shadows)
+        covered |= cx > s[0] && cx < s[1] && cy > s[2] && cy < s[3];
+      if (!covered) f += Rectangle(x.x, x.y, xs[i], xs[i + 1], ys[j], ys[j + 1], 2);
+    }
+  return f;
+}
+
+// (4) Several overlapping occluders (the union of their shadows is not convex, one leaves a hole
+// in the visible part, two share an edge, one lies within another's shadow) and the point moved
+// over the floor: the exact visible part (the front less the shadows, convex piece by convex
+// piece) against the cells of the closed form, on points that see none, part and all of it.
+TEST(VisibleSource, OverlappingOccludersGiveTheUncoveredCells) {
+  const std::vector<std::vector<double>> occluders = {
+      {0.1, 0.25, 0.1, 0.3},  {0.2, 0.35, 0.2, 0.45}, {0.35, 0.45, 0.2, 0.45},
+      {0.22, 0.3, 0.25, 0.3}, {0.6, 0.7, 0.55, 0.65}, {0.05, 0.5, 0.6, 0.62},
+      {0.48, 0.52, 0.0, 0.7}};
+  auto b = MakeBox(occluders);
+  std::vector<Sensor> sensors;
+  for (double px = 0.05; px < 1; px += 0.13)
+    for (double py = 0.07; py < 1; py += 0.17) sensors.push_back({Vec3(px, py, 0), Vec3(0, 0, 1)});
+  SensorCullCounts counts;
+  const std::vector<double> e = Direct(*b, sensors, &counts);
+  EXPECT_GT(counts.exact, 0u);
+  const double whole_max = Rectangle(0.5, 0.5, 0, 1, 0, 1, 2);
+  int partial = 0;
+  for (size_t i = 0; i < sensors.size(); ++i) {
+    const Vec3& x = sensors[i].position;
+    const double f = VisibleByCells(x, occluders);
+    const double whole = Rectangle(x.x, x.y, 0, 1, 0, 1, 2);
+    if (f < whole * (1 - 1e-6)) ++partial;
+    EXPECT_NEAR(e[i], kPi * kKe * f, 1e-9 * kPi * kKe * whole_max) << "point " << i;
+  }
+  EXPECT_GT(partial, int(sensors.size()) / 2);
 }
 
 }  // namespace

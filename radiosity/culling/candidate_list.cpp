@@ -132,7 +132,7 @@ bool ListRays::OccludedList(const Vec3& from, const Vec3& to, uint32_t target_su
     // Choi's last-occluder caches: the piece that blocked this source sample's ray from the
     // previous receiver, then the thread's last blockers (the sub-list).
     if (last != kNone) {
-      const SegmentHit hit = SegmentHitsPiece(segment, (*pieces_)[last].test, margin_);
+      const SegmentHit hit = TestPiece(segment, last);
       if (hit == SegmentHit::kHit) {
         ++(list_ ? list_rays_ : cache_hits_);
         return true;
@@ -141,7 +141,7 @@ bool ListRays::OccludedList(const Vec3& from, const Vec3& to, uint32_t target_su
     }
     for (uint32_t id : recent_) {
       if (id == kNone || id == last) continue;
-      const SegmentHit hit = SegmentHitsPiece(segment, (*pieces_)[id].test, margin_);
+      const SegmentHit hit = TestPiece(segment, id);
       if (hit == SegmentHit::kHit) {
         sample_cache_[sample] = id;
         ++(list_ ? list_rays_ : cache_hits_);
@@ -154,7 +154,7 @@ bool ListRays::OccludedList(const Vec3& from, const Vec3& to, uint32_t target_su
   for (uint32_t id : *list_) {
     if (cache_ && (id == last || std::find(recent_.begin(), recent_.end(), id) != recent_.end()))
       continue;
-    const SegmentHit hit = SegmentHitsPiece(segment, (*pieces_)[id].test, margin_);
+    const SegmentHit hit = TestPiece(segment, id);
     if (hit == SegmentHit::kHit) {
       if (cache_) Remember(sample, id);
       ++list_rays_;

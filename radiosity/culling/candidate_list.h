@@ -203,6 +203,36 @@ class SourcePlaneRule {
   double inset_ = 0, ray_epsilon_ = 0, margin_ = 0;
 };
 
+/// Refinement of an ambiguous list test (SegmentHitsPiece answers kAmbiguous as soon as an end
+/// point lies within the margin of the piece's plane, wherever it lies in that plane): true when
+/// every point of the segment is more than `gap` from the piece, so the exact back end, whose
+/// float rounding the margin covers, misses it too (the standard of SegmentHitsPiece's kMiss).
+/// The points within `gap` of the piece's plane form one sub-segment (the plane value is linear
+/// along it); when a single edge plane has both of its ends more than `gap` outside, the whole
+/// sub-segment is (linear again), and a point more than `gap` beyond an edge line of a convex
+/// piece is more than `gap` from the piece. The points outside the slab are farther than `gap`
+/// from the plane. A sub-segment that passes round a corner (no single edge) stays ambiguous.
+/// This decides the shadow rays of the points just below a flush luminaire's ceiling (they end
+/// ε·cosθ ≪ margin below the ceiling's plane, inside the luminaire by the edge inset) unless the
+/// ray passes within `gap` of a ceiling piece, and those go to the back end. Use gap = the list
+/// margin plus the piece's flatness. Double rounding (1e-16 relative) is far below the margin.
+inline bool SegmentClearOfPiece(const ListSegment& s, const ListPiece& piece, double gap) {
+  const double da = piece.plane.Eval(s.a), db = piece.plane.Eval(s.b);
+  if ((da > gap && db > gap) || (da < -gap && db < -gap)) return true;
+  double t0 = 0, t1 = 1;  // the part of the segment within gap of the plane
+  const double dd = db - da;
+  if (dd != 0) {
+    const double ta = (gap - da) / dd, tb = (-gap - da) / dd;
+    t0 = std::max(0.0, std::min(ta, tb));
+    t1 = std::min(1.0, std::max(ta, tb));
+  }
+  if (!(t0 <= t1)) return false;
+  const Vec3 p0 = s.a + t0 * s.d, p1 = s.a + t1 * s.d;
+  for (const Plane& edge : piece.edges)
+    if (edge.Eval(p0) < -gap && edge.Eval(p1) < -gap) return true;
+  return false;
+}
+
 /// The rays of one thread: the candidate list of the current receiver, then the scene's exact
 /// back end for what the list cannot decide with its margin (see the file comment). With the
 /// last-occluder caches on, every ray first tries the pieces that blocked recent rays; a piece
@@ -265,6 +295,14 @@ class ListRays final : public Visibility {
   static constexpr size_t kSubListSize = 4;
 
   bool OccludedList(const Vec3& from, const Vec3& to, uint32_t target_surface) const;
+  /// SegmentHitsPiece with the margin, an ambiguous answer refined by SegmentClearOfPiece.
+  SegmentHit TestPiece(const ListSegment& segment, uint32_t id) const {
+    const CandidatePiece& p = (*pieces_)[id];
+    const SegmentHit hit = SegmentHitsPiece(segment, p.test, margin_);
+    if (hit == SegmentHit::kAmbiguous && SegmentClearOfPiece(segment, p.test, margin_ + p.flatness))
+      return SegmentHit::kMiss;
+    return hit;
+  }
   bool PieceHidesShooter(const ListPiece& piece, const Vec3& origin,
                          const std::vector<Vec3>& shooter) const;
   void Remember(size_t sample, uint32_t id) const;

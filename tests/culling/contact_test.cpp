@@ -9,6 +9,7 @@
 // in the way.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <random>
 
@@ -282,6 +283,178 @@ TEST(ContactCulling, PieceInAShaftBoundaryPlaneIsSeparatedAndOneMillimetreInIsNo
   uint32_t blocker = Visibility::kNoSurface;
   EXPECT_TRUE(embree->OccludedBy(o, y, Visibility::kNoSurface, &blocker));
   EXPECT_EQ(blocker, 1u);
+}
+
+// --- the list test's refinement for rays that end within the margin of a piece's plane ----------
+
+// Exact distance from the segment [a, b] to the convex planar polygon `poly` (closed forms: the
+// segment crossing the polygon, an end point over it, or the nearest pair of an edge and the
+// segment).
+double SegmentSegmentDistance(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3& q1) {
+  const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = Dot(d1, d1), e = Dot(d2, d2), f = Dot(d2, r), c = Dot(d1, r), b = Dot(d1, d2);
+  const double denom = a * e - b * b;
+  double s = denom > 1e-300 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+  double t = (b * s + f) / e;
+  if (t < 0) {
+    t = 0;
+    s = std::clamp(-c / a, 0.0, 1.0);
+  } else if (t > 1) {
+    t = 1;
+    s = std::clamp((b - c) / a, 0.0, 1.0);
+  }
+  return Length((p0 + s * d1) - (q0 + t * d2));
+}
+double SegmentPolygonDistance(const Vec3& a, const Vec3& b, const std::vector<Vec3>& poly) {
+  const Vec3 n = Normalize(Cross(poly[1] - poly[0], poly[2] - poly[0]));
+  auto inside = [&](const Vec3& p) {
+    for (size_t i = 0; i < poly.size(); ++i)
+      if (Dot(Cross(poly[(i + 1) % poly.size()] - poly[i], p - poly[i]), n) < 0) return false;
+    return true;
+  };
+  const double da = Dot(n, a - poly[0]), db = Dot(n, b - poly[0]);
+  if ((da <= 0 && db >= 0) || (da >= 0 && db <= 0)) {
+    const double t = da == db ? 0.0 : da / (da - db);
+    if (inside(a + t * (b - a))) return 0.0;
+  }
+  double best = INFINITY;
+  if (inside(a - da * n)) best = std::min(best, std::fabs(da));
+  if (inside(b - db * n)) best = std::min(best, std::fabs(db));
+  for (size_t i = 0; i < poly.size(); ++i)
+    best = std::min(best, SegmentSegmentDistance(a, b, poly[i], poly[(i + 1) % poly.size()]));
+  return best;
+}
+
+TEST(ListRefinement, ClearSegmentsAreFartherThanTheGapFromThePiece) {
+  // Random convex pieces (rectangles and triangles, any orientation) and segments that end or
+  // start near the piece's plane, near its edges and corners, at every slope down to grazing:
+  // SegmentClearOfPiece may say "clear" only where the exact distance exceeds the gap.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  uint64_t clear = 0, near_plane = 0, tried = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const Vec3 n = Normalize(Vec3(u(rng), u(rng), u(rng)));
+    const Vec3 t1 = Normalize(Cross(n, std::fabs(n.x) < 0.9 ? Vec3(1, 0, 0) : Vec3(0, 1, 0)));
+    const Vec3 t2 = Cross(n, t1);
+    const Vec3 c(u(rng), u(rng), u(rng));
+    std::vector<Vec3> poly = {c, c + 1.0 * t1, c + 1.0 * t1 + 0.7 * t2, c + 0.7 * t2};
+    if (k % 2) poly.pop_back();
+    ListPiece piece;
+    ASSERT_TRUE(MakeListPiece(poly, &piece));
+    const double gap = 1e-3;
+    // An end within a few gaps of the plane, in the plane near an edge (in or out); the other
+    // end anywhere, often nearly in the plane (tan θ up to 1e4).
+    const double scale = std::pow(10.0, -4 * (0.5 + 0.5 * u(rng)));
+    const Vec3 e0 =
+        c + (0.5 + 0.8 * u(rng)) * t1 + (0.35 + 0.6 * u(rng)) * t2 + 3 * gap * u(rng) * n;
+    const Vec3 e1 = e0 + 2 * u(rng) * t1 + 2 * u(rng) * t2 + (scale * u(rng)) * n;
+    const ListSegment s = k % 3 ? ListSegment(e1, e0) : ListSegment(e0, e1);
+    ++tried;
+    near_plane += SegmentHitsPiece(s, piece, gap) == SegmentHit::kAmbiguous;
+    if (!SegmentClearOfPiece(s, piece, gap)) continue;
+    ++clear;
+    ASSERT_GT(SegmentPolygonDistance(s.a, s.b, poly), gap) << k;
+    ASSERT_NE(SegmentHitsPiece(s, piece, gap), SegmentHit::kHit) << k;
+  }
+  // The configurations are the ambiguous kind often, and the refinement clears many of them.
+  EXPECT_GT(near_plane, tried / 10);
+  EXPECT_GT(clear, tried / 4);
+}
+
+// The display pass's shadow rays from the walls just below a flush luminaire's ceiling (heights
+// 0.1 µm to 5 cm, tan θ up to 10^7), to samples spread over the luminaire's sampled region and
+// crowded along its inset edges: the list (every piece but the luminaire and the receiver's
+// wall) must answer what Embree answers, and must decide nearly all of them itself (before the
+// refinement, every ray ending within the margin of the ceiling's plane went to Embree). The
+// same with the ceiling lowered 1 mm: it blocks them, and the list finds it.
+TEST(ListRefinement, RaysGrazingAFlushCeilingAreDecidedAsEmbreeDecidesThem) {
+  for (const double drop : {0.0, 0.001}) {
+    const Scene scene = FlushRoom(drop);
+    const double eps = RayEpsilon(scene);
+    const auto embree = MakeEmbreeVisibility(scene, eps);
+    CandidatePieces pieces;
+    pieces.Build(scene, scene.Bounds(), 0, ListRayMargin(scene));
+    uint32_t luminaire = 0;
+    for (uint32_t i = 0; i < scene.surfaces.size(); ++i)
+      if (scene.surfaces[i].name == "luminaire") luminaire = i;
+    const std::vector<Vec3> region =
+        SampledRegion(scene.surfaces[luminaire].polygon, EdgeInset(eps));
+    AABB lum;
+    for (const Vec3& y : region) lum.Extend(y);
+    ListRays rays;
+    rays.Configure(&pieces, embree.get(), eps);
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(0, 1);
+    uint64_t count = 0, blocked = 0, plain_ambiguous = 0, steep = 0, steep_embree = 0;
+    for (uint32_t wall = 0; wall < scene.surfaces.size(); ++wall) {
+      const Surface& w = scene.surfaces[wall];
+      if (w.name != "east" && w.name != "north" && w.name != "west" && w.name != "south") continue;
+      std::vector<uint32_t> list;
+      for (uint32_t id = 0; id < pieces.size(); ++id)
+        if (pieces[id].surface != wall && pieces[id].surface != luminaire) list.push_back(id);
+      for (int k = 0; k < 4000; ++k) {
+        const double h = std::pow(10.0, -7 + 5.7 * u(rng));  // below the ceiling
+        const double along = 0.01 + 0.98 * u(rng);
+        Vec3 x = w.name == "east" || w.name == "west" ? Vec3(w.polygon[0].x, 4 * along, 0)
+                                                      : Vec3(5 * along, w.polygon[0].y, 0);
+        x.z = 2.8 - drop - h;
+        const Vec3 origin = x + eps * w.normal;
+        Vec3 y(lum.lo.x + (lum.hi.x - lum.lo.x) * u(rng), lum.lo.y + (lum.hi.y - lum.lo.y) * u(rng),
+               2.8);
+        if (k % 2) {  // within 1 cm of one of the inset edges
+          const double in = 0.01 * u(rng);
+          switch (k / 2 % 4) {
+            case 0:
+              y.x = lum.lo.x + in;
+              break;
+            case 1:
+              y.x = lum.hi.x - in;
+              break;
+            case 2:
+              y.y = lum.lo.y + in;
+              break;
+            default:
+              y.y = lum.hi.y - in;
+              break;
+          }
+        }
+        const uint64_t before = rays.embree_rays_;
+        rays.BeginReceiver(&list);
+        const bool mine = rays.Occluded(origin, y, luminaire);
+        const bool exact = embree->Occluded(origin, y, luminaire);
+        ASSERT_EQ(mine, exact) << "drop " << drop << " from " << origin.x << " " << origin.y << " "
+                               << origin.z << " to " << y.x << " " << y.y;
+        ++count;
+        blocked += exact;
+        const double len = Length(y - origin);
+        const ListSegment seg(origin, origin + (1 - eps / len) * (y - origin), len - eps);
+        bool any = false;
+        for (uint32_t id : list)
+          any |= SegmentHitsPiece(seg, pieces[id].test, pieces.margin()) == SegmentHit::kAmbiguous;
+        plain_ambiguous += any;
+        if (h > 1e-3) {
+          ++steep;
+          steep_embree += rays.embree_rays_ - before;
+        }
+      }
+    }
+    std::printf(
+        "drop %g: %llu rays, %llu blocked, %llu ambiguous plain, %llu to Embree; h > 1 mm: %llu, "
+        "%llu to Embree\n",
+        drop, (unsigned long long)count, (unsigned long long)blocked,
+        (unsigned long long)plain_ambiguous, (unsigned long long)rays.embree_rays_,
+        (unsigned long long)steep, (unsigned long long)steep_embree);
+    if (drop == 0) {
+      EXPECT_GT(plain_ambiguous, count / 2);
+      // Rays from within the margin of the ceiling go to Embree (near their origin they run
+      // within it of the ceiling piece over the wall; Embree finds some of them blocked, a float
+      // artefact in this convex room that the list must and does reproduce); of the rest, only
+      // those passing within the margin of a ceiling piece (samples crowded at the inset edges).
+      EXPECT_LT(steep_embree, steep / 5);
+    } else {
+      EXPECT_GT(blocked, count / 2);
+    }
+  }
 }
 
 }  // namespace

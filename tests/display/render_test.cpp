@@ -242,7 +242,8 @@ TEST(RenderBeams, UniformPixelsEqualBruteForceRays) {
 // Issue 15: a luminaire flush in a ceiling cut around it, walls on the floor. The ceiling's
 // pieces share the luminaire's plane and edges: contact, not occlusion, so the regions are
 // decided without rays (before the contact rules 2.8 % were, at 512 × 384), and every uniform
-// pixel still equals the brute-force ray. The furnished room adds desks, chairs and shelves.
+// pixel still equals the brute-force ray; few shadow rays go to Embree. The furnished room adds
+// desks, chairs and shelves.
 TEST(RenderBeams, ContactScenesAreUniformWhereNothingIsInTheWay) {
   for (const char* name : {"contact-flush", "contact-furnished"}) {
     const std::string path = std::string(BEAMRAD_SOURCE_DIR) + "/scenes/" + name + ".obj";
@@ -253,9 +254,14 @@ TEST(RenderBeams, ContactScenesAreUniformWhereNothingIsInTheWay) {
     RenderStatistics stats;
     const int compared = ExpectUniformPixelsEqualCentreRays(*s, FileCamera(path), beams, &stats);
     EXPECT_EQ(uint64_t(compared), stats.pixels_uniform) << name;
-    if (std::string(name) == "contact-flush")
+    if (std::string(name) == "contact-flush") {
       EXPECT_GE(stats.UniformFraction(), 0.9);
-    else
+      // The rays from just below the ceiling end within the list margin of the ceiling's plane;
+      // the list decides them unless they pass within the margin of a ceiling piece
+      // (SegmentClearOfPiece, culling/candidate_list.h): 0.4 % go to Embree at 128 × 96 (35 %
+      // without the refinement, every such ray).
+      EXPECT_LT(stats.shadow_rays_embree, stats.shadow_rays / 20);
+    } else
       EXPECT_GE(stats.UniformFraction(), 0.4);
   }
 }

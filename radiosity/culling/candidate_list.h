@@ -25,7 +25,8 @@
 // Contact (docs/VISIBILITY.md). Surfaces in architectural models touch: a wall stands on the
 // floor, a partition meets a wall, a luminaire is set flush into a cut ceiling. A piece touching
 // a shaft only along its boundary is no blocker, but the strict outside test of a shaft (every
-// vertex beyond one plane by more than 0) keeps it. Three exact rules drop it:
+// vertex beyond one plane by more than 0) keeps it. Three exact rules drop it, and a fourth
+// decides the list tests that rule (2) leaves near the source's plane:
 //   (1) Separation by the piece's own plane. Every segment the solver casts for a (receiver,
 //       source) pair runs from a ray origin o to a point y' on [o, y], y a source sample, so it
 //       lies in the convex hull of the ray origins and of the polygon the samples come from
@@ -52,6 +53,10 @@
 //       in and on the tightest polygon with the receiver patch's edge directions that holds its
 //       ray origins (their nudge keeps it off the patch's edges), so a piece that touches the
 //       receiver or the source only along an edge lies strictly outside it.
+//   (4) The list test near a plane (ListRays): a list test left ambiguous because an end point
+//       lies within the margin of the piece's plane is a miss when the whole segment stays more
+//       than the margin (plus flatness) from the piece (SegmentClearOfPiece): the rays to a
+//       flush luminaire from just below the ceiling, which rule (2) cannot drop the ceiling for.
 // Why not the closed rule on every face of the shaft: the shaft is built on the ray origins, so
 // its faces through the receiver pass through origins, and a segment from such an origin runs
 // within τ of that face for a length of up to τ / sin of its angle to it: a piece lying in that

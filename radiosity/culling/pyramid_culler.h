@@ -27,8 +27,9 @@
 // convex piece hides from a point form a convex set), so the vertex is hidden with no sampling
 // and no rays (vertex_shots_hidden_by_cache).
 // The list test (SegmentHitsPiece) decides only with a margin of about 30 float ulps of the
-// scene's coordinates; a ray it cannot decide clearly goes to Embree. So the rays report what
-// Embree reports, and --cull pyramids gives the same radiosity as --cull none.
+// scene's coordinates; a ray it cannot decide clearly (after SegmentClearOfPiece's refinement,
+// candidate_list.h rule 4) goes to Embree. So the rays report what Embree reports, and
+// --cull pyramids gives the same radiosity as --cull none.
 //
 // Pieces excluded from every list, and why the rays agree: pieces of the shooter's own surface
 // (the solver's rays ignore it), and pieces lying in or behind the shooter's plane (a shortened

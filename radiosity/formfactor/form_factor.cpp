@@ -95,7 +95,8 @@ struct SamplerContext {
   std::vector<SourceSample>* samples;
   const SourceRadiosity* radiosity = nullptr;
   uint64_t counter = 0;
-  InsetMap inset;  ///< the edge inset: y ← inset.Apply(y)
+  InsetMap inset;       ///< the edge inset: y ← inset.Apply(y)
+  int extra_depth = 0;  ///< splits beyond the rule of every leaf (the penumbra's second pass)
 };
 
 bool IsParallelogram(const std::vector<Vec3>& p) {
@@ -207,38 +208,57 @@ SourcePiece Child(const SourcePiece& p, double sa, double sb, double ka, double 
   return c;
 }
 
-void Subdivide(SamplerContext& ctx, const SourcePiece& piece, int depth) {
+void Subdivide(SamplerContext& ctx, const SourcePiece& piece, int depth, int extra) {
   const Vec3 centre = piece.triangle ? piece.origin + (piece.a + piece.b) / 3.0
                                      : piece.origin + 0.5 * (piece.a + piece.b);
   const double r = Length(centre - ctx.x);
   const bool split =
       depth < ctx.options.max_depth &&
       (depth < ctx.options.min_depth || std::sqrt(piece.area) > ctx.options.kappa * r);
-  if (!split) {
+  if (!split && extra == 0) {
     EmitSample(ctx, piece);
     return;
   }
+  // A leaf of the rule is split `extra` more times (the penumbra's second pass).
+  const int next = split ? extra : extra - 1;
   if (piece.triangle) {
     // Midpoint subdivision: three corner triangles and the inverted middle one.
-    Subdivide(ctx, Child(piece, 0, 0, 0.5, 0.5), depth + 1);
-    Subdivide(ctx, Child(piece, 0.5, 0, 0.5, 0.5), depth + 1);
-    Subdivide(ctx, Child(piece, 0, 0.5, 0.5, 0.5), depth + 1);
-    Subdivide(ctx, Child(piece, 0.5, 0.5, -0.5, -0.5), depth + 1);
+    Subdivide(ctx, Child(piece, 0, 0, 0.5, 0.5), depth + 1, next);
+    Subdivide(ctx, Child(piece, 0.5, 0, 0.5, 0.5), depth + 1, next);
+    Subdivide(ctx, Child(piece, 0, 0.5, 0.5, 0.5), depth + 1, next);
+    Subdivide(ctx, Child(piece, 0.5, 0.5, -0.5, -0.5), depth + 1, next);
   } else {
-    Subdivide(ctx, Child(piece, 0, 0, 0.5, 0.5), depth + 1);
-    Subdivide(ctx, Child(piece, 0.5, 0, 0.5, 0.5), depth + 1);
-    Subdivide(ctx, Child(piece, 0, 0.5, 0.5, 0.5), depth + 1);
-    Subdivide(ctx, Child(piece, 0.5, 0.5, 0.5, 0.5), depth + 1);
+    Subdivide(ctx, Child(piece, 0, 0, 0.5, 0.5), depth + 1, next);
+    Subdivide(ctx, Child(piece, 0.5, 0, 0.5, 0.5), depth + 1, next);
+    Subdivide(ctx, Child(piece, 0, 0.5, 0.5, 0.5), depth + 1, next);
+    Subdivide(ctx, Child(piece, 0.5, 0.5, 0.5, 0.5), depth + 1, next);
   }
 }
 
 }  // namespace
 
+namespace {
+void SampleSourceDeeper(const std::vector<Vec3>& polygon, const Vec3& source_normal, const Vec3& x,
+                        const Vec3& n, const SourceSamplingOptions& options, uint64_t seed,
+                        std::vector<SourceSample>* samples, const SourceRadiosity* radiosity,
+                        int extra_depth);
+}  // namespace
+
 void SampleSource(const std::vector<Vec3>& polygon, const Vec3& source_normal, const Vec3& x,
                   const Vec3& n, const SourceSamplingOptions& options, uint64_t seed,
                   std::vector<SourceSample>* samples, const SourceRadiosity* radiosity) {
+  SampleSourceDeeper(polygon, source_normal, x, n, options, seed, samples, radiosity, 0);
+}
+
+namespace {
+// SampleSource with every leaf of the subdivision rule split `extra_depth` more times.
+void SampleSourceDeeper(const std::vector<Vec3>& polygon, const Vec3& source_normal, const Vec3& x,
+                        const Vec3& n, const SourceSamplingOptions& options, uint64_t seed,
+                        std::vector<SourceSample>* samples, const SourceRadiosity* radiosity,
+                        int extra_depth) {
   samples->clear();
   SamplerContext ctx{source_normal, x, n, options, seed, samples, radiosity, 0, InsetMap()};
+  ctx.extra_depth = extra_depth;
   // The source's own constants (edge inset, parallelogram test: a dozen square roots) are the
   // same for every receiver of a shot; each thread keeps those of the last source it sampled.
   // The memo holds a copy of the vertices and is used only when they are equal: same results.
@@ -263,15 +283,21 @@ void SampleSource(const std::vector<Vec3>& polygon, const Vec3& source_normal, c
       "triangle)");
   if (shape.parallelogram) {
     const Vec3 a = polygon[1] - polygon[0], b = polygon[3] - polygon[0];
-    Subdivide(ctx, {polygon[0], a, b, false, Length(Cross(a, b))}, 0);
+    Subdivide(ctx, {polygon[0], a, b, false, Length(Cross(a, b))}, 0, ctx.extra_depth);
     return;
   }
   for (size_t i = 1; i + 1 < polygon.size(); ++i) {
     const Vec3 a = polygon[i] - polygon[0], b = polygon[i + 1] - polygon[0];
     const double area = 0.5 * Length(Cross(a, b));
-    if (area > 0) Subdivide(ctx, {polygon[0], a, b, true, area}, 0);
+    if (area > 0) Subdivide(ctx, {polygon[0], a, b, true, area}, 0, ctx.extra_depth);
   }
 }
+
+// The seed of the penumbra's second pass (SourceSamplingOptions::penumbra_depth).
+uint64_t PenumbraSeed(uint64_t seed) {
+  return HashCombine(seed, 0x9e4b7a5eull);
+}
+}  // namespace
 
 double DiskApproximationFormFactor(const std::vector<Vec3>& polygon, const Vec3& source_normal,
                                    const Vec3& x, const Vec3& n,
@@ -306,11 +332,22 @@ double EstimateFormFactor(const Vec3& position, const Vec3& ray_origin, const Ve
     samples->push_back({PolygonCentroidOfVertices(clipped), 1.0});
   }
   double visible = 0, total = 0;
-  for (const SourceSample& s : *samples) {
-    total += s.weight;
-    if (!visibility.Occluded(ray_origin, s.position, source_surface)) visible += s.weight;
+  auto trace = [&] {
+    visible = 0;
+    total = 0;
+    for (const SourceSample& s : *samples) {
+      total += s.weight;
+      if (!visibility.Occluded(ray_origin, s.position, source_surface)) visible += s.weight;
+    }
+    *rays += samples->size();
+  };
+  trace();
+  if (visible > 0 && visible < total && options.penumbra_depth > 0) {
+    // The penumbra (SourceSamplingOptions::penumbra_depth): the visible fraction from a finer set.
+    SampleSourceDeeper(source, source_normal, position, normal, options, PenumbraSeed(seed),
+                       samples, nullptr, options.penumbra_depth);
+    trace();
   }
-  *rays += samples->size();
   // Lambert's exact unoccluded value (an atan2 per source edge) only when some ray got through:
   // in shadow-heavy scenes most vertex-shots are wholly blocked, and F = 0 needs no more work.
   if (!(visible > 0)) return 0.0;
@@ -457,16 +494,27 @@ double EstimateShot(const Vec3& position, const Vec3& ray_origin, const Vec3& no
   // The same sums in the same order as EstimateFormFactor (so F is bit-identical to it).
   double visible = 0, total = 0;
   Rgb shot(0.0), shot_total(0.0);
-  for (const SourceSample& s : *samples) {
-    total += s.weight;
-    const Rgb weighted = s.radiosity * s.weight;
-    shot_total += weighted;
-    if (!visibility || !visibility->Occluded(ray_origin, s.position, source_surface)) {
-      visible += s.weight;
-      shot += weighted;
+  auto trace = [&] {
+    visible = 0;
+    total = 0;
+    shot = shot_total = Rgb(0.0);
+    for (const SourceSample& s : *samples) {
+      total += s.weight;
+      const Rgb weighted = s.radiosity * s.weight;
+      shot_total += weighted;
+      if (!visibility || !visibility->Occluded(ray_origin, s.position, source_surface)) {
+        visible += s.weight;
+        shot += weighted;
+      }
     }
+    if (visibility) *rays += samples->size();
+  };
+  trace();
+  if (visible > 0 && visible < total && options.penumbra_depth > 0) {
+    SampleSourceDeeper(source, source_normal, position, normal, options, PenumbraSeed(seed),
+                       samples, &radiosity, options.penumbra_depth);
+    trace();
   }
-  if (visibility) *rays += samples->size();
   if (!(visible > 0)) return 0.0;
   const double unoccluded = PointToPolygonFormFactor(position, normal, source);
   if (!(unoccluded > 0)) return 0.0;

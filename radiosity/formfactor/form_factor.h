@@ -89,6 +89,13 @@ struct SourceSamplingOptions {
   int min_depth = 1;    ///< at least 4^min_depth samples
   int max_depth = 4;    ///< at most 4^max_depth samples (F_unoccluded is exact: rays only estimate
                         ///< the visible fraction)
+  /// Where the first samples disagree (some rays blocked, some not: the receiver is in the
+  /// source's penumbra), EstimateFormFactor and EstimateShot sample the source again with every
+  /// piece split this many more times (4^penumbra_depth times the samples, fresh jitter) and
+  /// take the visible fraction from those. 0: no second pass. The solver asks for it in the shots
+  /// of emitted light (solver.h: kEmitterPenumbraDepth), where a 4-sample penumbra estimate of a
+  /// luminaire's light read ±25 %.
+  int penumbra_depth = 0;
   /// Metres: samples keep at least this far from the source's edges (the
   /// source shrunk by MakeInsetMap). Where another surface meets the
   /// source along an edge (a wall on a floor, the walls of a closed box), a

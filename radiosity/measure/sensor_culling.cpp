@@ -310,7 +310,11 @@ void SensorSamplingOptions(double ray_epsilon, SourceSamplingOptions* direct,
   direct->min_depth = 3;
   direct->max_depth = 7;
   indirect->kappa = 0.25;
-  indirect->min_depth = 0;
+  // 4 samples an element, 16 where they disagree: with 1 sample an element, an element cut by a
+  // shadow edge counted wholly lit or wholly dark, and the partitioned validation room's readings
+  // moved by 0.16 % (median; 1.1 % at most) from one seed to the next.
+  indirect->min_depth = 1;
+  indirect->penumbra_depth = 1;
   indirect->max_depth = 4;
   direct->edge_inset = indirect->edge_inset = EdgeInset(ray_epsilon);  // form_factor.h
 }
@@ -416,11 +420,25 @@ double SensorElementFormFactor(const SensorElement& element, const Vec3& origin,
     samples->push_back({PolygonCentroidOfVertices(clipped), 1.0});
   }
   double visible = 0, total = 0;
-  for (const SourceSample& s : *samples) {
-    total += s.weight;
-    if (!visibility->Occluded(origin, s.position, element.surface)) visible += s.weight;
+  auto trace = [&] {
+    visible = total = 0;
+    for (const SourceSample& s : *samples) {
+      total += s.weight;
+      if (!visibility->Occluded(origin, s.position, element.surface)) visible += s.weight;
+    }
+    *rays += samples->size();
+  };
+  trace();
+  if (sampling.penumbra_depth > 0 && visible > 0 && visible < total) {
+    // Partly hidden (form_factor.h, penumbra_depth): the visible share from a finer set. The far
+    // rule's elements are not split by distance, so one more level everywhere is that set.
+    SourceSamplingOptions finer = sampling;
+    finer.min_depth += sampling.penumbra_depth;
+    finer.max_depth += sampling.penumbra_depth;
+    SampleSource(element.polygon, element.normal, origin, normal, finer,
+                 HashCombine(seed, 0x5e9f1e7ull), samples);
+    trace();
   }
-  *rays += samples->size();
   if (!(visible > 0)) return 0.0;
   return far * (visible / total);
 }

@@ -279,10 +279,12 @@ uint32_t ProgressiveSolver::SelectShooter() const {
 double ProgressiveSolver::FormFactorAt(const Vec3& position, const Vec3& ray_origin,
                                        const Vec3& normal, uint32_t patch_index,
                                        uint64_t sample_seed, std::vector<SourceSample>* samples,
-                                       uint64_t* rays, const Visibility* visibility) const {
+                                       uint64_t* rays, const Visibility* visibility,
+                                       const SourceSamplingOptions* sampling) const {
   const Patch& patch = mesh_.patches[patch_index];
   return EstimateFormFactor(position, ray_origin, normal, patch.polygon, patch.centroid,
-                            scene_.surfaces[patch.surface].normal, options_.sampling, sample_seed,
+                            scene_.surfaces[patch.surface].normal,
+                            sampling ? *sampling : options_.sampling, sample_seed,
                             visibility ? *visibility : visibility_, patch.surface, samples, rays);
 }
 
@@ -372,6 +374,11 @@ void ProgressiveSolver::ShotFormFactors(uint32_t shooter, uint64_t shot, uint64_
   const Vec3 shooter_normal = scene_.surfaces[patch.surface].normal;
   Rgb uniform(0.0);
   const std::unique_ptr<SourceRadiosity> radiosity = ShooterRadiosity(shooter, &uniform);
+  // A shot of emitted light samples the penumbra more finely (kEmitterPenumbraDepth).
+  const Rgb emitted = unshot_emitted_[shooter];
+  const bool emits = emitted.r > 0 || emitted.g > 0 || emitted.b > 0;
+  SourceSamplingOptions sampling = options_.sampling;
+  if (emits) sampling.penumbra_depth = std::max(sampling.penumbra_depth, kEmitterPenumbraDepth);
   std::atomic<uint64_t> rays{0}, rejected{0}, hidden{0}, visible{0}, blocked{0};
   tbb::enumerable_thread_specific<std::vector<SourceSample>> scratch;
   const size_t vertex_count = mesh_.vertices.size();
@@ -407,13 +414,14 @@ void ProgressiveSolver::ShotFormFactors(uint32_t shooter, uint64_t shot, uint64_
               const Visibility* rays_with = culler_ ? culler_->RayVisibility(uint32_t(v)) : nullptr;
               if (radiosity)
                 f = EstimateShot(vertex.ray_origin, vertex.ray_origin, vertex_normal_[v],
-                                 patch.polygon, patch.centroid, shooter_normal, options_.sampling,
+                                 patch.polygon, patch.centroid, shooter_normal, sampling,
                                  HashCombine(shot_seed, v), rays_with ? rays_with : &visibility_,
                                  patch.surface, *radiosity, uniform, &samples, &local_rays,
                                  &reflected);
               else
                 f = FormFactorAt(vertex.ray_origin, vertex.ray_origin, vertex_normal_[v], shooter,
-                                 HashCombine(shot_seed, v), &samples, &local_rays, rays_with);
+                                 HashCombine(shot_seed, v), &samples, &local_rays, rays_with,
+                                 &sampling);
               if (f == 0 && local_rays > rays_before) ++local_blocked;
             }
           }
@@ -434,8 +442,7 @@ void ProgressiveSolver::ShotFormFactors(uint32_t shooter, uint64_t shot, uint64_
   stats_.vertex_shots_blocked += blocked;
 
   // §1.1b: a shot of emitted light is also received at the centroids (header comment).
-  const Rgb emitted = unshot_emitted_[shooter];
-  if (emitted.r > 0 || emitted.g > 0 || emitted.b > 0) {
+  if (emits) {
     const uint64_t centroid_seed = HashCombine(shot_seed, 0xce177e0dull);
     ShotCentroids([&](size_t e, std::vector<SourceSample>* samples, uint64_t* local_rays) {
       const Element& el = mesh_.elements[e];
@@ -446,11 +453,11 @@ void ProgressiveSolver::ShotFormFactors(uint32_t shooter, uint64_t shot, uint64_
         return Rgb(0.0);
       Rgb reflected(0.0);
       const double f =
-          radiosity
-              ? EstimateShot(x, x, n, patch.polygon, patch.centroid, shooter_normal,
-                             options_.sampling, HashCombine(centroid_seed, e), &visibility_,
-                             patch.surface, *radiosity, uniform, samples, local_rays, &reflected)
-              : FormFactorAt(x, x, n, shooter, HashCombine(centroid_seed, e), samples, local_rays);
+          radiosity ? EstimateShot(x, x, n, patch.polygon, patch.centroid, shooter_normal, sampling,
+                                   HashCombine(centroid_seed, e), &visibility_, patch.surface,
+                                   *radiosity, uniform, samples, local_rays, &reflected)
+                    : FormFactorAt(x, x, n, shooter, HashCombine(centroid_seed, e), samples,
+                                   local_rays, nullptr, &sampling);
       if (!radiosity) reflected = uniform * f;
       return emitted * f + reflected;
     });

@@ -151,6 +151,11 @@ constexpr int kClosureProbes = 256;
 constexpr double kClosureTolerance = 0.25;
 /// Directions a luminaire's shot is probed with (header comment).
 constexpr int kLuminaireProbes = 1024;
+/// The penumbra's second pass in a shot of emitted light (SourceSamplingOptions::penumbra_depth:
+/// 4² times the samples where the first disagree). The direct light's penumbra is sharp and its
+/// 4-sample estimate read ±25 %: in the partitioned validation room, one solve seed in four put a
+/// floor corner in the partitions' penumbra 2.3 % low.
+constexpr int kEmitterPenumbraDepth = 2;
 
 /// Everything a shot changes (checkpoint.h saves it). Restoring it into a
 /// solver built from the same scene, mesh and options continues the solve
@@ -247,7 +252,8 @@ class ProgressiveSolver {
  private:
   double FormFactorAt(const Vec3& position, const Vec3& ray_origin, const Vec3& normal,
                       uint32_t patch, uint64_t sample_seed, std::vector<SourceSample>* samples,
-                      uint64_t* rays, const Visibility* visibility = nullptr) const;
+                      uint64_t* rays, const Visibility* visibility = nullptr,
+                      const SourceSamplingOptions* sampling = nullptr) const;
   uint32_t SelectShooter() const;
   /// What a shot's probe rays met (header comment): weights of the rays that met a front, a
   /// back, nothing; the back weight per surface met from behind.

@@ -163,14 +163,21 @@ TEST(VisibleSource, SlitBetweenTwoOccludersGivesTheStrip) {
   EXPECT_NEAR(et, kPi * kKe * ft, 1e-9 * kPi * kKe * ft);
 }
 
+// Up-facing points on the floor z = 0: x from x0 (step dx, below x_end), y from y0 (step dy,
+// below 1).
+std::vector<Sensor> FloorGrid(double x0, double x_end, double dx, double y0, double dy) {
+  std::vector<Sensor> sensors;
+  for (double px = x0; px < x_end; px += dx)
+    for (double py = y0; py < 1; py += dy) sensors.push_back({Vec3(px, py, 0), Vec3(0, 0, 1)});
+  return sensors;
+}
+
 // (3) Points that see the whole emitter read what the old estimator reads, bit for bit — also
 // those whose cluster's shaft holds the occluder (it hides a strip from the points at x > 0.8,
 // which are checked against the closed form instead).
 TEST(VisibleSource, WhollyVisibleReadingsUnchanged) {
   auto b = MakeBox({{0.9, 1.3, -1, 2}});
-  std::vector<Sensor> sensors;
-  for (double px = 0.05; px < 0.97; px += 0.04)
-    for (double py = 0.1; py < 1; py += 0.3) sensors.push_back({Vec3(px, py, 0), Vec3(0, 0, 1)});
+  const std::vector<Sensor> sensors = FloorGrid(0.05, 0.97, 0.04, 0.1, 0.3);
   SensorCullCounts counts;
   const std::vector<double> e = Direct(*b, sensors, &counts);
   EXPECT_GT(counts.exact, 0u);
@@ -230,9 +237,7 @@ TEST(VisibleSource, OverlappingOccludersGiveTheUncoveredCells) {
       {0.22, 0.3, 0.25, 0.3}, {0.6, 0.7, 0.55, 0.65}, {0.05, 0.5, 0.6, 0.62},
       {0.48, 0.52, 0.0, 0.7}};
   auto b = MakeBox(occluders);
-  std::vector<Sensor> sensors;
-  for (double px = 0.05; px < 1; px += 0.13)
-    for (double py = 0.07; py < 1; py += 0.17) sensors.push_back({Vec3(px, py, 0), Vec3(0, 0, 1)});
+  const std::vector<Sensor> sensors = FloorGrid(0.05, 1, 0.13, 0.07, 0.17);
   SensorCullCounts counts;
   const std::vector<double> e = Direct(*b, sensors, &counts);
   EXPECT_GT(counts.exact, 0u);

@@ -5,9 +5,11 @@
 
 #include <memory>
 #include <utility>
+#include <vector>
 
 #include "mesh/mesh.h"
 #include "scene/scene.h"
+#include "transport/luminaires.h"
 #include "transport/solver.h"
 #include "visibility/visibility.h"
 
@@ -22,9 +24,10 @@ struct Solved {
 
 /// Meshes `scene` (element and patch sizes in metres), builds Embree's (or the
 /// brute-force) visibility with the scene's ray epsilon, and solves with
-/// `options` until the solver stops.
-inline std::unique_ptr<Solved> SolveScene(Scene scene, double mesh_size, double patch_size,
-                                          const SolverOptions& options, bool brute_force = false) {
+/// `options` until the solver stops (with `luminaires`, when given, shot first).
+inline std::unique_ptr<Solved> SolveScene(
+    Scene scene, double mesh_size, double patch_size, const SolverOptions& options,
+    bool brute_force = false, const std::vector<PlacedLuminaire>* luminaires = nullptr) {
   auto s = std::make_unique<Solved>();
   s->scene = std::move(scene);
   MeshOptions mo;
@@ -35,6 +38,7 @@ inline std::unique_ptr<Solved> SolveScene(Scene scene, double mesh_size, double 
   s->visibility =
       brute_force ? MakeBruteForceVisibility(s->scene, eps) : MakeEmbreeVisibility(s->scene, eps);
   s->solver = std::make_unique<ProgressiveSolver>(s->scene, s->mesh, *s->visibility, options);
+  if (luminaires) s->solver->SetLuminaires(luminaires);
   s->solver->Run([](const ProgressiveSolver&) {});
   return s;
 }

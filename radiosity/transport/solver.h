@@ -87,11 +87,17 @@
 
 namespace beamrad {
 
+/// The most nodes the unshot estimate's transport carries (UnshotEstimate; P² floats: 64 MB).
+constexpr size_t kUnshotTransportMaxPatches = 4096;
+
 struct SolverOptions {
   double converge = 0.01;  ///< stop when unshot / emitted power < converge
   uint64_t max_shots = 0;  ///< 0 = until converged
   uint64_t seed = 1;
   SourceSamplingOptions sampling;
+  /// The unshot estimate's transport carries at most this many nodes (UnshotEstimate): one per
+  /// patch up to it, clusters of neighbouring patches beyond (tests lower it).
+  size_t unshot_transport_max_nodes = kUnshotTransportMaxPatches;
 };
 
 /// The light still unshot, spread over the vertices (ALGORITHMS.md §8.2;
@@ -107,18 +113,26 @@ struct SolverOptions {
 /// total is then scaled so that the surfaces absorb exactly the unshot power that
 /// will not be lost (escape or reach a back face), Σ_v a_v (1 − ρ_v) X_v = (1 − f_lost) U:
 /// energy-consistent by construction. Scenes with more than kUnshotTransportMaxPatches patches (the
-/// matrix would pass 64 MB) fall back to Cohen's ambient shaped by the indirect
-/// light: X_v = α H_ind,v + β (method "indirect-shaped ambient").
+/// matrix would pass 64 MB) carry the same transport over clusters of patches instead (method
+/// "cluster transport"): the patches of each surface binned by their centroids into square cells
+/// of the surface's plane, the cell grown (×1.2) until at most kUnshotTransportMaxPatches
+/// clusters; a cluster's polygon is the convex hull of its patches, its factor F(centroid_C →
+/// hull_D) × area_D / area(hull_D) × V̂, its unshot radiosity its patches' area mean, and each
+/// patch gets its cluster's G. (Cohen's ambient shaped by the indirect light, X_v = α H_ind,v + β,
+/// which it replaces, put the unshot light where the light already was: with 0.25 m patches
+/// (4,437) in the partitioned validation room the tolerance rule stopped at 1.8 % unshot with
+/// side-bay sensors up to 20 % low; the method "indirect-shaped ambient" is left only for a
+/// solve with no unshot light.)
 struct UnshotEstimate {
   std::vector<Rgb> irradiance;  ///< X_v, per vertex, W/m²
-  std::string method;           ///< "patch transport" or "indirect-shaped ambient"
-  Rgb scale{0.0};               ///< the energy scale applied to the shape (transport: ≈ 1)
-  Rgb ambient{0.0};             ///< a uniform part (only when no shape carries light), W/m²
-  Rgb power{0.0};               ///< Σ_v a_v (1 − ρ_v) X_v, W per channel
+  std::string method;  ///< "patch transport", "cluster transport" (or, with no unshot light,
+                       ///< "indirect-shaped ambient")
+  Rgb scale{0.0};      ///< the energy scale applied to the shape (transport: ≈ 1)
+  Rgb ambient{0.0};    ///< a uniform part (only when no shape carries light), W/m²
+  Rgb power{0.0};      ///< Σ_v a_v (1 − ρ_v) X_v, W per channel
   double escaped_fraction = 0;  ///< f_lost: (escaped + back_face) / (absorbed + both) so far
   int generations = 0;          ///< bounces carried (transport)
 };
-constexpr size_t kUnshotTransportMaxPatches = 4096;
 
 struct EnergyBalance {
   Rgb emitted{0.0}, absorbed{0.0}, unshot{0.0}, escaped{0.0};  ///< watts per channel
@@ -327,8 +341,20 @@ class ProgressiveSolver {
   std::vector<int32_t> element_cell_;
   // Unshot estimate caches (unshot_estimate.cpp): the patch matrix (geometry
   // only) and the estimate of shot `estimate_shot_`.
-  mutable std::vector<float> patch_factor_;  ///< P × P, row p = receiver
+  // The transport's nodes: the patches, or clusters of them (UnshotEstimate).
+  struct TransportNode {
+    std::vector<Vec3> polygon;  ///< the patch's, or the hull of the cluster's patches
+    Vec3 centroid{0.0};         ///< the patch's, or the cluster's area-weighted one
+    double area = 0;            ///< m² (the patches')
+    double coverage = 1;        ///< area / the polygon's area (1 for a patch)
+    uint32_t surface = 0;
+    uint32_t first_patch = 0;  ///< a patch of the node (its reflectance)
+  };
+  mutable std::vector<TransportNode> transport_nodes_;
+  mutable std::vector<uint32_t> patch_node_;  ///< per patch, its node
+  mutable std::vector<float> patch_factor_;   ///< N × N over the nodes, row = receiver
   mutable bool patch_factor_built_ = false;
+  void BuildTransportNodes() const;
   mutable UnshotEstimate estimate_;
   mutable uint64_t estimate_shot_ = UINT64_MAX;
   void BuildPatchFactors() const;

@@ -10,38 +10,139 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
+#include "beams/shaft.h"
 #include "formfactor/form_factor.h"
+#include "scene/polygon.h"
 #include "transport/solver.h"
 
 namespace beamrad {
 
+void ProgressiveSolver::BuildTransportNodes() const {
+  // One node a patch up to the limit; beyond it, clusters (solver.h UnshotEstimate).
+  const size_t np = mesh_.patches.size();
+  const size_t limit = std::max<size_t>(1, options_.unshot_transport_max_nodes);
+  transport_nodes_.clear();
+  patch_node_.assign(np, 0);
+  if (np <= limit) {
+    transport_nodes_.resize(np);
+    for (size_t p = 0; p < np; ++p) {
+      const Patch& patch = mesh_.patches[p];
+      transport_nodes_[p] = {patch.polygon, patch.centroid, patch.area,
+                             1.0,           patch.surface,  uint32_t(p)};
+      patch_node_[p] = uint32_t(p);
+    }
+    return;
+  }
+  // Each patch's centroid in its surface's plane frame, and each surface's lower corner.
+  const size_t ns = scene_.surfaces.size();
+  std::vector<double> px(np), py(np);
+  double total_area = 0;
+  std::vector<double> lo_x(ns, INFINITY), lo_y(ns, INFINITY);
+  std::vector<Vec3> frame_u(ns), frame_v(ns);
+  for (size_t s = 0; s < ns; ++s) PlaneFrame(scene_.surfaces[s].normal, &frame_u[s], &frame_v[s]);
+  for (size_t p = 0; p < np; ++p) {
+    const Patch& patch = mesh_.patches[p];
+    px[p] = Dot(patch.centroid, frame_u[patch.surface]);
+    py[p] = Dot(patch.centroid, frame_v[patch.surface]);
+    lo_x[patch.surface] = std::min(lo_x[patch.surface], px[p]);
+    lo_y[patch.surface] = std::min(lo_y[patch.surface], py[p]);
+    total_area += patch.area;
+  }
+  // The cells: start where the clusters would number about the limit on a plane, grow by 1.2
+  // until they do not pass it. Clusters are numbered in patch order (deterministic).
+  double cell = std::sqrt(total_area / double(limit));
+  std::vector<std::pair<uint64_t, uint32_t>> keys(np);  // (surface, cell) key, patch
+  for (;;) {
+    for (size_t p = 0; p < np; ++p) {
+      const uint32_t s = mesh_.patches[p].surface;
+      const uint64_t i = uint64_t(std::floor((px[p] - lo_x[s]) / cell));
+      const uint64_t j = uint64_t(std::floor((py[p] - lo_y[s]) / cell));
+      keys[p] = {(uint64_t(s) << 40) ^ (i << 20) ^ j, uint32_t(p)};
+    }
+    std::vector<std::pair<uint64_t, uint32_t>> sorted = keys;
+    std::sort(sorted.begin(), sorted.end());
+    size_t count = 0;
+    for (size_t k = 0; k < np; ++k) count += k == 0 || sorted[k].first != sorted[k - 1].first;
+    if (count <= limit) {
+      // Node of each key: numbered by its first patch.
+      std::vector<uint32_t> node_of_sorted(np);
+      std::vector<uint32_t> first_of_node;
+      for (size_t k = 0; k < np; ++k) {
+        if (k == 0 || sorted[k].first != sorted[k - 1].first) first_of_node.push_back(UINT32_MAX);
+        node_of_sorted[k] = uint32_t(first_of_node.size() - 1);
+        first_of_node.back() = std::min(first_of_node.back(), sorted[k].second);
+      }
+      std::vector<uint32_t> order(first_of_node.size());
+      for (uint32_t n = 0; n < order.size(); ++n) order[n] = n;
+      std::sort(order.begin(), order.end(),
+                [&](uint32_t a, uint32_t b) { return first_of_node[a] < first_of_node[b]; });
+      std::vector<uint32_t> rank(order.size());
+      for (uint32_t r = 0; r < order.size(); ++r) rank[order[r]] = r;
+      for (size_t k = 0; k < np; ++k) patch_node_[sorted[k].second] = rank[node_of_sorted[k]];
+      break;
+    }
+    cell *= 1.2;
+  }
+  size_t nodes = 0;
+  for (size_t p = 0; p < np; ++p) nodes = std::max<size_t>(nodes, patch_node_[p] + 1);
+  transport_nodes_.resize(nodes);
+  std::vector<std::vector<Vec3>> corners(nodes);
+  for (size_t p = 0; p < np; ++p) {
+    const Patch& patch = mesh_.patches[p];
+    TransportNode& node = transport_nodes_[patch_node_[p]];
+    if (node.area == 0) {
+      node.surface = patch.surface;
+      node.first_patch = uint32_t(p);
+    }
+    node.area += patch.area;
+    node.centroid += patch.area * patch.centroid;
+    corners[patch_node_[p]].insert(corners[patch_node_[p]].end(), patch.polygon.begin(),
+                                   patch.polygon.end());
+  }
+  for (size_t n = 0; n < nodes; ++n) {
+    TransportNode& node = transport_nodes_[n];
+    node.centroid = node.centroid / node.area;
+    node.polygon = ConvexHullOnPlane(corners[n], scene_.surfaces[node.surface].normal);
+    const double hull_area = node.polygon.size() >= 3 ? PolygonArea(node.polygon) : 0.0;
+    node.coverage = hull_area > node.area ? node.area / hull_area : 1.0;
+  }
+}
+
 void ProgressiveSolver::BuildPatchFactors() const {
   // F_pq ≈ F(c_p → q) · V̂_pq: Lambert's factor from the centroid of p (nudged
   // off its plane) to the polygon of q, times the share of four rays from c_p
-  // to points halfway from q's centroid to its corners that get through.
-  const size_t n = mesh_.patches.size();
+  // to points halfway from q's centroid to its corners that get through. Over the
+  // transport's nodes (patches, or clusters: the factor to a cluster's hull times its
+  // coverage; its rays go to four of the hull's corners spread around it).
+  BuildTransportNodes();
+  const size_t n = transport_nodes_.size();
   patch_factor_.assign(n * n, 0.0f);
   const double offset = probe_offset_;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t p = r.begin(); p != r.end(); ++p) {
-      const Patch& receiver = mesh_.patches[p];
+      const TransportNode& receiver = transport_nodes_[p];
       const Vec3 np = scene_.surfaces[receiver.surface].normal;
       const Vec3 from = receiver.centroid + offset * np;
       float* row = &patch_factor_[p * n];
       for (size_t q = 0; q < n; ++q) {
-        const Patch& source = mesh_.patches[q];
+        const TransportNode& source = transport_nodes_[q];
         if (source.surface == receiver.surface) continue;
+        if (source.polygon.size() < 3) continue;
         const Vec3 nq = scene_.surfaces[source.surface].normal;
         if (!SourceFacesReceiver(from, np, source.polygon, source.centroid, nq)) continue;
-        const double f = PointToPolygonFormFactor(from, np, source.polygon);
+        const double f = PointToPolygonFormFactor(from, np, source.polygon) * source.coverage;
         if (!(f > 0)) continue;
         int through = 0, cast = 0;
-        for (size_t k = 0; k < source.polygon.size() && cast < 4; ++k, ++cast) {
-          const Vec3 target = source.centroid + 0.5 * (source.polygon[k] - source.centroid);
+        const size_t corners = source.polygon.size();
+        for (size_t k = 0; k < corners && cast < 4; ++k, ++cast) {
+          const size_t corner = corners <= 4 ? k : k * corners / 4;
+          const Vec3 target = source.centroid + 0.5 * (source.polygon[corner] - source.centroid);
           through += !visibility_.Occluded(from, target, source.surface);
         }
-        if (source.polygon.size() < 4) {  // triangles: the centroid is the fourth target
+        if (corners < 4) {  // triangles: the centroid is the fourth target
           ++cast;
           through += !visibility_.Occluded(from, source.centroid, source.surface);
         }
@@ -73,9 +174,9 @@ const UnshotEstimate& ProgressiveSolver::EstimateUnshot() const {
   out.escaped_fraction = shot > 0 ? std::clamp(Luminance709(lost) / shot, 0.0, 1.0) : 0.0;
   const Rgb target = unshot_power * (1.0 - out.escaped_fraction);
 
-  if (np <= kUnshotTransportMaxPatches && Luminance709(unshot_power) > 0) {
-    out.method = "patch transport";
+  if (Luminance709(unshot_power) > 0) {
     if (!patch_factor_built_) BuildPatchFactors();
+    out.method = transport_nodes_.size() == np ? "patch transport" : "cluster transport";
     std::vector<Rgb> future;
     out.generations = TransportUnshot(unshot_power, &future);
     SpreadToVertices(future, &out.irradiance);
@@ -90,32 +191,40 @@ const UnshotEstimate& ProgressiveSolver::EstimateUnshot() const {
 }
 
 int ProgressiveSolver::TransportUnshot(const Rgb& unshot_power, std::vector<Rgb>* future) const {
-  // Generations: D = unshot radiosity in flight, G += F D, D = ρ F D.
-  const size_t np = mesh_.patches.size();
-  std::vector<Rgb> in_flight(np), next(np);
-  future->assign(np, Rgb(0.0));
-  for (size_t p = 0; p < np; ++p) in_flight[p] = PatchUnshot(uint32_t(p));
+  // Generations over the nodes: D = unshot radiosity in flight, G += F D, D = ρ F D; a node's
+  // unshot radiosity is its patches' area mean, a patch's future irradiance its node's G.
+  const size_t np = mesh_.patches.size(), nn = transport_nodes_.size();
+  std::vector<Rgb> in_flight(nn, Rgb(0.0)), next(nn), node_future(nn, Rgb(0.0));
+  if (nn == np) {
+    for (size_t p = 0; p < np; ++p) in_flight[p] = PatchUnshot(uint32_t(p));
+  } else {
+    for (size_t p = 0; p < np; ++p)
+      in_flight[patch_node_[p]] += PatchUnshot(uint32_t(p)) * mesh_.patches[p].area;
+    for (size_t n = 0; n < nn; ++n) in_flight[n] = in_flight[n] / transport_nodes_[n].area;
+  }
   const double stop = 1e-6 * Luminance709(unshot_power);
   int generations = 0;
   for (; generations < 200; ++generations) {
     double power = 0;
-    for (size_t p = 0; p < np; ++p) power += Luminance709(in_flight[p]) * mesh_.patches[p].area;
+    for (size_t n = 0; n < nn; ++n) power += Luminance709(in_flight[n]) * transport_nodes_[n].area;
     if (!(power > stop)) break;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, np, 64),
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, nn, 64),
                       [&](const tbb::blocked_range<size_t>& r) {
                         for (size_t p = r.begin(); p != r.end(); ++p) {
-                          const float* row = &patch_factor_[p * np];
+                          const float* row = &patch_factor_[p * nn];
                           Rgb g(0.0);
-                          for (size_t q = 0; q < np; ++q)
+                          for (size_t q = 0; q < nn; ++q)
                             if (row[q] != 0.0f) g += double(row[q]) * in_flight[q];
                           next[p] = g;
                         }
                       });
-    for (size_t p = 0; p < np; ++p) {
-      (*future)[p] += next[p];
-      in_flight[p] = patch_reflectance_[p] * next[p];
+    for (size_t n = 0; n < nn; ++n) {
+      node_future[n] += next[n];
+      in_flight[n] = patch_reflectance_[transport_nodes_[n].first_patch] * next[n];
     }
   }
+  future->resize(np);
+  for (size_t p = 0; p < np; ++p) (*future)[p] = node_future[patch_node_[p]];
   return generations;
 }
 

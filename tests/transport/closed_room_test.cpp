@@ -212,5 +212,70 @@ TEST(ClosedRoom, PhotometricLuminairesLoseNothing) {
   }
 }
 
+// Issue 18: above kUnshotTransportMaxPatches the estimate carried the unshot light as an ambient
+// shaped by the light already received (it put the light to come where the light was: with
+// 0.25 m patches the partitioned validation room's side bays read up to 20 % low when the
+// tolerance rule stopped). Now it carries it over clusters of patches; here the limit is lowered
+// to 64 nodes (the room has some 280 patches) and the cluster estimate must bring the early
+// solve towards the converged one (the full patch transport does better still).
+TEST(UnshotEstimate, ClusterTransportAboveTheLimit) {
+  const Scene scene = ComparisonRoom(true);
+  SolverOptions so;
+  so.converge = 0.05;
+  so.sampling.edge_inset = EdgeInset(RayEpsilon(scene));
+  auto patches = SolveScene(scene, 0.25, 0.5, so);
+  so.unshot_transport_max_nodes = 64;
+  auto clusters = SolveScene(scene, 0.25, 0.5, so);
+  auto converged = Solve(scene, 0.25, 0.5, 1e-3);
+  ASSERT_GT(clusters->mesh.patches.size(), 4 * so.unshot_transport_max_nodes);
+  ASSERT_EQ(patches->solver->Shots(), clusters->solver->Shots());  // the option shoots nothing
+  const UnshotEstimate up = patches->solver->EstimateUnshot();
+  const UnshotEstimate uc = clusters->solver->EstimateUnshot();
+  EXPECT_EQ(up.method, "patch transport");
+  EXPECT_EQ(uc.method, "cluster transport");
+  const EnergyBalance e = clusters->solver->Energy();
+  ASSERT_GT(e.unshot.g, 0.01 * e.emitted.g);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(uc.power[c] / e.unshot[c], 1.0, 1e-9) << c;
+
+  // Area-weighted |error| against the converged solve, overall and on the floor between the
+  // partitions and the wall y = 0 (no luminaire sees it: all its light is still to come).
+  struct Errors {
+    double all = 0, shadow = 0;
+  };
+  const ProgressiveSolver& early = *clusters->solver;
+  auto errors = [&](const UnshotEstimate* u) {
+    Errors out;
+    double norm = 0, shadow_norm = 0;
+    for (uint32_t v = 0; v < clusters->mesh.vertices.size(); ++v) {
+      const double a = early.VertexArea()[v];
+      const double value = early.DirectIrradiance()[v].g + early.IndirectIrradiance()[v].g +
+                           (u ? u->irradiance[v].g : 0.0);
+      const double ref =
+          converged->solver->DirectIrradiance()[v].g + converged->solver->IndirectIrradiance()[v].g;
+      out.all += a * std::fabs(value - ref);
+      norm += a * ref;
+      const Vec3& p = clusters->mesh.vertices[v].position;
+      if (p.z == 0 && p.x > 0.2 && p.x < 1.5 && p.y < 1.8) {
+        out.shadow += a * std::fabs(value - ref);
+        shadow_norm += a * ref;
+      }
+    }
+    out.all /= norm;
+    out.shadow /= shadow_norm;
+    return out;
+  };
+  const Errors shot = errors(nullptr), patch = errors(&up), cluster = errors(&uc);
+  const std::string report = "area-weighted |error| (all, shadowed floor): shot " +
+                             std::to_string(shot.all) + ", " + std::to_string(shot.shadow) +
+                             "; patch transport " + std::to_string(patch.all) + ", " +
+                             std::to_string(patch.shadow) + "; cluster transport " +
+                             std::to_string(cluster.all) + ", " + std::to_string(cluster.shadow);
+  // Measured: shot 5.3 % / 57 %, patch transport 0.38 % / 2.8 %, cluster transport (64 nodes,
+  // some 4 patches each) 1.0 % / 14 %; the ambient it replaces 5.0 % / 51 %.
+  EXPECT_LT(cluster.all, 0.25 * shot.all) << report;
+  EXPECT_LT(cluster.shadow, shot.shadow / 3) << report;
+  EXPECT_LT(patch.all, cluster.all) << report;  // the clusters are the coarser transport
+}
+
 }  // namespace
 }  // namespace beamrad

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -19,11 +20,14 @@
 #include "transport/solver.h"
 
 namespace beamrad {
+namespace {
+constexpr size_t kClusterMaxNodes = 1024;  // BuildTransportNodes
+}  // namespace
 
 void ProgressiveSolver::BuildTransportNodes() const {
   // One node a patch up to the limit; beyond it, clusters (solver.h UnshotEstimate).
   const size_t np = mesh_.patches.size();
-  const size_t limit = std::max<size_t>(1, options_.unshot_transport_max_nodes);
+  size_t limit = std::max<size_t>(1, options_.unshot_transport_max_nodes);
   transport_nodes_.clear();
   patch_node_.assign(np, 0);
   if (np <= limit) {
@@ -36,6 +40,9 @@ void ProgressiveSolver::BuildTransportNodes() const {
     }
     return;
   }
+  // Clusters: at most kClusterMaxNodes (1024², a sixteenth of the largest patch matrix: a city
+  // solved for 3 shots spent minutes on a 4096² matrix of clusters).
+  limit = std::min(limit, kClusterMaxNodes);
   // Each patch's centroid in its surface's plane frame, and each surface's lower corner.
   const size_t ns = scene_.surfaces.size();
   std::vector<double> px(np), py(np);
@@ -54,15 +61,28 @@ void ProgressiveSolver::BuildTransportNodes() const {
   // The cells: start where the clusters would number about the limit on a plane, grow by 1.2
   // until they do not pass it. Clusters are numbered in patch order (deterministic).
   double cell = std::sqrt(total_area / double(limit));
-  std::vector<std::pair<uint64_t, uint32_t>> keys(np);  // (surface, cell) key, patch
+  // Each surface is at least one cluster: with more surfaces than the limit the clusters cannot
+  // reach it (the cells would grow for ever), and the estimate falls back to the indirect-shaped
+  // ambient (no nodes: EstimateUnshot).
+  size_t surfaces = 0;
+  {
+    std::vector<char> has(ns, 0);
+    for (size_t p = 0; p < np; ++p) has[mesh_.patches[p].surface] = 1;
+    for (char h : has) surfaces += h;
+  }
+  if (surfaces > limit) {
+    patch_node_.clear();
+    return;
+  }
+  using Key = std::tuple<uint32_t, double, double>;  // surface, cell (i, j)
+  std::vector<std::pair<Key, uint32_t>> keys(np);
   for (;;) {
     for (size_t p = 0; p < np; ++p) {
       const uint32_t s = mesh_.patches[p].surface;
-      const uint64_t i = uint64_t(std::floor((px[p] - lo_x[s]) / cell));
-      const uint64_t j = uint64_t(std::floor((py[p] - lo_y[s]) / cell));
-      keys[p] = {(uint64_t(s) << 40) ^ (i << 20) ^ j, uint32_t(p)};
+      keys[p] = {Key(s, std::floor((px[p] - lo_x[s]) / cell), std::floor((py[p] - lo_y[s]) / cell)),
+                 uint32_t(p)};
     }
-    std::vector<std::pair<uint64_t, uint32_t>> sorted = keys;
+    std::vector<std::pair<Key, uint32_t>> sorted = keys;
     std::sort(sorted.begin(), sorted.end());
     size_t count = 0;
     for (size_t k = 0; k < np; ++k) count += k == 0 || sorted[k].first != sorted[k - 1].first;
@@ -118,7 +138,9 @@ void ProgressiveSolver::BuildPatchFactors() const {
   // transport's nodes (patches, or clusters: the factor to a cluster's hull times its
   // coverage; its rays go to four of the hull's corners spread around it).
   BuildTransportNodes();
+  patch_factor_built_ = true;
   const size_t n = transport_nodes_.size();
+  if (n == 0) return;
   patch_factor_.assign(n * n, 0.0f);
   const double offset = probe_offset_;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16), [&](const tbb::blocked_range<size_t>& r) {
@@ -157,7 +179,6 @@ void ProgressiveSolver::BuildPatchFactors() const {
         for (size_t q = 0; q < n; ++q) row[q] = float(row[q] / sum);
     }
   });
-  patch_factor_built_ = true;
 }
 
 const UnshotEstimate& ProgressiveSolver::EstimateUnshot() const {
@@ -174,8 +195,8 @@ const UnshotEstimate& ProgressiveSolver::EstimateUnshot() const {
   out.escaped_fraction = shot > 0 ? std::clamp(Luminance709(lost) / shot, 0.0, 1.0) : 0.0;
   const Rgb target = unshot_power * (1.0 - out.escaped_fraction);
 
-  if (Luminance709(unshot_power) > 0) {
-    if (!patch_factor_built_) BuildPatchFactors();
+  if (Luminance709(unshot_power) > 0 && !patch_factor_built_) BuildPatchFactors();
+  if (Luminance709(unshot_power) > 0 && !transport_nodes_.empty()) {
     out.method = transport_nodes_.size() == np ? "patch transport" : "cluster transport";
     std::vector<Rgb> future;
     out.generations = TransportUnshot(unshot_power, &future);

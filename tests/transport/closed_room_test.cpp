@@ -277,5 +277,20 @@ TEST(UnshotEstimate, ClusterTransportAboveTheLimit) {
   EXPECT_LT(patch.all, cluster.all) << report;  // the clusters are the coarser transport
 }
 
+TEST(UnshotEstimate, MoreSurfacesThanNodesFallsBack) {
+  // Each surface is at least one cluster: with more surfaces than the limit the clusters cannot
+  // reach it (the cells grew for ever: a generated city hung), so the ambient is used.
+  const Scene scene = ComparisonRoom(true);
+  SolverOptions so;
+  so.max_shots = 3;
+  so.unshot_transport_max_nodes = 4;
+  auto s = SolveScene(scene, 0.5, 1.0, so);
+  ASSERT_GT(s->scene.surfaces.size(), so.unshot_transport_max_nodes);
+  const UnshotEstimate u = s->solver->EstimateUnshot();
+  EXPECT_EQ(u.method, "indirect-shaped ambient");
+  const EnergyBalance e = s->solver->Energy();
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(u.power[c] / e.unshot[c], 1.0, 1e-9) << c;
+}
+
 }  // namespace
 }  // namespace beamrad

@@ -61,7 +61,12 @@ void AddSolveTerms(const Scene& scene, const MemoryOptions& options, MemoryEstim
   e->visibility = kEmbreeTriangleBytes * triangles;
   e->solver = kSolverVertexBytes * v + kSolverPatchBytes * p;
   // The unshot estimate (solver.h): the patch matrix and the per-vertex estimate.
-  if (p <= double(kUnshotTransportMaxPatches)) e->solver += sizeof(float) * p * p;
+  // Above kUnshotTransportMaxPatches the transport runs over at most 1024 clusters of patches
+  // (unshot_estimate.cpp, kClusterMaxNodes): a 4 MB matrix.
+  if (p <= double(kUnshotTransportMaxPatches))
+    e->solver += sizeof(float) * p * p;
+  else
+    e->solver += sizeof(float) * 1024.0 * 1024.0;
   e->solver += (sizeof(Vec3) + sizeof(double)) * v + 3 * sizeof(Vec3) * p;
   if (options.checkpoint) e->solver += kCheckpointVertexBytes * v + kCheckpointPatchBytes * p;
   if (options.bench_modes > 0)

@@ -115,14 +115,15 @@ struct SolverOptions {
 /// energy-consistent by construction. Scenes with more than kUnshotTransportMaxPatches patches (the
 /// matrix would pass 64 MB) carry the same transport over clusters of patches instead (method
 /// "cluster transport"): the patches of each surface binned by their centroids into square cells
-/// of the surface's plane, the cell grown (×1.2) until at most kUnshotTransportMaxPatches
-/// clusters; a cluster's polygon is the convex hull of its patches, its factor F(centroid_C →
+/// of the surface's plane, the cell grown (×1.2) until at most 1024 clusters
+/// (unshot_estimate.cpp, kClusterMaxNodes; a scene with more surfaces than that keeps Cohen's
+/// ambient below); a cluster's polygon is the convex hull of its patches, its factor F(centroid_C →
 /// hull_D) × area_D / area(hull_D) × V̂, its unshot radiosity its patches' area mean, and each
 /// patch gets its cluster's G. (Cohen's ambient shaped by the indirect light, X_v = α H_ind,v + β,
 /// which it replaces, put the unshot light where the light already was: with 0.25 m patches
 /// (4,437) in the partitioned validation room the tolerance rule stopped at 1.8 % unshot with
-/// side-bay sensors up to 20 % low; the method "indirect-shaped ambient" is left only for a
-/// solve with no unshot light.)
+/// side-bay sensors up to 20 % low; now 0.80 % at most. The method "indirect-shaped ambient" is
+/// left for a scene with more surfaces than clusters and a solve with no unshot light.)
 struct UnshotEstimate {
   std::vector<Rgb> irradiance;  ///< X_v, per vertex, W/m²
   std::string method;  ///< "patch transport", "cluster transport" (or, with no unshot light,

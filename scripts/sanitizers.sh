@@ -49,7 +49,16 @@ stage "TSan: build" bash -c 'cmake -S . -B "$1" "${@:3}" -DBEAMRAD_SANITIZE=OFF 
 # The generated office floor and the bundled-scene sweeps run the same parallel
 # code as the small scenes, on meshes that cost TSan three minutes more; the
 # checkpoint and robustness tests of transport/ (whole solves through the
-# binary or on sliver scenes) add no parallel code of their own.
+# binary or on sliver scenes) add no parallel code of their own. Likewise the
+# large equivalence sweeps (every cull mode on many random or contact scenes,
+# 40-110 s each under TSan, 280 s of CI's wall time together) repeat the loops
+# that TwoRoomsSameAnswer, CornellBoxSameAnswer, CachesRestWhereTheyMiss...,
+# EmptyRoomWithAFlushLuminaire..., the ClosedRoom box tests and the luminaire
+# culling tests already run under TSan; ASan+UBSan and Release run them all.
+tsan_skipped='GeneratedOfficeFloor|BundledScenes|^Checkpoint|^Robustness'
+tsan_skipped+='|DoorWallPiecesAndPolygonSameAnswer|ContactScenesSameAnswerInEveryMode'
+tsan_skipped+='|RandomCubesSameAnswerWithTheCache|VerdictsOfEveryStageAgreeWithEmbreeOnRandomCubes'
+tsan_skipped+='|BlockersMovedOneMillimetreIntoTheShaftAreFound|ClosedEnclosureAverageIndirectIrradiance'
+tsan_skipped+='|BundledOfficeSameAnswer|PhotometricLuminairesLoseNothing'
 stage "TSan: solver, culling and render tests" ctest --test-dir "$tsan" --output-on-failure -j"$jobs" --timeout 900 \
-  -L '^(formfactor|transport|culling|display)$' -E 'GeneratedOfficeFloor|BundledScenes|^Checkpoint|^Robustness' \
-  --no-tests=error
+  -L '^(formfactor|transport|culling|display)$' -E "$tsan_skipped" --no-tests=error

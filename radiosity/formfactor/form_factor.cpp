@@ -242,6 +242,26 @@ void SampleSourceDeeper(const std::vector<Vec3>& polygon, const Vec3& source_nor
                         const Vec3& n, const SourceSamplingOptions& options, uint64_t seed,
                         std::vector<SourceSample>* samples, const SourceRadiosity* radiosity,
                         int extra_depth);
+
+// The source's own constants (edge inset, parallelogram test: a dozen square roots) are the
+// same for every receiver of a shot; each thread keeps those of the last source it sampled.
+// The memo holds a copy of the vertices and is used only when they are equal: same results.
+struct SourceShape {
+  std::vector<Vec3> polygon;
+  double inset = NAN;
+  InsetMap map;
+  bool parallelogram = false;
+};
+const SourceShape& ShapeOf(const std::vector<Vec3>& polygon, double edge_inset) {
+  thread_local SourceShape shape;
+  if (!(shape.inset == edge_inset) || shape.polygon != polygon) {
+    shape.polygon = polygon;
+    shape.inset = edge_inset;
+    shape.map = MakeInsetMap(polygon, edge_inset);
+    shape.parallelogram = IsParallelogram(polygon);
+  }
+  return shape;
+}
 }  // namespace
 
 void SampleSource(const std::vector<Vec3>& polygon, const Vec3& source_normal, const Vec3& x,
@@ -259,22 +279,7 @@ void SampleSourceDeeper(const std::vector<Vec3>& polygon, const Vec3& source_nor
   samples->clear();
   SamplerContext ctx{source_normal, x, n, options, seed, samples, radiosity, 0, InsetMap()};
   ctx.extra_depth = extra_depth;
-  // The source's own constants (edge inset, parallelogram test: a dozen square roots) are the
-  // same for every receiver of a shot; each thread keeps those of the last source it sampled.
-  // The memo holds a copy of the vertices and is used only when they are equal: same results.
-  struct SourceShape {
-    std::vector<Vec3> polygon;
-    double inset = NAN;
-    InsetMap map;
-    bool parallelogram = false;
-  };
-  thread_local SourceShape shape;
-  if (!(shape.inset == options.edge_inset) || shape.polygon != polygon) {
-    shape.polygon = polygon;
-    shape.inset = options.edge_inset;
-    shape.map = MakeInsetMap(polygon, options.edge_inset);
-    shape.parallelogram = IsParallelogram(polygon);
-  }
+  const SourceShape& shape = ShapeOf(polygon, options.edge_inset);
   ctx.inset = shape.map;
   BEAMRAD_CHECK(
       !radiosity || (radiosity->layout() == SourceRadiosity::Layout::kGrid ? shape.parallelogram
@@ -297,6 +302,32 @@ void SampleSourceDeeper(const std::vector<Vec3>& polygon, const Vec3& source_nor
 uint64_t PenumbraSeed(uint64_t seed) {
   return HashCombine(seed, 0x9e4b7a5eull);
 }
+
+// The penumbra test of SourceSamplingOptions::penumbra_depth (ALGORITHMS.md §1.1): rays to the
+// corners and the centre of the sampled region (the source less its edge inset), fixed points,
+// no jitter. True where some get through and some do not. The choice of pass depends on the
+// geometry only, never on the jittered samples that then estimate V̂, so neither pass is biased;
+// deciding on those samples themselves (the first pass's own disagreement) read a receiver
+// that sees a sliver of the source as dark whenever its few samples all missed the sliver.
+bool PilotSeesPenumbra(const std::vector<Vec3>& source, const Vec3& source_normal,
+                       const Vec3& position, const Vec3& ray_origin, const Vec3& normal,
+                       const SourceSamplingOptions& options, const Visibility& visibility,
+                       uint32_t source_surface, uint64_t* rays) {
+  const InsetMap& map = ShapeOf(source, options.edge_inset).map;
+  Vec3 centre(0.0);
+  for (const Vec3& y : source) centre += y;
+  centre /= double(source.size());
+  bool seen = false, hidden = false;
+  auto probe = [&](const Vec3& corner) {
+    const Vec3 y = map.Apply(corner);
+    if (!(Dot(normal, y - position) > 0) || !(Dot(source_normal, position - y) > 0)) return;
+    ++*rays;
+    (visibility.Occluded(ray_origin, y, source_surface) ? hidden : seen) = true;
+  };
+  probe(centre);
+  for (size_t i = 0; i < source.size() && !(seen && hidden); ++i) probe(source[i]);
+  return seen && hidden;
+}
 }  // namespace
 
 double DiskApproximationFormFactor(const std::vector<Vec3>& polygon, const Vec3& source_normal,
@@ -317,14 +348,20 @@ bool SourceFacesReceiver(const Vec3& position, const Vec3& normal, const std::ve
   return false;
 }
 
-double EstimateFormFactor(const Vec3& position, const Vec3& ray_origin, const Vec3& normal,
-                          const std::vector<Vec3>& source, const Vec3& source_centroid,
-                          const Vec3& source_normal, const SourceSamplingOptions& options,
-                          uint64_t seed, const Visibility& visibility, uint32_t source_surface,
-                          std::vector<SourceSample>* samples, uint64_t* rays) {
-  if (!SourceFacesReceiver(position, normal, source, source_centroid, source_normal)) return 0.0;
-
-  SampleSource(source, source_normal, position, normal, options, seed, samples);
+double SampledVisibleFraction(const std::vector<Vec3>& source, const Vec3& source_normal,
+                              const Vec3& position, const Vec3& ray_origin, const Vec3& normal,
+                              const SourceSamplingOptions& options, uint64_t seed,
+                              const Visibility& visibility, uint32_t source_surface,
+                              std::vector<SourceSample>* samples, uint64_t* rays) {
+  // The penumbra (SourceSamplingOptions::penumbra_depth): a finer set where the fixed pilot rays
+  // disagree, or (penumbra_pilot false) where the first set's own rays do.
+  const bool pilot = options.penumbra_depth > 0 && options.penumbra_pilot;
+  if (pilot && PilotSeesPenumbra(source, source_normal, position, ray_origin, normal, options,
+                                 visibility, source_surface, rays))
+    SampleSourceDeeper(source, source_normal, position, normal, options, PenumbraSeed(seed),
+                       samples, nullptr, options.penumbra_depth);
+  else
+    SampleSource(source, source_normal, position, normal, options, seed, samples);
   if (samples->empty()) {
     // Every jittered sample fell behind the receiver's plane (a source cut by
     // it): aim one ray at the centroid of the visible part instead.
@@ -342,18 +379,29 @@ double EstimateFormFactor(const Vec3& position, const Vec3& ray_origin, const Ve
     *rays += samples->size();
   };
   trace();
-  if (visible > 0 && visible < total && options.penumbra_depth > 0) {
-    // The penumbra (SourceSamplingOptions::penumbra_depth): the visible fraction from a finer set.
+  if (!pilot && options.penumbra_depth > 0 && visible > 0 && visible < total) {
     SampleSourceDeeper(source, source_normal, position, normal, options, PenumbraSeed(seed),
                        samples, nullptr, options.penumbra_depth);
     trace();
   }
+  return visible > 0 ? visible / total : 0.0;
+}
+
+double EstimateFormFactor(const Vec3& position, const Vec3& ray_origin, const Vec3& normal,
+                          const std::vector<Vec3>& source, const Vec3& source_centroid,
+                          const Vec3& source_normal, const SourceSamplingOptions& options,
+                          uint64_t seed, const Visibility& visibility, uint32_t source_surface,
+                          std::vector<SourceSample>* samples, uint64_t* rays) {
+  if (!SourceFacesReceiver(position, normal, source, source_centroid, source_normal)) return 0.0;
+  const double fraction =
+      SampledVisibleFraction(source, source_normal, position, ray_origin, normal, options, seed,
+                             visibility, source_surface, samples, rays);
   // Lambert's exact unoccluded value (an atan2 per source edge) only when some ray got through:
   // in shadow-heavy scenes most vertex-shots are wholly blocked, and F = 0 needs no more work.
-  if (!(visible > 0)) return 0.0;
+  if (!(fraction > 0)) return 0.0;
   const double unoccluded = PointToPolygonFormFactor(position, normal, source);
   if (!(unoccluded > 0)) return 0.0;
-  return unoccluded * (visible / total);
+  return unoccluded * fraction;
 }
 
 bool SourceFrame(const std::vector<Vec3>& polygon, Vec3* origin, Vec3* a, Vec3* b, bool* triangle) {
@@ -486,12 +534,19 @@ double EstimateShot(const Vec3& position, const Vec3& ray_origin, const Vec3& no
                     std::vector<SourceSample>* samples, uint64_t* rays, Rgb* irradiance) {
   *irradiance = Rgb(0.0);
   if (!SourceFacesReceiver(position, normal, source, source_centroid, source_normal)) return 0.0;
-  SampleSource(source, source_normal, position, normal, options, seed, samples, &radiosity);
+  // The same passes, sums and order as EstimateFormFactor (so F is bit-identical to it); with
+  // `visibility` null every sample is visible and no pilot is needed (no penumbra).
+  const bool pilot = visibility && options.penumbra_depth > 0 && options.penumbra_pilot;
+  if (pilot && PilotSeesPenumbra(source, source_normal, position, ray_origin, normal, options,
+                                 *visibility, source_surface, rays))
+    SampleSourceDeeper(source, source_normal, position, normal, options, PenumbraSeed(seed),
+                       samples, &radiosity, options.penumbra_depth);
+  else
+    SampleSource(source, source_normal, position, normal, options, seed, samples, &radiosity);
   if (samples->empty()) {
     const std::vector<Vec3> clipped = ClipPolygonToHalfSpace(source, position, normal);
     samples->push_back({PolygonCentroidOfVertices(clipped), 1.0, fallback});
   }
-  // The same sums in the same order as EstimateFormFactor (so F is bit-identical to it).
   double visible = 0, total = 0;
   Rgb shot(0.0), shot_total(0.0);
   auto trace = [&] {
@@ -510,7 +565,7 @@ double EstimateShot(const Vec3& position, const Vec3& ray_origin, const Vec3& no
     if (visibility) *rays += samples->size();
   };
   trace();
-  if (visible > 0 && visible < total && options.penumbra_depth > 0) {
+  if (!pilot && options.penumbra_depth > 0 && visible > 0 && visible < total) {
     SampleSourceDeeper(source, source_normal, position, normal, options, PenumbraSeed(seed),
                        samples, &radiosity, options.penumbra_depth);
     trace();

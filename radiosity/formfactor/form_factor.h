@@ -89,13 +89,23 @@ struct SourceSamplingOptions {
   int min_depth = 1;    ///< at least 4^min_depth samples
   int max_depth = 4;    ///< at most 4^max_depth samples (F_unoccluded is exact: rays only estimate
                         ///< the visible fraction)
-  /// Where the first samples disagree (some rays blocked, some not: the receiver is in the
-  /// source's penumbra), EstimateFormFactor and EstimateShot sample the source again with every
-  /// piece split this many more times (4^penumbra_depth times the samples, fresh jitter) and
-  /// take the visible fraction from those. 0: no second pass. The solver asks for it in the shots
-  /// of emitted light (solver.h: kEmitterPenumbraDepth), where a 4-sample penumbra estimate of a
-  /// luminaire's light read ±25 %.
+  /// Where fixed pilot rays disagree (to the corners and the centre of the sampled region: some
+  /// blocked, some not, so the receiver is in the source's penumbra), EstimateFormFactor,
+  /// EstimateShot and SampledVisibleFraction sample the source with every piece split this many
+  /// more times (4^penumbra_depth times the samples) instead of the rule's own set, and take the
+  /// visible fraction from those. The pilot's verdict depends on the geometry only, so each set
+  /// is an unbiased estimate of V̂ (ALGORITHMS.md §1.1); deciding on the jittered samples
+  /// themselves read a receiver that sees a sliver of a partly hidden luminaire as dark whenever
+  /// its 4 samples all missed the sliver (the corners of the partitioned validation room 1 % low).
+  /// 0: no pilot, one set. The solver asks for it in the shots of emitted light (solver.h:
+  /// kEmitterPenumbraDepth), where a 4-sample penumbra estimate of a luminaire's light read ±25 %.
   int penumbra_depth = 0;
+  /// With penumbra_depth > 0: false decides on the first set's own rays instead (the finer set
+  /// where they disagree, the first set's V̂ where they agree) — no pilot rays, but V̂ is then
+  /// biased where a receiver sees a sliver of the source (dark) or all but a sliver (lit). The
+  /// sensors' indirect gather keeps it (sensor_culling.h): it sums thousands of elements, where
+  /// the two biases cancel to 0.03 % in the partitioned room, and the pilot cost it 30 %.
+  bool penumbra_pilot = true;
   /// Metres: samples keep at least this far from the source's edges (the
   /// source shrunk by MakeInsetMap). Where another surface meets the
   /// source along an edge (a wall on a floor, the walls of a closed box), a
@@ -161,6 +171,15 @@ bool SourceFacesReceiver(const Vec3& position, const Vec3& normal, const std::ve
 /// or the source wholly behind the receiver's): shadow rays leave from
 /// `ray_origin` (the offset receiver point) towards the adaptive samples.
 /// `samples` is scratch space; `rays` is incremented by the rays cast.
+/// V̂ = Σ w_k δ_k / Σ w_k of the source as EstimateFormFactor computes it (the same samples,
+/// pilot and rays; 0 where no ray gets through), without the source-faces-receiver test: for a
+/// caller with its own unoccluded factor (the sensors' far-field rule, sensor_culling.h).
+double SampledVisibleFraction(const std::vector<Vec3>& source, const Vec3& source_normal,
+                              const Vec3& position, const Vec3& ray_origin, const Vec3& normal,
+                              const SourceSamplingOptions& options, uint64_t seed,
+                              const Visibility& visibility, uint32_t source_surface,
+                              std::vector<SourceSample>* samples, uint64_t* rays);
+
 double EstimateFormFactor(const Vec3& position, const Vec3& ray_origin, const Vec3& normal,
                           const std::vector<Vec3>& source, const Vec3& source_centroid,
                           const Vec3& source_normal, const SourceSamplingOptions& options,

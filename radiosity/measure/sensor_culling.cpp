@@ -312,9 +312,12 @@ void SensorSamplingOptions(double ray_epsilon, SourceSamplingOptions* direct,
   indirect->kappa = 0.25;
   // 4 samples an element, 16 where they disagree: with 1 sample an element, an element cut by a
   // shadow edge counted wholly lit or wholly dark, and the partitioned validation room's readings
-  // moved by 0.16 % (median; 1.1 % at most) from one seed to the next.
+  // moved by 0.16 % (median; 1.1 % at most) from one seed to the next. No pilot rays
+  // (form_factor.h, penumbra_pilot): they cost 30 % of the office's 10,000-point gather and moved
+  // the partitioned room's readings by less than their noise.
   indirect->min_depth = 1;
   indirect->penumbra_depth = 1;
+  indirect->penumbra_pilot = false;
   indirect->max_depth = 4;
   direct->edge_inset = indirect->edge_inset = EdgeInset(ray_epsilon);  // form_factor.h
 }
@@ -413,34 +416,9 @@ double SensorElementFormFactor(const SensorElement& element, const Vec3& origin,
     return EstimateFormFactor(origin, origin, normal, element.polygon, element.centre,
                               element.normal, sampling, seed, *visibility, element.surface, samples,
                               rays);
-  // The estimator's rays (the same samples and seeds), the far-field rule's F_u.
-  SampleSource(element.polygon, element.normal, origin, normal, sampling, seed, samples);
-  if (samples->empty()) {
-    const std::vector<Vec3> clipped = ClipPolygonToHalfSpace(element.polygon, origin, normal);
-    samples->push_back({PolygonCentroidOfVertices(clipped), 1.0});
-  }
-  double visible = 0, total = 0;
-  auto trace = [&] {
-    visible = total = 0;
-    for (const SourceSample& s : *samples) {
-      total += s.weight;
-      if (!visibility->Occluded(origin, s.position, element.surface)) visible += s.weight;
-    }
-    *rays += samples->size();
-  };
-  trace();
-  if (sampling.penumbra_depth > 0 && visible > 0 && visible < total) {
-    // Partly hidden (form_factor.h, penumbra_depth): the visible share from a finer set. The far
-    // rule's elements are not split by distance, so one more level everywhere is that set.
-    SourceSamplingOptions finer = sampling;
-    finer.min_depth += sampling.penumbra_depth;
-    finer.max_depth += sampling.penumbra_depth;
-    SampleSource(element.polygon, element.normal, origin, normal, finer,
-                 HashCombine(seed, 0x5e9f1e7ull), samples);
-    trace();
-  }
-  if (!(visible > 0)) return 0.0;
-  return far * (visible / total);
+  // The estimator's rays (the same samples, pilot and seeds), the far-field rule's F_u.
+  return far * SampledVisibleFraction(element.polygon, element.normal, origin, origin, normal,
+                                      sampling, seed, *visibility, element.surface, samples, rays);
 }
 
 void GatherSensorsCulled(const Scene& scene, const Mesh& mesh, const Visibility& visibility,

@@ -166,10 +166,10 @@ constexpr int kClosureProbes = 256;
 constexpr double kClosureTolerance = 0.25;
 /// Directions a luminaire's shot is probed with (header comment).
 constexpr int kLuminaireProbes = 1024;
-/// The penumbra's second pass in a shot of emitted light (SourceSamplingOptions::penumbra_depth:
-/// 4² times the samples where the first disagree). The direct light's penumbra is sharp and its
-/// 4-sample estimate read ±25 %: in the partitioned validation room, one solve seed in four put a
-/// floor corner in the partitions' penumbra 2.3 % low.
+/// The penumbra's finer set in a shot of emitted light (SourceSamplingOptions::penumbra_depth:
+/// 4² times the samples where the pilot rays disagree). The direct light's penumbra is sharp and
+/// its 4-sample estimate read ±25 %: in the partitioned validation room, one solve seed in four
+/// put a floor corner in the partitions' penumbra 2.3 % low.
 constexpr int kEmitterPenumbraDepth = 2;
 
 /// Everything a shot changes (checkpoint.h saves it). Restoring it into a

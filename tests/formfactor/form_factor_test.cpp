@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
+
+#include "visibility/visibility.h"
 
 namespace beamrad {
 namespace {
@@ -229,6 +232,75 @@ TEST(SourceSampling, EdgeInsetMovesEveryEdgeInwardsByTheInset) {
 
 // SourceRadiosity (the per-element unshot radiosity a patch shoots): the mean over a piece of
 // the adaptive subdivision against an independent fine midpoint quadrature of the cells.
+// An analytic occluder in the plane z = 0.5 (a half-plane or a strip of it): the segment from
+// `from` to `to` is blocked where it crosses that plane inside [x0, x1] in x.
+class StripAtHalfHeight : public Visibility {
+ public:
+  StripAtHalfHeight(double x0, double x1) : x0_(x0), x1_(x1) {}
+  bool Occluded(const Vec3& from, const Vec3& to, uint32_t) const override {
+    if ((from.z - 0.5) * (to.z - 0.5) >= 0) return false;
+    const double t = (0.5 - from.z) / (to.z - from.z);
+    const double x = from.x + t * (to.x - from.x);
+    return x >= x0_ && x <= x1_;
+  }
+  std::string Name() const override { return "strip"; }
+
+ private:
+  double x0_, x1_;
+};
+
+// ALGORITHMS.md §1.1, the penumbra's second pass: over many seeds the mean of the estimate is
+// the exact form factor of the visible part of the source. A receiver at the origin under a unit
+// square at z = 1; the strip at z = 0.5 hides the part of the square whose x lies in
+// [2 x0, 2 x1]. Deciding on the first 4 jittered samples themselves read a sliver as dark
+// whenever all 4 missed it (the mean over 4000 seeds 0.59 of the truth for a 5 % sliver) and
+// the square less a strip inside it as wholly lit whenever all 4 missed the strip (+1.8 %); with
+// the pilot rays both means are within 0.3 %.
+TEST(PenumbraPass, UnbiasedWhereTheReceiverSeesASliverOrAllButAStrip) {
+  SourceSamplingOptions options;
+  options.penumbra_depth = 2;
+  options.edge_inset = 0;
+  const std::vector<Vec3> source = {{-0.5, -0.5, 1}, {-0.5, 0.5, 1}, {0.5, 0.5, 1}, {0.5, -0.5, 1}};
+  const Vec3 source_normal(0, 0, -1), centroid(0, 0, 1), x(0.0);
+  struct Case {
+    double x0, x1;                   // the strip, in the plane z = 0.5
+    std::vector<Vec3> visible_part;  // of the source, as the strip leaves it
+  };
+  const Case cases[] = {
+      // Everything but a sliver x in [-0.5, -0.45] hidden: pilot corners disagree.
+      {-0.225, 10, {{-0.5, -0.5, 1}, {-0.45, -0.5, 1}, {-0.45, 0.5, 1}, {-0.5, 0.5, 1}}},
+      // A strip x in [0.2, 0.3] hidden: every pilot ray (corners, centre) gets through.
+      {0.1, 0.15, {}},
+  };
+  for (const Case& c : cases) {
+    const StripAtHalfHeight visibility(c.x0, c.x1);
+    double exact = 0;
+    if (!c.visible_part.empty()) {
+      exact = PointToPolygonFormFactor(x, kUp, c.visible_part);
+    } else {
+      exact = PointToPolygonFormFactor(x, kUp, source) -
+              PointToPolygonFormFactor(x, kUp, Rect(0.2, -0.5, 0.3, 0.5, 1));
+    }
+    for (int pilot = 1; pilot >= 0; --pilot) {
+      options.penumbra_pilot = pilot == 1;
+      std::vector<SourceSample> samples;
+      uint64_t rays = 0;
+      const int seeds = 4000;
+      double sum = 0;
+      for (int seed = 0; seed < seeds; ++seed)
+        sum += EstimateFormFactor(x, x, kUp, source, centroid, source_normal, options,
+                                  HashMix(uint64_t(seed)), visibility, 0, &samples, &rays);
+      const double mean = sum / seeds;
+      if (pilot) {
+        EXPECT_NEAR(mean / exact, 1.0, 0.01) << "strip [" << c.x0 << ", " << c.x1 << "]";
+      } else {
+        // Without the pilot the same estimator is biased: proof that this test can fail.
+        EXPECT_GT(std::fabs(mean / exact - 1.0), 0.012) << "strip [" << c.x0 << ", " << c.x1 << "]";
+      }
+    }
+  }
+}
+
 TEST(SourceRadiosity, GridPieceMeanIsTheExactIntegral) {
   const int na = 3, nb = 5;
   std::vector<Rgb> cells;

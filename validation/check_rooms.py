@@ -194,6 +194,35 @@ def solve(beamrad, workdir, room, obj, name, flags, extra):
     return [sum(float(r[c]) for c in ("E_r", "E_g", "E_b")) / 3 for r in rows]
 
 
+# The mirror symmetries of each room's geometry (box_rooms.py): (mirror x about LX/2, mirror y
+# about LY/2). The open room has both, the partitioned one only x (its partitions are symmetric
+# about x = 5 but end at y = 4), the furnished one none.
+MIRRORS = {"open": [(True, False), (False, True), (True, True)], "partitions": [(True, False)]}
+
+
+def mirror_averaged(room, sensors, ref):
+    """The reference at each sensor as the sample-weighted mean of Mitsuba's independent estimates
+    at the sensor and at its images under the room's symmetries (the same irradiance, exactly):
+    [(E, stderr_rel, images)]. Where a room has no symmetry, the reference itself."""
+    index = {}
+    for i, (_, p, n) in enumerate(sensors):
+        index[tuple(round(c, 6) for c in tuple(p) + tuple(n))] = i
+    out = []
+    for i, (_, p, n) in enumerate(sensors):
+        images = [i]
+        for mx, my in MIRRORS.get(room, []):
+            q = (box_rooms.LX - p[0] if mx else p[0], box_rooms.LY - p[1] if my else p[1], p[2])
+            m = (-n[0] if mx else n[0], -n[1] if my else n[1], n[2])
+            j = index.get(tuple(round(c + 0.0, 6) for c in q + m))
+            if j is not None and j not in images:
+                images.append(j)
+        w = [float(ref[j][2]) for j in images]
+        e = sum(ref[j][0] * wj for j, wj in zip(images, w)) / sum(w)
+        se = math.sqrt(sum((wj * ref[j][1] * ref[j][0]) ** 2 for j, wj in zip(images, w))) / sum(w) / e
+        out.append((e, se, len(images)))
+    return out
+
+
 def _stats(errs):
     return (100 * max(map(abs, errs)), 100 * sum(map(abs, errs)) / len(errs), 100 * sum(errs) / len(errs))
 
@@ -261,6 +290,27 @@ def main(argv):
             print("| %s | %d | %.2f – %.2f %% | %s |" % (
                 "**all**" if kind == "all" else kind, len(idx), 100 * min(se[i] for i in idx),
                 100 * max(se[i] for i in idx), " | ".join(cells)))
+        if room in MIRRORS:
+            # The references' own noise (stderr up to 0.37 %) is as large as the tight target: the
+            # same errors against the mirror-averaged reference, for information (the pass/fail
+            # verdicts stay those against each sensor's own reference).
+            sym = mirror_averaged(room, sensors, ref)
+            print("\n| reference | stderr | default max / mean / signed | tight max / mean / signed "
+                  "| tight: within %.1f %% |" % (100 * TIGHT_LIMIT))
+            print("|---|---|---|---|---|")
+            for label, r in (("Mitsuba at the sensor", ref),
+                             ("Mitsuba, mean over the sensor and its mirror images", sym)):
+                e = {name: [b / x[0] - 1 for b, x in zip(runs[name], r)] for name, _ in SETTINGS}
+                print("| %s | %.2f – %.2f %% | %s | %d of %d |" % (
+                    label, 100 * min(x[1] for x in r), 100 * max(x[1] for x in r),
+                    " | ".join("%.2f / %.2f / %+.2f %%" % _stats(e[name]) for name, _ in SETTINGS),
+                    sum(abs(v) <= TIGHT_LIMIT for v in e["tight"]), len(r)))
+            e_sym = [b / x[0] - 1 for b, x in zip(runs["tight"], sym)]
+            summary.append("%-10s tight against the mirror-averaged reference: max %.2f %%, %d of %d "
+                           "within %.1f %% (for information)" % (
+                               room, 100 * max(map(abs, e_sym)),
+                               sum(abs(v) <= TIGHT_LIMIT for v in e_sym), len(e_sym),
+                               100 * TIGHT_LIMIT))
         for name, _ in SETTINGS:
             mx, mean, signed = _stats(errs[name])
             worst = max(range(len(sensors)), key=lambda i: abs(errs[name][i]))

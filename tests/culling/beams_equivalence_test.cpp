@@ -12,6 +12,7 @@
 #include "generators/scene_generators.h"
 #include "io/scene_io.h"
 #include "mesh/mesh.h"
+#include "tests/common/culled_solve.h"
 #include "tests/common/test_scenes.h"
 #include "tests/culling/door_wall_scene.h"
 #include "transport/luminaires.h"
@@ -35,24 +36,17 @@ Result SolveWith(const Scene& scene, CullMode mode, double mesh_size, double con
   const double eps = RayEpsilon(scene);
   const Mesh mesh = BuildMesh(scene, mo, eps);
   auto visibility = MakeEmbreeVisibility(scene, eps);
-  CullOptions co;  // as RunSolveJob configures the solver and the cullers
-  co.ray_epsilon = eps;
-  co.edge_inset = EdgeInset(eps);
+  CullOptions co = testing::SolveJobCullOptions(eps);
   co.occluders = occluders;
   co.adaptive = adaptive;
-  auto culler = MakeShotCuller(mode, scene, mesh, co, visibility.get());
   SolverOptions so;
-  so.sampling.edge_inset = EdgeInset(eps);
   so.converge = converge;
   so.max_shots = max_shots;
-  ProgressiveSolver solver(scene, mesh, *visibility, so);
-  solver.SetCuller(culler.get());
-  solver.Run([](const ProgressiveSolver&) {});
+  testing::CulledSolve solved = testing::SolveWithCuller(scene, mesh, *visibility, mode, co, so);
   Result r;
-  for (uint32_t v = 0; v < mesh.vertices.size(); ++v)
-    r.radiosity.push_back(solver.VertexRadiosity(v));
-  r.stats = solver.Statistics();
-  if (culler) culler->AddStatistics(&r.culler_stats);
+  r.radiosity = std::move(solved.radiosity);
+  r.stats = solved.stats;
+  r.culler_stats = std::move(solved.culler_stats);
   return r;
 }
 
@@ -239,16 +233,25 @@ TEST(BeamCulling, CornellBoxSameAnswer) {
   ExpectSameRadiosity(scene, 0.05, 0.01, 0, true);
 }
 
-TEST(BeamCulling, GeneratedOfficeFloorSameAnswer) {
-  // A 3 × 2 room floor (thick walls, doors, furniture, a sealed room), coarser
-  // than the benchmark's so that the test stays fast; patches 4 × 0.4 m.
-  const std::string dir = ::testing::TempDir() + "/beamrad_floor";
-  std::filesystem::create_directories(dir);
+// `beamrad gen office-floor` with 3 × 2 rooms (SmallFloorOptions), written into TempDir()/name
+// and read back.
+GeneratorOptions SmallFloorOptions() {
   GeneratorOptions go;
   go.rooms_x = 3;
   go.rooms_y = 2;
-  GenerateScene("office-floor", go, dir + "/floor.obj");
-  const Scene scene = LoadScene(dir + "/floor.obj");
+  return go;
+}
+Scene SmallGeneratedFloor(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/" + name;
+  std::filesystem::create_directories(dir);
+  GenerateScene("office-floor", SmallFloorOptions(), dir + "/floor.obj");
+  return LoadScene(dir + "/floor.obj");
+}
+
+TEST(BeamCulling, GeneratedOfficeFloorSameAnswer) {
+  // A 3 × 2 room floor (thick walls, doors, furniture, a sealed room), coarser
+  // than the benchmark's so that the test stays fast; patches 4 × 0.4 m.
+  const Scene scene = SmallGeneratedFloor("beamrad_floor");
   ExpectSameRadiosity(scene, 0.4, 0.05, 0, true);
 }
 
@@ -260,18 +263,13 @@ TEST(BeamCulling, GeneratedOfficeFloorSameAnswer) {
 // shots alone.
 TEST(LuminaireCulling, EveryModeSameAnswerOnTheGeneratedFloor) {
   const std::string dir = ::testing::TempDir() + "/beamrad_floor_luminaires";
-  std::filesystem::create_directories(dir);
-  GeneratorOptions go;
-  go.rooms_x = 3;
-  go.rooms_y = 2;
-  GenerateScene("office-floor", go, dir + "/floor.obj");
-  const Scene scene = LoadScene(dir + "/floor.obj");
+  const Scene scene = SmallGeneratedFloor("beamrad_floor_luminaires");
   std::ofstream(dir + "/point.ies") << "IESNA:LM-63-2002\n[LUMINAIRE] point\nTILT=NONE\n"
                                        "1 -1 1 3 1 1 2 0 0 0\n1 1 0\n0 90 180\n0\n800 400 100\n";
   const std::string lum = std::string(BEAMRAD_SOURCE_DIR) + "/scenes/luminaires/";
   const std::vector<std::string> files = {lum + "examp1.ies", lum + "wallwasher.ies",
                                           lum + "signal_typea.ies", dir + "/point.ies"};
-  const OfficeFloorPlan plan = PlanOfficeFloor(go);
+  const OfficeFloorPlan plan = PlanOfficeFloor(SmallFloorOptions());
   std::vector<LuminairePlacement> placements;
   for (size_t r = 0; r < plan.rooms.size(); ++r) {
     const AABB& room = plan.rooms[r].interior;
@@ -292,23 +290,14 @@ TEST(LuminaireCulling, EveryModeSameAnswerOnTheGeneratedFloor) {
   const Mesh mesh = BuildMesh(scene, mo, eps);
   auto visibility = MakeEmbreeVisibility(scene, eps);
   const auto solve = [&](CullMode mode, uint64_t shots, SolverStatistics* stats) {
-    CullOptions co;
-    co.ray_epsilon = eps;
-    co.edge_inset = EdgeInset(eps);
-    auto culler = MakeShotCuller(mode, scene, mesh, co, visibility.get());
     SolverOptions so;
-    so.sampling.edge_inset = EdgeInset(eps);
     so.converge = 1e-9;
     so.max_shots = shots;
-    ProgressiveSolver solver(scene, mesh, *visibility, so);
-    solver.SetCuller(culler.get());
-    solver.SetLuminaires(&set.Luminaires());
-    solver.Run([](const ProgressiveSolver&) {});
-    *stats = solver.Statistics();
-    std::vector<Rgb> radiosity;
-    for (uint32_t v = 0; v < mesh.vertices.size(); ++v)
-      radiosity.push_back(solver.VertexRadiosity(v) + solver.DirectIrradiance()[v]);
-    return radiosity;
+    testing::CulledSolve solved = testing::SolveWithCuller(
+        scene, mesh, *visibility, mode, testing::SolveJobCullOptions(eps), so,
+        [&](ProgressiveSolver& solver) { solver.SetLuminaires(&set.Luminaires()); }, true);
+    *stats = solved.stats;
+    return solved.radiosity;
   };
   const uint64_t luminaire_shots = placements.size();
   SolverStatistics none_direct, none_all;

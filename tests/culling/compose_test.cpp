@@ -6,6 +6,7 @@
 #include "culling/culling.h"
 #include "formfactor/form_factor.h"
 #include "mesh/mesh.h"
+#include "tests/common/culled_solve.h"
 #include "tests/common/test_scenes.h"
 #include "transport/solver.h"
 #include "visibility/visibility.h"
@@ -43,9 +44,7 @@ TEST(ComposedCulling, EachStageCountsItsOwnDecisionsAndTheRaysAgree) {
   const Mesh mesh = BuildMesh(scene, mo, eps);
   auto visibility = MakeEmbreeVisibility(scene, eps);
   const ClearVisibility clear;
-  CullOptions co;
-  co.ray_epsilon = eps;
-  co.edge_inset = EdgeInset(eps);
+  CullOptions co = testing::SolveJobCullOptions(eps);
   co.adaptive = false;  // both stages at full strength on every shot: both decide
   auto culler = MakeShotCuller(CullMode::kAll, scene, mesh, co, visibility.get());
   SolverOptions so;
@@ -111,9 +110,7 @@ TEST(ComposedCulling, PyramidsCountOnlyTheHidesTheBeamsLeft) {
   const double eps = RayEpsilon(scene);
   const Mesh mesh = BuildMesh(scene, mo, eps);
   auto visibility = MakeEmbreeVisibility(scene, eps);
-  CullOptions co;
-  co.ray_epsilon = eps;
-  co.edge_inset = EdgeInset(eps);
+  CullOptions co = testing::SolveJobCullOptions(eps);
   co.adaptive = false;
   uint64_t hidden[2] = {0, 0}, own[2] = {0, 0};
   const CullMode modes[2] = {CullMode::kPyramids, CullMode::kAll};
@@ -139,19 +136,12 @@ TEST(ComposedCulling, StageCountsAddUpToTheSolversDecisions) {
   const Mesh mesh = BuildMesh(scene, mo, eps);
   auto visibility = MakeEmbreeVisibility(scene, eps);
   for (CullMode mode : {CullMode::kAll, CullMode::kPyramids}) {
-    CullOptions co;
-    co.ray_epsilon = eps;
-    co.edge_inset = EdgeInset(eps);
-    auto culler = MakeShotCuller(mode, scene, mesh, co, visibility.get());
     SolverOptions so;
-    so.sampling.edge_inset = EdgeInset(eps);
     so.converge = 0.02;
-    ProgressiveSolver solver(scene, mesh, *visibility, so);
-    solver.SetCuller(culler.get());
-    solver.Run([](const ProgressiveSolver&) {});
-    nlohmann::json stats;
-    culler->AddStatistics(&stats);
-    const SolverStatistics& st = solver.Statistics();
+    const testing::CulledSolve solved = testing::SolveWithCuller(
+        scene, mesh, *visibility, mode, testing::SolveJobCullOptions(eps), so);
+    const nlohmann::json& stats = solved.culler_stats;
+    const SolverStatistics& st = solved.stats;
     const uint64_t beams = stats.value("culled_by_beams", uint64_t(0));
     const uint64_t pyramids = stats.at("culled_by_pyramids").get<uint64_t>();
     EXPECT_EQ(beams + pyramids, st.vertex_shots_hidden + st.vertex_shots_visible)

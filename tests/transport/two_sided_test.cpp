@@ -17,6 +17,7 @@
 #include "measure/orientation.h"
 #include "mesh/mesh.h"
 #include "solve_helpers.h"
+#include "tests/common/culled_solve.h"
 #include "tests/common/test_scenes.h"
 #include "transport/solver.h"
 
@@ -231,19 +232,11 @@ TEST(TwoSided, EveryCullingModeGivesTheSameAnswerAsNone) {
   const Mesh mesh = BuildMesh(scene, mo, eps);
   auto visibility = MakeEmbreeVisibility(scene, eps);
   auto solve = [&](CullMode mode) {
-    CullOptions co;
-    co.ray_epsilon = eps;
-    co.edge_inset = EdgeInset(eps);
-    auto culler = MakeShotCuller(mode, scene, mesh, co, visibility.get());
     SolverOptions so;
-    so.sampling.edge_inset = EdgeInset(eps);
     so.max_shots = 60;
-    ProgressiveSolver solver(scene, mesh, *visibility, so);
-    solver.SetCuller(culler.get());
-    solver.Run([](const ProgressiveSolver&) {});
-    std::vector<Rgb> b;
-    for (uint32_t v = 0; v < mesh.vertices.size(); ++v) b.push_back(solver.VertexRadiosity(v));
-    return b;
+    return testing::SolveWithCuller(scene, mesh, *visibility, mode,
+                                    testing::SolveJobCullOptions(eps), so)
+        .radiosity;
   };
   const std::vector<Rgb> none = solve(CullMode::kNone);
   // The room's far half is lit only through the gap, both sides of the partition are lit.

@@ -43,7 +43,10 @@ from room import lambert_polygon_factor  # noqa: E402
 RESULTS = os.path.join(HERE, "results")
 DEFAULT_LIMIT = 0.01
 TIGHT_LIMIT = 0.003
-TIGHT = ["--converge", "0.001", "--tolerance", "0.001"]
+# The tight settings: converged to 0.1 % unshot (and 0.1 % tolerance) on elements of 0.125 m. At
+# the default 0.25 m the desk's shadow edge across the bottom elements of the wall beside it
+# leaves a floor point there 0.8 % low (furnished room, sensor 2; +0.02 % at 0.125 m).
+TIGHT = ["--converge", "0.001", "--tolerance", "0.001", "--mesh-size", "0.125"]
 SETTINGS = [("default", []), ("tight", TIGHT)]
 
 

@@ -103,8 +103,9 @@ struct SourceSamplingOptions {
   /// With penumbra_depth > 0: false decides on the first set's own rays instead (the finer set
   /// where they disagree, the first set's V̂ where they agree) — no pilot rays, but V̂ is then
   /// biased where a receiver sees a sliver of the source (dark) or all but a sliver (lit). The
-  /// sensors' indirect gather keeps it (sensor_culling.h): it sums thousands of elements, where
-  /// the two biases cancel to 0.03 % in the partitioned room, and the pilot cost it 30 %.
+  /// sensors' indirect gather keeps it (sensor_culling.h): a point sums thousands of elements,
+  /// and 16 first samples instead of 4 (a fourth of that bias's reach) moved the partitioned
+  /// room's readings by less than their seed noise, while the pilot cost the gather 30 %.
   bool penumbra_pilot = true;
   /// Metres: samples keep at least this far from the source's edges (the
   /// source shrunk by MakeInsetMap). Where another surface meets the
@@ -166,11 +167,6 @@ class Visibility;
 bool SourceFacesReceiver(const Vec3& position, const Vec3& normal, const std::vector<Vec3>& source,
                          const Vec3& source_centroid, const Vec3& source_normal);
 
-/// The full estimator F = F_unoccluded · V̂ from a receiver point to a convex
-/// source polygon, with trivial rejection (receiver behind the source's plane,
-/// or the source wholly behind the receiver's): shadow rays leave from
-/// `ray_origin` (the offset receiver point) towards the adaptive samples.
-/// `samples` is scratch space; `rays` is incremented by the rays cast.
 /// V̂ = Σ w_k δ_k / Σ w_k of the source as EstimateFormFactor computes it (the same samples,
 /// pilot and rays; 0 where no ray gets through), without the source-faces-receiver test: for a
 /// caller with its own unoccluded factor (the sensors' far-field rule, sensor_culling.h).
@@ -180,6 +176,11 @@ double SampledVisibleFraction(const std::vector<Vec3>& source, const Vec3& sourc
                               const Visibility& visibility, uint32_t source_surface,
                               std::vector<SourceSample>* samples, uint64_t* rays);
 
+/// The full estimator F = F_unoccluded · V̂ from a receiver point to a convex
+/// source polygon, with trivial rejection (receiver behind the source's plane,
+/// or the source wholly behind the receiver's): shadow rays leave from
+/// `ray_origin` (the offset receiver point) towards the adaptive samples.
+/// `samples` is scratch space; `rays` is incremented by the rays cast.
 double EstimateFormFactor(const Vec3& position, const Vec3& ray_origin, const Vec3& normal,
                           const std::vector<Vec3>& source, const Vec3& source_centroid,
                           const Vec3& source_normal, const SourceSamplingOptions& options,

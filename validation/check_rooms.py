@@ -294,9 +294,10 @@ def main(argv):
                 "**all**" if kind == "all" else kind, len(idx), 100 * min(se[i] for i in idx),
                 100 * max(se[i] for i in idx), " | ".join(cells)))
         if room in MIRRORS:
-            # The references' own noise (stderr up to 0.37 %) is as large as the tight target: the
-            # same errors against the mirror-averaged reference, for information (the pass/fail
-            # verdicts stay those against each sensor's own reference).
+            # The references' own noise is not small beside the tight target (stderr up to 0.37 %
+            # before the eighth session's refinement, 0.11 % after): the same errors against the
+            # mirror-averaged reference, for information (the pass/fail verdicts stay those
+            # against each sensor's own reference).
             sym = mirror_averaged(room, sensors, ref)
             print("\n| reference | stderr | default max / mean / signed | tight max / mean / signed "
                   "| tight: within %.1f %% |" % (100 * TIGHT_LIMIT))

@@ -40,7 +40,13 @@ xvfb_tests="UnderXvfb"
 
 stage "ASan+UBSan: build" bash -c 'cmake -S . -B "$1" "${@:3}" -DBEAMRAD_SANITIZE=ON -DBEAMRAD_TSAN=OFF >/dev/null &&
   cmake --build "$1" -j"$2"' _ "$asan" "$jobs" "${configure[@]}"
-stage "ASan+UBSan: tests" ctest --test-dir "$asan" --output-on-failure -j"$jobs" --timeout 900 -E "$xvfb_tests"
+# The generated office floor's and the bundled scenes' cull-mode sweeps (80 + 40 + 40 s of
+# ASan's test time, a fifth of the stage) run the culling and solver loops that the two-room,
+# Cornell, contact, door-wall and random-cube sweeps run here on smaller meshes; the Release
+# stage runs them all.
+asan_skipped='GeneratedOfficeFloorSameAnswer|BundledScenesSameAnswer'
+stage "ASan+UBSan: tests" ctest --test-dir "$asan" --output-on-failure -j"$jobs" --timeout 900 \
+  -E "$xvfb_tests|$asan_skipped"
 stage "ASan+UBSan: Xvfb tests" env ASAN_OPTIONS="$ASAN_OPTIONS:detect_leaks=0" \
   ctest --test-dir "$asan" --output-on-failure --timeout 900 -R "$xvfb_tests" --no-tests=error
 

@@ -348,43 +348,77 @@ bool SourceFacesReceiver(const Vec3& position, const Vec3& normal, const std::ve
   return false;
 }
 
+namespace {
+// What one (receiver, source) estimate traced: the weights of the samples that got through and
+// of all, and (kRadiosity) the same sums weighted by the samples' radiosity.
+struct TracedSamples {
+  double visible = 0, total = 0;
+  Rgb shot{0.0}, shot_total{0.0};
+};
+
+// The sampling step of SampledVisibleFraction and EstimateShot, written once so that their F are
+// bit-identical: the penumbra's pass choice (SourceSamplingOptions::penumbra_depth: a finer set
+// where the fixed pilot rays disagree, or, penumbra_pilot false, where the first set's own rays
+// do), the samples, and their rays. With `visibility` null every sample is visible (no pilot, no
+// rays). kRadiosity: the samples carry `radiosity` (null otherwise) and the radiosity-weighted
+// sums are kept; `fallback` is the radiosity of the one centroid sample of a source whose
+// jittered samples all fell behind the receiver's plane.
+template <bool kRadiosity>
+TracedSamples SampleAndTrace(const std::vector<Vec3>& source, const Vec3& source_normal,
+                             const Vec3& position, const Vec3& ray_origin, const Vec3& normal,
+                             const SourceSamplingOptions& options, uint64_t seed,
+                             const Visibility* visibility, uint32_t source_surface,
+                             const SourceRadiosity* radiosity, const Rgb& fallback,
+                             std::vector<SourceSample>* samples, uint64_t* rays) {
+  const bool pilot = visibility && options.penumbra_depth > 0 && options.penumbra_pilot;
+  if (pilot && PilotSeesPenumbra(source, source_normal, position, ray_origin, normal, options,
+                                 *visibility, source_surface, rays))
+    SampleSourceDeeper(source, source_normal, position, normal, options, PenumbraSeed(seed),
+                       samples, radiosity, options.penumbra_depth);
+  else
+    SampleSource(source, source_normal, position, normal, options, seed, samples, radiosity);
+  if (samples->empty()) {
+    // Every jittered sample fell behind the receiver's plane (a source cut by
+    // it): aim one ray at the centroid of the visible part instead.
+    const std::vector<Vec3> clipped = ClipPolygonToHalfSpace(source, position, normal);
+    samples->push_back({PolygonCentroidOfVertices(clipped), 1.0, fallback});
+  }
+  TracedSamples t;
+  auto trace = [&] {
+    t = TracedSamples();
+    for (const SourceSample& s : *samples) {
+      t.total += s.weight;
+      Rgb weighted(0.0);
+      if constexpr (kRadiosity) {
+        weighted = s.radiosity * s.weight;
+        t.shot_total += weighted;
+      }
+      if (!visibility || !visibility->Occluded(ray_origin, s.position, source_surface)) {
+        t.visible += s.weight;
+        if constexpr (kRadiosity) t.shot += weighted;
+      }
+    }
+    if (visibility) *rays += samples->size();
+  };
+  trace();
+  if (!pilot && visibility && options.penumbra_depth > 0 && t.visible > 0 && t.visible < t.total) {
+    SampleSourceDeeper(source, source_normal, position, normal, options, PenumbraSeed(seed),
+                       samples, radiosity, options.penumbra_depth);
+    trace();
+  }
+  return t;
+}
+}  // namespace
+
 double SampledVisibleFraction(const std::vector<Vec3>& source, const Vec3& source_normal,
                               const Vec3& position, const Vec3& ray_origin, const Vec3& normal,
                               const SourceSamplingOptions& options, uint64_t seed,
                               const Visibility& visibility, uint32_t source_surface,
                               std::vector<SourceSample>* samples, uint64_t* rays) {
-  // The penumbra (SourceSamplingOptions::penumbra_depth): a finer set where the fixed pilot rays
-  // disagree, or (penumbra_pilot false) where the first set's own rays do.
-  const bool pilot = options.penumbra_depth > 0 && options.penumbra_pilot;
-  if (pilot && PilotSeesPenumbra(source, source_normal, position, ray_origin, normal, options,
-                                 visibility, source_surface, rays))
-    SampleSourceDeeper(source, source_normal, position, normal, options, PenumbraSeed(seed),
-                       samples, nullptr, options.penumbra_depth);
-  else
-    SampleSource(source, source_normal, position, normal, options, seed, samples);
-  if (samples->empty()) {
-    // Every jittered sample fell behind the receiver's plane (a source cut by
-    // it): aim one ray at the centroid of the visible part instead.
-    const std::vector<Vec3> clipped = ClipPolygonToHalfSpace(source, position, normal);
-    samples->push_back({PolygonCentroidOfVertices(clipped), 1.0});
-  }
-  double visible = 0, total = 0;
-  auto trace = [&] {
-    visible = 0;
-    total = 0;
-    for (const SourceSample& s : *samples) {
-      total += s.weight;
-      if (!visibility.Occluded(ray_origin, s.position, source_surface)) visible += s.weight;
-    }
-    *rays += samples->size();
-  };
-  trace();
-  if (!pilot && options.penumbra_depth > 0 && visible > 0 && visible < total) {
-    SampleSourceDeeper(source, source_normal, position, normal, options, PenumbraSeed(seed),
-                       samples, nullptr, options.penumbra_depth);
-    trace();
-  }
-  return visible > 0 ? visible / total : 0.0;
+  const TracedSamples t =
+      SampleAndTrace<false>(source, source_normal, position, ray_origin, normal, options, seed,
+                            &visibility, source_surface, nullptr, Rgb(0.0), samples, rays);
+  return t.visible > 0 ? t.visible / t.total : 0.0;
 }
 
 double EstimateFormFactor(const Vec3& position, const Vec3& ray_origin, const Vec3& normal,
@@ -534,42 +568,13 @@ double EstimateShot(const Vec3& position, const Vec3& ray_origin, const Vec3& no
                     std::vector<SourceSample>* samples, uint64_t* rays, Rgb* irradiance) {
   *irradiance = Rgb(0.0);
   if (!SourceFacesReceiver(position, normal, source, source_centroid, source_normal)) return 0.0;
-  // The same passes, sums and order as EstimateFormFactor (so F is bit-identical to it); with
-  // `visibility` null every sample is visible and no pilot is needed (no penumbra).
-  const bool pilot = visibility && options.penumbra_depth > 0 && options.penumbra_pilot;
-  if (pilot && PilotSeesPenumbra(source, source_normal, position, ray_origin, normal, options,
-                                 *visibility, source_surface, rays))
-    SampleSourceDeeper(source, source_normal, position, normal, options, PenumbraSeed(seed),
-                       samples, &radiosity, options.penumbra_depth);
-  else
-    SampleSource(source, source_normal, position, normal, options, seed, samples, &radiosity);
-  if (samples->empty()) {
-    const std::vector<Vec3> clipped = ClipPolygonToHalfSpace(source, position, normal);
-    samples->push_back({PolygonCentroidOfVertices(clipped), 1.0, fallback});
-  }
-  double visible = 0, total = 0;
-  Rgb shot(0.0), shot_total(0.0);
-  auto trace = [&] {
-    visible = 0;
-    total = 0;
-    shot = shot_total = Rgb(0.0);
-    for (const SourceSample& s : *samples) {
-      total += s.weight;
-      const Rgb weighted = s.radiosity * s.weight;
-      shot_total += weighted;
-      if (!visibility || !visibility->Occluded(ray_origin, s.position, source_surface)) {
-        visible += s.weight;
-        shot += weighted;
-      }
-    }
-    if (visibility) *rays += samples->size();
-  };
-  trace();
-  if (!pilot && options.penumbra_depth > 0 && visible > 0 && visible < total) {
-    SampleSourceDeeper(source, source_normal, position, normal, options, PenumbraSeed(seed),
-                       samples, &radiosity, options.penumbra_depth);
-    trace();
-  }
+  // The same passes, sums and order as EstimateFormFactor (SampleAndTrace: F is bit-identical
+  // to it); with `visibility` null every sample is visible and no pilot is needed (no penumbra).
+  const TracedSamples t =
+      SampleAndTrace<true>(source, source_normal, position, ray_origin, normal, options, seed,
+                           visibility, source_surface, &radiosity, fallback, samples, rays);
+  const double visible = t.visible, total = t.total;
+  const Rgb &shot = t.shot, &shot_total = t.shot_total;
   if (!(visible > 0)) return 0.0;
   const double unoccluded = PointToPolygonFormFactor(position, normal, source);
   if (!(unoccluded > 0)) return 0.0;

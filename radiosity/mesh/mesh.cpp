@@ -74,7 +74,8 @@ class MeshBuilder {
     const size_t n = scene_.surfaces.size();
     if (*progress) (*progress)(0, "surface cuts");
     mesh_.surface_first_patch.push_back(0);
-    const std::vector<std::vector<CutSegment>> cuts = ComputeSurfaceCuts(scene_, cut_epsilon_);
+    const SurfaceCuts surface_cuts = ComputeSurfaceCuts(scene_, cut_epsilon_);
+    const std::vector<std::vector<CutSegment>>& cuts = surface_cuts.cuts;
     ProgressCounter triangulated(progress, n, "surfaces triangulated", kCutsShare,
                                  kTriangulatedShare);
     TriangulateGeneralSurfaces(cuts, &triangulated);
@@ -83,8 +84,11 @@ class MeshBuilder {
     for (uint32_t s = 0; s < n; ++s) {
       const Surface& surface = scene_.surfaces[s];
       const size_t first_element = mesh_.elements.size();
+      const size_t first_patch = mesh_.patches.size(), first_vertex = mesh_.vertices.size();
       if (!IsParallelogram(surface.polygon) || !MeshParallelogram(s, surface, cuts[s]))
         MeshGeneral(s, surface);
+      if (!surface_cuts.covers[s].empty())
+        DropCoveredPatches(surface_cuts.covers[s], first_patch, first_element, first_vertex);
       SplitVerticesOnCuts(surface, cuts[s], first_element);
       mesh_.surface_first_patch.push_back(uint32_t(mesh_.patches.size()));
       meshed.Add();
@@ -371,6 +375,47 @@ class MeshBuilder {
   // foot, dark on the other): a vertex on a cut gets one copy per side, each
   // used by the elements on that side only and nudged into them, so neither
   // the vertex values nor the patch gather carry light across the wall.
+  // Coplanar covers (surface_cuts.h): the surface's patches whose centroid lies under a cover
+  // go, with their elements and the vertices no other element of the surface uses. The cover's
+  // edges are cuts of the surface, so each patch lies wholly under a cover or wholly beside it.
+  void DropCoveredPatches(const std::vector<uint32_t>& covers, size_t first_patch,
+                          size_t first_element, size_t first_vertex) {
+    std::vector<Patch> patches;
+    std::vector<Element> elements;
+    for (size_t p = first_patch; p < mesh_.patches.size(); ++p) {
+      const Patch& patch = mesh_.patches[p];
+      bool covered = false;
+      for (uint32_t t : covers) covered |= PointUnderCover(scene_.surfaces[t], patch.centroid);
+      if (covered) continue;
+      patches.push_back(patch);
+      patches.back().first_element = uint32_t(first_element + elements.size());
+      for (uint32_t e = patch.first_element; e < patch.first_element + patch.element_count; ++e) {
+        elements.push_back(mesh_.elements[e]);
+        elements.back().patch = uint32_t(first_patch + patches.size() - 1);
+      }
+    }
+    // (Never every patch: a cover is smaller than the surface. Should its patches all lie under
+    // covers, it keeps them, as before covers.)
+    if (patches.empty()) return;
+    // The vertices still used, renumbered in their order.
+    std::vector<uint32_t> renumber(mesh_.vertices.size() - first_vertex, UINT32_MAX);
+    for (const Element& el : elements)
+      for (int k = 0; k < el.count; ++k) renumber[el.v[k] - first_vertex] = 0;
+    uint32_t next = uint32_t(first_vertex);
+    for (size_t v = 0; v < renumber.size(); ++v)
+      if (renumber[v] == 0) {
+        mesh_.vertices[next] = mesh_.vertices[first_vertex + v];
+        renumber[v] = next++;
+      }
+    mesh_.vertices.resize(next);
+    for (Element& el : elements)
+      for (int k = 0; k < el.count; ++k) el.v[k] = renumber[el.v[k] - first_vertex];
+    mesh_.patches.resize(first_patch);
+    mesh_.patches.insert(mesh_.patches.end(), patches.begin(), patches.end());
+    mesh_.elements.resize(first_element);
+    mesh_.elements.insert(mesh_.elements.end(), elements.begin(), elements.end());
+  }
+
   void SplitVerticesOnCuts(const Surface& surface, const std::vector<CutSegment>& cuts,
                            size_t first_element) {
     if (cuts.empty()) return;

@@ -10,6 +10,9 @@
 //   - other polygons get a size-bounded CGAL constrained-Delaunay mesh at the
 //     patch size, each patch triangle split uniformly into k² element triangles
 //     with the same k on the whole surface (shared patch edges split alike).
+// A surface lying on a larger coplanar one, facing the same way (a flush luminaire in a ceiling
+// polygon, a rug on a floor), covers it: the larger surface's patches under it are dropped
+// (mesh/surface_cuts.h, coplanar covers).
 // The scene's surfaces stay unmeshed beside this mesh; they are the occluders.
 #pragma once
 

@@ -84,11 +84,71 @@ bool TrianglePlaneSegment(const Vec3 p[3], const Vec3& n, double d, double eps, 
   return best > eps * eps;
 }
 
+// The part of convex polygon `poly` on the inner side of every edge of convex polygon `clip`
+// (both on the plane with normal n, counter-clockwise seen from n): Sutherland–Hodgman.
+std::vector<Vec3> ClipConvexToConvex(std::vector<Vec3> poly, const std::vector<Vec3>& clip,
+                                     const Vec3& n) {
+  for (size_t i = 0; i < clip.size() && !poly.empty(); ++i) {
+    const Vec3& p = clip[i];
+    const Vec3 inward = Cross(n, clip[(i + 1) % clip.size()] - p);
+    std::vector<Vec3> out;
+    for (size_t k = 0; k < poly.size(); ++k) {
+      const Vec3 &a = poly[k], &b = poly[(k + 1) % poly.size()];
+      const double da = Dot(inward, a - p), db = Dot(inward, b - p);
+      if (da >= 0) out.push_back(a);
+      if ((da >= 0) != (db >= 0)) out.push_back(a + (da / (da - db)) * (b - a));
+    }
+    poly = std::move(out);
+  }
+  return poly;
+}
+
+double OverlapArea(const Surface& s, const Surface& t) {
+  double area = 0;
+  for (const auto& st : s.triangles) {
+    const std::vector<Vec3> clip = {s.polygon[st[0]], s.polygon[st[1]], s.polygon[st[2]]};
+    for (const auto& tt : t.triangles) {
+      const std::vector<Vec3> piece = ClipConvexToConvex(
+          {t.polygon[tt[0]], t.polygon[tt[1]], t.polygon[tt[2]]}, clip, s.normal);
+      if (piece.size() >= 3) area += PolygonArea(piece);
+    }
+  }
+  return area;
+}
+
+// Coplanar covers (surface_cuts.h): does t cover s?
+bool Covers(const Surface& t, const Surface& s, double eps) {
+  if (!(Dot(s.normal, t.normal) > 1 - 1e-12)) return false;  // not facing the same way
+  if (!(t.area < s.area * (1 - 1e-9))) return false;
+  const double ds = -Dot(s.normal, s.polygon[0]), dt = -Dot(t.normal, t.polygon[0]);
+  for (const Vec3& v : t.polygon)
+    if (std::fabs(Dot(s.normal, v) + ds) > eps) return false;
+  for (const Vec3& v : s.polygon)
+    if (std::fabs(Dot(t.normal, v) + dt) > eps) return false;
+  return OverlapArea(s, t) > eps * eps;
+}
+
 }  // namespace
 
-std::vector<std::vector<CutSegment>> ComputeSurfaceCuts(const Scene& scene, double eps) {
+bool PointUnderCover(const Surface& cover, const Vec3& p) {
+  for (const auto& tri : cover.triangles) {
+    bool inside = true;
+    for (int k = 0; k < 3 && inside; ++k) {
+      const Vec3& a = cover.polygon[tri[k]];
+      const Vec3& b = cover.polygon[tri[(k + 1) % 3]];
+      inside = Dot(Cross(cover.normal, b - a), p - a) >= 0;
+    }
+    if (inside) return true;
+  }
+  return false;
+}
+
+SurfaceCuts ComputeSurfaceCuts(const Scene& scene, double eps) {
   const size_t count = scene.surfaces.size();
-  std::vector<std::vector<CutSegment>> cuts(count);
+  SurfaceCuts result;
+  result.covers.resize(count);
+  std::vector<std::vector<CutSegment>>& cuts = result.cuts;
+  cuts.resize(count);
   std::vector<AABB> boxes(count);
   for (size_t i = 0; i < count; ++i) {
     for (const Vec3& p : scene.surfaces[i].polygon) boxes[i].Extend(p);
@@ -128,11 +188,34 @@ std::vector<std::vector<CutSegment>> ComputeSurfaceCuts(const Scene& scene, doub
       }
     }
   };
+  // A cover's edges, where they run inside s and not along its border (add_cuts' rule).
+  auto add_cover = [&](uint32_t s_index, uint32_t t_index) {
+    const Surface& s = scene.surfaces[s_index];
+    const Surface& t = scene.surfaces[t_index];
+    result.covers[s_index].push_back(t_index);
+    for (size_t k = 0; k < t.polygon.size(); ++k) {
+      const Vec3 a = t.polygon[k], b = t.polygon[(k + 1) % t.polygon.size()];
+      for (const auto& stri : s.triangles) {
+        const std::vector<Vec3> piece = {s.polygon[stri[0]], s.polygon[stri[1]],
+                                         s.polygon[stri[2]]};
+        Vec3 ca = a, cb = b;
+        if (!ClipToConvex(piece, s.normal, &ca, &cb)) continue;
+        if (Length(cb - ca) <= 10 * eps) continue;
+        if (OnBoundary(s, 0.5 * (ca + cb), 10 * eps) && OnBoundary(s, ca, 10 * eps) &&
+            OnBoundary(s, cb, 10 * eps))
+          continue;
+        cuts[s_index].push_back({ca, cb});
+      }
+    }
+  };
   for (const auto& [i, j] : pairs) {
     add_cuts(i, j);
     add_cuts(j, i);
+    if (Covers(scene.surfaces[j], scene.surfaces[i], eps)) add_cover(i, j);
+    if (Covers(scene.surfaces[i], scene.surfaces[j], eps)) add_cover(j, i);
   }
-  return cuts;
+  for (std::vector<uint32_t>& c : result.covers) std::sort(c.begin(), c.end());
+  return result;
 }
 
 }  // namespace beamrad

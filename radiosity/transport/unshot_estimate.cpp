@@ -87,21 +87,17 @@ void ProgressiveSolver::BuildTransportNodes() const {
     size_t count = 0;
     for (size_t k = 0; k < np; ++k) count += k == 0 || sorted[k].first != sorted[k - 1].first;
     if (count <= limit) {
-      // Node of each key: numbered by its first patch.
-      std::vector<uint32_t> node_of_sorted(np);
-      std::vector<uint32_t> first_of_node;
-      for (size_t k = 0; k < np; ++k) {
-        if (k == 0 || sorted[k].first != sorted[k - 1].first) first_of_node.push_back(UINT32_MAX);
-        node_of_sorted[k] = uint32_t(first_of_node.size() - 1);
-        first_of_node.back() = std::min(first_of_node.back(), sorted[k].second);
+      // Node of each key, numbered by its first patch (deterministic): `sorted` holds each key's
+      // patches in increasing order, so a key's first entry is its first patch, and a node opens
+      // when the patches, taken in order, reach the first patch of a key.
+      std::vector<uint32_t> first_patch(np);
+      for (size_t k = 0, start = 0; k < np; ++k) {
+        if (k > 0 && sorted[k].first != sorted[k - 1].first) start = k;
+        first_patch[sorted[k].second] = sorted[start].second;
       }
-      std::vector<uint32_t> order(first_of_node.size());
-      for (uint32_t n = 0; n < order.size(); ++n) order[n] = n;
-      std::sort(order.begin(), order.end(),
-                [&](uint32_t a, uint32_t b) { return first_of_node[a] < first_of_node[b]; });
-      std::vector<uint32_t> rank(order.size());
-      for (uint32_t r = 0; r < order.size(); ++r) rank[order[r]] = r;
-      for (size_t k = 0; k < np; ++k) patch_node_[sorted[k].second] = rank[node_of_sorted[k]];
+      uint32_t opened = 0;
+      for (size_t p = 0; p < np; ++p)
+        patch_node_[p] = first_patch[p] == p ? opened++ : patch_node_[first_patch[p]];
       break;
     }
     cell *= 1.2;

@@ -14,7 +14,9 @@
 //   - exactly 0 behind closed walls, and light wherever nothing is in the way.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -82,9 +84,8 @@ std::string Where(const Scene& scene, const Solved& s, uint32_t v) {
 
 /// What the energy bookkeeping may show besides closing exactly.
 enum class Energy {
-  kClosed,      ///< a closed room of two-faced solids: little may escape
-  kLossy,       ///< light may leave (open scene, or the backs of one-sided faces absorb it)
-  kOvercounts,  ///< coplanar overlapping faces: the overlap's light is counted on each
+  kClosed,  ///< a closed room of two-faced solids: little may escape
+  kLossy,   ///< light may leave (open scene, or the backs of one-sided faces absorb it)
 };
 
 /// No NaN, inf or negative value anywhere; the energy bookkeeping closes.
@@ -110,7 +111,6 @@ void ExpectSound(const Scene& scene, const Solved& s, Energy energy) {
     EXPECT_NEAR(e.absorbed[c] + e.unshot[c] + e.escaped[c] + e.back_face[c], emitted,
                 1e-9 * emitted)
         << c;
-    if (energy == Energy::kOvercounts) continue;
     EXPECT_LE(e.absorbed[c], emitted * (1 + 1e-9)) << c;
     EXPECT_GT(e.escaped[c], -0.03 * emitted) << "channel " << c << ": more light arrived than left";
     if (energy == Energy::kClosed) {
@@ -164,11 +164,14 @@ bool OnSurface(const Scene& scene, const Solved& s, uint32_t v, const std::strin
 
 // --- coplanar overlapping faces ----------------------------------------------------------------
 
-// A floor with two rugs lying exactly in its plane (z-fighting: overlapping
-// each other too) and a luminaire flush with the ceiling, overlapping it. The
-// room is empty: every vertex at floor level must see the luminaire (a
-// coplanar face must not shadow), and nothing may go NaN where rays start on
-// or end at a plane that holds two surfaces.
+// A floor with two rugs lying exactly in its plane (overlapping each other too) and a luminaire
+// flush with the ceiling, overlapping it. Coplanar covers (mesh/surface_cuts.h): the smaller
+// surface covers the larger, so the floor has no patch under either rug, the red rug none under
+// the blue one, the ceiling none under the luminaire, and the energy closes as in any closed room
+// (before covers, the floor and the rugs each received the light falling on their overlap: +19 %
+// absorbed). The room is empty: every vertex at floor level must see the luminaire (a coplanar
+// face must not shadow), and nothing may go NaN where rays start on or end at a plane that holds
+// two surfaces.
 TEST(Robustness, CoplanarOverlappingFaces) {
   SceneBuilder b;
   const uint32_t wall = b.AddMaterial("wall", Rgb(0.6));
@@ -182,11 +185,34 @@ TEST(Robustness, CoplanarOverlappingFaces) {
   b.AddRect(2, 0.0, Vec3(2.5, 0.5, 0), Vec3(3.5, 1.5, 0), +1, blue, "blue rug");
   b.AddRect(2, 2.5, Vec3(1.5, 1, 2.5), Vec3(2.5, 2, 2.5), -1, light, "flush light");
   const Scene& scene = b.scene();
-  // Known limit (README, Units and conventions): the floor and the rugs each
-  // receive the light that falls on their overlap, which is thus counted twice
-  // (here about +19 % absorbed); z-fighting has no right answer without the
-  // mesher cutting the lower face by the upper one. No NaN, no negative value.
-  const auto [none, beams] = SolveBoth(scene, 0.25, 1.0, Energy::kOvercounts);
+  const auto [none, beams] = SolveBoth(scene, 0.25, 1.0, Energy::kClosed);
+  // Each surface's patches cover its polygon less what covers it, exactly: the floor 12 m² less
+  // the rugs' union (2 + 1 − 0.25), the red rug less the blue one's overlap (0.25 m²), the
+  // ceiling less the luminaire (1 m²); no patch centroid lies under a cover.
+  std::map<std::string, double> area;
+  for (const Patch& patch : none.mesh.patches)
+    area[scene.surfaces[patch.surface].name] += patch.area;
+  EXPECT_NEAR(area["floor"], 12 - 2.75, 1e-9);
+  EXPECT_NEAR(area["red rug"], 2 - 0.25, 1e-9);
+  EXPECT_NEAR(area["blue rug"], 1, 1e-9);
+  EXPECT_NEAR(area["ceiling"], 12 - 1, 1e-9);
+  EXPECT_NEAR(area["flush light"], 1, 1e-9);
+  for (const Patch& patch : none.mesh.patches) {
+    const std::string& name = scene.surfaces[patch.surface].name;
+    const Vec3& c = patch.centroid;
+    if (name == "floor") {
+      EXPECT_FALSE(c.x > 1 && c.x < 3 && c.y > 1 && c.y < 2) << "floor under the red rug";
+      EXPECT_FALSE(c.x > 2.5 && c.x < 3.5 && c.y > 0.5 && c.y < 1.5) << "floor under the blue rug";
+    }
+    if (name == "ceiling") {
+      EXPECT_FALSE(c.x > 1.5 && c.x < 2.5 && c.y > 1 && c.y < 2) << "ceiling under the light";
+    }
+  }
+  // Every vertex is used by an element (the dropped patches' vertices went with them).
+  std::vector<char> used(none.mesh.vertices.size(), 0);
+  for (const Element& e : none.mesh.elements)
+    for (int k = 0; k < e.count; ++k) used[e.v[k]] = 1;
+  EXPECT_EQ(std::count(used.begin(), used.end(), 0), 0);
   for (const Solved* s : {&none, &beams}) {
     int floor_vertices = 0;
     for (uint32_t v = 0; v < s->mesh.vertices.size(); ++v) {
@@ -203,6 +229,35 @@ TEST(Robustness, CoplanarOverlappingFaces) {
         EXPECT_EQ(s->direct[v].g, 0) << Where(scene, *s, v);
       }
   }
+}
+
+// Covers of any shape: a rug turned 45° on the floor (its edges oblique to the floor's grid: the
+// floor goes to the constrained-Delaunay mesher, the rug's edges as constraints) and a
+// triangular panel on a wall, each lying in its surface's plane. The floor's and the wall's
+// patches cover them less the cover, exactly, and the energy closes.
+TEST(Robustness, CoplanarCoversOfAnyShape) {
+  SceneBuilder b;
+  const uint32_t wall = b.AddMaterial("wall", Rgb(0.6));
+  const uint32_t floor = b.AddMaterial("floor", Rgb(0.3));
+  const uint32_t rug = b.AddMaterial("rug", Rgb(0.8));
+  const uint32_t light = b.AddMaterial("light", Rgb(0.0), Rgb(10.0));
+  AddRoomWithoutFloor(&b, wall);
+  b.AddRect(2, 0.0, Vec3(0, 0, 0), Vec3(4, 3, 0), +1, floor, "floor");
+  b.AddPolygon({Vec3(2, 0.5, 0), Vec3(3, 1.5, 0), Vec3(2, 2.5, 0), Vec3(1, 1.5, 0)}, Vec3(0, 0, 1),
+               rug, "turned rug");  // a square of side √2: 2 m²
+  b.AddPolygon({Vec3(0, 0.5, 0.5), Vec3(0, 2.5, 0.5), Vec3(0, 1.5, 2)}, Vec3(1, 0, 0), rug,
+               "panel");  // 1.5 m² on the wall x = 0
+  b.AddRect(2, 2.5, Vec3(1.5, 1, 2.5), Vec3(2.5, 2, 2.5), -1, light, "light");
+  const Scene& scene = b.scene();
+  const auto [none, beams] = SolveBoth(scene, 0.25, 1.0, Energy::kClosed);
+  std::map<std::string, double> area;
+  for (const Patch& patch : none.mesh.patches)
+    area[scene.surfaces[patch.surface].name] += patch.area;
+  // (The constrained-Delaunay mesher snaps to 1e-6 of the polygon's diameter: 2e-5 m² here.)
+  EXPECT_NEAR(area["floor"], 12 - 2, 1e-4);
+  EXPECT_NEAR(area["turned rug"], 2, 1e-4);
+  EXPECT_NEAR(area["west"], 7.5 - 1.5, 1e-4);
+  EXPECT_NEAR(area["panel"], 1.5, 1e-4);
 }
 
 // --- T-junctions ---------------------------------------------------------------------------------

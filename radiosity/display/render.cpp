@@ -167,7 +167,7 @@ void Renderer::SupersampleTile(int px0, int py0, int px1, int py1, ThreadScratch
             continue;
           }
           const Vec3 x = eye_ + hit.t * d;
-          sum += Shade(x, hit.surface, nullptr, PixelSeed(px, py, sample), local);
+          sum += Shade(x, SurfaceAt(hit.surface, x), nullptr, PixelSeed(px, py, sample), local);
         }
       image_.At(px, py) = sum / double(n * n);
     }

@@ -179,7 +179,16 @@ int Renderer::FrontCover(RegionCandidates* c) const {
         in_front = false;
         break;
       }
-    if (in_front) return int(cover.second);
+    if (!in_front) continue;
+    // Coplanar covers (Covers): where a cover of this piece's surface lies in the region, the
+    // region shows it. A covering cover is the front; one that only reaches into the region
+    // leaves no front: the region is subdivided, and its leaves take the cover where they hit it.
+    const uint32_t s = pieces_[id].surface;
+    for (const auto& other : c->covers)
+      if (Covers(pieces_[c->cover_piece[other.second]].surface, s)) return int(other.second);
+    for (uint32_t other : c->kept)
+      if (Covers(pieces_[other].surface, s)) return -1;
+    return int(cover.second);
   }
   return -1;
 }
@@ -230,7 +239,11 @@ void Renderer::BeamLeaf(const Region& r, const std::vector<uint32_t>& kept, Pixe
   // watertight without letting a ray that passes beside a piece seen at a grazing angle hit it.
   for (uint32_t id : kept) {
     const double t = RayHitsPiece(eye_, d, pieces_[id].test, 1e-3 * plane_eps_);
-    if (t < best) best = t, hit = id;
+    // A coplanar cover (Covers) wins the tie with the surface it covers, either way round.
+    const bool tie = std::isfinite(t) && std::fabs(t - best) <= 1e-9 * best;
+    const uint32_t s = pieces_[id].surface, best_s = pieces_[hit].surface;
+    const bool take = tie && Covers(s, best_s) ? true : tie && Covers(best_s, s) ? false : t < best;
+    if (take) best = t, hit = id;
   }
   if (!std::isfinite(best)) {
     AddToPixels(r, options_.background);

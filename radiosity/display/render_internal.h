@@ -9,6 +9,7 @@
 //   element_locator.cpp  the element containing a visible point (interpolated indirect light)
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -143,6 +144,17 @@ class Renderer {
   uint64_t PixelSeed(int px, int py, uint64_t sample) const {
     return HashCombine(options_.seed, HashCombine(uint64_t(py) * options_.width + px, sample));
   }
+
+  // Coplanar covers (mesh.h surface_covers): true when surface t covers surface s, so that at a
+  // point of both (a flush luminaire in a one-polygon ceiling) t is what is seen, as the solve
+  // has no patch of s there.
+  bool Covers(uint32_t t, uint32_t s) const {
+    if (s >= mesh_.surface_covers.size()) return false;
+    const std::vector<uint32_t>& c = mesh_.surface_covers[s];
+    return std::binary_search(c.begin(), c.end(), t);
+  }
+  // The surface seen at point x of surface s: s, or the cover of s that x lies under.
+  uint32_t SurfaceAt(uint32_t s, const Vec3& x) const;
 
   // --- shading (render_shading.cpp) ----------------------------------------------------------
 

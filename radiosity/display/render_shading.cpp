@@ -15,9 +15,17 @@
 #include "beams/shaft.h"
 #include "beams/umbra.h"
 #include "display/render_internal.h"
+#include "mesh/surface_cuts.h"
 #include "transport/luminaires.h"
 
 namespace beamrad::render_internal {
+
+uint32_t Renderer::SurfaceAt(uint32_t s, const Vec3& x) const {
+  if (s < mesh_.surface_covers.size())
+    for (uint32_t t : mesh_.surface_covers[s])
+      if (PointUnderCover(scene_.surfaces[t], x)) return t;
+  return s;
+}
 
 Rgb Renderer::Shade(const Vec3& x, uint32_t s, const ShadowStates* states, uint64_t seed,
                     ThreadScratch* local) const {

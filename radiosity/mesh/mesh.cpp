@@ -94,6 +94,7 @@ class MeshBuilder {
       meshed.Add();
     }
     meshed.Finish();
+    mesh_.surface_covers = surface_cuts.covers;
     FinishRayOrigins();
     BuildGather();
     if (*progress)

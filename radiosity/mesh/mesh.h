@@ -78,6 +78,9 @@ struct Mesh {
   std::vector<double> patch_gather_weight;
   /// Per surface, the range of its patches [surface_first_patch[s], surface_first_patch[s+1]).
   std::vector<uint32_t> surface_first_patch;
+  /// Per surface, the surfaces covering it (mesh/surface_cuts.h, coplanar covers): where a
+  /// point of s lies under one of them, that one is what is there (the display pass shows it).
+  std::vector<std::vector<uint32_t>> surface_covers;
 };
 
 /// Lower bounds on what BuildMesh makes, from the surfaces alone (no meshing):

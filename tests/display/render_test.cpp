@@ -239,6 +239,37 @@ TEST(RenderBeams, UniformPixelsEqualBruteForceRays) {
   EXPECT_GT(stats.shadow_shafts, 0u);
 }
 
+// A luminaire lying flush on a ceiling modelled as one polygon (coplanar, overlapping it): the
+// luminaire covers the ceiling there (mesh/surface_cuts.h), so the display shows the luminaire,
+// radiance Ke exactly (ρ 0), in both modes, where the two coplanar faces tie for every ray (before
+// covers, the ceiling won the tie and the luminaire was not in the image), and the ceiling beside
+// it, lit only indirectly, far darker.
+TEST(RenderBeams, AFlushLuminaireOnAnUncutCeilingIsSeen) {
+  SceneBuilder b;
+  const uint32_t wall = b.AddMaterial("wall", Rgb(0.5));
+  const uint32_t lamp = b.AddMaterial("lamp", Rgb(0.0), Rgb(10.0));
+  b.AddBox(Vec3(0, 0, 0), Vec3(4, 3, 2.5), true, wall, "room");
+  b.AddRect(2, 2.5, Vec3(1.5, 1, 2.5), Vec3(2.5, 2, 2.5), -1, lamp, "flush lamp");
+  const std::unique_ptr<Solved> s = Solve(b.scene(), 40);
+  Camera camera;
+  camera.eye = Vec3(2, 1.5, 0.5);
+  camera.target = Vec3(2, 1.5, 2.5);
+  camera.up = Vec3(0, 1, 0);
+  camera.fov_deg = 60;
+  for (RenderMode mode : {RenderMode::kBeams, RenderMode::kSupersample}) {
+    RenderOptions options;
+    options.width = 40;
+    options.height = 30;
+    options.aa_depth = 1;
+    options.mode = mode;
+    const ImageRGB image = Render(*s, camera, options);
+    // The luminaire spans ±0.5 m at 2 m: ±14° of the 60° view, the middle 18 of the 40 columns.
+    EXPECT_NEAR(image.At(20, 15).r, 10.0, 1e-9) << "mode " << int(mode);
+    EXPECT_NEAR(image.At(16, 12).r, 10.0, 1e-9) << "mode " << int(mode);
+    EXPECT_LT(image.At(1, 1).r, 1.0) << "mode " << int(mode);
+  }
+}
+
 // Issue 15: a luminaire flush in a ceiling cut around it, walls on the floor. The ceiling's
 // pieces share the luminaire's plane and edges: contact, not occlusion, so the regions are
 // decided without rays (before the contact rules 2.8 % were, at 512 × 384), and every uniform

@@ -36,7 +36,7 @@ beamrad_library(util
 target_compile_definitions(beamrad_util PUBLIC BEAMRAD_VERSION="${PROJECT_VERSION}")
 
 beamrad_library(scene
-  SOURCES scene/polygon.cpp scene/polygon_finish.cpp scene/two_sided.cpp
+  SOURCES scene/polygon.cpp scene/polygon_finish.cpp scene/two_sided.cpp scene/coplanar_covers.cpp
   USES util
   PRIVATE_LINK CGAL::CGAL)
 

@@ -50,6 +50,7 @@ beamrad_test_area(util
 beamrad_test_area(photometry
   photometry_test.cpp)
 beamrad_test_area(scene
+  coplanar_covers_test.cpp
   polygon_cuts_test.cpp
   polygon_test.cpp)
 beamrad_test_area(io

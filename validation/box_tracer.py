@@ -207,6 +207,18 @@ def main(argv):
     per_batch = max(1, args.paths // args.batches)
     rows = []
     t0 = time.time()
+    def write(rows):
+        # After every sensor (a stopped run keeps what it measured), atomically.
+        tmp = out + ".tmp"
+        with open(tmp, "w") as f:
+            f.write("# box_tracer.py, box room %s, %d walks per sensor in %d batches, seed %d, %.0f s\n"
+                    % (args.room, per_batch * args.batches, args.batches, args.seed, time.time() - t0))
+            f.write("x,y,z,nx,ny,nz,kind,E,E_stderr_rel,paths,E_direct,E_indirect\n")
+            for i, kind, p, n, e, se, paths, d, ind in rows:
+                f.write("%s,%s,%s,%s,%s,%s,%s,%.9g,%.3g,%d,%.9g,%.9g\n"
+                        % (p[0], p[1], p[2], n[0], n[1], n[2], kind, e, se, paths, d, ind))
+        os.replace(tmp, out)
+
     for i in indices:
         kind, p, n = sensors[i]
         x, normal = np.array(p, dtype=float), np.array(n, dtype=float)
@@ -220,15 +232,7 @@ def main(argv):
         rows.append((i, kind, p, n, e, se / e if e > 0 else 0.0, per_batch * args.batches, direct[i], ind))
         sys.stderr.write("%s sensor %2d %-16s E = %.6f (direct %.6f)  stderr %.3f %%  %.0f s\n"
                          % (args.room, i, kind, e, direct[i], 100 * rows[-1][5], time.time() - t0))
-    tmp = out + ".tmp"
-    with open(tmp, "w") as f:
-        f.write("# box_tracer.py, box room %s, %d walks per sensor in %d batches, seed %d, %.0f s\n"
-                % (args.room, per_batch * args.batches, args.batches, args.seed, time.time() - t0))
-        f.write("x,y,z,nx,ny,nz,kind,E,E_stderr_rel,paths,E_direct,E_indirect\n")
-        for i, kind, p, n, e, se, paths, d, ind in rows:
-            f.write("%s,%s,%s,%s,%s,%s,%s,%.9g,%.3g,%d,%.9g,%.9g\n"
-                    % (p[0], p[1], p[2], n[0], n[1], n[2], kind, e, se, paths, d, ind))
-    os.replace(tmp, out)
+        write(rows)
     print("box_tracer.py: wrote %s (%d sensors, %.0f s)" % (out, len(rows), time.time() - t0))
     return 0
 

@@ -43,10 +43,12 @@ from room import lambert_polygon_factor  # noqa: E402
 RESULTS = os.path.join(HERE, "results")
 DEFAULT_LIMIT = 0.01
 TIGHT_LIMIT = 0.003
-# The tight settings: converged to 0.1 % unshot (and 0.1 % tolerance) on elements of 0.125 m. At
-# the default 0.25 m the desk's shadow edge across the bottom elements of the wall beside it
-# leaves a floor point there 0.8 % low (furnished room, sensor 2; +0.02 % at 0.125 m).
-TIGHT = ["--converge", "0.001", "--tolerance", "0.001", "--mesh-size", "0.125"]
+# The tight settings: converged to 0.05 % unshot (and 0.05 % tolerance) on elements of 0.0625 m.
+# At 0.125 m the partitioned room's ceiling points 0.5 m from a partition or a wall still read
+# 0.3 % off (a discretisation error: they move with the mesh, not with the seed; the ninth
+# session), and at the default 0.25 m the desk's shadow edge across the bottom elements of the
+# wall beside it leaves a floor point there 0.8 % low (furnished room, sensor 2).
+TIGHT = ["--converge", "0.0005", "--tolerance", "0.0005", "--mesh-size", "0.0625"]
 SETTINGS = [("default", []), ("tight", TIGHT)]
 
 
@@ -172,6 +174,24 @@ def read_mitsuba(path, room):
         if any(abs(float(r[k]) - c) > 1e-9 for k, c in zip("xyz", p)):
             raise SystemExit("%s: sensor at %s,%s,%s, box_rooms.py has %r" % (path, r["x"], r["y"], r["z"], p))
     return [(float(r["E"]), float(r["E_stderr_rel"]), int(r["spp_total"])) for r in rows]
+
+
+def read_tracer(path, room):
+    """The second reference (validation/box_tracer.py), where it was computed: sensor index ->
+    (E, relative stderr, walks). The tracer measures some sensors only."""
+    if not os.path.exists(path):
+        return {}
+    sensors = box_rooms.room_sensors(room)
+    out = {}
+    for r in csv.DictReader(l for l in open(path) if not l.startswith("#")):
+        p = tuple(float(r[k]) for k in "xyz")
+        n = tuple(float(r[k]) for k in ("nx", "ny", "nz"))
+        match = [i for i, (_, q, m) in enumerate(sensors)
+                 if all(abs(a - b) < 1e-9 for a, b in zip(p + n, tuple(q) + tuple(m)))]
+        if len(match) != 1:
+            raise SystemExit("%s: sensor at %s is not one of room %s's" % (path, p, room))
+        out[match[0]] = (float(r["E"]), float(r["E_stderr_rel"]), int(r["paths"]))
+    return out
 
 
 def write_black(workdir, room):
@@ -315,6 +335,30 @@ def main(argv):
                                room, 100 * max(map(abs, e_sym)),
                                sum(abs(v) <= TIGHT_LIMIT for v in e_sym), len(e_sym),
                                100 * TIGHT_LIMIT))
+        tracer = read_tracer(os.path.join(RESULTS, "tracer_box_%s.csv" % room), room)
+        if tracer:
+            # The second reference: closed-form direct plus an indirect part path-traced in double
+            # precision by validation/box_tracer.py (nothing shared with Mitsuba), for the sensors
+            # it measured. z = (tracer - Mitsuba) / the two standard errors combined.
+            print("\n| second reference (box_tracer.py) | sensors | tracer / Mitsuba − 1: max / mean signed | "
+                  "RMS z, max abs. z | default vs tracer: max / mean / signed | tight vs tracer: max / mean / signed |")
+            print("|---|---|---|---|---|---|")
+            idx = sorted(tracer)
+            d = [tracer[i][0] / ref[i][0] - 1 for i in idx]
+            z = [(tracer[i][0] - ref[i][0]) / math.hypot(tracer[i][0] * tracer[i][1], ref[i][0] * ref[i][1])
+                 for i in idx]
+            cells = ["%.2f / %.2f / %+.2f %%" % _stats([runs[name][i] / tracer[i][0] - 1 for i in idx])
+                     for name, _ in SETTINGS]
+            print("| walks %d – %d, stderr %.3f – %.3f %% | %d | %.3f / %+.3f %% | %.2f, %.2f | %s |" % (
+                min(tracer[i][2] for i in idx), max(tracer[i][2] for i in idx),
+                100 * min(tracer[i][1] for i in idx), 100 * max(tracer[i][1] for i in idx), len(idx),
+                100 * max(map(abs, d)), 100 * sum(d) / len(d), math.sqrt(sum(v * v for v in z) / len(z)),
+                max(map(abs, z)), " | ".join(cells)))
+            e_tr = [runs["tight"][i] / tracer[i][0] - 1 for i in idx]
+            summary.append("%-10s tight against the second reference (%d sensors): max %.2f %%, %d of %d "
+                           "within %.1f %% (for information)" % (
+                               room, len(idx), 100 * max(map(abs, e_tr)),
+                               sum(abs(v) <= TIGHT_LIMIT for v in e_tr), len(e_tr), 100 * TIGHT_LIMIT))
         for name, _ in SETTINGS:
             mx, mean, signed = _stats(errs[name])
             worst = max(range(len(sensors)), key=lambda i: abs(errs[name][i]))

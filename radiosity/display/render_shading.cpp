@@ -15,7 +15,7 @@
 #include "beams/shaft.h"
 #include "beams/umbra.h"
 #include "display/render_internal.h"
-#include "mesh/surface_cuts.h"
+#include "scene/coplanar_covers.h"
 #include "transport/luminaires.h"
 
 namespace beamrad::render_internal {

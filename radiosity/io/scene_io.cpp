@@ -21,6 +21,7 @@
 #include "io/mgf/mgf_reader.h"
 #include "io/obj_reader.h"
 #include "io/ply_reader.h"
+#include "scene/coplanar_covers.h"
 #include "scene/polygon.h"
 #include "util/error.h"
 #include "util/parse.h"
@@ -373,7 +374,16 @@ Scene LoadScene(const std::string& path, const LoadOptions& options,
   ReadByExtension(path, options, &scene, &warnings);
   CheckMaterials(scene, path);
   CheckCoordinates(scene);
-  FinishSurfaces(path, SceneEpsilonOf(scene), &scene, &warnings);
+  const double eps = SceneEpsilonOf(scene);
+  FinishSurfaces(path, eps, &scene, &warnings);
+  std::string first_cut;
+  if (const size_t cut =
+          options.cut_coplanar_covers ? CutCoplanarCovers(&scene, eps, &first_cut) : 0)
+    warnings.Add(
+        "cut {count} faces around the smaller coplanar faces lying on them (a flush "
+        "luminaire on a one-polygon ceiling, a rug on a floor: the smaller face is what "
+        "is there)",
+        first_cut, int(cut));
   MakeSides(path, options, &scene);
 
   scene.warnings = warnings.Total();

@@ -90,6 +90,10 @@ struct LoadOptions {
   std::vector<EmitterRule> emitters;  ///< PLY/OFF only
   bool two_sided = false;             ///< --two-sided: every material without emission two-sided
   bool one_sided = false;  ///< --one-sided: every surface one-sided (MGF's sides ignored)
+  /// Cut every surface around the smaller coplanar surfaces lying on it (scene/coplanar_covers.h,
+  /// CutCoplanarCovers; a warning says how many). The command-line tools do (solve_pipeline.cpp);
+  /// off, the file's faces come back as read and the mesher drops the covered patches instead.
+  bool cut_coplanar_covers = false;
 };
 
 /// Throws UsageError for a bad scale or up axis, or both two_sided and one_sided.

@@ -12,6 +12,7 @@
 
 #include "beams/check.h"
 #include "mesh/surface_cuts.h"
+#include "scene/coplanar_covers.h"
 #include "scene/polygon.h"
 #include "util/error.h"
 

@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
+
+#include "scene/coplanar_covers.h"
 
 namespace beamrad {
 namespace {
@@ -84,64 +85,7 @@ bool TrianglePlaneSegment(const Vec3 p[3], const Vec3& n, double d, double eps, 
   return best > eps * eps;
 }
 
-// The part of convex polygon `poly` on the inner side of every edge of convex polygon `clip`
-// (both on the plane with normal n, counter-clockwise seen from n): Sutherland–Hodgman.
-std::vector<Vec3> ClipConvexToConvex(std::vector<Vec3> poly, const std::vector<Vec3>& clip,
-                                     const Vec3& n) {
-  for (size_t i = 0; i < clip.size() && !poly.empty(); ++i) {
-    const Vec3& p = clip[i];
-    const Vec3 inward = Cross(n, clip[(i + 1) % clip.size()] - p);
-    std::vector<Vec3> out;
-    for (size_t k = 0; k < poly.size(); ++k) {
-      const Vec3 &a = poly[k], &b = poly[(k + 1) % poly.size()];
-      const double da = Dot(inward, a - p), db = Dot(inward, b - p);
-      if (da >= 0) out.push_back(a);
-      if ((da >= 0) != (db >= 0)) out.push_back(a + (da / (da - db)) * (b - a));
-    }
-    poly = std::move(out);
-  }
-  return poly;
-}
-
-double OverlapArea(const Surface& s, const Surface& t) {
-  double area = 0;
-  for (const auto& st : s.triangles) {
-    const std::vector<Vec3> clip = {s.polygon[st[0]], s.polygon[st[1]], s.polygon[st[2]]};
-    for (const auto& tt : t.triangles) {
-      const std::vector<Vec3> piece = ClipConvexToConvex(
-          {t.polygon[tt[0]], t.polygon[tt[1]], t.polygon[tt[2]]}, clip, s.normal);
-      if (piece.size() >= 3) area += PolygonArea(piece);
-    }
-  }
-  return area;
-}
-
-// Coplanar covers (surface_cuts.h): does t cover s?
-bool Covers(const Surface& t, const Surface& s, double eps) {
-  if (!(Dot(s.normal, t.normal) > 1 - 1e-12)) return false;  // not facing the same way
-  if (!(t.area < s.area * (1 - 1e-9))) return false;
-  const double ds = -Dot(s.normal, s.polygon[0]), dt = -Dot(t.normal, t.polygon[0]);
-  for (const Vec3& v : t.polygon)
-    if (std::fabs(Dot(s.normal, v) + ds) > eps) return false;
-  for (const Vec3& v : s.polygon)
-    if (std::fabs(Dot(t.normal, v) + dt) > eps) return false;
-  return OverlapArea(s, t) > eps * eps;
-}
-
 }  // namespace
-
-bool PointUnderCover(const Surface& cover, const Vec3& p) {
-  for (const auto& tri : cover.triangles) {
-    bool inside = true;
-    for (int k = 0; k < 3 && inside; ++k) {
-      const Vec3& a = cover.polygon[tri[k]];
-      const Vec3& b = cover.polygon[tri[(k + 1) % 3]];
-      inside = Dot(Cross(cover.normal, b - a), p - a) >= 0;
-    }
-    if (inside) return true;
-  }
-  return false;
-}
 
 SurfaceCuts ComputeSurfaceCuts(const Scene& scene, double eps) {
   const size_t count = scene.surfaces.size();
@@ -149,22 +93,7 @@ SurfaceCuts ComputeSurfaceCuts(const Scene& scene, double eps) {
   result.covers.resize(count);
   std::vector<std::vector<CutSegment>>& cuts = result.cuts;
   cuts.resize(count);
-  std::vector<AABB> boxes(count);
-  for (size_t i = 0; i < count; ++i) {
-    for (const Vec3& p : scene.surfaces[i].polygon) boxes[i].Extend(p);
-    boxes[i].lo -= Vec3(eps);
-    boxes[i].hi += Vec3(eps);
-  }
-  // Sweep along x: candidate pairs have overlapping boxes.
-  std::vector<uint32_t> order(count);
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-    return boxes[a].lo.x < boxes[b].lo.x || (boxes[a].lo.x == boxes[b].lo.x && a < b);
-  });
-  std::vector<std::pair<uint32_t, uint32_t>> pairs;
-  for (size_t i = 0; i < count; ++i)
-    for (size_t j = i + 1; j < count && boxes[order[j]].lo.x <= boxes[order[i]].hi.x; ++j)
-      if (boxes[order[i]].Overlaps(boxes[order[j]])) pairs.push_back({order[i], order[j]});
+  const std::vector<std::pair<uint32_t, uint32_t>> pairs = OverlappingSurfacePairs(scene, eps);
 
   auto add_cuts = [&](uint32_t s_index, uint32_t t_index) {
     const Surface& s = scene.surfaces[s_index];
@@ -211,8 +140,8 @@ SurfaceCuts ComputeSurfaceCuts(const Scene& scene, double eps) {
   for (const auto& [i, j] : pairs) {
     add_cuts(i, j);
     add_cuts(j, i);
-    if (Covers(scene.surfaces[j], scene.surfaces[i], eps)) add_cover(i, j);
-    if (Covers(scene.surfaces[i], scene.surfaces[j], eps)) add_cover(j, i);
+    if (CoversSurface(scene.surfaces[j], scene.surfaces[i], eps)) add_cover(i, j);
+    if (CoversSurface(scene.surfaces[i], scene.surfaces[j], eps)) add_cover(j, i);
   }
   for (std::vector<uint32_t>& c : result.covers) std::sort(c.begin(), c.end());
   return result;

@@ -25,23 +25,15 @@ struct CutSegment {
   Vec3 a, b;
 };
 
-/// Coplanar covers. A surface T covers a surface S when T lies in S's plane (every vertex of
-/// each within ε of the other's plane), faces the same way, overlaps S (by more than ε² of area)
-/// and is smaller than S: a luminaire set flush into a ceiling modelled as one polygon, a rug on
-/// a floor, a door or a whiteboard drawn on a wall. The part of S under T is T's: the mesher
-/// drops S's patches there (mesh.cpp), and T's edges inside S are cuts of S, so that S's
-/// patches end on them. Without that, both surfaces would receive the light falling on the
-/// overlap and both reflect it (the ceiling under a flush luminaire reflected light from
-/// under the luminaire: +0.1 % at the floor of the validation's open room, docs/VALIDATION.md).
-/// Two coplanar surfaces of equal area (duplicates) cover neither: both keep their patches.
+/// Coplanar covers (scene/coplanar_covers.h: a surface T lying on a larger coplanar surface S
+/// facing the same way, a flush luminaire on a one-polygon ceiling). LoadScene has cut S around
+/// T already; for a scene built otherwise the mesher drops S's patches under T (mesh.cpp), and
+/// T's edges inside S are cuts of S, so that S's patches end on them.
 struct SurfaceCuts {
   std::vector<std::vector<CutSegment>> cuts;  ///< [s]: on s's plane, inside its polygon
   std::vector<std::vector<uint32_t>> covers;  ///< [s]: the surfaces covering s, increasing
 };
 
 SurfaceCuts ComputeSurfaceCuts(const Scene& scene, double epsilon);
-
-/// True when point p (in the plane of `cover`) lies inside cover's polygon (its triangles).
-bool PointUnderCover(const Surface& cover, const Vec3& p);
 
 }  // namespace beamrad

@@ -31,7 +31,9 @@ LoadedScene LoadStage(const std::string& scene_path, const LoadOptions& load,
                       const LuminaireInputs& luminaires) {
   LoadedScene loaded;
   loaded.path = scene_path;
-  loaded.scene = LoadScene(scene_path, load, &loaded.warnings);
+  LoadOptions options = load;
+  options.cut_coplanar_covers = true;  // what a model cut by hand would give (coplanar_covers.h)
+  loaded.scene = LoadScene(scene_path, options, &loaded.warnings);
   // The scene's own luminaires (MGF ies), then the placement files and statements.
   std::vector<LuminairePlacement> placements = loaded.scene.luminaires;
   for (const std::string& file : luminaires.files) ReadLuminairePlacements(file, &placements);

@@ -95,6 +95,21 @@ SurfaceCuts ComputeSurfaceCuts(const Scene& scene, double eps) {
   cuts.resize(count);
   const std::vector<std::pair<uint32_t, uint32_t>> pairs = OverlappingSurfacePairs(scene, eps);
 
+  // Segment [a, b] of s's plane as cuts of s: its parts inside s's triangles, unless too short or
+  // along s's own border (nothing to split).
+  auto add_segment = [&](uint32_t s_index, const Vec3& a, const Vec3& b) {
+    const Surface& s = scene.surfaces[s_index];
+    for (const auto& stri : s.triangles) {
+      const std::vector<Vec3> piece = {s.polygon[stri[0]], s.polygon[stri[1]], s.polygon[stri[2]]};
+      Vec3 ca = a, cb = b;
+      if (!ClipToConvex(piece, s.normal, &ca, &cb)) continue;
+      if (Length(cb - ca) <= 10 * eps) continue;
+      if (OnBoundary(s, 0.5 * (ca + cb), 10 * eps) && OnBoundary(s, ca, 10 * eps) &&
+          OnBoundary(s, cb, 10 * eps))
+        continue;
+      cuts[s_index].push_back({ca, cb});
+    }
+  };
   auto add_cuts = [&](uint32_t s_index, uint32_t t_index) {
     const Surface& s = scene.surfaces[s_index];
     const Surface& t = scene.surfaces[t_index];
@@ -104,37 +119,15 @@ SurfaceCuts ComputeSurfaceCuts(const Scene& scene, double eps) {
       const Vec3 p[3] = {t.polygon[tri[0]], t.polygon[tri[1]], t.polygon[tri[2]]};
       Vec3 a, b;
       if (!TrianglePlaneSegment(p, s.normal, d, eps, &a, &b)) continue;
-      for (const auto& stri : s.triangles) {
-        const std::vector<Vec3> piece = {s.polygon[stri[0]], s.polygon[stri[1]],
-                                         s.polygon[stri[2]]};
-        Vec3 ca = a, cb = b;
-        if (!ClipToConvex(piece, s.normal, &ca, &cb)) continue;
-        if (Length(cb - ca) <= 10 * eps) continue;
-        if (OnBoundary(s, 0.5 * (ca + cb), 10 * eps) && OnBoundary(s, ca, 10 * eps) &&
-            OnBoundary(s, cb, 10 * eps))
-          continue;  // along the surface's own border: nothing to split
-        cuts[s_index].push_back({ca, cb});
-      }
+      add_segment(s_index, a, b);
     }
   };
-  // A cover's edges, where they run inside s and not along its border (add_cuts' rule).
+  // A cover's edges, where they run inside s and not along its border.
   auto add_cover = [&](uint32_t s_index, uint32_t t_index) {
-    const Surface& s = scene.surfaces[s_index];
     const Surface& t = scene.surfaces[t_index];
     result.covers[s_index].push_back(t_index);
     for (size_t k = 0; k < t.polygon.size(); ++k) {
-      const Vec3 a = t.polygon[k], b = t.polygon[(k + 1) % t.polygon.size()];
-      for (const auto& stri : s.triangles) {
-        const std::vector<Vec3> piece = {s.polygon[stri[0]], s.polygon[stri[1]],
-                                         s.polygon[stri[2]]};
-        Vec3 ca = a, cb = b;
-        if (!ClipToConvex(piece, s.normal, &ca, &cb)) continue;
-        if (Length(cb - ca) <= 10 * eps) continue;
-        if (OnBoundary(s, 0.5 * (ca + cb), 10 * eps) && OnBoundary(s, ca, 10 * eps) &&
-            OnBoundary(s, cb, 10 * eps))
-          continue;
-        cuts[s_index].push_back({ca, cb});
-      }
+      add_segment(s_index, t.polygon[k], t.polygon[(k + 1) % t.polygon.size()]);
     }
   };
   for (const auto& [i, j] : pairs) {

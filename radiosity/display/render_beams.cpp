@@ -240,7 +240,7 @@ void Renderer::BeamLeaf(const Region& r, const std::vector<uint32_t>& kept, Pixe
   for (uint32_t id : kept) {
     const double t = RayHitsPiece(eye_, d, pieces_[id].test, 1e-3 * plane_eps_);
     // A coplanar cover (Covers) wins the tie with the surface it covers, either way round.
-    const bool tie = std::isfinite(t) && std::fabs(t - best) <= 1e-9 * best;
+    const bool tie = std::isfinite(best) && std::isfinite(t) && std::fabs(t - best) <= 1e-9 * best;
     const uint32_t s = pieces_[id].surface, best_s = pieces_[hit].surface;
     const bool take = tie && Covers(s, best_s) ? true : tie && Covers(best_s, s) ? false : t < best;
     if (take) best = t, hit = id;

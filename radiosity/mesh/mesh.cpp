@@ -373,13 +373,10 @@ class MeshBuilder {
     }
   }
 
-  // Radiosity is discontinuous across a cut (lit on one side of a wall's
-  // foot, dark on the other): a vertex on a cut gets one copy per side, each
-  // used by the elements on that side only and nudged into them, so neither
-  // the vertex values nor the patch gather carry light across the wall.
-  // Coplanar covers (surface_cuts.h): the surface's patches whose centroid lies under a cover
-  // go, with their elements and the vertices no other element of the surface uses. The cover's
-  // edges are cuts of the surface, so each patch lies wholly under a cover or wholly beside it.
+  // Coplanar covers (scene/coplanar_covers.h): the surface's patches whose centroid lies under a
+  // cover go, with their elements and the vertices no other element of the surface uses. The
+  // cover's edges are cuts of the surface, so each patch lies wholly under a cover or wholly beside
+  // it.
   void DropCoveredPatches(const std::vector<uint32_t>& covers, size_t first_patch,
                           size_t first_element, size_t first_vertex) {
     std::vector<Patch> patches;
@@ -400,12 +397,13 @@ class MeshBuilder {
     // covers, it keeps them, as before covers.)
     if (patches.empty()) return;
     // The vertices still used, renumbered in their order.
-    std::vector<uint32_t> renumber(mesh_.vertices.size() - first_vertex, UINT32_MAX);
+    constexpr uint32_t kUnused = UINT32_MAX, kUsed = UINT32_MAX - 1;
+    std::vector<uint32_t> renumber(mesh_.vertices.size() - first_vertex, kUnused);
     for (const Element& el : elements)
-      for (int k = 0; k < el.count; ++k) renumber[el.v[k] - first_vertex] = 0;
+      for (int k = 0; k < el.count; ++k) renumber[el.v[k] - first_vertex] = kUsed;
     uint32_t next = uint32_t(first_vertex);
     for (size_t v = 0; v < renumber.size(); ++v)
-      if (renumber[v] == 0) {
+      if (renumber[v] == kUsed) {
         mesh_.vertices[next] = mesh_.vertices[first_vertex + v];
         renumber[v] = next++;
       }
@@ -418,6 +416,10 @@ class MeshBuilder {
     mesh_.elements.insert(mesh_.elements.end(), elements.begin(), elements.end());
   }
 
+  // Radiosity is discontinuous across a cut (lit on one side of a wall's
+  // foot, dark on the other): a vertex on a cut gets one copy per side, each
+  // used by the elements on that side only and nudged into them, so neither
+  // the vertex values nor the patch gather carry light across the wall.
   void SplitVerticesOnCuts(const Surface& surface, const std::vector<CutSegment>& cuts,
                            size_t first_element) {
     if (cuts.empty()) return;

@@ -50,6 +50,11 @@ std::vector<std::vector<Vec3>> ConvexParts(const Surface& s, const Vec3& n) {
 // part of p beyond edge k and inside edges 0 … k−1.
 std::vector<std::vector<Vec3>> SubtractConvex(const std::vector<Vec3>& p,
                                               const std::vector<Vec3>& c, const Vec3& n) {
+  // Where c misses p, p stays whole (not split along c's edge lines).
+  std::vector<Vec3> common = p;
+  for (size_t k = 0; k < c.size() && !common.empty(); ++k)
+    common = ClipToHalfPlane(common, Inward(c, k, n), c[k], +1);
+  if (common.empty() || !(PolygonArea(common) > 0)) return {p};
   std::vector<std::vector<Vec3>> out;
   std::vector<Vec3> rest = p;
   for (size_t k = 0; k < c.size() && !rest.empty(); ++k) {

@@ -2,10 +2,12 @@
 """Contact benchmark (issue 15): culling where surfaces touch, side by side in one run.
 
   python3 bench/contact_bench.py build/apps/beamrad out/contact [--threads 1,2] [--repeat 1]
+                                 [--skip-floor] [--renders-only]
 
 For each thread count:
   - display pass on the flush-luminaire room (scenes/contact-flush.obj) and on the same room with
-    the luminaire lowered 1 cm (contact-lowered.obj), 512 x 384, 8 x 8 antialiasing:
+    the luminaire lowered 1 cm (contact-lowered.obj), and on the room whose ceiling is one
+    rectangle under the coplanar luminaire (contact-flush-uncut.obj), 512 x 384, 8 x 8 antialiasing:
     --render-mode beams against supersample (time_render_s, uniform regions, shadow rays, and
     the mean relative difference of the two pictures);
   - `beamrad bench` (every --cull mode on one mesh, median of --repeat solves, answers compared
@@ -68,10 +70,12 @@ def main():
     ap.add_argument("--threads", default="1,2")
     ap.add_argument("--repeat", type=int, default=1)
     ap.add_argument("--skip-floor", action="store_true")
+    ap.add_argument("--renders-only", action="store_true", help="only the display-pass rows")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     floor = os.path.join(args.out, "floor.obj")
-    run([args.beamrad, "gen", "office-floor", "-o", floor])
+    if not (args.skip_floor or args.renders_only):
+        run([args.beamrad, "gen", "office-floor", "-o", floor])
     binaries = [("after", args.beamrad)] + ([("before", args.before)] if args.before else [])
     report = {}
     for threads in [int(t) for t in args.threads.split(",")]:
@@ -79,7 +83,7 @@ def main():
             out = os.path.join(args.out, f"{name}-t{threads}")
             os.makedirs(out, exist_ok=True)
             r = {}
-            for scene in ("contact-flush", "contact-lowered"):
+            for scene in ("contact-flush", "contact-flush-uncut", "contact-lowered"):
                 beams = render(beamrad, out, scene, scene, "beams", threads)
                 ss = render(beamrad, out, scene, scene, "supersample", threads)
                 r[scene] = {"beams": beams, "supersample": ss,
@@ -90,6 +94,8 @@ def main():
                       ("office", os.path.join(ROOT, "scenes", "office.obj"))]
             if not args.skip_floor:
                 scenes.append(("floor", floor))
+            if args.renders_only:
+                scenes = []
             for tag, path in scenes:
                 r["bench-" + tag] = bench(beamrad, out, tag, path, threads, args.repeat)
             report[f"{name}-t{threads}"] = r
@@ -97,7 +103,7 @@ def main():
         json.dump(report, f, indent=1, default=str)
     for key, r in report.items():
         print(f"## {key}")
-        for scene in ("contact-flush", "contact-lowered"):
+        for scene in ("contact-flush", "contact-flush-uncut", "contact-lowered"):
             d = r[scene]
             print(f"  render {scene}: beams {d['beams']['time_render_s']:.2f} s "
                   f"({100 * d['beams']['uniform']:.1f} % uniform, {d['beams']['shadow_rays']} shadow rays), "

@@ -14,6 +14,9 @@ it, furniture stands on the floor.
                          two of its surfaces); a 1 x 1 m luminaire flush in the
                          ceiling, the ceiling cut in four rectangles around it.
   contact-lowered.obj    the same room with the luminaire lowered by 1 cm.
+  contact-flush-uncut.obj  the same room with the ceiling one rectangle and the luminaire
+                         lying on it, coplanar (as many models draw it: beamrad cuts the
+                         ceiling around it when loading, scene/coplanar_covers.h).
   contact-furnished.obj  a room 6 x 5 x 2.8 m with two flush luminaires, four desks
                          on legs, four chairs on legs and two cabinets standing on
                          the floor near the walls.
@@ -107,19 +110,19 @@ def fmt(c):
     return "0" if s in ("-0", "") else s
 
 
-def room(obj, sx, sy, panels, drop=0.0):
+def room(obj, sx, sy, panels, drop=0.0, cut=True):
     """Inner faces of a room [0, sx] x [0, sy] x [0, H]; `panels` are luminaires
     (x0, x1, y0, y1) flush in the ceiling (or `drop` below it), the ceiling cut
-    into rectangles around them."""
+    into rectangles around them (one rectangle under them when not `cut`)."""
     obj.add("floor", [rect(2, 0.0, (0, 0), (sx, sy), 1)])
     obj.add("walls", [rect(0, 0.0, (0, 0), (sy, H), 1), rect(0, sx, (0, 0), (sy, H), -1),
                       rect(1, 0.0, (0, 0), (sx, H), 1), rect(1, sy, (0, 0), (sx, H), -1)])
     # Ceiling: cut along the panels' y lines into strips, each strip along x.
-    ys = sorted({0.0, sy} | {p[2] for p in panels} | {p[3] for p in panels})
+    ys = sorted({0.0, sy} | ({p[2] for p in panels} | {p[3] for p in panels} if cut else set()))
     ceiling = []
     for y0, y1 in zip(ys, ys[1:]):
         xs = [0.0]
-        for p in sorted(panels):
+        for p in sorted(panels) if cut else []:
             if p[2] <= y0 and y1 <= p[3]:
                 xs += [p[0], p[1]]
         xs.append(sx)
@@ -176,6 +179,13 @@ def main():
             "Metres, Z up. An empty room 5 x 4 x 2.8 m; a 1 x 1 m luminaire " + what,
             "the ceiling, which is cut into four rectangles around it (issue 15).",
             "camera: 0.3,0.3,1.6,4.2,3.2,1.9"])
+    obj = Obj()
+    room(obj, 5.0, 4.0, panel, cut=False)
+    obj.write(os.path.join(out, "contact-flush-uncut.obj"), [
+        "contact-flush-uncut.obj - written by scenes/make_contact_scenes.py (do not edit).",
+        "Metres, Z up. The room of contact-flush.obj with its ceiling one rectangle and the",
+        "1 x 1 m luminaire lying on it, coplanar and uncut (issue 15).",
+        "camera: 0.3,0.3,1.6,4.2,3.2,1.9"])
     obj = Obj()
     room(obj, 6.0, 5.0, [(1.5, 2.5, 2.0, 3.0), (3.5, 4.5, 2.0, 3.0)])
     for cx, cy in ((1.6, 1.2), (4.2, 1.2), (1.6, 3.8), (4.2, 3.8)):

@@ -19,6 +19,12 @@ function(beamrad_test_area area)
     BEAMRAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     BEAMRAD_BINARY="$<TARGET_FILE:beamrad>")
   add_dependencies(${area}_tests beamrad)
+  if(NOT (BEAMRAD_SANITIZE OR BEAMRAD_TSAN))
+    # The test files at -O1 (the library and the tool keep Release's -O3): on 2 cores the Release
+    # test build took 186 s at -O3 and 122 s at -O1, and the suite ran no
+    # slower (128 s and 121 s, side by side): the tests spend their time in the library.
+    target_compile_options(${area}_tests PRIVATE $<$<CONFIG:Release>:-O1>)
+  endif()
   if(BEAMRAD_SANITIZE OR BEAMRAD_TSAN)
     # UBSan's checks make optimised builds of these GoogleTest-heavy files about
     # 3x slower to compile; the library under test keeps the build type's -O.

@@ -111,8 +111,10 @@ TEST(PyramidCulling, GeneratedOfficeFloorSameAnswer) {
 
 // The contact scenes (issue 15: walls on the floor, a cut ceiling around flush luminaires,
 // furniture on legs): every mode gives --cull none's radiosity within 1e-6 at every vertex.
+// contact-flush-uncut is loaded uncut: the mesher drops the ceiling's patches under the luminaire
+// (mesh/surface_cuts.h) and the culling works on the overlapping faces.
 TEST(ContactCulling, ContactScenesSameAnswerInEveryMode) {
-  for (const char* name : {"contact-flush", "contact-furnished"}) {
+  for (const char* name : {"contact-flush", "contact-flush-uncut", "contact-furnished"}) {
     const Scene scene = LoadScene(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/" + name + ".obj");
     for (CullMode mode : {CullMode::kBeams, CullMode::kPyramids, CullMode::kAll})
       ExpectSameRadiosity(scene, 0.25, 0.02, 200, mode != CullMode::kBeams, mode, 1e-6);

@@ -172,9 +172,17 @@ TEST(ContactCulling, EmptyRoomWithAFlushLuminaireIsDecidedWithoutRays) {
 }
 
 TEST(ContactCulling, LuminaireShotOfTheBundledContactScenes) {
-  for (const char* name : {"contact-flush", "contact-furnished"}) {
-    const auto s =
-        Prepare(LoadScene(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/" + name + ".obj"), 0.25, 1.0);
+  // contact-flush-uncut: the ceiling one rectangle under the coplanar luminaire, loaded as the
+  // tools load it (the ceiling cut around the luminaire, scene/coplanar_covers.h): decided as the
+  // hand-cut room is.
+  for (const char* name : {"contact-flush", "contact-flush-uncut", "contact-furnished"}) {
+    LoadOptions options;
+    options.cut_coplanar_covers = true;
+    std::vector<std::string> warnings;
+    const auto s = Prepare(
+        LoadScene(std::string(BEAMRAD_SOURCE_DIR) + "/scenes/" + name + ".obj", options, &warnings),
+        0.25, 1.0);
+    const bool flush = std::string(name) != "contact-furnished";
     const Tally t = CheckShots(*s, CullMode::kPyramids, 1, /*emitters_only=*/true);
     ASSERT_FALSE(::testing::Test::HasFatalFailure());
     // Receivers that see all of the luminaire are decided without a ray (walls on the floor, a
@@ -183,9 +191,7 @@ TEST(ContactCulling, LuminaireShotOfTheBundledContactScenes) {
     // clear (tanθ ≥ about 11: they may end within the list margin of the ceiling beside it),
     // and, in the furnished room, receivers whose patch's shaft holds a desk or a chair. Before
     // the contact rules every shaft listed the ceiling around the luminaire: none was decided.
-    EXPECT_GE(double(t.visible),
-              (std::string(name) == "contact-flush" ? 0.85 : 0.6) * double(t.clear))
-        << name;
+    EXPECT_GE(double(t.visible), (flush ? 0.85 : 0.6) * double(t.clear)) << name;
   }
 }
 

@@ -184,9 +184,13 @@ TEST(RenderPole, ShadowNarrowerThanAQuarterPixelIsInEveryRow) {
 
 // --- uniform regions against brute force; Cornell; threads --------------------------------------
 
-std::unique_ptr<Solved> SolveFile(const std::string& path, uint64_t max_shots) {
+// `cut_covers`: as the tools load (LoadOptions::cut_coplanar_covers).
+std::unique_ptr<Solved> SolveFile(const std::string& path, uint64_t max_shots,
+                                  bool cut_covers = false) {
   std::vector<std::string> warnings;
-  return Solve(LoadScene(path, LoadOptions{}, &warnings), max_shots, 0.25, 1.0);
+  LoadOptions options;
+  options.cut_coplanar_covers = cut_covers;
+  return Solve(LoadScene(path, options, &warnings), max_shots, 0.25, 1.0);
 }
 
 Camera FileCamera(const std::string& path) {
@@ -274,24 +278,28 @@ TEST(RenderBeams, AFlushLuminaireOnAnUncutCeilingIsSeen) {
 // pieces share the luminaire's plane and edges: contact, not occlusion, so the regions are
 // decided without rays (before the contact rules 2.8 % were, at 512 × 384), and every uniform
 // pixel still equals the brute-force ray; few shadow rays go to Embree. The furnished room adds
-// desks, chairs and shelves.
+// desks, chairs and shelves. The uncut room (its ceiling one rectangle under the coplanar
+// luminaire) is loaded as the tools load it, the ceiling cut around the luminaire
+// (scene/coplanar_covers.h), and renders as the cut one (loaded uncut, 77 % of its regions are
+// uniform at 128 × 96 and 69 % of its shadow rays go to Embree).
 TEST(RenderBeams, ContactScenesAreUniformWhereNothingIsInTheWay) {
-  for (const char* name : {"contact-flush", "contact-furnished"}) {
+  for (const char* name : {"contact-flush", "contact-flush-uncut", "contact-furnished"}) {
     const std::string path = std::string(BEAMRAD_SOURCE_DIR) + "/scenes/" + name + ".obj";
-    const std::unique_ptr<Solved> s = SolveFile(path, 30);
+    const bool flush = std::string(name) != "contact-furnished";
+    const std::unique_ptr<Solved> s = SolveFile(path, 30, /*cut_covers=*/true);
     RenderOptions beams;
     beams.width = 128;
     beams.height = 96;
     RenderStatistics stats;
     const int compared = ExpectUniformPixelsEqualCentreRays(*s, FileCamera(path), beams, &stats);
     EXPECT_EQ(uint64_t(compared), stats.pixels_uniform) << name;
-    if (std::string(name) == "contact-flush") {
-      EXPECT_GE(stats.UniformFraction(), 0.9);
+    if (flush) {
+      EXPECT_GE(stats.UniformFraction(), 0.9) << name;
       // The rays from just below the ceiling end within the list margin of the ceiling's plane;
       // the list decides them unless they pass within the margin of a ceiling piece
       // (SegmentClearOfPiece, culling/candidate_list.h): 0.4 % go to Embree at 128 × 96 (35 %
       // without the refinement, every such ray).
-      EXPECT_LT(stats.shadow_rays_embree, stats.shadow_rays / 20);
+      EXPECT_LT(stats.shadow_rays_embree, stats.shadow_rays / 20) << name;
     } else
       EXPECT_GE(stats.UniformFraction(), 0.4);
   }

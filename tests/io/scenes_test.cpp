@@ -222,7 +222,8 @@ bool FindCamera(const ObjScene& scene, Vec3* eye, Vec3* target) {
 const std::string kScenes = std::string(BEAMRAD_SOURCE_DIR) + "/scenes/";
 
 TEST(Scenes, ContactScenesAreWellFormed) {
-  for (const char* name : {"contact-flush.obj", "contact-lowered.obj", "contact-furnished.obj"}) {
+  for (const char* name : {"contact-flush.obj", "contact-lowered.obj", "contact-flush-uncut.obj",
+                           "contact-furnished.obj"}) {
     const ObjScene scene = ParseObj(kScenes + name);
     CheckScene(scene, name, "luminaire");
   }
